@@ -1,0 +1,174 @@
+"""On-disk cache of precomputed capture regions.
+
+Location: ``$PUSHGRASP_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/pushgrasp``
+(``~/.cache/pushgrasp``); every command takes ``--cache-dir`` too.
+
+Format: one NumPy ``.npz`` file per region, named
+``capture-<shape>-a<aperture mm>-<key>.npz`` where ``key`` is the first 16 hex
+digits of the SHA-256 of the canonical JSON of everything the region depends
+on (model version, object, hand geometry, aperture, friction bound ``mu_c``,
+limit-surface ratio ``c``, integration step, ``D_max`` and grid).  It holds:
+
+- ``meta``: that JSON document (a 0-d unicode array),
+- ``ys`` [ny] (m), ``thetas`` [nt] (rad), ``period`` (rad, 0 = round),
+- ``x_ref``, ``b`` [nt, ny] (m) and ``valid`` [nt, ny] (bool): see
+  :mod:`pushgrasp_ros.capture.region`.
+
+Files are written to a temporary name and renamed, so a crash never leaves a
+half-written region under the final name; a file that fails to load or whose
+``meta`` differs from the request is recomputed and replaced.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+import os
+import tempfile
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+from pushgrasp_ros.capture.region import (
+    MODEL_VERSION,
+    CaptureRegion,
+    GridOptions,
+    compute_capture_region,
+    region_grid,
+)
+from pushgrasp_ros.hand.barrett import BarrettHandGeometry, planar_hand
+from pushgrasp_ros.mechanics.push import PushOptions, conservative_limit_ratio
+from pushgrasp_ros.objects import ObjectSpec
+
+log = logging.getLogger(__name__)
+
+
+def default_cache_dir() -> Path:
+    env = os.environ.get("PUSHGRASP_CACHE_DIR")
+    if env:
+        return Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "pushgrasp"
+
+
+def region_key(
+    obj: ObjectSpec, aperture: float, push: PushOptions, grid: GridOptions, hand: BarrettHandGeometry
+) -> tuple[str, dict]:
+    """Cache key and the canonical description it hashes."""
+    c = push.c if push.c is not None else conservative_limit_ratio(obj.footprint())
+    meta = {
+        "model_version": MODEL_VERSION,
+        "object": obj.to_json(),
+        "footprint": obj.footprint().to_json(),
+        "aperture": round(float(aperture), 9),
+        "mu_c": float(push.mu_c),
+        "c": float(c),
+        "step": float(push.step),
+        "grid": {k: float(v) for k, v in asdict(grid).items()},
+        "hand": hand.to_json(),
+    }
+    text = json.dumps(meta, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16], meta
+
+
+def region_path(cache_dir: Path, obj: ObjectSpec, aperture: float, key: str) -> Path:
+    return Path(cache_dir) / f"capture-{obj.shape}-a{aperture * 1000:.1f}-{key}.npz"
+
+
+def save_region(region: CaptureRegion, path: Path, meta: dict) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            np.savez(
+                f,
+                meta=np.array(json.dumps(meta, sort_keys=True)),
+                ys=region.ys,
+                thetas=region.thetas,
+                period=np.array(region.period),
+                x_ref=region.x_ref,
+                b=region.b,
+                valid=region.valid,
+            )
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def load_region(
+    path: Path, meta: dict, obj: ObjectSpec, push: PushOptions, grid: GridOptions, hand: BarrettHandGeometry
+) -> CaptureRegion:
+    """Load a cached region; raises ``ValueError`` if it is not the one asked for."""
+    with np.load(path, allow_pickle=False) as z:
+        stored = json.loads(str(z["meta"]))
+        if stored != json.loads(json.dumps(meta, sort_keys=True)):
+            raise ValueError(f"{path} holds a different region")
+        ys, thetas = z["ys"], z["thetas"]
+        x_ref, b, valid = z["x_ref"], z["b"], z["valid"].astype(bool)
+        period = float(z["period"])
+    shape = (thetas.shape[0], ys.shape[0])
+    if x_ref.shape != shape or b.shape != shape or valid.shape != shape:
+        raise ValueError(f"{path} has arrays of inconsistent shapes")
+    return CaptureRegion(
+        object=obj,
+        aperture=float(meta["aperture"]),
+        mu_c=float(meta["mu_c"]),
+        c=float(meta["c"]),
+        grid=grid,
+        hand=hand,
+        ys=ys,
+        thetas=thetas,
+        period=period,
+        x_ref=x_ref,
+        b=b,
+        valid=valid,
+    )
+
+
+def get_capture_region(
+    obj: ObjectSpec,
+    aperture: float,
+    *,
+    push: PushOptions | None = None,
+    grid: GridOptions | None = None,
+    hand: BarrettHandGeometry | None = None,
+    cache_dir: Path | str | None = None,
+    use_cache: bool = True,
+    workers: int | None = None,
+    progress_factory=None,
+) -> tuple[CaptureRegion, bool]:
+    """Load the region from the cache or compute and store it.
+
+    Returns ``(region, loaded_from_cache)``.  ``progress_factory(total)``, if
+    given, returns an object with ``update(n)`` and ``close()`` (a tqdm bar).
+    """
+    push = push or PushOptions()
+    grid = grid or GridOptions()
+    hand = hand or BarrettHandGeometry()
+    hand.q2_from_aperture(aperture)  # validates the aperture with a clear error
+    key, meta = region_key(obj, aperture, push, grid, hand)
+    path = region_path(Path(cache_dir) if cache_dir else default_cache_dir(), obj, aperture, key)
+    if use_cache and path.exists():
+        try:
+            return load_region(path, meta, obj, push, grid, hand), True
+        except Exception as exc:  # noqa: BLE001 - any unreadable cache entry is recomputed
+            log.warning("recomputing capture region: cache file %s unusable (%s)", path, exc)
+    bar = None
+    progress = None
+    if progress_factory is not None:
+        ys, thetas, _ = region_grid(planar_hand(aperture, hand), obj, grid)
+        bar = progress_factory(ys.size * thetas.size)
+        progress = bar.update
+    try:
+        region = compute_capture_region(obj, aperture, push=push, grid=grid, hand=hand, workers=workers, progress=progress)
+    finally:
+        if bar is not None:
+            bar.close()
+    if use_cache:
+        save_region(region, path, meta)
+    return region, False
+

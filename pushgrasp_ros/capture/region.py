@@ -1,0 +1,288 @@
+"""Capture regions of push-grasps and the minimum push distance (paper IV-B/C).
+
+Definitions
+-----------
+*Captured*: at the end of the push the object's centre lies inside the hand
+polygon bounded by the palm, the inner sides of both fingers and the segment
+joining the fingertips (:attr:`PlanarHand.captured_polygon`), the paper's
+conservative stand-in for the closing fingers.
+
+*Minimum push distance* ``d(p)`` of an object pose ``p = (x, y, theta)`` in
+the hand frame: the shortest push after which the object is captured and
+stays captured for every longer push up to ``D_max`` (so the planner may push
+the largest ``d`` over all samples).  ``d = 0`` if the object is already in
+the hand, ``None`` (NaN in arrays) if no push up to ``D_max`` captures it.
+This is the paper's ``d = D_max - d_sub`` (Fig. 4).
+
+How it is computed
+------------------
+Before the hand touches it, a pose ``(x, y, theta)`` only translates along -x
+in the hand frame.  So every pose on the line ``{(x, y, theta) : x >= x_ref}``
+follows the same trajectory once it reaches ``x_ref(y, theta)``, the place of
+first contact, and the capture region of a ``D_max`` push is described
+exactly along x by one simulated push per ``(y, theta)``:
+
+    d(x) = max(0, x - b(y, theta))   if  x >= x_ref  and  x - b <= D_max
+
+where ``b`` is where the object's final entry into the hand polygon happens,
+mapped back along the line (``b = x_ref - s_in`` with ``s_in`` the push after
+first contact at which it enters for good, or the polygon's far edge if it is
+inside already on contact).  The grid is therefore over ``(y, theta)`` only,
+and the x direction needs no interpolation.  Between grid nodes the lookup
+takes the worst of the cell's corners (largest ``x_ref``, smallest ``b``, any
+corner not capturable makes the pose not capturable): a conservative
+interpolation.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+from pushgrasp_ros.hand.barrett import BarrettHandGeometry, PlanarHand, planar_hand, points_in_convex_polygon
+from pushgrasp_ros.mechanics.push import Pusher, PushOptions, Stop
+from pushgrasp_ros.objects import ObjectSpec
+
+#: Bump when the mechanics or the meaning of the stored arrays change: it is
+#: part of the cache key.
+MODEL_VERSION = 1
+
+
+@dataclass(frozen=True)
+class GridOptions:
+    """Grid of the precomputation.
+
+    dmax: push distance D_max the region is computed for (m).
+    dy: lateral spacing of the simulated push lines (m).
+    dtheta: orientation spacing for non-round objects (rad); the grid covers
+        one symmetry period of the footprint.
+    """
+
+    dmax: float = 1.0
+    dy: float = 0.002
+    dtheta: float = math.radians(5.0)
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.dmax) and 0 < self.dmax <= 3.0):
+            raise ValueError(f"dmax must be in (0, 3] m, got {self.dmax!r}")
+        if not (math.isfinite(self.dy) and 0.0002 <= self.dy <= 0.05):
+            raise ValueError(f"dy must be in [0.0002, 0.05] m, got {self.dy!r}")
+        if not (math.isfinite(self.dtheta) and math.radians(0.5) <= self.dtheta <= math.radians(45)):
+            raise ValueError(f"dtheta must be in [0.5, 45] deg, got {math.degrees(self.dtheta)!r} deg")
+
+
+@dataclass(frozen=True)
+class CaptureRegion:
+    """Precomputed capture region of one object and aperture.
+
+    Arrays are indexed ``[theta, y]``; ``thetas`` has one entry (0) for round
+    objects.  ``x_ref`` is NaN on lines that never touch the hand.
+    """
+
+    object: ObjectSpec
+    aperture: float
+    mu_c: float
+    c: float
+    grid: GridOptions
+    hand: BarrettHandGeometry
+    ys: np.ndarray  # [ny]
+    thetas: np.ndarray  # [nt]
+    period: float  # 0 for round objects
+    x_ref: np.ndarray  # [nt, ny]
+    b: np.ndarray  # [nt, ny]
+    valid: np.ndarray  # [nt, ny] bool
+
+    @property
+    def dmax(self) -> float:
+        return self.grid.dmax
+
+    @property
+    def planar_hand(self) -> PlanarHand:
+        return planar_hand(self.aperture, self.hand)
+
+    # ------------------------------------------------------------------
+    def min_push_distance(self, poses: np.ndarray) -> np.ndarray:
+        """Minimum push distance for object poses in the hand frame.
+
+        poses: [n, 3] (x, y, theta), metres and radians.
+        Returns [n] distances in metres, NaN where no push up to ``dmax``
+        captures the object.  One vectorized call for any number of poses.
+        """
+        p = np.asarray(poses, dtype=float).reshape(-1, 3)
+        x, y, th = p[:, 0], p[:, 1], p[:, 2]
+        ny = self.ys.shape[0]
+        fy = (y - self.ys[0]) / self.grid.dy
+        j0 = np.floor(fy).astype(np.int64)
+        in_grid = (j0 >= 0) & (j0 + 1 < ny) & np.isfinite(fy)
+        j0 = np.clip(j0, 0, ny - 2)
+        j1 = j0 + 1
+        nt = self.thetas.shape[0]
+        if nt == 1:
+            k0 = k1 = np.zeros_like(j0)
+        else:
+            dth = self.period / nt
+            ft = np.mod(th, self.period) / dth
+            k0 = np.floor(ft).astype(np.int64) % nt
+            k1 = (k0 + 1) % nt
+        corners = ((k0, j0), (k0, j1), (k1, j0), (k1, j1))
+        valid = in_grid.copy()
+        x_ref = np.full(p.shape[0], -np.inf)
+        b = np.full(p.shape[0], np.inf)
+        for k, j in corners:
+            valid &= self.valid[k, j]
+            x_ref = np.maximum(x_ref, self.x_ref[k, j])
+            b = np.minimum(b, self.b[k, j])
+        d = np.maximum(0.0, x - b)
+        ok = valid & np.isfinite(x) & (x >= x_ref) & (d <= self.grid.dmax)
+        return np.where(ok, d, np.nan)
+
+    def dense(self, xs: np.ndarray, theta: float = 0.0) -> np.ndarray:
+        """Minimum push distance on the grid ``xs`` x ``self.ys`` at one theta: [ny, nx]."""
+        X, Y = np.meshgrid(xs, self.ys)
+        poses = np.stack([X.ravel(), Y.ravel(), np.full(X.size, theta)], axis=1)
+        return self.min_push_distance(poses).reshape(X.shape)
+
+    def to_json(self, xs: np.ndarray | None = None) -> dict:
+        """Summary and, on an x grid, the minimum push distances (null: not capturable)."""
+        xs = np.arange(-0.05, self.grid.dmax + 0.2, 0.01) if xs is None else xs
+        slices = []
+        for th in self.thetas:
+            dd = self.dense(xs, float(th))
+            slices.append(
+                {"theta": float(th), "d": [[None if np.isnan(v) else round(float(v), 5) for v in row] for row in dd]}
+            )
+        return {
+            "object": self.object.to_json(),
+            "aperture": self.aperture,
+            "mu_c": self.mu_c,
+            "c": self.c,
+            "dmax": self.grid.dmax,
+            "frame": "hand: x = pushing direction, y = left, theta = object yaw; metres, radians",
+            "captured_definition": "object centre inside the polygon of palm, finger inner sides and fingertip segment",
+            "hand": self.planar_hand.to_json(),
+            "xs": [round(float(v), 5) for v in xs],
+            "ys": [round(float(v), 5) for v in self.ys],
+            "slices": slices,
+            "capturable_fraction_of_lines": float(self.valid.mean()),
+        }
+
+
+# ----------------------------------------------------------------------
+def _polygon_far_x(polygon: np.ndarray, y: float) -> float:
+    """Largest x of the convex polygon on the horizontal line at ``y`` (-inf if none)."""
+    a = polygon
+    b = np.roll(polygon, -1, axis=0)
+    best = -np.inf
+    for (x0, y0), (x1, y1) in zip(a, b, strict=True):
+        lo, hi = min(y0, y1), max(y0, y1)
+        if lo <= y <= hi:
+            if abs(y1 - y0) < 1e-15:
+                best = max(best, x0, x1)
+            else:
+                best = max(best, x0 + (y - y0) * (x1 - x0) / (y1 - y0))
+    return best
+
+
+def _line_worker(args: tuple) -> list[tuple[float, float, bool]]:
+    hand, footprint, options, dmax, lines = args
+    pusher = Pusher(hand, footprint, options)
+    polygon = hand.captured_polygon
+    x_far = pusher.model.x_max + footprint.bounding_radius + 0.01
+    out = []
+    for y, th in lines:
+        travel = pusher.first_contact(np.array([x_far, y, th]))
+        if travel is None:
+            out.append((math.nan, math.nan, False))
+            continue
+        x_ref = x_far - travel
+        traj = pusher.simulate(np.array([x_ref, y, th]), dmax, reject_rolling_out=True)
+        inside = points_in_convex_polygon(traj.poses[:, :2], polygon)
+        if traj.stop not in (Stop.DISTANCE, Stop.STABLE) or not inside[-1]:
+            out.append((x_ref, math.nan, False))
+            continue
+        outside = np.flatnonzero(~inside)
+        if outside.size == 0:
+            b = _polygon_far_x(polygon, y)
+        else:
+            b = x_ref - float(traj.s[outside[-1] + 1])
+        out.append((x_ref, b, True))
+    return out
+
+
+def region_grid(hand: PlanarHand, obj: ObjectSpec, grid: GridOptions) -> tuple[np.ndarray, np.ndarray, float]:
+    """The simulated lines: ``ys`` [ny] (m), ``thetas`` [nt] (rad) and the symmetry period.
+
+    The y range covers every line on which the object can touch the hand.
+    """
+    footprint = obj.footprint()
+    p0, p1, r = hand.segments()
+    y_lim = float(np.max(np.abs(np.concatenate([p0[:, 1], p1[:, 1]])) + r.max())) + footprint.bounding_radius + grid.dy
+    ny = int(math.ceil(2 * y_lim / grid.dy)) + 1
+    ys = (np.arange(ny) - (ny - 1) / 2.0) * grid.dy
+    period = footprint.symmetry_period
+    if period == 0.0:
+        return ys, np.zeros(1), 0.0
+    nt = max(1, int(round(period / grid.dtheta)))
+    return ys, np.arange(nt) * (period / nt), float(period)
+
+
+def compute_capture_region(
+    obj: ObjectSpec,
+    aperture: float,
+    *,
+    push: PushOptions | None = None,
+    grid: GridOptions | None = None,
+    hand: BarrettHandGeometry | None = None,
+    workers: int | None = None,
+    progress=None,
+) -> CaptureRegion:
+    """Simulate the push lines of a capture region.
+
+    ``workers``: processes (default: CPU count, at most 8).  ``progress``: an
+    optional callable taking the number of lines just finished (e.g. a tqdm
+    bar's ``update``).
+    """
+    push = push or PushOptions()
+    grid = grid or GridOptions()
+    geometry = hand or BarrettHandGeometry()
+    hand_planar = planar_hand(aperture, geometry)
+    footprint = obj.footprint()
+    pusher = Pusher(hand_planar, footprint, push)
+    ys, thetas, period = region_grid(hand_planar, obj, grid)
+    ny = ys.shape[0]
+    lines = [(float(y), float(t)) for t in thetas for y in ys]
+    workers = workers or min(os.cpu_count() or 1, 8)
+    chunk = max(1, min(64, len(lines) // (workers * 8) or 1))
+    batches = [lines[i : i + chunk] for i in range(0, len(lines), chunk)]
+    tasks = [(hand_planar, footprint, push, grid.dmax, batch) for batch in batches]
+    results: list[tuple[float, float, bool]] = []
+    if workers == 1:
+        for t in tasks:
+            results.extend(_line_worker(t))
+            if progress:
+                progress(len(t[-1]))
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as ex:
+            for t, res in zip(tasks, ex.map(_line_worker, tasks), strict=True):
+                results.extend(res)
+                if progress:
+                    progress(len(t[-1]))
+    arr = np.array(results, dtype=float).reshape(len(thetas), ny, 3)
+    return CaptureRegion(
+        object=obj,
+        aperture=float(aperture),
+        mu_c=push.mu_c,
+        c=pusher.c,
+        grid=grid,
+        hand=geometry,
+        ys=ys,
+        thetas=thetas,
+        period=float(period),
+        x_ref=arr[..., 0],
+        b=arr[..., 1],
+        valid=arr[..., 2] > 0.5,
+    )

@@ -1,0 +1,239 @@
+"""``pushgrasp`` command line.
+
+JSON goes to stdout (or a file), progress and errors to stderr; bad input
+exits with status 2 and a message naming the problem.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from pushgrasp_ros.objects import DEFAULT_OBJECTS, parse_object_spec
+
+DEFAULT_APERTURE = 0.20
+
+
+class UsageError(Exception):
+    """Bad input from the user: exit status 2."""
+
+
+def _finite_float(name: str):
+    def conv(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+        if not math.isfinite(v):
+            raise argparse.ArgumentTypeError(f"{name} must be finite, got {text!r}")
+        return v
+
+    return conv
+
+
+def _emit(doc: dict | list, out: str | None) -> None:
+    text = json.dumps(doc, indent=2)
+    if out in (None, "-"):
+        sys.stdout.write(text + "\n")
+    else:
+        Path(out).parent.mkdir(parents=True, exist_ok=True)
+        Path(out).write_text(text + "\n")
+
+
+def _add_region_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--object", default=DEFAULT_OBJECTS["bottle"], help="object SPEC: cylinder:radius=R,height=H | box:x=X,y=Y,z=Z | bottle | box (default: the bottle)")
+    p.add_argument("--aperture", type=_finite_float("--aperture"), default=DEFAULT_APERTURE, help="hand aperture, fingertip to fingertip (m)")
+    p.add_argument("--dmax", type=_finite_float("--dmax"), default=1.0, help="push distance D_max of the precomputed region (m)")
+    p.add_argument("--mu-c", type=_finite_float("--mu-c"), default=None, help="finger-object friction bound (default 0.5)")
+    p.add_argument("--cache-dir", default=None, help="capture-region cache (default $PUSHGRASP_CACHE_DIR or ~/.cache/pushgrasp)")
+    p.add_argument("--no-cache", action="store_true", help="compute without reading or writing the cache")
+    p.add_argument("--workers", type=int, default=None, help="processes for the precomputation (default: all cores)")
+
+
+def _region_from_args(args, *, quiet: bool = False):
+    from tqdm import tqdm
+
+    from pushgrasp_ros.capture.cache import get_capture_region
+    from pushgrasp_ros.capture.region import GridOptions
+    from pushgrasp_ros.mechanics.push import PushOptions
+
+    try:
+        obj = parse_object_spec(args.object)
+        push = PushOptions() if args.mu_c is None else PushOptions(mu_c=args.mu_c)
+        grid = GridOptions(dmax=args.dmax)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+
+    def bar(total: int):
+        return tqdm(total=total, desc="capture region", unit="line", file=sys.stderr, disable=quiet)
+
+    try:
+        region, cached = get_capture_region(
+            obj, args.aperture, push=push, grid=grid, cache_dir=args.cache_dir, use_cache=not args.no_cache, workers=args.workers, progress_factory=bar
+        )
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    if not quiet:
+        print(f"capture region {'loaded from cache' if cached else 'computed'}", file=sys.stderr)
+    return region
+
+
+# ---------------------------------------------------------------------------
+def cmd_hand(args) -> int:
+    from pushgrasp_ros.hand.barrett import BarrettHandGeometry, planar_hand
+
+    try:
+        hand = planar_hand(args.aperture, BarrettHandGeometry())
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    doc = hand.to_json()
+    if args.json:
+        _emit(doc, args.out)
+    else:
+        print(f"aperture {hand.aperture:.4f} m; proximal {doc['finger_joints']['proximal']:.4f} rad")
+        for part in doc["parts"]:
+            print(f"  {part['name']:15s} p0={part['p0']} p1={part['p1']} r={part['radius']}")
+    return 0
+
+
+def cmd_capture_region(args) -> int:
+    from pushgrasp_ros.cli.plots import plot_capture_region
+
+    region = _region_from_args(args)
+    if args.png:
+        Path(args.png).parent.mkdir(parents=True, exist_ok=True)
+        plot_capture_region(region, args.png)
+        print(f"wrote {args.png}", file=sys.stderr)
+    summary = {
+        "object": region.object.to_json(),
+        "aperture": region.aperture,
+        "mu_c": region.mu_c,
+        "c": region.c,
+        "dmax": region.dmax,
+        "lines": int(region.valid.size),
+        "capturable_lines": int(region.valid.sum()),
+        "png": args.png,
+    }
+    if args.json:
+        _emit(region.to_json(), args.json)
+        summary["json"] = args.json
+    _emit(summary, None)
+    return 0
+
+
+def _read_poses(path: str) -> np.ndarray:
+    try:
+        text = sys.stdin.read() if path == "-" else Path(path).read_text()
+    except OSError as exc:
+        raise UsageError(f"cannot read poses file {path}: {exc.strerror}") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise UsageError(f"poses file {path} is not valid JSON: {exc}") from None
+    if not isinstance(data, list):
+        raise UsageError(f"poses file {path} must hold a JSON list of [x, y, theta]")
+    for i, p in enumerate(data):
+        if not (isinstance(p, list) and len(p) == 3 and all(isinstance(v, int | float) and not isinstance(v, bool) for v in p)):
+            raise UsageError(f"pose {i} in {path} must be a list of three numbers [x, y, theta], got {p!r}")
+        if not all(math.isfinite(v) for v in p):
+            raise UsageError(f"pose {i} in {path} has a non-finite value: {p!r}")
+    return np.array(data, dtype=float).reshape(-1, 3)
+
+
+def cmd_push_distance(args) -> int:
+    poses = _read_poses(args.poses)
+    region = _region_from_args(args, quiet=True)
+    d = region.min_push_distance(poses)
+    _emit([None if np.isnan(v) else float(v) for v in d], args.out)
+    return 0
+
+
+def cmd_validate_capture(args) -> int:
+    from pushgrasp_ros.validation.mujoco_capture import ValidationOptions, run_validation_cli
+
+    region = _region_from_args(args)
+    try:
+        opts = ValidationOptions(
+            trials=args.trials,
+            pressures=tuple(args.pressures.split(",")),
+            mu_values=tuple(float(v) for v in args.mu_values.split(",")) if args.mu_values else None,
+            seed=args.seed,
+        )
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    doc = run_validation_cli(region, opts, png=args.png)
+    _emit(doc, args.json)
+    return 0 if doc["false_positives"] == 0 else 1
+
+
+def cmd_bench(args) -> int:
+    if args.what == "mechanics":
+        from pushgrasp_ros.bench.mechanics import run_mechanics_bench
+
+        run_mechanics_bench(repeats=args.repeats)
+        return 0
+    raise UsageError(f"unknown benchmark {args.what!r}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="pushgrasp", description="Push-grasp planning for a Barrett WAM + BarrettHand (Dogar & Srinivasa 2010).")
+    ap.add_argument("-v", "--verbose", action="store_true")
+    sub = ap.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("hand", help="the planar hand cross-section for an aperture")
+    p.add_argument("--aperture", type=_finite_float("--aperture"), default=DEFAULT_APERTURE)
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--out", default=None, help="write the JSON to this file instead of stdout")
+    p.set_defaults(func=cmd_hand)
+
+    p = sub.add_parser("capture-region", help="compute or load a capture region, write its figure")
+    _add_region_args(p)
+    p.add_argument("--png", default=None, help="write a Fig. 3 style figure here")
+    p.add_argument("--json", default=None, help="write the region (push distances on an x-y grid) here")
+    p.set_defaults(func=cmd_capture_region)
+
+    p = sub.add_parser("push-distance", help="minimum push distance for object poses in the hand frame")
+    _add_region_args(p)
+    p.add_argument("--poses", required=True, help="JSON file with a list of [x, y, theta] (or - for stdin)")
+    p.add_argument("--out", default=None)
+    p.set_defaults(func=cmd_push_distance)
+
+    p = sub.add_parser("validate-capture", help="check the capture region against MuJoCo pushes")
+    _add_region_args(p)
+    p.add_argument("--trials", type=int, default=100, help="pushes per (pressure, mu_c) combination")
+    p.add_argument("--pressures", default="rim,uniform,centre", help="support pressure distributions under the object")
+    p.add_argument("--mu-values", default=None, help="finger-object friction values to simulate, comma separated (default: 0.2, 0.35 and the bound)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--png", default=None, help="Fig. 5(a) style figure")
+    p.add_argument("--json", default=None, help="write the report here (default stdout)")
+    p.set_defaults(func=cmd_validate_capture)
+
+    p = sub.add_parser("bench", help="benchmarks that print figures")
+    p.add_argument("what", choices=["mechanics"])
+    p.add_argument("--repeats", type=int, default=3)
+    p.set_defaults(func=cmd_bench)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    try:
+        return args.func(args)
+    except UsageError as exc:
+        print(f"pushgrasp {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

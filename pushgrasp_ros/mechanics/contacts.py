@@ -1,0 +1,159 @@
+"""Contacts between the planar hand (capsules) and an object footprint.
+
+All geometry is in the planar hand frame (metres).  A contact is a point on
+the object's boundary, the unit normal pointing from the hand into the
+object, the signed gap (negative: penetration) and the index of the hand
+part.  Flat faces in contact give one contact per end of the touching
+interval, so a box flush on the palm is held by two contacts, not one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pushgrasp_ros.mechanics.quasistatic import cross2
+from pushgrasp_ros.objects import Footprint
+
+
+@dataclass(frozen=True)
+class Contacts:
+    points: np.ndarray  # [k, 2] on the object boundary
+    normals: np.ndarray  # [k, 2] hand -> object
+    gaps: np.ndarray  # [k]
+    parts: np.ndarray  # [k] hand part index
+
+    def __len__(self) -> int:
+        return int(self.gaps.shape[0])
+
+
+def _point_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Closest points on segments a-b to points p (broadcasting): (q, t)."""
+    e = b - a
+    ee = np.maximum((e * e).sum(-1), 1e-300)
+    t = np.clip(((p - a) * e).sum(-1) / ee, 0.0, 1.0)
+    return a + t[..., None] * e, t
+
+
+def pose_matrix(pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rotation [2, 2] and translation [2] of an object pose (x, y, theta)."""
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    return np.array([[c, -s], [s, c]]), np.asarray(pose[:2], dtype=float)
+
+
+class HandContactModel:
+    """Contact queries of one planar hand against one footprint."""
+
+    def __init__(self, p0: np.ndarray, p1: np.ndarray, radius: np.ndarray, footprint: Footprint):
+        self.p0 = np.asarray(p0, dtype=float)  # [k, 2]
+        self.p1 = np.asarray(p1, dtype=float)  # [k, 2]
+        self.radius = np.asarray(radius, dtype=float)  # [k]
+        self.footprint = footprint
+        self.k = self.p0.shape[0]
+        # Capsule end points with their part index and radius, for end-cap vs edge.
+        self.ends = np.concatenate([self.p0, self.p1])  # [2k, 2]
+        self.end_part = np.concatenate([np.arange(self.k), np.arange(self.k)])
+        self.end_radius = self.radius[self.end_part]
+        self.x_min = float(np.min(np.minimum(self.p0[:, 0], self.p1[:, 0]) - self.radius))
+        self.x_max = float(np.max(np.maximum(self.p0[:, 0], self.p1[:, 0]) + self.radius))
+        self.y_extent = float(np.max(np.abs(np.concatenate([self.p0[:, 1], self.p1[:, 1]])) + self.radius.max()))
+
+    # ------------------------------------------------------------------
+    def contacts(self, pose: np.ndarray, margin: float) -> Contacts:
+        """Contacts with gap below ``margin`` at an object pose (x, y, theta)."""
+        if self.footprint.is_round:
+            return self._disk_contacts(pose, margin)
+        return self._polygon_contacts(pose, margin)
+
+    def min_gap(self, pose: np.ndarray) -> float:
+        """Smallest signed gap between the object and any hand part (m)."""
+        if self.footprint.is_round:
+            c = np.asarray(pose[:2], dtype=float)
+            q, _ = _point_segment(c[None, :], self.p0, self.p1)
+            return float(np.min(np.hypot(*(c - q).T) - self.footprint.radius - self.radius))
+        R, o = pose_matrix(pose)
+        v = self.footprint.vertex_array @ R.T + o  # [m, 2]
+        q, _ = _point_segment(v[:, None, :], self.p0[None], self.p1[None])  # [m, k, 2]
+        d_vert = np.linalg.norm(v[:, None, :] - q, axis=-1) - self.radius[None, :]
+        gap = float(d_vert.min())
+        a, b = v, np.roll(v, -1, axis=0)
+        q2, _ = _point_segment(self.ends[:, None, :], a[None], b[None])  # [2k, m, 2]
+        d_end = np.linalg.norm(self.ends[:, None, :] - q2, axis=-1) - self.end_radius[:, None]
+        inside = self.footprint_contains_world(self.ends, R, o)
+        if np.any(inside):
+            return -1.0
+        return min(gap, float(d_end.min()))
+
+    def footprint_contains_world(self, pts: np.ndarray, R: np.ndarray, o: np.ndarray) -> np.ndarray:
+        return self.footprint.contains((pts - o) @ R)
+
+    # ------------------------------------------------------------------
+    def _disk_contacts(self, pose: np.ndarray, margin: float) -> Contacts:
+        c = np.asarray(pose[:2], dtype=float)
+        q, _ = _point_segment(c[None, :], self.p0, self.p1)  # [k, 2]
+        d = c - q
+        dist = np.hypot(d[:, 0], d[:, 1])
+        gap = dist - self.footprint.radius - self.radius
+        idx = np.flatnonzero(gap < margin)
+        n = d[idx] / np.maximum(dist[idx], 1e-12)[:, None]
+        pts = c - self.footprint.radius * n
+        return _dedupe(Contacts(pts, n, gap[idx], idx))
+
+    def _polygon_contacts(self, pose: np.ndarray, margin: float) -> Contacts:
+        R, o = pose_matrix(pose)
+        v = self.footprint.vertex_array @ R.T + o  # [m, 2]
+        m = v.shape[0]
+        # A: object vertices against capsules.
+        q, _ = _point_segment(v[:, None, :], self.p0[None], self.p1[None])  # [m, k, 2]
+        d = v[:, None, :] - q
+        dist = np.linalg.norm(d, axis=-1)  # [m, k]
+        gap = dist - self.radius[None, :]
+        iv, ik = np.nonzero(gap < margin)
+        n_a = d[iv, ik] / np.maximum(dist[iv, ik], 1e-12)[:, None]
+        pts_a, gap_a, part_a = v[iv], gap[iv, ik], ik
+        # B: capsule end caps against the interior of object edges.
+        a = v
+        e = np.roll(v, -1, axis=0) - v  # [m, 2]
+        length = np.hypot(e[:, 0], e[:, 1])
+        u = e / length[:, None]
+        outward = np.stack([u[:, 1], -u[:, 0]], axis=1)  # CCW polygon: outward = right of edge
+        rel = self.ends[:, None, :] - a[None, :, :]  # [2k, m, 2]
+        s = (rel * u[None]).sum(-1)  # [2k, m]
+        h = (rel * outward[None]).sum(-1)  # signed distance in front of the edge
+        gap_b = h - self.end_radius[:, None]
+        ok = (s > 1e-9) & (s < length[None, :] - 1e-9) & (gap_b < margin) & (h > -self.end_radius[:, None])
+        ie, ied = np.nonzero(ok)
+        pts_b = a[ied] + s[ie, ied, None] * u[ied]
+        n_b = -outward[ied]
+        contacts = Contacts(
+            np.concatenate([pts_a, pts_b]),
+            np.concatenate([n_a, n_b]),
+            np.concatenate([gap_a, gap_b[ie, ied]]),
+            np.concatenate([part_a, self.end_part[ie]]),
+        )
+        del m
+        return _dedupe(contacts)
+
+
+def _dedupe(c: Contacts) -> Contacts:
+    """Drop repeated contacts (same point and normal, e.g. at a knuckle)."""
+    k = len(c)
+    if k < 2:
+        return c
+    keep = np.ones(k, dtype=bool)
+    order = np.argsort(c.gaps)
+    for ii, i in enumerate(order):
+        if not keep[i]:
+            continue
+        for j in order[ii + 1 :]:
+            if (
+                keep[j]
+                and np.hypot(*(c.points[i] - c.points[j])) < 1e-5
+                and float(c.normals[i] @ c.normals[j]) > 0.999
+            ):
+                keep[j] = False
+    return Contacts(c.points[keep], c.normals[keep], c.gaps[keep], c.parts[keep])
+
+
+__all__ = ["Contacts", "HandContactModel", "cross2", "pose_matrix"]

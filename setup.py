@@ -1,0 +1,27 @@
+"""pushgrasp: push-grasp planning for a Barrett WAM + BarrettHand (ament_python)."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = "pushgrasp_ros"
+
+setup(
+    name=package_name,
+    version="0.1.0",
+    packages=find_packages(include=["pushgrasp_ros", "pushgrasp_ros.*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
+        ("share/" + package_name, ["package.xml"]),
+        ("share/" + package_name + "/config", glob("config/*.yaml")),
+        ("share/" + package_name + "/urdf", glob("urdf/*.urdf")),
+    ],
+    python_requires=">=3.11",
+    install_requires=["numpy", "scipy", "matplotlib", "tqdm", "pyyaml"],
+    zip_safe=True,
+    maintainer="pushgrasp developers",
+    maintainer_email="pushgrasp@example.com",
+    description="Push-grasp planning under pose uncertainty (Dogar & Srinivasa, IROS 2010).",
+    license="BSD-3-Clause",
+    entry_points={"console_scripts": ["pushgrasp = pushgrasp_ros.cli.main:main"]},
+)

@@ -1,0 +1,79 @@
+import numpy as np
+import pytest
+
+from pushgrasp_ros.hand.barrett import points_in_convex_polygon
+from pushgrasp_ros.mechanics.push import Pusher
+
+
+def test_bottle_region_symmetric(bottle_region):
+    r = bottle_region
+    np.testing.assert_array_equal(r.valid, r.valid[:, ::-1])
+    both = r.valid & r.valid[:, ::-1]
+    np.testing.assert_allclose(r.b[both], r.b[:, ::-1][both], atol=1e-9)
+    ys = np.linspace(-0.15, 0.15, 61)
+    for x in (0.05, 0.2, 0.6):
+        p = np.stack([np.full_like(ys, x), ys, np.zeros_like(ys)], 1)
+        q = p * [1, -1, 1]
+        np.testing.assert_array_equal(np.isnan(r.min_push_distance(p)), np.isnan(r.min_push_distance(q)))
+
+
+def test_box_region_symmetric(coarse_box_region):
+    r = coarse_box_region
+    nt = r.thetas.size
+    mirror = (-np.arange(nt)) % nt
+    mirrored = r.valid[mirror][:, ::-1]
+    # Knife-edge lines (object exactly on a fingertip) may differ by rounding.
+    assert (r.valid != mirrored).mean() < 0.01
+    both = r.valid & mirrored
+    np.testing.assert_allclose(r.b[both], r.b[mirror][:, ::-1][both], atol=1e-6)
+
+
+def test_min_push_distance_cases(bottle_region):
+    r = bottle_region
+    d = r.min_push_distance(np.array([[0.045, 0.0, 0.0], [2.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.5, 0.3, 0.0], [0.0, 0.0, 0.0], [np.nan, 0, 0]]))
+    assert d[0] == 0.0  # already in the hand
+    assert np.isnan(d[1])  # too far for D_max
+    assert 0.3 < d[2] < 0.5  # a push brings it in
+    assert np.isnan(d[3])  # beside the hand
+    assert np.isnan(d[4])  # overlapping the palm
+    assert np.isnan(d[5])
+
+
+def test_min_push_distance_monotone_along_push(bottle_region, coarse_box_region):
+    rng = np.random.default_rng(3)
+    for r in (bottle_region, coarse_box_region):
+        for _ in range(40):
+            y, th = rng.uniform(-0.12, 0.12), rng.uniform(-np.pi, np.pi)
+            xs = np.linspace(1.2, -0.05, 200)
+            d = r.min_push_distance(np.stack([xs, np.full_like(xs, y), np.full_like(xs, th)], 1))
+            finite = np.isfinite(d)
+            # Closer along the push: never a longer push.
+            assert np.all(np.diff(d[finite]) <= 1e-12)
+            # Once capturable, stays capturable until the object would touch the hand.
+            idx = np.flatnonzero(finite)
+            if idx.size:
+                assert np.all(finite[idx[0] : idx[-1] + 1])
+
+
+def test_lookup_agrees_with_direct_simulation(bottle_region):
+    """Poses the lookup calls capturable are captured by simulating the push."""
+    r = bottle_region
+    pusher = Pusher(r.planar_hand, r.object.footprint())
+    rng = np.random.default_rng(7)
+    poses = np.stack([rng.uniform(0.0, 0.6, 400), rng.uniform(-0.15, 0.15, 400), np.zeros(400)], 1)
+    d = r.min_push_distance(poses)
+    checked = 0
+    for p, dd in zip(poses, d, strict=True):
+        if np.isnan(dd):
+            continue
+        traj = pusher.simulate(p, dd)
+        assert points_in_convex_polygon(traj.poses[-1:, :2], r.planar_hand.captured_polygon)[0], (p, dd)
+        checked += 1
+    assert checked > 50
+
+
+def test_lookup_is_vectorized_over_any_shape(bottle_region):
+    d = bottle_region.min_push_distance(np.zeros((0, 3)))
+    assert d.shape == (0,)
+    with pytest.raises(ValueError):
+        bottle_region.min_push_distance(np.zeros((4, 2)))

@@ -1,0 +1,19 @@
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from pushgrasp_ros.capture.region import GridOptions, compute_capture_region
+from pushgrasp_ros.objects import parse_object_spec
+
+
+@pytest.fixture(scope="session")
+def bottle_region():
+    return compute_capture_region(parse_object_spec("bottle"), 0.20, workers=1)
+
+
+@pytest.fixture(scope="session")
+def coarse_box_region():
+    grid = GridOptions(dy=0.008, dtheta=math.radians(15.0))
+    return compute_capture_region(parse_object_spec("box"), 0.20, grid=grid, workers=2)
