@@ -6,8 +6,9 @@ Location: ``$PUSHGRASP_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/pushgrasp``
 Format: one NumPy ``.npz`` file per region, named
 ``capture-<shape>-a<aperture mm>-<key>.npz`` where ``key`` is the first 16 hex
 digits of the SHA-256 of the canonical JSON of everything the region depends
-on (model version, object, hand geometry, aperture, friction bound ``mu_c``,
-limit-surface ratio ``c``, integration step, ``D_max`` and grid).  It holds:
+on (model version, object, hand geometry, aperture, the parameter bounds:
+friction bound ``mu_c`` and its levels, limit-surface ratios ``c``,
+integration step; capture margin, ``D_max`` and grid).  It holds:
 
 - ``meta``: that JSON document (a 0-d unicode array),
 - ``ys`` [ny] (m), ``thetas`` [nt] (rad), ``period`` (rad, 0 = round),
@@ -32,14 +33,16 @@ from pathlib import Path
 import numpy as np
 
 from pushgrasp_ros.capture.region import (
+    CAPTURE_MARGIN,
     MODEL_VERSION,
     CaptureRegion,
     GridOptions,
+    ParameterBounds,
     compute_capture_region,
     region_grid,
 )
 from pushgrasp_ros.hand.barrett import BarrettHandGeometry, planar_hand
-from pushgrasp_ros.mechanics.push import PushOptions, conservative_limit_ratio
+from pushgrasp_ros.mechanics.push import conservative_limit_ratio
 from pushgrasp_ros.objects import ObjectSpec
 
 log = logging.getLogger(__name__)
@@ -54,18 +57,17 @@ def default_cache_dir() -> Path:
 
 
 def region_key(
-    obj: ObjectSpec, aperture: float, push: PushOptions, grid: GridOptions, hand: BarrettHandGeometry
+    obj: ObjectSpec, aperture: float, bounds: ParameterBounds, grid: GridOptions, hand: BarrettHandGeometry
 ) -> tuple[str, dict]:
     """Cache key and the canonical description it hashes."""
-    c = push.c if push.c is not None else conservative_limit_ratio(obj.footprint())
     meta = {
         "model_version": MODEL_VERSION,
         "object": obj.to_json(),
         "footprint": obj.footprint().to_json(),
         "aperture": round(float(aperture), 9),
-        "mu_c": float(push.mu_c),
-        "c": float(c),
-        "step": float(push.step),
+        "bounds": bounds.to_json(),
+        "c_max": conservative_limit_ratio(obj.footprint()),
+        "capture_margin": CAPTURE_MARGIN,
         "grid": {k: float(v) for k, v in asdict(grid).items()},
         "hand": hand.to_json(),
     }
@@ -100,7 +102,7 @@ def save_region(region: CaptureRegion, path: Path, meta: dict) -> None:
 
 
 def load_region(
-    path: Path, meta: dict, obj: ObjectSpec, push: PushOptions, grid: GridOptions, hand: BarrettHandGeometry
+    path: Path, meta: dict, obj: ObjectSpec, bounds: ParameterBounds, grid: GridOptions, hand: BarrettHandGeometry
 ) -> CaptureRegion:
     """Load a cached region; raises ``ValueError`` if it is not the one asked for."""
     with np.load(path, allow_pickle=False) as z:
@@ -116,8 +118,8 @@ def load_region(
     return CaptureRegion(
         object=obj,
         aperture=float(meta["aperture"]),
-        mu_c=float(meta["mu_c"]),
-        c=float(meta["c"]),
+        bounds=bounds,
+        c=float(meta["c_max"]),
         grid=grid,
         hand=hand,
         ys=ys,
@@ -133,7 +135,7 @@ def get_capture_region(
     obj: ObjectSpec,
     aperture: float,
     *,
-    push: PushOptions | None = None,
+    bounds: ParameterBounds | None = None,
     grid: GridOptions | None = None,
     hand: BarrettHandGeometry | None = None,
     cache_dir: Path | str | None = None,
@@ -146,15 +148,15 @@ def get_capture_region(
     Returns ``(region, loaded_from_cache)``.  ``progress_factory(total)``, if
     given, returns an object with ``update(n)`` and ``close()`` (a tqdm bar).
     """
-    push = push or PushOptions()
+    bounds = bounds or ParameterBounds()
     grid = grid or GridOptions()
     hand = hand or BarrettHandGeometry()
     hand.q2_from_aperture(aperture)  # validates the aperture with a clear error
-    key, meta = region_key(obj, aperture, push, grid, hand)
+    key, meta = region_key(obj, aperture, bounds, grid, hand)
     path = region_path(Path(cache_dir) if cache_dir else default_cache_dir(), obj, aperture, key)
     if use_cache and path.exists():
         try:
-            return load_region(path, meta, obj, push, grid, hand), True
+            return load_region(path, meta, obj, bounds, grid, hand), True
         except Exception as exc:  # noqa: BLE001 - any unreadable cache entry is recomputed
             log.warning("recomputing capture region: cache file %s unusable (%s)", path, exc)
     bar = None
@@ -164,7 +166,7 @@ def get_capture_region(
         bar = progress_factory(ys.size * thetas.size)
         progress = bar.update
     try:
-        region = compute_capture_region(obj, aperture, push=push, grid=grid, hand=hand, workers=workers, progress=progress)
+        region = compute_capture_region(obj, aperture, bounds=bounds, grid=grid, hand=hand, workers=workers, progress=progress)
     finally:
         if bar is not None:
             bar.close()

@@ -5,7 +5,9 @@ Definitions
 *Captured*: at the end of the push the object's centre lies inside the hand
 polygon bounded by the palm, the inner sides of both fingers and the segment
 joining the fingertips (:attr:`PlanarHand.captured_polygon`), the paper's
-conservative stand-in for the closing fingers.
+conservative stand-in for the closing fingers.  The model asks for more: the
+centre must end at least :data:`CAPTURE_MARGIN` inside that polygon, so that
+an object pushed "just to the fingertip line" is not counted on a knife edge.
 
 *Minimum push distance* ``d(p)`` of an object pose ``p = (x, y, theta)`` in
 the hand frame: the shortest push after which the object is captured and
@@ -43,13 +45,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pushgrasp_ros.hand.barrett import BarrettHandGeometry, PlanarHand, planar_hand, points_in_convex_polygon
-from pushgrasp_ros.mechanics.push import Pusher, PushOptions, Stop
+from pushgrasp_ros.hand.barrett import (
+    BarrettHandGeometry,
+    PlanarHand,
+    planar_hand,
+    points_in_convex_polygon,
+    shrink_convex_polygon,
+)
+from pushgrasp_ros.mechanics.push import Pusher, PushOptions, Stop, conservative_limit_ratio
 from pushgrasp_ros.objects import ObjectSpec
 
 #: Bump when the mechanics or the meaning of the stored arrays change: it is
 #: part of the cache key.
-MODEL_VERSION = 1
+MODEL_VERSION = 3
+
+#: How far inside the hand polygon the model requires the object's centre to
+#: end (m).  Validation (MuJoCo) uses the polygon itself.
+CAPTURE_MARGIN = 0.005
 
 
 @dataclass(frozen=True)
@@ -64,7 +76,7 @@ class GridOptions:
 
     dmax: float = 1.0
     dy: float = 0.002
-    dtheta: float = math.radians(5.0)
+    dtheta: float = math.radians(7.5)
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.dmax) and 0 < self.dmax <= 3.0):
@@ -73,6 +85,53 @@ class GridOptions:
             raise ValueError(f"dy must be in [0.0002, 0.05] m, got {self.dy!r}")
         if not (math.isfinite(self.dtheta) and math.radians(0.5) <= self.dtheta <= math.radians(45)):
             raise ValueError(f"dtheta must be in [0.5, 45] deg, got {math.degrees(self.dtheta)!r} deg")
+
+
+@dataclass(frozen=True)
+class ParameterBounds:
+    """The unknown physical parameters a region must hold for.
+
+    The paper takes a high finger friction ``mu_c`` and pressure at the
+    periphery as the conservative choice.  For the bottle our model agrees,
+    but for a box near the fingertips it does not (lower friction lets the box
+    slide off the fingertip; a more central pressure turns it the other way),
+    so a region here is the worst case over a grid of both: ``mu_c`` at
+    ``mu_levels`` evenly spaced values in ``[0, mu_max]`` and the limit-surface
+    ratio ``c`` at ``c_fractions`` of its periphery bound (the footprint's
+    largest radius).  A pose counts as capturable only if it is for every
+    combination, with the largest push distance.
+
+    mu_max: upper bound of the finger-object friction coefficient.
+    mu_levels: number of friction values (>= 1; 1 means ``mu_max`` only).
+    c_fractions: ratios c / c_max to simulate, each in (0, 1].
+    step: integration step of the pushes (m).
+    """
+
+    mu_max: float = 0.5
+    mu_levels: int = 3
+    c_fractions: tuple[float, ...] = (0.4, 1.0)
+    step: float = 0.002
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.mu_max) and self.mu_max >= 0):
+            raise ValueError(f"mu_max must be a non-negative friction coefficient, got {self.mu_max!r}")
+        if not 1 <= self.mu_levels <= 10:
+            raise ValueError(f"mu_levels must be in [1, 10], got {self.mu_levels!r}")
+        if not self.c_fractions or any(not (0 < f <= 1) for f in self.c_fractions):
+            raise ValueError(f"c_fractions must be values in (0, 1], got {self.c_fractions!r}")
+
+    @property
+    def mu_values(self) -> tuple[float, ...]:
+        if self.mu_levels == 1:
+            return (self.mu_max,)
+        return tuple(float(v) for v in np.linspace(0.0, self.mu_max, self.mu_levels))
+
+    def push_options(self, footprint) -> list[PushOptions]:
+        c_max = conservative_limit_ratio(footprint)
+        return [PushOptions(mu_c=mu, c=f * c_max, step=self.step) for mu in self.mu_values for f in self.c_fractions]
+
+    def to_json(self) -> dict:
+        return {"mu_max": self.mu_max, "mu_levels": self.mu_levels, "c_fractions": list(self.c_fractions), "step": self.step}
 
 
 @dataclass(frozen=True)
@@ -85,8 +144,8 @@ class CaptureRegion:
 
     object: ObjectSpec
     aperture: float
-    mu_c: float
-    c: float
+    bounds: ParameterBounds
+    c: float  # periphery bound of the limit-surface ratio (m)
     grid: GridOptions
     hand: BarrettHandGeometry
     ys: np.ndarray  # [ny]
@@ -99,6 +158,11 @@ class CaptureRegion:
     @property
     def dmax(self) -> float:
         return self.grid.dmax
+
+    @property
+    def mu_c(self) -> float:
+        """The friction bound the region holds up to."""
+        return self.bounds.mu_max
 
     @property
     def planar_hand(self) -> PlanarHand:
@@ -160,6 +224,7 @@ class CaptureRegion:
             "aperture": self.aperture,
             "mu_c": self.mu_c,
             "c": self.c,
+            "bounds": self.bounds.to_json(),
             "dmax": self.grid.dmax,
             "frame": "hand: x = pushing direction, y = left, theta = object yaw; metres, radians",
             "captured_definition": "object centre inside the polygon of palm, finger inner sides and fingertip segment",
@@ -187,29 +252,38 @@ def _polygon_far_x(polygon: np.ndarray, y: float) -> float:
     return best
 
 
+def _simulate_line(pusher: Pusher, polygon: np.ndarray, x_ref: float, y: float, th: float, dmax: float) -> float:
+    """``b`` of one line for one parameter set, NaN if the line does not capture."""
+    traj = pusher.simulate(np.array([x_ref, y, th]), dmax, reject_rolling_out=True)
+    inside = points_in_convex_polygon(traj.poses[:, :2], polygon)
+    if traj.stop not in (Stop.DISTANCE, Stop.STABLE) or not inside[-1]:
+        return math.nan
+    outside = np.flatnonzero(~inside)
+    if outside.size == 0:
+        return _polygon_far_x(polygon, y)
+    return x_ref - float(traj.s[outside[-1] + 1])
+
+
 def _line_worker(args: tuple) -> list[tuple[float, float, bool]]:
     hand, footprint, options, dmax, lines = args
-    pusher = Pusher(hand, footprint, options)
-    polygon = hand.captured_polygon
-    x_far = pusher.model.x_max + footprint.bounding_radius + 0.01
+    pushers = [Pusher(hand, footprint, o) for o in options]
+    polygon = shrink_convex_polygon(hand.captured_polygon, CAPTURE_MARGIN)
+    x_far = pushers[0].model.x_max + footprint.bounding_radius + 0.01
     out = []
     for y, th in lines:
-        travel = pusher.first_contact(np.array([x_far, y, th]))
+        travel = pushers[0].first_contact(np.array([x_far, y, th]))
         if travel is None:
             out.append((math.nan, math.nan, False))
             continue
         x_ref = x_far - travel
-        traj = pusher.simulate(np.array([x_ref, y, th]), dmax, reject_rolling_out=True)
-        inside = points_in_convex_polygon(traj.poses[:, :2], polygon)
-        if traj.stop not in (Stop.DISTANCE, Stop.STABLE) or not inside[-1]:
-            out.append((x_ref, math.nan, False))
-            continue
-        outside = np.flatnonzero(~inside)
-        if outside.size == 0:
-            b = _polygon_far_x(polygon, y)
-        else:
-            b = x_ref - float(traj.s[outside[-1] + 1])
-        out.append((x_ref, b, True))
+        b = math.inf
+        for pusher in pushers:
+            bi = _simulate_line(pusher, polygon, x_ref, y, th, dmax)
+            if math.isnan(bi):
+                b = math.nan
+                break
+            b = min(b, bi)
+        out.append((x_ref, b, not math.isnan(b)))
     return out
 
 
@@ -234,7 +308,7 @@ def compute_capture_region(
     obj: ObjectSpec,
     aperture: float,
     *,
-    push: PushOptions | None = None,
+    bounds: ParameterBounds | None = None,
     grid: GridOptions | None = None,
     hand: BarrettHandGeometry | None = None,
     workers: int | None = None,
@@ -246,19 +320,19 @@ def compute_capture_region(
     optional callable taking the number of lines just finished (e.g. a tqdm
     bar's ``update``).
     """
-    push = push or PushOptions()
+    bounds = bounds or ParameterBounds()
     grid = grid or GridOptions()
     geometry = hand or BarrettHandGeometry()
     hand_planar = planar_hand(aperture, geometry)
     footprint = obj.footprint()
-    pusher = Pusher(hand_planar, footprint, push)
+    options = bounds.push_options(footprint)
     ys, thetas, period = region_grid(hand_planar, obj, grid)
     ny = ys.shape[0]
     lines = [(float(y), float(t)) for t in thetas for y in ys]
     workers = workers or min(os.cpu_count() or 1, 8)
     chunk = max(1, min(64, len(lines) // (workers * 8) or 1))
     batches = [lines[i : i + chunk] for i in range(0, len(lines), chunk)]
-    tasks = [(hand_planar, footprint, push, grid.dmax, batch) for batch in batches]
+    tasks = [(hand_planar, footprint, options, grid.dmax, batch) for batch in batches]
     results: list[tuple[float, float, bool]] = []
     if workers == 1:
         for t in tasks:
@@ -275,8 +349,8 @@ def compute_capture_region(
     return CaptureRegion(
         object=obj,
         aperture=float(aperture),
-        mu_c=push.mu_c,
-        c=pusher.c,
+        bounds=bounds,
+        c=conservative_limit_ratio(footprint),
         grid=grid,
         hand=geometry,
         ys=ys,

@@ -50,7 +50,7 @@ def _add_region_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--object", default=DEFAULT_OBJECTS["bottle"], help="object SPEC: cylinder:radius=R,height=H | box:x=X,y=Y,z=Z | bottle | box (default: the bottle)")
     p.add_argument("--aperture", type=_finite_float("--aperture"), default=DEFAULT_APERTURE, help="hand aperture, fingertip to fingertip (m)")
     p.add_argument("--dmax", type=_finite_float("--dmax"), default=1.0, help="push distance D_max of the precomputed region (m)")
-    p.add_argument("--mu-c", type=_finite_float("--mu-c"), default=None, help="finger-object friction bound (default 0.5)")
+    p.add_argument("--mu-c", type=_finite_float("--mu-c"), default=None, help="finger-object friction upper bound mu_c (default 0.5); the region holds for every value below it")
     p.add_argument("--cache-dir", default=None, help="capture-region cache (default $PUSHGRASP_CACHE_DIR or ~/.cache/pushgrasp)")
     p.add_argument("--no-cache", action="store_true", help="compute without reading or writing the cache")
     p.add_argument("--workers", type=int, default=None, help="processes for the precomputation (default: all cores)")
@@ -60,12 +60,11 @@ def _region_from_args(args, *, quiet: bool = False):
     from tqdm import tqdm
 
     from pushgrasp_ros.capture.cache import get_capture_region
-    from pushgrasp_ros.capture.region import GridOptions
-    from pushgrasp_ros.mechanics.push import PushOptions
+    from pushgrasp_ros.capture.region import GridOptions, ParameterBounds
 
     try:
         obj = parse_object_spec(args.object)
-        push = PushOptions() if args.mu_c is None else PushOptions(mu_c=args.mu_c)
+        bounds = ParameterBounds() if args.mu_c is None else ParameterBounds(mu_max=args.mu_c)
         grid = GridOptions(dmax=args.dmax)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
@@ -75,7 +74,7 @@ def _region_from_args(args, *, quiet: bool = False):
 
     try:
         region, cached = get_capture_region(
-            obj, args.aperture, push=push, grid=grid, cache_dir=args.cache_dir, use_cache=not args.no_cache, workers=args.workers, progress_factory=bar
+            obj, args.aperture, bounds=bounds, grid=grid, cache_dir=args.cache_dir, use_cache=not args.no_cache, workers=args.workers, progress_factory=bar
         )
     except ValueError as exc:
         raise UsageError(str(exc)) from None
@@ -208,7 +207,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_region_args(p)
     p.add_argument("--trials", type=int, default=100, help="pushes per (pressure, mu_c) combination")
     p.add_argument("--pressures", default="rim,uniform,centre", help="support pressure distributions under the object")
-    p.add_argument("--mu-values", default=None, help="finger-object friction values to simulate, comma separated (default: 0.2, 0.35 and the bound)")
+    p.add_argument("--mu-values", default=None, help="finger-object friction values to simulate, comma separated (default: 0.1, 0.3 and the bound)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--png", default=None, help="Fig. 5(a) style figure")
     p.add_argument("--json", default=None, help="write the report here (default stdout)")

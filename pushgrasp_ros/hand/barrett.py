@@ -236,6 +236,44 @@ def planar_hand(aperture: float, geometry: BarrettHandGeometry | None = None) ->
     return PlanarHand(aperture=float(aperture), capsules=tuple(capsules), captured_polygon=polygon, geometry=g)
 
 
+def shrink_convex_polygon(polygon: np.ndarray, margin: float) -> np.ndarray:
+    """Offset a CCW convex polygon inward by ``margin`` (m): [n, 2].
+
+    Collinear and repeated vertices are dropped first; each edge's line moves
+    inward and consecutive lines are intersected.
+    """
+    poly = np.asarray(polygon, dtype=float)
+    keep = []
+    n = len(poly)
+    for i in range(n):
+        a, b, c = poly[i - 1], poly[i], poly[(i + 1) % n]
+        e1, e2 = b - a, c - b
+        if np.hypot(*e1) < 1e-12:
+            continue
+        if abs(e1[0] * e2[1] - e1[1] * e2[0]) < 1e-12 and float(e1 @ e2) > 0:
+            continue  # collinear: b lies inside an edge
+        keep.append(b)
+    poly = np.array(keep)
+    if margin == 0.0:
+        return poly
+    n = len(poly)
+    e = np.roll(poly, -1, axis=0) - poly
+    u = e / np.hypot(e[:, 0], e[:, 1])[:, None]
+    inward = np.stack([-u[:, 1], u[:, 0]], axis=1)
+    p0 = poly + margin * inward  # a point on each moved edge line
+    out = np.empty_like(poly)
+    for i in range(n):
+        j = i - 1  # lines of edge j (ending at vertex i) and edge i (starting there)
+        # p0[j] + s u[j] = p0[i] + t u[i]
+        A = np.array([u[j], -u[i]]).T
+        s_t = np.linalg.solve(A, p0[i] - p0[j])
+        out[i] = p0[j] + s_t[0] * u[j]
+    e_out = np.roll(out, -1, axis=0) - out
+    if np.any((e_out * e).sum(axis=1) <= 0):
+        raise ValueError(f"margin {margin} m is too large for the hand polygon")
+    return out
+
+
 def points_in_convex_polygon(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
     """Boolean mask of ``points`` [n, 2] inside (or on) a CCW convex polygon."""
     pts = np.atleast_2d(points)

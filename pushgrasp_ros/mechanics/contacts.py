@@ -13,7 +13,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pushgrasp_ros.mechanics.quasistatic import cross2
 from pushgrasp_ros.objects import Footprint
 
 
@@ -57,7 +56,22 @@ class HandContactModel:
         self.end_radius = self.radius[self.end_part]
         self.x_min = float(np.min(np.minimum(self.p0[:, 0], self.p1[:, 0]) - self.radius))
         self.x_max = float(np.max(np.maximum(self.p0[:, 0], self.p1[:, 0]) + self.radius))
-        self.y_extent = float(np.max(np.abs(np.concatenate([self.p0[:, 1], self.p1[:, 1]])) + self.radius.max()))
+        # Flat per-component copies for the hot loop.
+        self._ax, self._ay = self.p0[:, 0].copy(), self.p0[:, 1].copy()
+        e = self.p1 - self.p0
+        self._ex, self._ey = e[:, 0].copy(), e[:, 1].copy()
+        self._iee = 1.0 / np.maximum(self._ex**2 + self._ey**2, 1e-300)
+        if not footprint.is_round:
+            v = footprint.vertex_array
+            ed = np.roll(v, -1, axis=0) - v
+            length = np.hypot(ed[:, 0], ed[:, 1])
+            self._poly = {
+                "vx": v[:, 0].copy(),
+                "vy": v[:, 1].copy(),
+                "ux": ed[:, 0] / length,
+                "uy": ed[:, 1] / length,
+                "len": length,
+            }
 
     # ------------------------------------------------------------------
     def contacts(self, pose: np.ndarray, margin: float) -> Contacts:
@@ -101,38 +115,42 @@ class HandContactModel:
         return _dedupe(Contacts(pts, n, gap[idx], idx))
 
     def _polygon_contacts(self, pose: np.ndarray, margin: float) -> Contacts:
-        R, o = pose_matrix(pose)
-        v = self.footprint.vertex_array @ R.T + o  # [m, 2]
-        m = v.shape[0]
-        # A: object vertices against capsules.
-        q, _ = _point_segment(v[:, None, :], self.p0[None], self.p1[None])  # [m, k, 2]
-        d = v[:, None, :] - q
-        dist = np.linalg.norm(d, axis=-1)  # [m, k]
+        fp = self._poly
+        c, s_ = float(np.cos(pose[2])), float(np.sin(pose[2]))
+        ox, oy = float(pose[0]), float(pose[1])
+        # Object vertices and edge frames in the hand frame, [m].
+        vx = c * fp["vx"] - s_ * fp["vy"] + ox
+        vy = s_ * fp["vx"] + c * fp["vy"] + oy
+        ux = c * fp["ux"] - s_ * fp["uy"]
+        uy = s_ * fp["ux"] + c * fp["uy"]
+        # A: object vertices against capsule segments, [m, k].
+        dx = vx[:, None] - self._ax[None, :]
+        dy = vy[:, None] - self._ay[None, :]
+        t = np.clip((dx * self._ex + dy * self._ey) * self._iee, 0.0, 1.0)
+        rx = dx - t * self._ex
+        ry = dy - t * self._ey
+        dist = np.sqrt(rx * rx + ry * ry)
         gap = dist - self.radius[None, :]
         iv, ik = np.nonzero(gap < margin)
-        n_a = d[iv, ik] / np.maximum(dist[iv, ik], 1e-12)[:, None]
-        pts_a, gap_a, part_a = v[iv], gap[iv, ik], ik
-        # B: capsule end caps against the interior of object edges.
-        a = v
-        e = np.roll(v, -1, axis=0) - v  # [m, 2]
-        length = np.hypot(e[:, 0], e[:, 1])
-        u = e / length[:, None]
-        outward = np.stack([u[:, 1], -u[:, 0]], axis=1)  # CCW polygon: outward = right of edge
-        rel = self.ends[:, None, :] - a[None, :, :]  # [2k, m, 2]
-        s = (rel * u[None]).sum(-1)  # [2k, m]
-        h = (rel * outward[None]).sum(-1)  # signed distance in front of the edge
+        inv = 1.0 / np.maximum(dist[iv, ik], 1e-12)
+        n_a = np.stack([rx[iv, ik] * inv, ry[iv, ik] * inv], axis=1)
+        pts_a = np.stack([vx[iv], vy[iv]], axis=1)
+        # B: capsule end caps against the interior of object edges, [2k, m].
+        qx = self.ends[:, 0:1] - vx[None, :]
+        qy = self.ends[:, 1:2] - vy[None, :]
+        along = qx * ux[None, :] + qy * uy[None, :]
+        h = qx * uy[None, :] - qy * ux[None, :]  # outward normal of a CCW edge = (uy, -ux)
         gap_b = h - self.end_radius[:, None]
-        ok = (s > 1e-9) & (s < length[None, :] - 1e-9) & (gap_b < margin) & (h > -self.end_radius[:, None])
+        ok = (along > 1e-9) & (along < fp["len"][None, :] - 1e-9) & (gap_b < margin) & (h > -self.end_radius[:, None])
         ie, ied = np.nonzero(ok)
-        pts_b = a[ied] + s[ie, ied, None] * u[ied]
-        n_b = -outward[ied]
+        pts_b = np.stack([vx[ied] + along[ie, ied] * ux[ied], vy[ied] + along[ie, ied] * uy[ied]], axis=1)
+        n_b = np.stack([-uy[ied], ux[ied]], axis=1)
         contacts = Contacts(
             np.concatenate([pts_a, pts_b]),
             np.concatenate([n_a, n_b]),
-            np.concatenate([gap_a, gap_b[ie, ied]]),
-            np.concatenate([part_a, self.end_part[ie]]),
+            np.concatenate([gap[iv, ik], gap_b[ie, ied]]),
+            np.concatenate([ik, self.end_part[ie]]),
         )
-        del m
         return _dedupe(contacts)
 
 
@@ -156,4 +174,3 @@ def _dedupe(c: Contacts) -> Contacts:
     return Contacts(c.points[keep], c.normals[keep], c.gaps[keep], c.parts[keep])
 
 
-__all__ = ["Contacts", "HandContactModel", "cross2", "pose_matrix"]

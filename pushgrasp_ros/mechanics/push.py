@@ -39,12 +39,16 @@ class PushOptions:
         and so needs a longer push (the paper's conservative choice).
     c: limit-surface ratio m_max / f_max (m).  ``None``: the conservative
         value for the footprint, see :func:`conservative_limit_ratio`.
-    step: hand travel per integration step (m).
+    step: largest motion of the object relative to the hand per integration
+        step (m); the hand's travel per step is ``step`` when the object
+        slides fast along the hand and up to ``max_step_factor * step`` while
+        it moves slowly relative to it.
     """
 
     mu_c: float = 0.5
     c: float | None = None
     step: float = 0.002
+    max_step_factor: float = 1.0
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.mu_c) and self.mu_c >= 0):
@@ -53,6 +57,8 @@ class PushOptions:
             raise ValueError(f"c must be a positive length in metres, got {self.c!r}")
         if not (math.isfinite(self.step) and 0 < self.step <= 0.02):
             raise ValueError(f"step must be in (0, 0.02] m, got {self.step!r}")
+        if not (math.isfinite(self.max_step_factor) and 1.0 <= self.max_step_factor <= 20.0):
+            raise ValueError(f"max_step_factor must be in [1, 20], got {self.max_step_factor!r}")
 
 
 def conservative_limit_ratio(footprint: Footprint) -> float:
@@ -163,7 +169,8 @@ class Pusher:
         the object, touching a finger from outside the hand, rolls away.
         ``stop_when_stable`` ends it once the object moves with the hand.
         """
-        ds = self.options.step
+        step = self.options.step
+        ds = step
         pose = np.array(pose0, dtype=float)
         s = 0.0
         ss, poses, contact = [0.0], [pose.copy()], [False]
@@ -202,4 +209,8 @@ class Pusher:
             pose = pose + h * rel
             s += h
             ss.append(s), poses.append(pose.copy()), contact.append(k > 0)
+            # Next hand step: the object's motion relative to the hand stays
+            # within one `step` per integration step.
+            speed = math.hypot(rel[0], rel[1]) + abs(rel[2]) * self._rb
+            ds = min(self.options.max_step_factor * step, max(step, step / max(speed, 1e-9)))
         return PushTrajectory(np.array(ss), np.array(poses), np.array(contact), stop)

@@ -125,19 +125,20 @@ def solve_contacts(
     Jn = np.column_stack([n, r[:, 0] * n[:, 1] - r[:, 1] * n[:, 0]])  # [k, 3]
     Jt = np.column_stack([t, r[:, 0] * t[:, 1] - r[:, 1] * t[:, 0]])  # [k, 3]
     A = np.array([1.0, 1.0, 1.0 / (c * c)])
-    NAN = (Jn * A) @ Jn.T
-    NAT = (Jn * A) @ Jt.T
-    TAT = (Jt * A) @ Jt.T
+    JA = np.concatenate([Jn, Jt]) * A  # [2k, 3]
+    G = JA @ np.concatenate([Jn, Jt]).T  # [2k, 2k]: (N;T) A (N;T)^T
+    NAN, NAT, TAT = G[:k, :k], G[:k, k:], G[k:, k:]
+    M = np.zeros((4 * k, 4 * k))
+    i1, i2, i3 = slice(0, k), slice(k, 2 * k), slice(2 * k, 3 * k)
+    M[i1, i1], M[i1, i2], M[i1, i3] = NAN, NAT, -NAT
+    M[i2, i1], M[i2, i2], M[i2, i3] = NAT.T, TAT, -TAT
+    M[i3, i1], M[i3, i2], M[i3, i3] = -NAT.T, -TAT, TAT
     eye = np.eye(k)
-    zero = np.zeros((k, k))
-    M = np.block(
-        [
-            [NAN, NAT, -NAT, zero],
-            [NAT.T, TAT, -TAT, eye],
-            [-NAT.T, -TAT, TAT, eye],
-            [mu * eye, -eye, -eye, zero],
-        ]
-    )
+    M[i2, 3 * k :] = eye
+    M[i3, 3 * k :] = eye
+    M[3 * k :, i1] = mu * eye
+    M[3 * k :, i2] = -eye
+    M[3 * k :, i3] = -eye
     vn = n @ v_hand
     vt = t @ v_hand
     g = np.zeros(k) if gap_rate is None else gap_rate
