@@ -36,3 +36,20 @@ def test_bad_specs_are_named(spec, message):
 def test_non_convex_polygon_rejected():
     with pytest.raises(ValueError, match="convex"):
         Footprint("polygon", vertices=((0, 0), (1, 0), (0.2, 0.2), (0, 1)))
+
+
+def test_capture_config_loads_and_rejects_unknown_keys(tmp_path):
+    from pushgrasp_ros.config import ConfigError, load_capture_config
+
+    bounds, grid = load_capture_config()
+    assert bounds.mu_max == 0.5 and grid.dmax == 1.0 and grid.dtheta == pytest.approx(math.radians(7.5))
+    bad = tmp_path / "c.yaml"
+    bad.write_text("bounds: {mu_max: 0.5, mu_maximum: 2}\n")
+    with pytest.raises(ConfigError, match="mu_maximum"):
+        load_capture_config(bad)
+    bad.write_text("grid: {dy: -1}\n")
+    with pytest.raises(ConfigError, match="dy"):
+        load_capture_config(bad)
+    bad.write_text("grid: [1, 2\n")
+    with pytest.raises(ConfigError, match="not valid YAML"):
+        load_capture_config(bad)

@@ -49,7 +49,8 @@ def _emit(doc: dict | list, out: str | None) -> None:
 def _add_region_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--object", default=DEFAULT_OBJECTS["bottle"], help="object SPEC: cylinder:radius=R,height=H | box:x=X,y=Y,z=Z | bottle | box (default: the bottle)")
     p.add_argument("--aperture", type=_finite_float("--aperture"), default=DEFAULT_APERTURE, help="hand aperture, fingertip to fingertip (m)")
-    p.add_argument("--dmax", type=_finite_float("--dmax"), default=1.0, help="push distance D_max of the precomputed region (m)")
+    p.add_argument("--dmax", type=_finite_float("--dmax"), default=None, help="push distance D_max of the precomputed region (m; default from the config, 1.0)")
+    p.add_argument("--config", default=None, help="capture config YAML (default config/capture.yaml)")
     p.add_argument("--mu-c", type=_finite_float("--mu-c"), default=None, help="finger-object friction upper bound mu_c (default 0.5); the region holds for every value below it")
     p.add_argument("--cache-dir", default=None, help="capture-region cache (default $PUSHGRASP_CACHE_DIR or ~/.cache/pushgrasp)")
     p.add_argument("--no-cache", action="store_true", help="compute without reading or writing the cache")
@@ -57,15 +58,20 @@ def _add_region_args(p: argparse.ArgumentParser) -> None:
 
 
 def _region_from_args(args, *, quiet: bool = False):
+    from dataclasses import replace
+
     from tqdm import tqdm
 
     from pushgrasp_ros.capture.cache import get_capture_region
-    from pushgrasp_ros.capture.region import GridOptions, ParameterBounds
+    from pushgrasp_ros.config import load_capture_config
 
     try:
         obj = parse_object_spec(args.object)
-        bounds = ParameterBounds() if args.mu_c is None else ParameterBounds(mu_max=args.mu_c)
-        grid = GridOptions(dmax=args.dmax)
+        bounds, grid = load_capture_config(args.config)
+        if args.mu_c is not None:
+            bounds = replace(bounds, mu_max=args.mu_c)
+        if args.dmax is not None:
+            grid = replace(grid, dmax=args.dmax)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
 

@@ -1,0 +1,78 @@
+"""Typed YAML configuration: files load into the core's frozen dataclasses.
+
+Unknown keys, missing sections and bad values are errors that name the key.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import yaml
+
+from pushgrasp_ros.capture.region import GridOptions, ParameterBounds
+
+
+def _config_dir() -> Path:
+    """``config/`` of the source tree, else the installed package share (colcon)."""
+    here = Path(__file__).resolve().parent.parent / "config"
+    if here.is_dir():
+        return here
+    try:
+        from ament_index_python.packages import get_package_share_directory
+
+        return Path(get_package_share_directory("pushgrasp_ros")) / "config"
+    except Exception:  # noqa: BLE001 - no ament index: fall back to the source layout
+        return here
+
+
+CONFIG_DIR = _config_dir()
+DEFAULT_CAPTURE_CONFIG = CONFIG_DIR / "capture.yaml"
+
+
+class ConfigError(ValueError):
+    """A configuration file that does not match its schema."""
+
+
+def _section(doc: dict, name: str, allowed: set[str], where: str) -> dict:
+    sec = doc.get(name, {})
+    if not isinstance(sec, dict):
+        raise ConfigError(f"{where}: '{name}' must be a mapping")
+    unknown = set(sec) - allowed
+    if unknown:
+        raise ConfigError(f"{where}: unknown key(s) in '{name}': {', '.join(sorted(unknown))}; allowed: {', '.join(sorted(allowed))}")
+    return sec
+
+
+def load_capture_config(path: str | Path | None = None) -> tuple[ParameterBounds, GridOptions]:
+    """Read ``bounds`` and ``grid`` from a capture config file."""
+    path = Path(path) if path else DEFAULT_CAPTURE_CONFIG
+    where = str(path)
+    try:
+        doc = yaml.safe_load(path.read_text()) or {}
+    except OSError as exc:
+        raise ConfigError(f"cannot read config {where}: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{where} is not valid YAML: {exc}") from None
+    if not isinstance(doc, dict):
+        raise ConfigError(f"{where}: top level must be a mapping")
+    unknown = set(doc) - {"bounds", "grid"}
+    if unknown:
+        raise ConfigError(f"{where}: unknown section(s) {', '.join(sorted(unknown))}; allowed: bounds, grid")
+    b = _section(doc, "bounds", {"mu_max", "mu_levels", "c_fractions", "step"}, where)
+    g = _section(doc, "grid", {"dmax", "dy", "dtheta_deg"}, where)
+    try:
+        bounds = ParameterBounds(
+            mu_max=float(b.get("mu_max", ParameterBounds.mu_max)),
+            mu_levels=int(b.get("mu_levels", ParameterBounds.mu_levels)),
+            c_fractions=tuple(float(v) for v in b.get("c_fractions", ParameterBounds.c_fractions)),
+            step=float(b.get("step", ParameterBounds.step)),
+        )
+        grid = GridOptions(
+            dmax=float(g.get("dmax", GridOptions.dmax)),
+            dy=float(g.get("dy", GridOptions.dy)),
+            dtheta=math.radians(float(g.get("dtheta_deg", math.degrees(GridOptions.dtheta)))),
+        )
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"{where}: {exc}") from None
+    return bounds, grid

@@ -1,0 +1,59 @@
+import math
+
+import numpy as np
+import pytest
+
+from pushgrasp_ros.capture.cache import get_capture_region, region_key
+from pushgrasp_ros.capture.region import GridOptions, ParameterBounds
+from pushgrasp_ros.hand.barrett import BarrettHandGeometry
+from pushgrasp_ros.objects import parse_object_spec
+
+GRID = GridOptions(dy=0.01)
+BOTTLE = parse_object_spec("bottle")
+
+
+def test_second_call_loads_the_same_region(tmp_path):
+    r1, cached1 = get_capture_region(BOTTLE, 0.2, grid=GRID, cache_dir=tmp_path, workers=1)
+    r2, cached2 = get_capture_region(BOTTLE, 0.2, grid=GRID, cache_dir=tmp_path, workers=1)
+    assert (cached1, cached2) == (False, True)
+    files = list(tmp_path.glob("capture-cylinder-a200.0-*.npz"))
+    assert len(files) == 1
+    np.testing.assert_array_equal(r1.valid, r2.valid)
+    np.testing.assert_array_equal(r1.b, r2.b)
+    assert r2.mu_c == r1.mu_c and r2.c == r1.c
+
+
+def test_key_depends_on_everything():
+    g = BarrettHandGeometry()
+    base = region_key(BOTTLE, 0.2, ParameterBounds(), GRID, g)[0]
+    assert region_key(BOTTLE, 0.21, ParameterBounds(), GRID, g)[0] != base
+    assert region_key(BOTTLE, 0.2, ParameterBounds(mu_max=0.6), GRID, g)[0] != base
+    assert region_key(BOTTLE, 0.2, ParameterBounds(), GridOptions(dy=0.005), g)[0] != base
+    assert region_key(BOTTLE, 0.2, ParameterBounds(), GridOptions(dy=0.01, dmax=0.5), g)[0] != base
+    assert region_key(BOTTLE, 0.2, ParameterBounds(), GRID, BarrettHandGeometry(finger_radius=0.011))[0] != base
+    assert region_key(parse_object_spec("cylinder:radius=0.035,height=0.177"), 0.2, ParameterBounds(), GRID, g)[0] != base
+
+
+def test_corrupt_cache_file_is_recomputed(tmp_path):
+    get_capture_region(BOTTLE, 0.2, grid=GRID, cache_dir=tmp_path, workers=1)
+    (path,) = tmp_path.glob("*.npz")
+    path.write_bytes(path.read_bytes()[:100])  # truncated
+    region, cached = get_capture_region(BOTTLE, 0.2, grid=GRID, cache_dir=tmp_path, workers=1)
+    assert not cached and region.valid.any()
+    _, cached = get_capture_region(BOTTLE, 0.2, grid=GRID, cache_dir=tmp_path, workers=1)
+    assert cached
+    assert not list(tmp_path.glob("*.tmp"))
+
+
+def test_bad_aperture_is_an_error_before_any_work(tmp_path):
+    with pytest.raises(ValueError, match="aperture"):
+        get_capture_region(BOTTLE, 0.5, grid=GRID, cache_dir=tmp_path)
+    assert not list(tmp_path.iterdir())
+
+
+def test_bounds_validate():
+    with pytest.raises(ValueError, match="c_fractions"):
+        ParameterBounds(c_fractions=(0.0,))
+    with pytest.raises(ValueError, match="mu_max"):
+        ParameterBounds(mu_max=math.nan)
+    assert ParameterBounds(mu_max=0.6, mu_levels=3).mu_values == (0.0, 0.3, 0.6)

@@ -1,0 +1,70 @@
+"""The console script as a user runs it: real subprocesses, JSON on stdout."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+EXE = [sys.executable, "-m", "pushgrasp_ros.cli.main"]
+
+
+def run(args, tmp_path, **kw):
+    env = dict(os.environ, PUSHGRASP_CACHE_DIR=str(tmp_path / "cache"))
+    return subprocess.run(EXE + args, capture_output=True, text=True, env=env, timeout=300, **kw)
+
+
+def test_hand_json(tmp_path):
+    p = run(["hand", "--aperture", "0.15", "--json"], tmp_path)
+    assert p.returncode == 0, p.stderr
+    doc = json.loads(p.stdout)
+    assert doc["aperture"] == 0.15
+    assert {part["name"] for part in doc["parts"]} == {"palm", "left_proximal", "left_distal", "right_proximal", "right_distal"}
+    for part in doc["parts"]:
+        assert set(part) == {"name", "p0", "p1", "radius"} and len(part["p0"]) == 2
+    assert len(doc["captured_polygon"]) >= 3
+
+
+def test_push_distance_and_capture_region(tmp_path):
+    poses = tmp_path / "poses.json"
+    poses.write_text(json.dumps([[0.045, 0.0, 0.0], [0.5, 0.0, 1.0], [0.5, 0.4, 0.0]]))
+    p = run(["push-distance", "--object", "cylinder:radius=0.034,height=0.177", "--aperture", "0.2", "--poses", str(poses)], tmp_path)
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    assert d[0] == 0.0 and 0.3 < d[1] < 0.5 and d[2] is None
+    png, js = tmp_path / "r.png", tmp_path / "r.json"
+    p = run(["capture-region", "--aperture", "0.2", "--png", str(png), "--json", str(js)], tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert "loaded from cache" in p.stderr  # push-distance computed it
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    region = json.loads(js.read_text())
+    assert region["dmax"] == 1.0 and region["slices"][0]["d"]
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["push-distance", "--object", "sphere:r=1", "--poses", "-"], "unknown object shape"),
+        (["push-distance", "--object", "box:x=0.1,y=0.1", "--poses", "-"], "missing z"),
+        (["capture-region", "--aperture", "0.9"], "outside the BarrettHand's range"),
+        (["capture-region", "--aperture", "nan"], "must be finite"),
+        (["push-distance", "--poses", "/nonexistent/poses.json"], "cannot read poses file"),
+    ],
+)
+def test_bad_input_exits_2_with_a_named_problem(tmp_path, args, message):
+    p = run(args, tmp_path, input="[]")
+    assert p.returncode == 2
+    assert message in p.stderr
+    assert p.stdout == ""
+
+
+@pytest.mark.parametrize(
+    "content, message",
+    [("{", "not valid JSON"), ('{"a": 1}', "JSON list"), ("[[0, 0]]", "three numbers"), ('[[0, "x", 0]]', "three numbers"), ("[[0, NaN, 0]]", "non-finite")],
+)
+def test_bad_poses_file(tmp_path, content, message):
+    f = tmp_path / "p.json"
+    f.write_text(content)
+    p = run(["push-distance", "--poses", str(f)], tmp_path)
+    assert p.returncode == 2 and message in p.stderr

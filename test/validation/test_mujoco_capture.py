@@ -1,0 +1,26 @@
+import numpy as np
+import pytest
+
+from pushgrasp_ros.validation.mujoco_capture import MujocoPushScene, ValidationOptions, validate
+
+
+def test_mujoco_scene_agrees_on_clear_cases(bottle_region):
+    r = bottle_region
+    scene = MujocoPushScene(r.object, r.planar_hand, "rim", r.mu_c, ValidationOptions())
+    assert scene.captured(np.array([0.3, 0.0, 0.0]), 0.3)  # straight into the palm
+    assert scene.captured(np.array([0.3, 0.07, 0.0]), 0.5)  # rolls in off the finger
+    assert not scene.captured(np.array([0.3, 0.125, 0.0]), 0.5)  # rolls out
+    final, upright = scene.push(np.array([0.3, 0.3, 0.0]), 0.2)  # never touched
+    assert upright and np.allclose(final[:2], [0.1, 0.3], atol=1e-3)
+
+
+def test_no_false_positives_small_run(bottle_region):
+    doc = validate(bottle_region, ValidationOptions(trials=16, pressures=("rim", "centre"), mu_values=(0.1, 0.5), seed=3, workers=2))
+    assert doc["false_positives"] == 0
+    assert doc["trials_per_combination"] == 16
+    assert all(c["predicted_captured"] == 8 for c in doc["combinations"])
+
+
+def test_friction_above_the_bound_is_refused(bottle_region):
+    with pytest.raises(ValueError, match="exceeds the friction bound"):
+        validate(bottle_region, ValidationOptions(trials=4, mu_values=(0.9,)))
