@@ -81,6 +81,7 @@ def plot_validation(region: CaptureRegion, poses: np.ndarray, predicted: np.ndar
     s = _screen(poses[:, :2])
     ax.scatter(s[captured, 0], s[captured, 1], facecolors="none", edgecolors="tab:green", s=22, label="captured in MuJoCo")
     ax.scatter(s[~captured, 0], s[~captured, 1], c="tab:red", marker="x", s=22, label="not captured in MuJoCo")
+    ax.scatter(s[predicted, 0], s[predicted, 1], c="k", s=4, label="predicted capturable")
     fp = predicted & ~captured
     if fp.any():
         ax.scatter(s[fp, 0], s[fp, 1], facecolors="none", edgecolors="m", s=90, lw=1.5, label="false positive")
@@ -88,6 +89,8 @@ def plot_validation(region: CaptureRegion, poses: np.ndarray, predicted: np.ndar
     ax.set_xlim(-0.3, 0.3)
     ax.set_ylim(-0.08, poses[:, 0].max() + 0.08)
     ax.legend(loc="upper right", fontsize=7)
+    if region.thetas.size > 1:
+        title += "\nboundary drawn at yaw 0; samples have random yaw"
     ax.set_title(title, fontsize=8)
     ax.set_xlabel("lateral position (m)")
     ax.set_ylabel("position along the push (m)")
