@@ -1,0 +1,267 @@
+"""Collision checking of the arm and hand with Coal, through Pinocchio's geometry model.
+
+- :class:`Obstacle`: an upright cylinder or box standing on the table at a
+  planar pose (x, y, yaw) in the world.
+- :class:`CollisionScene`: robot geometry (from the URDF) against the table and
+  obstacles.  One configuration, a batch (Pinocchio's ``GeometryPool`` and
+  ``computeCollisionsInParallel``), and a straight joint-space segment checked
+  at a resolution of ``segment_resolution`` rad of the largest joint motion
+  between checks (default 0.02 rad; at the WAM's 1.2 m reach that is at most
+  about 2.4 cm of motion at the hand).
+- :meth:`CollisionScene.push_sweep_hits`: the swept volume of each hand link
+  along a straight push (its convex hull at both ends: exact for a
+  translation of a convex link) against many copies of each obstacle, one
+  per pose sample, with a vectorized bounding-sphere broad phase before Coal.
+  The goal object is left out of that check: touching it is the point of the
+  push; every other object and the table count.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from pushgrasp_ros.robot.config import TableConfig
+from pushgrasp_ros.robot.model import RobotModel
+
+#: Hand links whose swept volume the push check builds.
+HAND_LINKS = (
+    "bh_base",
+    "bh_f1_proximal_link",
+    "bh_f1_distal_link",
+    "bh_f2_proximal_link",
+    "bh_f2_distal_link",
+    "bh_f3_proximal_link",
+    "bh_f3_distal_link",
+)
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """An upright object on the table top.
+
+    shape: ``"cylinder"`` (dims: radius, height) or ``"box"`` (dims: x, y, z).
+    pose: (x, y, yaw) of its centre on the table, world frame.
+    """
+
+    name: str
+    shape: str
+    dims: dict
+    pose: tuple[float, float, float]
+
+    def __post_init__(self) -> None:
+        need = {"cylinder": {"radius", "height"}, "box": {"x", "y", "z"}}.get(self.shape)
+        if need is None:
+            raise ValueError(f"obstacle {self.name!r}: unknown shape {self.shape!r} (cylinder | box)")
+        if set(self.dims) != need:
+            raise ValueError(f"obstacle {self.name!r}: {self.shape} needs dims {sorted(need)}, got {sorted(self.dims)}")
+        for k, v in self.dims.items():
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"obstacle {self.name!r}: dimension {k}={v!r} must be positive")
+        if len(self.pose) != 3 or not all(math.isfinite(v) for v in self.pose):
+            raise ValueError(f"obstacle {self.name!r}: pose must be three finite numbers (x, y, yaw), got {self.pose!r}")
+
+    @property
+    def height(self) -> float:
+        return self.dims["height"] if self.shape == "cylinder" else self.dims["z"]
+
+    @property
+    def bounding_radius(self) -> float:
+        """Radius of a sphere around the centre that holds the whole object (m)."""
+        if self.shape == "cylinder":
+            return math.hypot(self.dims["radius"], self.height / 2)
+        return 0.5 * math.sqrt(self.dims["x"] ** 2 + self.dims["y"] ** 2 + self.dims["z"] ** 2)
+
+    def geometry(self) -> coal.CollisionGeometry:
+        if self.shape == "cylinder":
+            return coal.Cylinder(self.dims["radius"], self.height)
+        return coal.Box(self.dims["x"], self.dims["y"], self.dims["z"])
+
+
+def _placement(x: float, y: float, z: float, yaw: float) -> pin.SE3:
+    return pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, yaw), np.array([x, y, z]))
+
+
+def _geometry_points(geom: coal.CollisionGeometry, n: int = 16) -> np.ndarray:
+    """Points whose convex hull contains the primitive, in its own frame [m, 3]."""
+    if isinstance(geom, coal.Cylinder):
+        r = geom.radius / math.cos(math.pi / n)  # circumscribed polygon
+        h = geom.halfLength
+        t = np.linspace(0, 2 * math.pi, n, endpoint=False)
+        ring = np.stack([r * np.cos(t), r * np.sin(t)], 1)
+        return np.concatenate([np.column_stack([ring, np.full(n, -h)]), np.column_stack([ring, np.full(n, h)])])
+    if isinstance(geom, coal.Sphere):
+        # Octahedron-and-cube points scaled to circumscribe the sphere.
+        r = geom.radius * math.sqrt(3.0)
+        cube = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float) / math.sqrt(3.0)
+        return r * cube
+    if isinstance(geom, coal.Box):
+        h = geom.halfSide
+        return np.array([[sx * h[0], sy * h[1], sz * h[2]] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+    raise TypeError(f"no point set for {type(geom).__name__}")
+
+
+class CollisionScene:
+    """The robot against the table and a set of obstacles."""
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        table: TableConfig | None = None,
+        obstacles: list[Obstacle] | tuple[Obstacle, ...] = (),
+        *,
+        segment_resolution: float = 0.02,
+        pool_size: int = 2,
+    ):
+        self.robot = robot
+        self.table = table or robot.config.table
+        self.obstacles = tuple(obstacles)
+        names = [o.name for o in self.obstacles]
+        if len(set(names)) != len(names) or "table" in names:
+            raise ValueError(f"obstacle names must be unique and not 'table': {names}")
+        self.segment_resolution = segment_resolution
+        m = robot.model
+        self.gmodel = pin.buildGeomFromUrdf(m, robot.urdf_path, pin.GeometryType.COLLISION)
+        self.n_robot = len(self.gmodel.geometryObjects)
+        X_BW = robot.X_BW
+        t = self.table
+        table_box = coal.Box(t.size[0], t.size[1], t.thickness)
+        world_objects = [("table", table_box, _placement(t.center[0], t.center[1], t.height - t.thickness / 2, 0.0))]
+        for o in self.obstacles:
+            x, y, yaw = o.pose
+            world_objects.append((o.name, o.geometry(), _placement(x, y, t.height + o.height / 2, yaw)))
+        self.world_ids = []
+        for name, geom, X_WO in world_objects:
+            go = pin.GeometryObject(name, 0, X_BW * X_WO, geom)
+            self.world_ids.append(self.gmodel.addGeometryObject(go))
+        for i in range(self.n_robot):
+            for j in self.world_ids:
+                self.gmodel.addCollisionPair(pin.CollisionPair(i, j))
+        self.gdata = pin.GeometryData(self.gmodel)
+        self.data = m.createData()
+        self.pool = pin.GeometryPool(m, self.gmodel, pool_size)
+        self.pool_size = pool_size
+        self._robot_names = [self.gmodel.geometryObjects[i].name for i in range(self.n_robot)]
+        self._parent_frame_names = [m.frames[self.gmodel.geometryObjects[i].parentFrame].name for i in range(self.n_robot)]
+        self._hand_geoms = [i for i, f in enumerate(self._parent_frame_names) if f in HAND_LINKS]
+
+    # ------------------------------------------------------------------
+    def in_collision(self, q: np.ndarray) -> bool:
+        """Whether the robot at full ``q`` touches the table or an obstacle."""
+        return bool(pin.computeCollisions(self.robot.model, self.data, self.gmodel, self.gdata, q, True))
+
+    def collisions(self, q: np.ndarray) -> list[tuple[str, str]]:
+        """All (robot link, object) pairs in contact at ``q``."""
+        pin.computeCollisions(self.robot.model, self.data, self.gmodel, self.gdata, q, False)
+        out = []
+        for k, res in enumerate(self.gdata.collisionResults):
+            if res.isCollision():
+                pair = self.gmodel.collisionPairs[k]
+                link = self._parent_frame_names[pair.first]
+                obj = self.gmodel.geometryObjects[pair.second].name
+                if (link, obj) not in out:
+                    out.append((link, obj))
+        return out
+
+    def in_collision_batch(self, Q: np.ndarray) -> np.ndarray:
+        """Collision flags for a batch of full configurations [n, nq] -> [n] bool."""
+        Q = np.asarray(Q, dtype=float)
+        if Q.shape[0] == 0:
+            return np.zeros(0, dtype=bool)
+        res = pin.computeCollisionsInParallel(self.pool_size, self.pool, np.asfortranarray(Q.T), True, False)
+        return np.asarray(res, dtype=bool)
+
+    def segment_in_collision(self, q0: np.ndarray, q1: np.ndarray) -> bool:
+        """Whether the straight joint-space segment q0 -> q1 (full q) touches anything.
+
+        Checked at configurations no more than ``segment_resolution`` rad apart
+        in any joint, both ends included.
+        """
+        n = max(1, int(math.ceil(float(np.max(np.abs(q1 - q0))) / self.segment_resolution)))
+        t = np.linspace(0.0, 1.0, n + 1)[:, None]
+        return bool(np.any(self.in_collision_batch(q0[None, :] + t * (q1 - q0)[None, :])))
+
+    # ------------------------------------------------------------------
+    def hand_sweep_hulls(self, q: np.ndarray, push: np.ndarray) -> list[tuple[str, coal.ConvexBase, np.ndarray, float]]:
+        """Convex hulls of each hand link swept by the translation ``push`` (world, [3]).
+
+        ``q`` is the configuration at the start of the push.  Returns
+        (link name, hull in world coordinates, centre [3], radius) per link.
+        """
+        m = self.robot.model
+        pin.framesForwardKinematics(m, self.data, q)
+        pin.updateGeometryPlacements(m, self.data, self.gmodel, self.gdata)
+        X_WB = self.robot.X_WB
+        pts_by_link: dict[str, list[np.ndarray]] = {}
+        for i in self._hand_geoms:
+            go = self.gmodel.geometryObjects[i]
+            X = X_WB * self.gdata.oMg[i]
+            p = _geometry_points(go.geometry) @ X.rotation.T + X.translation
+            pts_by_link.setdefault(self._parent_frame_names[i], []).append(p)
+        hulls = []
+        d = np.asarray(push, dtype=float)
+        for link, plist in pts_by_link.items():
+            p = np.concatenate(plist)
+            p = np.concatenate([p, p + d])
+            centre = p.mean(axis=0)
+            radius = float(np.max(np.linalg.norm(p - centre, axis=1)))
+            verts = coal.StdVec_Vec3s()
+            for v in p:
+                verts.append(v)
+            hulls.append((link, coal.Convex.convexHull(verts, False, None), centre, radius))
+        return hulls
+
+    def push_sweep_hits(
+        self,
+        q: np.ndarray,
+        push: np.ndarray,
+        samples: list[tuple[Obstacle, np.ndarray]],
+        *,
+        include_table: bool = True,
+        stop_at_first: bool = True,
+    ) -> list[tuple[str, str, int]]:
+        """Hand-link sweeps that hit obstacle samples.
+
+        samples: per obstacle, its pose samples [n, 3] (x, y, yaw, world).
+        Returns (hand link, obstacle name, sample index) for each hit
+        (index -1 for the table); empty when the push is clear.
+        """
+        hulls = self.hand_sweep_hulls(q, push)
+        req = coal.CollisionRequest()
+        res = coal.CollisionResult()
+        I = coal.Transform3s()
+        hits: list[tuple[str, str, int]] = []
+        t = self.table
+        if include_table:
+            table_box = coal.Box(t.size[0], t.size[1], t.thickness)
+            tf = coal.Transform3s(np.eye(3), np.array([t.center[0], t.center[1], t.height - t.thickness / 2]))
+            for link, hull, _, _ in hulls:
+                res.clear()
+                if coal.collide(hull, I, table_box, tf, req, res):
+                    hits.append((link, "table", -1))
+                    if stop_at_first:
+                        return hits
+        centres = np.array([h[2] for h in hulls])  # [L, 3]
+        radii = np.array([h[3] for h in hulls])  # [L]
+        for obst, poses in samples:
+            poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+            z = t.height + obst.height / 2
+            oc = np.column_stack([poses[:, :2], np.full(len(poses), z)])  # [n, 3]
+            dist = np.linalg.norm(centres[:, None, :] - oc[None, :, :], axis=-1)  # [L, n]
+            near = dist < radii[:, None] + obst.bounding_radius
+            if not near.any():
+                continue
+            geom = obst.geometry()
+            for li, si in zip(*np.nonzero(near), strict=True):
+                x, y, yaw = poses[si]
+                tf = coal.Transform3s(pin.utils.rpyToMatrix(0.0, 0.0, float(yaw)), np.array([x, y, z]))
+                res.clear()
+                if coal.collide(hulls[li][1], I, geom, tf, req, res):
+                    hits.append((hulls[li][0], obst.name, int(si)))
+                    if stop_at_first:
+                        return hits
+        return hits

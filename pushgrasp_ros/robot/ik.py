@@ -1,0 +1,203 @@
+"""Inverse kinematics of the tool frame: damped least squares with joint limits.
+
+:func:`solve_ik` reaches an SE(3) target from a seed, with bounded random
+restarts (seeded ``rng``).  :func:`cartesian_path_ik` follows a straight
+Cartesian line (the push) with consecutive configurations close together:
+the paper's "smooth inverse-kinematic solution".
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from pushgrasp_ros.robot.model import RobotModel
+
+
+@dataclass(frozen=True)
+class IKOptions:
+    """Options of the IK solver.
+
+    pos_tol: position tolerance (m); rot_tol: orientation tolerance (rad).
+    max_iterations: DLS iterations per attempt.
+    restarts: random restarts after the seeded attempt fails.
+    damping: DLS damping lambda^2.
+    max_step: largest joint change per iteration (rad).
+    """
+
+    pos_tol: float = 1e-4
+    rot_tol: float = 1e-3
+    max_iterations: int = 60
+    restarts: int = 20
+    damping: float = 1e-6
+    max_step: float = 0.5
+
+    def __post_init__(self) -> None:
+        for name in ("pos_tol", "rot_tol", "damping", "max_step"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"IKOptions.{name} must be positive, got {v!r}")
+        if self.max_iterations < 1 or self.restarts < 0:
+            raise ValueError("IKOptions.max_iterations must be >= 1 and restarts >= 0")
+
+
+class IKStatus(enum.Enum):
+    REACHED = "reached"
+    NOT_REACHED = "not_reached"
+
+
+@dataclass(frozen=True)
+class IKResult:
+    status: IKStatus
+    arm_q: np.ndarray  # [7], the best configuration found
+    position_error: float  # m
+    rotation_error: float  # rad
+    iterations: int
+    attempts: int
+    message: str
+
+    @property
+    def reached(self) -> bool:
+        return self.status is IKStatus.REACHED
+
+    def to_json(self, joint_names) -> dict:
+        return {
+            "status": self.status.value,
+            "message": self.message,
+            "joint_names": list(joint_names),
+            "positions": [float(v) for v in self.arm_q],
+            "position_error": self.position_error,
+            "rotation_error": self.rotation_error,
+            "iterations": self.iterations,
+            "attempts": self.attempts,
+        }
+
+
+def _dls(robot: RobotModel, X_BT_target: pin.SE3, arm_q: np.ndarray, hand_q: np.ndarray, opts: IKOptions):
+    model, data, fid = robot.model, robot.data, robot.tool_id
+    lo, hi = robot.limits.lower, robot.limits.upper
+    q = robot.full_q(arm_q, hand_q)
+    idx = robot.arm_q_idx
+    err = np.zeros(6)
+    for it in range(1, opts.max_iterations + 1):
+        pin.forwardKinematics(model, data, q)
+        pin.updateFramePlacement(model, data, fid)
+        iMd = data.oMf[fid].actInv(X_BT_target)
+        err = pin.log6(iMd).vector  # [6] in the tool frame: (linear, angular)
+        if np.linalg.norm(err[:3]) < opts.pos_tol and np.linalg.norm(err[3:]) < opts.rot_tol:
+            return q[idx].copy(), err, it, True
+        J = pin.computeFrameJacobian(model, data, q, fid, pin.ReferenceFrame.LOCAL)[:, idx]  # [6, 7]
+        J = pin.Jlog6(iMd.inverse()) @ J
+        dq = J.T @ np.linalg.solve(J @ J.T + opts.damping * np.eye(6), err)
+        n = np.max(np.abs(dq))
+        if n > opts.max_step:
+            dq *= opts.max_step / n
+        q[idx] = np.clip(q[idx] + dq, lo, hi)
+    return q[idx].copy(), err, opts.max_iterations, False
+
+
+def solve_ik(
+    robot: RobotModel,
+    X_WT_target: pin.SE3,
+    seed: np.ndarray,
+    *,
+    hand_q: np.ndarray | float | None = None,
+    rng: np.random.Generator | None = None,
+    options: IKOptions | None = None,
+    accept=None,
+) -> IKResult:
+    """Arm joints that put the tool frame at ``X_WT_target`` (world frame).
+
+    Starts from ``seed`` (7 arm joints), then up to ``options.restarts``
+    random configurations drawn from ``rng`` (``default_rng(0)`` if omitted,
+    so results are repeatable).  ``accept(arm_q) -> bool``, if given, must
+    also hold for a solution (e.g. collision-free); rejected solutions count
+    as failed attempts.  Never raises for an unreachable target: returns
+    ``NOT_REACHED`` with the smallest error found.
+    """
+    opts = options or IKOptions()
+    rng = rng if rng is not None else np.random.default_rng(0)
+    X_BT = robot.X_BW * X_WT_target
+    hq = robot.full_q(np.zeros(7), hand_q)[robot.hand_q_idx]
+    seed = np.clip(np.asarray(seed, dtype=float), robot.limits.lower, robot.limits.upper)
+    best = None
+    total_it = 0
+    rejected = 0
+    for attempt in range(opts.restarts + 1):
+        start = seed if attempt == 0 else robot.random_arm_q(rng)
+        q, err, it, ok = _dls(robot, X_BT, start, hq, opts)
+        total_it += it
+        pe, re = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
+        if ok and accept is not None and not accept(q):
+            rejected += 1
+            ok = False
+        if best is None or pe + 0.1 * re < best[1] + 0.1 * best[2]:
+            best = (q, pe, re)
+        if ok:
+            return IKResult(IKStatus.REACHED, q, pe, re, total_it, attempt + 1, "reached")
+    q, pe, re = best
+    why = f"best position error {pe:.4f} m, rotation error {re:.4f} rad"
+    if rejected:
+        why = f"{rejected} solution(s) reached the target but were rejected (in collision); " + why
+    return IKResult(IKStatus.NOT_REACHED, q, pe, re, total_it, opts.restarts + 1, f"target not reached after {opts.restarts + 1} attempts: {why}")
+
+
+@dataclass(frozen=True)
+class PathIKResult:
+    ok: bool
+    path: np.ndarray  # [n, 7] arm joints at the waypoints (empty when not ok)
+    waypoints: np.ndarray  # [n, 3] tool positions in the world
+    max_joint_step: float  # rad, largest change between consecutive configurations
+    message: str
+
+
+def cartesian_path_ik(
+    robot: RobotModel,
+    X_WT_start: pin.SE3,
+    X_WT_end: pin.SE3,
+    seed: np.ndarray,
+    *,
+    hand_q: np.ndarray | float | None = None,
+    resolution: float = 0.01,
+    max_joint_step: float = 0.15,
+    options: IKOptions | None = None,
+    accept=None,
+) -> PathIKResult:
+    """Joint path along the straight line from ``X_WT_start`` to ``X_WT_end``.
+
+    Waypoints every ``resolution`` metres (orientation interpolated on SE(3));
+    each is solved from the previous configuration without random restarts,
+    so the solution follows one IK branch.  Rejected, with the reason, if a
+    waypoint is not reached (or fails ``accept``) or two consecutive
+    configurations differ by more than ``max_joint_step`` radians in any joint
+    (a branch jump).
+    """
+    opts = options or IKOptions()
+    local = IKOptions(opts.pos_tol, opts.rot_tol, opts.max_iterations, 0, opts.damping, min(opts.max_step, max_joint_step))
+    length = float(np.linalg.norm(X_WT_end.translation - X_WT_start.translation))
+    n = max(2, int(math.ceil(length / resolution)) + 1)
+    delta = pin.log6(X_WT_start.actInv(X_WT_end))
+    q = np.asarray(seed, dtype=float)
+    path, pts = [], []
+    worst = 0.0
+    for i in range(n):
+        X = X_WT_start * pin.exp6(delta * (i / (n - 1)))
+        res = solve_ik(robot, X, q, hand_q=hand_q, options=local, accept=accept)
+        if not res.reached:
+            return PathIKResult(False, np.zeros((0, 7)), np.zeros((0, 3)), worst, f"push path waypoint {i} of {n} not reachable: {res.message}")
+        if path:
+            step = float(np.max(np.abs(res.arm_q - path[-1])))
+            worst = max(worst, step)
+            if step > max_joint_step:
+                return PathIKResult(
+                    False, np.zeros((0, 7)), np.zeros((0, 3)), worst,
+                    f"push path not smooth: joint step {step:.3f} rad at waypoint {i} of {n} exceeds {max_joint_step} rad (IK branch change)",
+                )
+        path.append(res.arm_q)
+        pts.append(X.translation.copy())
+        q = res.arm_q
+    return PathIKResult(True, np.array(path), np.array(pts), worst, f"{n} waypoints, largest joint step {worst:.3f} rad")
