@@ -177,11 +177,91 @@ def cmd_validate_capture(args) -> int:
     return 0 if doc["false_positives"] == 0 else 1
 
 
+def _robot(args):
+    from pushgrasp_ros.config import ConfigError
+    from pushgrasp_ros.robot.config import load_robot_config
+    from pushgrasp_ros.robot.model import RobotModel
+
+    try:
+        return RobotModel(load_robot_config(args.robot_config))
+    except ConfigError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def _joints(values, n: int, what: str) -> np.ndarray:
+    if values is None:
+        return None
+    if len(values) != n:
+        raise UsageError(f"{what} needs {n} joint values, got {len(values)}")
+    return np.array(values, dtype=float)
+
+
+def cmd_ik(args) -> int:
+    from pushgrasp_ros.robot.ik import IKOptions, solve_ik
+    from pushgrasp_ros.robot.model import pose_from_se3, se3_from_pose
+
+    robot = _robot(args)
+    try:
+        target = se3_from_pose(args.pose)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    seed = _joints(args.seed_joints, 7, "--seed-joints")
+    if seed is None:
+        seed = np.array(robot.config.home_joints)
+    try:
+        hand = None if args.aperture is None else float(args.aperture)
+        if hand is not None:
+            robot.hand.q2_from_aperture(hand)
+        opts = IKOptions(restarts=args.restarts)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    res = solve_ik(robot, target, seed, hand_q=hand, rng=np.random.default_rng(args.seed), options=opts)
+    doc = res.to_json(robot.joint_names[:7])
+    doc["target"] = list(map(float, args.pose))
+    doc["reached_pose"] = pose_from_se3(robot.tool_pose(robot.full_q(res.arm_q, hand)))
+    doc["frame"] = "world (config/robot.yaml), tool frame bh_tool; pose x y z qx qy qz qw"
+    _emit(doc, args.out)
+    return 0 if res.reached else 1
+
+
+def cmd_check(args) -> int:
+    from pushgrasp_ros.robot.collision import CollisionScene
+    from pushgrasp_ros.robot.model import RobotModel
+    from pushgrasp_ros.scene import SceneError, load_scene
+
+    try:
+        scene = load_scene(args.scene)
+    except SceneError as exc:
+        raise UsageError(str(exc)) from None
+    base = _robot(args)
+    robot = RobotModel(scene.robot_config(base.config))
+    q = _joints(args.joints, 7, "--joints")
+    if not robot.within_limits(q):
+        bad = [f"{n}={v:.3f} not in [{lo}, {hi}]" for n, v, lo, hi in zip(robot.joint_names, q, robot.limits.lower, robot.limits.upper, strict=False) if not lo <= v <= hi]
+        raise UsageError("joints outside the limits: " + "; ".join(bad))
+    try:
+        hand = None if args.aperture is None else float(args.aperture)
+        cs = CollisionScene(robot, scene.table, [o.obstacle() for o in scene.objects])
+        hits = cs.collisions(robot.full_q(q, hand))
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    by_link: dict[str, list[str]] = {}
+    for link, obj in hits:
+        by_link.setdefault(link, []).append(obj)
+    _emit({"in_collision": bool(hits), "collisions": by_link, "joints": q.tolist(), "aperture": hand}, args.out)
+    return 1 if hits else 0
+
+
 def cmd_bench(args) -> int:
     if args.what == "mechanics":
         from pushgrasp_ros.bench.mechanics import run_mechanics_bench
 
         run_mechanics_bench(repeats=args.repeats)
+        return 0
+    if args.what == "robot":
+        from pushgrasp_ros.bench.robot import run_robot_bench
+
+        run_robot_bench(problems=args.problems, seed=args.seed, compare_roboplan=not args.no_roboplan)
         return 0
     raise UsageError(f"unknown benchmark {args.what!r}")
 
@@ -219,9 +299,30 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", default=None, help="write the report here (default stdout)")
     p.set_defaults(func=cmd_validate_capture)
 
+    p = sub.add_parser("ik", help="inverse kinematics of the tool frame (world frame)")
+    p.add_argument("--pose", nargs=7, type=_finite_float("--pose"), required=True, metavar=("X", "Y", "Z", "QX", "QY", "QZ", "QW"))
+    p.add_argument("--seed-joints", nargs="+", type=_finite_float("--seed-joints"), default=None, help="7 arm joints to start from (default: home)")
+    p.add_argument("--aperture", type=_finite_float("--aperture"), default=None, help="hand aperture (m); default fingers at 0")
+    p.add_argument("--restarts", type=int, default=20)
+    p.add_argument("--seed", type=int, default=0, help="seed of the random restarts")
+    p.add_argument("--robot-config", default=None, help="robot config YAML (default config/robot.yaml)")
+    p.add_argument("--out", default=None)
+    p.set_defaults(func=cmd_ik)
+
+    p = sub.add_parser("check", help="collisions of one configuration in a scene, by link")
+    p.add_argument("--scene", required=True, help="scene YAML")
+    p.add_argument("--joints", nargs="+", type=_finite_float("--joints"), required=True, help="7 arm joints")
+    p.add_argument("--aperture", type=_finite_float("--aperture"), default=None)
+    p.add_argument("--robot-config", default=None)
+    p.add_argument("--out", default=None)
+    p.set_defaults(func=cmd_check)
+
     p = sub.add_parser("bench", help="benchmarks that print figures")
-    p.add_argument("what", choices=["mechanics"])
+    p.add_argument("what", choices=["mechanics", "robot"])
     p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--problems", type=int, default=100, help="robot: random problems")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--no-roboplan", action="store_true", help="robot: skip the roboplan comparison")
     p.set_defaults(func=cmd_bench)
     return ap
 

@@ -143,6 +143,10 @@ class CollisionScene:
                 self.gmodel.addCollisionPair(pin.CollisionPair(i, j))
         self.gdata = pin.GeometryData(self.gmodel)
         self.data = m.createData()
+        # A second geometry data behind an AABB-tree broad phase for the yes/no check.
+        self._bp_gdata = pin.GeometryData(self.gmodel)
+        self._bp_data = m.createData()
+        self._broadphase = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(m, self.gmodel, self._bp_gdata)
         self.pool = pin.GeometryPool(m, self.gmodel, pool_size)
         self.pool_size = pool_size
         self._robot_names = [self.gmodel.geometryObjects[i].name for i in range(self.n_robot)]
@@ -151,8 +155,8 @@ class CollisionScene:
 
     # ------------------------------------------------------------------
     def in_collision(self, q: np.ndarray) -> bool:
-        """Whether the robot at full ``q`` touches the table or an obstacle."""
-        return bool(pin.computeCollisions(self.robot.model, self.data, self.gmodel, self.gdata, q, True))
+        """Whether the robot at full ``q`` touches the table or an obstacle (AABB-tree broad phase, then Coal)."""
+        return bool(pin.computeCollisions(self.robot.model, self._bp_data, self._broadphase, q, True))
 
     def collisions(self, q: np.ndarray) -> list[tuple[str, str]]:
         """All (robot link, object) pairs in contact at ``q``."""
@@ -233,7 +237,7 @@ class CollisionScene:
         hulls = self.hand_sweep_hulls(q, push)
         req = coal.CollisionRequest()
         res = coal.CollisionResult()
-        I = coal.Transform3s()
+        identity = coal.Transform3s()
         hits: list[tuple[str, str, int]] = []
         t = self.table
         if include_table:
@@ -241,7 +245,7 @@ class CollisionScene:
             tf = coal.Transform3s(np.eye(3), np.array([t.center[0], t.center[1], t.height - t.thickness / 2]))
             for link, hull, _, _ in hulls:
                 res.clear()
-                if coal.collide(hull, I, table_box, tf, req, res):
+                if coal.collide(hull, identity, table_box, tf, req, res):
                     hits.append((link, "table", -1))
                     if stop_at_first:
                         return hits
@@ -260,7 +264,7 @@ class CollisionScene:
                 x, y, yaw = poses[si]
                 tf = coal.Transform3s(pin.utils.rpyToMatrix(0.0, 0.0, float(yaw)), np.array([x, y, z]))
                 res.clear()
-                if coal.collide(hulls[li][1], I, geom, tf, req, res):
+                if coal.collide(hulls[li][1], identity, geom, tf, req, res):
                     hits.append((hulls[li][0], obst.name, int(si)))
                     if stop_at_first:
                         return hits

@@ -163,7 +163,7 @@ def cartesian_path_ik(
     *,
     hand_q: np.ndarray | float | None = None,
     resolution: float = 0.01,
-    max_joint_step: float = 0.15,
+    max_joint_step: float = 0.3,
     options: IKOptions | None = None,
     accept=None,
 ) -> PathIKResult:

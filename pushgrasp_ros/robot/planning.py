@@ -2,7 +2,7 @@
 
 :func:`plan_approach` plans a collision-free joint path from a start
 configuration to the pre-push configuration with OMPL's RRTConnect, bounded
-by time and by planner iterations, seeded for repeatable runs, and simplified
+by time and by planner iterations, seeded for repeatable runs, and shortened
 with OMPL's path simplifier.  The validity checker is the Coal collision
 check of :class:`CollisionScene`; OMPL's discrete motion validator checks
 edges at ``resolution`` (a fraction of the joint space's extent, 0.002 of
@@ -62,7 +62,8 @@ class ApproachOptions:
     time_limit: planning time bound (s); max_iterations: planner iteration
     bound; range: RRTConnect's extension step (rad, 0 = OMPL's default);
     resolution: edge checking resolution (fraction of the space extent);
-    simplify_time: bound on path simplification (s); seed: OMPL RNG seed
+    simplify: shorten the path (OMPL PathSimplifier: reduceVertices, then
+    ropeShortcutPath); seed: OMPL RNG seed
     (see :func:`seed_ompl`: it takes effect once per process).
     """
 
@@ -70,12 +71,12 @@ class ApproachOptions:
     max_iterations: int = 20000
     range: float = 0.0
     resolution: float = 0.002
-    simplify_time: float = 0.05
+    simplify: bool = True
     seed: int = 0
 
     def __post_init__(self) -> None:
-        if not (self.time_limit > 0 and self.max_iterations > 0 and 0 < self.resolution <= 0.05 and self.simplify_time >= 0):
-            raise ValueError("ApproachOptions: time_limit, max_iterations > 0; resolution in (0, 0.05]; simplify_time >= 0")
+        if not (self.time_limit > 0 and self.max_iterations > 0 and 0 < self.resolution <= 0.05):
+            raise ValueError("ApproachOptions: time_limit and max_iterations must be > 0, resolution in (0, 0.05]")
 
 
 @dataclass(frozen=True)
@@ -159,10 +160,14 @@ def plan_approach(
     if not solved or not ss.haveExactSolutionPath():
         return ApproachResult(ApproachStatus.NO_PATH, np.zeros((0, 7)), t_solve, 0.0, f"RRTConnect found no path within {opts.time_limit} s / {opts.max_iterations} iterations")
     t1 = time.perf_counter()
-    if opts.simplify_time > 0:
-        ss.simplifySolution(opts.simplify_time)
-    t_simp = time.perf_counter() - t1
     path = ss.getSolutionPath()
+    if opts.simplify:
+        # Vertex reduction then rope shortcutting: on the benchmark scenes a
+        # shorter path than SimpleSetup.simplifySolution in a sixth of the time.
+        ps = og.PathSimplifier(ss.getSpaceInformation())
+        ps.reduceVertices(path)
+        ps.ropeShortcutPath(path)
+    t_simp = time.perf_counter() - t1
     pts = np.array([[path.getState(k)[i] for i in range(7)] for k in range(path.getStateCount())])
     return ApproachResult(ApproachStatus.SUCCESS, pts, t_solve, t_simp, f"{len(pts)} waypoints")
 

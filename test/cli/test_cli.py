@@ -68,3 +68,19 @@ def test_bad_poses_file(tmp_path, content, message):
     f.write_text(content)
     p = run(["push-distance", "--poses", str(f)], tmp_path)
     assert p.returncode == 2 and message in p.stderr
+
+
+def test_ik_and_check_commands(tmp_path):
+    p = run(["ik", "--pose", "0.5", "0", "0.795", "0", "0.7071068", "0", "0.7071068", "--aperture", "0.2"], tmp_path)
+    assert p.returncode == 0, p.stderr
+    doc = json.loads(p.stdout)
+    assert doc["status"] == "reached" and len(doc["positions"]) == 7
+    p = run(["ik", "--pose", "3", "0", "1", "0", "0", "0", "1", "--restarts", "2"], tmp_path)
+    assert p.returncode == 1 and json.loads(p.stdout)["status"] == "not_reached"
+    p = run(["check", "--scene", "config/scenes/default.yaml", "--joints", "0", "1.5", "0", "1.0", "0", "0.5", "0"], tmp_path)
+    assert p.returncode == 1
+    assert "table" in json.loads(p.stdout)["collisions"]["wam_link5"]
+    p = run(["check", "--scene", "config/scenes/default.yaml", "--joints", "0", "0.3", "0", "2.6", "0", "0.5", "0"], tmp_path)
+    assert p.returncode == 0 and json.loads(p.stdout)["in_collision"] is False
+    p = run(["check", "--scene", "config/scenes/default.yaml", "--joints", "0", "0"], tmp_path)
+    assert p.returncode == 2 and "needs 7 joint values" in p.stderr

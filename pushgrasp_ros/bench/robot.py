@@ -1,0 +1,185 @@
+"""``pushgrasp bench robot``: IK, collision checks, push-path IK and RRTConnect, with roboplan beside it.
+
+One seeded cluttered table scene (the table and eight boxes and cylinders);
+approach problems go from the home configuration to a collision-free
+pre-push configuration (hand at push height, palm normal horizontal) found
+by IK.  roboplan (its RRT in RRTConnect mode plus its path shortcutter)
+plans the same problems on the same URDF and obstacles, with robot
+self-collision off in both, so that both solve the same problem.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+
+from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
+from pushgrasp_ros.robot.ik import IKOptions, cartesian_path_ik, solve_ik
+from pushgrasp_ros.robot.model import RobotModel, push_tool_pose
+from pushgrasp_ros.robot.planning import ApproachOptions, plan_approach
+
+APERTURE = 0.2
+
+
+def cluttered_obstacles(rng: np.random.Generator, n: int = 8) -> list[Obstacle]:
+    obs = []
+    while len(obs) < n:
+        x, y = rng.uniform(0.35, 1.05), rng.uniform(-0.35, 0.35)
+        if any(np.hypot(x - o.pose[0], y - o.pose[1]) < 0.16 for o in obs):
+            continue
+        if rng.random() < 0.5:
+            obs.append(Obstacle(f"box{len(obs)}", "box", {"x": rng.uniform(0.05, 0.12), "y": rng.uniform(0.05, 0.15), "z": rng.uniform(0.1, 0.3)}, (x, y, rng.uniform(-np.pi, np.pi))))
+        else:
+            obs.append(Obstacle(f"cyl{len(obs)}", "cylinder", {"radius": rng.uniform(0.03, 0.05), "height": rng.uniform(0.12, 0.3)}, (x, y, 0.0)))
+    return obs
+
+
+def _median_ms(xs) -> float:
+    return 1e3 * statistics.median(xs) if xs else float("nan")
+
+
+def run_robot_bench(problems: int = 100, seed: int = 0, compare_roboplan: bool = True) -> dict:
+    rng = np.random.default_rng(seed)
+    robot = RobotModel()
+    obstacles = cluttered_obstacles(rng)
+    scene = CollisionScene(robot, obstacles=obstacles)
+    home = np.array(robot.config.home_joints)
+    hq = robot.hand_q(APERTURE)
+    rows: dict[str, str] = {}
+
+    # IK on reachable targets: FK of random configurations.
+    t_ik, ok = [], 0
+    for _ in range(problems):
+        target = robot.tool_pose(robot.full_q(robot.random_arm_q(rng), hq))
+        t = time.perf_counter()
+        res = solve_ik(robot, target, home, hand_q=hq, rng=rng)
+        t_ik.append(time.perf_counter() - t)
+        ok += res.reached
+    rows["IK to reachable targets: median time"] = f"{_median_ms(t_ik):.3f} ms"
+    rows["IK success rate"] = f"{ok / problems:.1%}"
+
+    # Collision checks.
+    Q = np.array([robot.full_q(robot.random_arm_q(rng), hq) for _ in range(1000)])
+    t_single = []
+    for q in Q[:300]:
+        t = time.perf_counter()
+        scene.in_collision(q)
+        t_single.append(time.perf_counter() - t)
+    t_batch = []
+    for _ in range(5):
+        t = time.perf_counter()
+        scene.in_collision_batch(Q)
+        t_batch.append((time.perf_counter() - t) / len(Q))
+    rows["collision check, one configuration"] = f"{_median_ms(t_single) * 1e3:.1f} us"
+    rows["collision check, batch of 1000 (per configuration)"] = f"{_median_ms(t_batch) * 1e3:.1f} us"
+
+    # Approach problems: pre-push goals above the table, collision-free.
+    accept = lambda q: not scene.in_collision(robot.full_q(q, hq))  # noqa: E731
+    goals, push_t, push_ok = [], [], 0
+    tries = 0
+    while len(goals) < problems and tries < problems * 20:
+        tries += 1
+        x, y, yaw = rng.uniform(0.45, 0.8), rng.uniform(-0.3, 0.3), rng.uniform(-0.6, 0.6)
+        X0 = push_tool_pose(x, y, yaw, robot.config.table.height + robot.config.push_height)
+        res = solve_ik(robot, X0, home, hand_q=hq, rng=rng, accept=accept, options=IKOptions(restarts=10))
+        if not res.reached:
+            continue
+        goals.append(res.arm_q)
+        X1 = push_tool_pose(x + 0.2 * np.cos(yaw), y + 0.2 * np.sin(yaw), yaw, X0.translation[2])
+        t = time.perf_counter()
+        p = cartesian_path_ik(robot, X0, X1, res.arm_q, hand_q=hq)
+        push_t.append(time.perf_counter() - t)
+        push_ok += p.ok
+    rows["push-path IK (0.2 m, 1 cm waypoints): median time"] = f"{_median_ms(push_t):.2f} ms ({push_ok}/{len(push_t)} smooth)"
+
+    t_rrt, t_simp, t_total, n_ok = [], [], [], 0
+    for k, g in enumerate(goals):
+        a = plan_approach(scene, home, g, hq, ApproachOptions(seed=seed + k))
+        if a.ok:
+            n_ok += 1
+            t_rrt.append(a.solve_time)
+            t_simp.append(a.simplify_time)
+            t_total.append(a.solve_time + a.simplify_time)
+    rows["approach problems (home -> pre-push)"] = f"{len(goals)}"
+    rows["RRTConnect solve: median"] = f"{_median_ms(t_rrt):.2f} ms"
+    rows["simplification: median"] = f"{_median_ms(t_simp):.2f} ms"
+    rows["RRTConnect + simplification: median"] = f"{_median_ms(t_total):.2f} ms"
+    rows["RRTConnect success rate"] = f"{n_ok / max(len(goals), 1):.1%}"
+    result = {"ours_total_ms": _median_ms(t_total), "ours_success": n_ok / max(len(goals), 1)}
+
+    if compare_roboplan:
+        rp = _roboplan_runs(robot, obstacles, home, hq, goals, seed)
+        if rp is None:
+            rows["roboplan"] = "not installed (pip install roboplan)"
+        else:
+            rp_t, rp_ok = rp
+            rows["roboplan RRTConnect + shortcut: median"] = f"{_median_ms(rp_t):.2f} ms"
+            rows["roboplan success rate"] = f"{rp_ok / max(len(goals), 1):.1%}"
+            ratio = _median_ms(rp_t) / _median_ms(t_total) if t_total and rp_t else float("nan")
+            rows["ratio roboplan / ours (median time)"] = f"{ratio:.2f}"
+            result["roboplan_total_ms"] = _median_ms(rp_t)
+
+    width = max(map(len, rows))
+    print(f"pushgrasp bench robot  ({problems} problems, seed {seed}, {len(obstacles)} obstacles)")
+    for k, v in rows.items():
+        print(f"  {k:<{width}}  {v}")
+    print(f"  {'targets':<{width}}  IK < 1 ms with >= 95 %; RRTConnect + simplification < 50 ms with >= 99 %")
+    return result
+
+
+def _roboplan_runs(robot: RobotModel, obstacles, home, hq, goals, seed):
+    try:
+        import roboplan.core as rc
+        import roboplan.rrt as rr
+    except ImportError:
+        return None
+    sc = rc.Scene("wam", rc.loadUrdfSceneDescription(robot.urdf_path))
+    links = [f.name for f in robot.model.frames if f.type == __import__("pinocchio").FrameType.BODY]
+    pairs = [(a, b) for i, a in enumerate(links) for b in links[i + 1 :]]
+    sc.setCollisions(pairs, False)
+    X_BW = robot.X_BW
+    t = robot.config.table
+    color = np.array([0.5, 0.5, 0.5, 1.0])
+    import pinocchio as pin
+
+    def add(name, geom, x, y, z, yaw, kind):
+        X = (X_BW * pin.SE3(pin.utils.rpyToMatrix(0, 0, yaw), np.array([x, y, z]))).homogeneous
+        (sc.addBoxGeometry if kind == "box" else sc.addCylinderGeometry)(name, "universe", geom, np.asfortranarray(X), color)
+
+    add("table", rc.Box(t.size[0], t.size[1], t.thickness), t.center[0], t.center[1], t.height - t.thickness / 2, 0.0, "box")
+    for o in obstacles:
+        z = t.height + o.height / 2
+        if o.shape == "box":
+            add(o.name, rc.Box(o.dims["x"], o.dims["y"], o.dims["z"]), *o.pose[:2], z, o.pose[2], "box")
+        else:
+            add(o.name, rc.Cylinder(o.dims["radius"], o.height), *o.pose[:2], z, 0.0, "cylinder")
+    # Environment bodies touch each other (objects stand on the table): not a robot collision.
+    env = ["table"] + [o.name for o in obstacles]
+    sc.setCollisions([(a, b) for i, a in enumerate(env) for b in env[i + 1 :]], False)
+    sc.addGroup("arm", list(robot.joint_names[:7]))
+    opts = rr.RRTOptions()
+    opts.group_name = "arm"
+    opts.rrt_connect = True
+    opts.max_planning_time = 1.0
+    opts.collision_check_step_size = 0.025
+    planner = rr.RRT(sc, opts)
+    planner.setRngSeed(seed)
+    shortcut = rc.PathShortcutter(sc, rc.PathShortcuttingOptions(group_name="arm", seed=seed))
+    names = list(robot.joint_names[:7])
+    sc.setJointPositions(robot.full_q(home, hq))
+    times, ok = [], 0
+    for g in goals:
+        t0 = time.perf_counter()
+        try:
+            path = planner.plan(rc.JointConfiguration(names, home), rc.JointConfiguration(names, g))
+            path = shortcut.shortcut(path)
+            good = path is not None and len(path.positions) >= 2
+        except Exception:  # noqa: BLE001 - a planner failure counts as a failure
+            good = False
+        dt = time.perf_counter() - t0
+        if good:
+            ok += 1
+            times.append(dt)
+    return times, ok

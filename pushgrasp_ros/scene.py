@@ -1,0 +1,198 @@
+"""Scene files: the input of the offline planner, the benchmark and the `check` command.
+
+Schema (YAML; world frame, z up, metres, radians)::
+
+    table: {height: 0.74, size: [1.2, 0.8], center: [0.6, 0.0]}
+    robot: {base: [x, y, z, yaw], start_joints: [7 values]}   # optional
+    objects:
+      - id: bottle
+        shape: cylinder                  # cylinder | box
+        dims: {radius: 0.034, height: 0.177}   # box: {x: , y: , z: }
+        pose: [x, y, yaw]
+        sigma: [0.02, 0.02, 0.175]       # std dev of x, y, yaw; or
+        # covariance: 3x3 over (x, y, yaw)
+    goal: bottle
+    samples: 50                          # optional
+
+Unknown keys, missing fields, NaN, negative sizes and a covariance that is
+not symmetric positive semi-definite are errors naming the field.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from pushgrasp_ros.robot.collision import Obstacle
+from pushgrasp_ros.robot.config import RobotConfig, TableConfig
+
+
+class SceneError(ValueError):
+    """A scene that does not match the schema; the message names the field."""
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    id: str
+    shape: str
+    dims: dict
+    pose: tuple[float, float, float]
+    covariance: np.ndarray  # [3, 3] over (x, y, yaw)
+
+    def obstacle(self) -> Obstacle:
+        return Obstacle(self.id, self.shape, dict(self.dims), self.pose)
+
+    def sample_poses(self, n: int, rng: np.random.Generator) -> np.ndarray:
+        """``n`` pose samples [n, 3]; the mean pose alone when the covariance is zero."""
+        if not np.any(self.covariance):
+            return np.repeat(np.asarray(self.pose, dtype=float)[None], n, 0)
+        return rng.multivariate_normal(np.asarray(self.pose, dtype=float), self.covariance, size=n, method="eigh")
+
+
+@dataclass(frozen=True)
+class Scene:
+    table: TableConfig
+    base: tuple[float, float, float, float] | None
+    start_joints: tuple[float, ...] | None
+    objects: tuple[SceneObject, ...]
+    goal: str | None
+    samples: int | None
+
+    def object(self, oid: str) -> SceneObject:
+        for o in self.objects:
+            if o.id == oid:
+                return o
+        raise SceneError(f"unknown object id {oid!r}; the scene has: {', '.join(o.id for o in self.objects) or 'none'}")
+
+    def robot_config(self, base: RobotConfig | None = None) -> RobotConfig:
+        """The robot config with this scene's table, base and start joints applied."""
+        from dataclasses import replace
+
+        cfg = base or RobotConfig()
+        kw: dict = {"table": self.table}
+        if self.base is not None:
+            kw["base"] = self.base
+        if self.start_joints is not None:
+            kw["home_joints"] = self.start_joints
+        return replace(cfg, **kw)
+
+
+def _keys(where: str, d, allowed: set[str], required: set[str] = frozenset()) -> dict:
+    if not isinstance(d, dict):
+        raise SceneError(f"{where} must be a mapping, got {type(d).__name__}")
+    unknown = set(d) - allowed
+    if unknown:
+        raise SceneError(f"{where}: unknown key(s) {', '.join(sorted(map(str, unknown)))}; allowed: {', '.join(sorted(allowed))}")
+    missing = required - set(d)
+    if missing:
+        raise SceneError(f"{where}: missing {', '.join(sorted(missing))}")
+    return d
+
+
+def _numbers(where: str, v, n: int | None = None) -> list[float]:
+    if not isinstance(v, list | tuple):
+        raise SceneError(f"{where} must be a list of numbers, got {v!r}")
+    out = []
+    for x in v:
+        if isinstance(x, bool) or not isinstance(x, int | float):
+            raise SceneError(f"{where} must hold numbers, got {x!r}")
+        if not math.isfinite(x):
+            raise SceneError(f"{where} has a non-finite value ({x!r})")
+        out.append(float(x))
+    if n is not None and len(out) != n:
+        raise SceneError(f"{where} must have {n} values, got {len(out)}")
+    return out
+
+
+def _positive(where: str, v) -> float:
+    (x,) = _numbers(where, [v])
+    if x <= 0:
+        raise SceneError(f"{where} must be positive, got {x}")
+    return x
+
+
+def parse_scene(doc, where: str = "scene") -> Scene:
+    """Validate a scene document (the parsed YAML) into a :class:`Scene`."""
+    _keys(where, doc, {"table", "robot", "objects", "goal", "samples"}, {"objects"})
+    t = _keys(f"{where}: table", doc.get("table", {}), {"height", "size", "center", "thickness"})
+    try:
+        table = TableConfig(
+            height=_numbers(f"{where}: table.height", [t.get("height", TableConfig.height)])[0],
+            size=tuple(_numbers(f"{where}: table.size", list(t.get("size", TableConfig.size)), 2)),
+            center=tuple(_numbers(f"{where}: table.center", list(t.get("center", TableConfig.center)), 2)),
+            thickness=_positive(f"{where}: table.thickness", t.get("thickness", TableConfig.thickness)),
+        )
+    except ValueError as exc:
+        raise SceneError(f"{where}: {exc}") from None
+    r = _keys(f"{where}: robot", doc.get("robot", {}) or {}, {"base", "start_joints"})
+    base = tuple(_numbers(f"{where}: robot.base", r["base"], 4)) if "base" in r else None
+    start = tuple(_numbers(f"{where}: robot.start_joints", r["start_joints"], 7)) if "start_joints" in r else None
+    objs = doc["objects"]
+    if not isinstance(objs, list):
+        raise SceneError(f"{where}: objects must be a list")
+    objects = []
+    for i, o in enumerate(objs):
+        w = f"{where}: objects[{i}]"
+        _keys(w, o, {"id", "shape", "dims", "pose", "sigma", "covariance"}, {"id", "shape", "dims", "pose"})
+        oid = o["id"]
+        if not isinstance(oid, str) or not oid:
+            raise SceneError(f"{w}.id must be a non-empty string")
+        w = f"{where}: object {oid!r}"
+        shape = o["shape"]
+        need = {"cylinder": {"radius", "height"}, "box": {"x", "y", "z"}}.get(shape)
+        if need is None:
+            raise SceneError(f"{w}: shape must be cylinder or box, got {shape!r}")
+        dims = _keys(f"{w}.dims", o["dims"], need, need)
+        dims = {k: _positive(f"{w}.dims.{k}", v) for k, v in dims.items()}
+        pose = tuple(_numbers(f"{w}.pose", o["pose"], 3))
+        if "sigma" in o and "covariance" in o:
+            raise SceneError(f"{w}: give sigma or covariance, not both")
+        if "covariance" in o:
+            rows = o["covariance"]
+            if not isinstance(rows, list) or len(rows) != 3:
+                raise SceneError(f"{w}.covariance must be a 3x3 list of lists over (x, y, yaw)")
+            cov = np.array([_numbers(f"{w}.covariance row {k}", row, 3) for k, row in enumerate(rows)])
+            check_covariance(cov, f"{w}.covariance")
+        else:
+            sig = _numbers(f"{w}.sigma", o.get("sigma", [0.0, 0.0, 0.0]), 3)
+            if any(s < 0 for s in sig):
+                raise SceneError(f"{w}.sigma must be non-negative, got {sig}")
+            cov = np.diag(np.square(sig))
+        objects.append(SceneObject(oid, shape, dims, pose, cov))
+    ids = [o.id for o in objects]
+    dup = {x for x in ids if ids.count(x) > 1}
+    if dup:
+        raise SceneError(f"{where}: duplicate object id(s) {', '.join(sorted(dup))}")
+    goal = doc.get("goal")
+    if goal is not None and goal not in ids:
+        raise SceneError(f"{where}: goal {goal!r} is not an object id ({', '.join(ids)})")
+    samples = doc.get("samples")
+    if samples is not None and (isinstance(samples, bool) or not isinstance(samples, int) or samples < 1):
+        raise SceneError(f"{where}: samples must be a positive integer, got {samples!r}")
+    return Scene(table, base, start, tuple(objects), goal, samples)
+
+
+def check_covariance(cov: np.ndarray, where: str) -> None:
+    """Raise unless ``cov`` is a finite, symmetric, positive semi-definite 3x3 matrix."""
+    if cov.shape != (3, 3) or not np.all(np.isfinite(cov)):
+        raise SceneError(f"{where} must be a finite 3x3 matrix")
+    if not np.allclose(cov, cov.T, atol=1e-12, rtol=1e-9):
+        raise SceneError(f"{where} is not symmetric")
+    w = np.linalg.eigvalsh(cov)
+    if w.min() < -1e-12 * max(1.0, abs(w).max()):
+        raise SceneError(f"{where} is not positive semi-definite (smallest eigenvalue {w.min():.3g})")
+
+
+def load_scene(path: str | Path) -> Scene:
+    path = Path(path)
+    try:
+        doc = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise SceneError(f"cannot read scene {path}: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise SceneError(f"scene {path} is not valid YAML: {exc}") from None
+    return parse_scene(doc, str(path))

@@ -1,0 +1,139 @@
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
+from pushgrasp_ros.robot.ik import IKOptions, cartesian_path_ik, solve_ik
+from pushgrasp_ros.robot.model import RobotModel, push_tool_pose
+from pushgrasp_ros.robot.planning import ApproachOptions, build_trajectory, plan_approach
+
+A = 0.2
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return RobotModel()
+
+
+@pytest.fixture(scope="module")
+def scene(robot):
+    obs = [
+        Obstacle("box", "box", {"x": 0.1, "y": 0.1, "z": 0.3}, (0.55, 0.25, 0.0)),
+        Obstacle("can", "cylinder", {"radius": 0.04, "height": 0.25}, (0.6, -0.25, 0.0)),
+    ]
+    return CollisionScene(robot, obstacles=obs)
+
+
+def test_ik_round_trip_on_seeded_targets(robot):
+    rng = np.random.default_rng(5)
+    home = np.array(robot.config.home_joints)
+    reached = 0
+    for _ in range(40):
+        target = robot.tool_pose(robot.full_q(robot.random_arm_q(rng), A))
+        res = solve_ik(robot, target, home, hand_q=A, rng=rng)
+        if res.reached:
+            reached += 1
+            X = robot.tool_pose(robot.full_q(res.arm_q, A))
+            assert np.linalg.norm(X.translation - target.translation) < 2e-4
+            assert np.linalg.norm(pin.log3(X.rotation.T @ target.rotation)) < 2e-3
+            assert robot.within_limits(res.arm_q)
+    assert reached >= 38
+
+
+def test_unreachable_target_is_not_reached_not_an_exception(robot):
+    far = pin.SE3(np.eye(3), np.array([3.0, 0.0, 1.0]))
+    res = solve_ik(robot, far, np.zeros(7), options=IKOptions(restarts=3))
+    assert not res.reached and "not reached" in res.message and res.attempts == 4
+    assert res.position_error > 1.0
+
+
+def test_collision_hand_built_cases(robot):
+    # The zero pose: the arm straight up through a tall box at the base; clear when moved away.
+    through = CollisionScene(robot, obstacles=[Obstacle("pillar", "box", {"x": 0.1, "y": 0.1, "z": 2.0}, (-0.25, 0.0, 0.0))])
+    q = robot.full_q(np.zeros(7), A)
+    assert through.in_collision(q)
+    assert ("wam_link3", "pillar") in through.collisions(q)
+    clear = CollisionScene(robot, obstacles=[Obstacle("pillar", "box", {"x": 0.1, "y": 0.1, "z": 2.0}, (0.5, 0.35, 0.0))])
+    assert not clear.in_collision(q)
+    assert clear.collisions(q) == []
+    # Batch agrees with single checks.
+    rng = np.random.default_rng(2)
+    Q = np.array([robot.full_q(robot.random_arm_q(rng), A) for _ in range(50)])
+    np.testing.assert_array_equal(through.in_collision_batch(Q), [through.in_collision(x) for x in Q])
+
+
+def test_sweep_hits_what_both_end_poses_miss(robot):
+    obst = Obstacle("can", "cylinder", {"radius": 0.03, "height": 0.2}, (0.64, 0.12, 0.0))
+    scene = CollisionScene(robot, obstacles=[obst])
+    home = np.array(robot.config.home_joints)
+    accept = lambda q: not scene.in_collision(robot.full_q(q, A))  # noqa: E731
+    z = robot.config.table.height + robot.config.push_height
+    X0, X1 = push_tool_pose(0.45, 0.0, 0.0, z), push_tool_pose(0.72, 0.0, 0.0, z)
+    r0 = solve_ik(robot, X0, home, hand_q=A, accept=accept)
+    assert r0.reached
+    # The can sits beside the push line, between the start and the end pose.
+    q0 = robot.full_q(r0.arm_q, A)
+    assert not scene.in_collision(q0)
+    r1 = solve_ik(robot, X1, r0.arm_q, hand_q=A, accept=accept)
+    assert r1.reached and not scene.in_collision(robot.full_q(r1.arm_q, A))
+    push = X1.translation - X0.translation
+    hits = scene.push_sweep_hits(q0, push, [(obst, np.array([obst.pose]))], include_table=True)
+    assert hits and hits[0][1] == "can" and hits[0][0].startswith("bh_f3")
+    # A shorter push that stops before the can is clear, and so is the table.
+    assert scene.push_sweep_hits(q0, push * 0.1, [(obst, np.array([obst.pose]))]) == []
+
+
+def test_push_path_ik_is_smooth_and_straight(robot, scene):
+    home = np.array(robot.config.home_joints)
+    z = robot.config.table.height + robot.config.push_height
+    X0, X1 = push_tool_pose(0.5, 0.0, 0.0, z), push_tool_pose(0.7, 0.0, 0.0, z)
+    accept = lambda q: not scene.in_collision(robot.full_q(q, A))  # noqa: E731
+    r0 = solve_ik(robot, X0, home, hand_q=A, accept=accept)
+    res = cartesian_path_ik(robot, X0, X1, r0.arm_q, hand_q=A)
+    assert res.ok, res.message
+    assert res.max_joint_step <= 0.3
+    for q, p in zip(res.path, res.waypoints, strict=True):
+        X = robot.tool_pose(robot.full_q(q, A))
+        np.testing.assert_allclose(X.translation, p, atol=2e-4)
+        assert abs(X.translation[1]) < 2e-4  # on the line
+    # A push out of reach is rejected with the reason.
+    bad = cartesian_path_ik(robot, X0, push_tool_pose(1.6, 0.0, 0.0, z), r0.arm_q, hand_q=A)
+    assert not bad.ok and "not reachable" in bad.message
+
+
+def test_planned_approach_valid_and_trajectory_within_limits(robot, scene):
+    home = np.array(robot.config.home_joints)
+    z = robot.config.table.height + robot.config.push_height
+    X0, X1 = push_tool_pose(0.5, 0.0, 0.3, z), push_tool_pose(0.5 + 0.15 * np.cos(0.3), 0.15 * np.sin(0.3), 0.3, z)
+    accept = lambda q: not scene.in_collision(robot.full_q(q, A))  # noqa: E731
+    goal = solve_ik(robot, X0, home, hand_q=A, accept=accept).arm_q
+    res = plan_approach(scene, home, goal, A, ApproachOptions(seed=3))
+    assert res.ok, res.message
+    np.testing.assert_allclose(res.path[0], home, atol=1e-9)
+    np.testing.assert_allclose(res.path[-1], goal, atol=1e-9)
+    for a, b in zip(res.path[:-1], res.path[1:], strict=True):
+        n = int(np.ceil(np.max(np.abs(b - a)) / 0.005)) + 1  # fine: 5 mrad
+        for t in np.linspace(0, 1, n):
+            q = a + t * (b - a)
+            assert robot.within_limits(q)
+            assert not scene.in_collision(robot.full_q(q, A))
+    push = cartesian_path_ik(robot, X0, X1, goal, hand_q=A)
+    assert push.ok, push.message
+    traj = build_trajectory(robot, np.zeros(4), res.path, push.path, push.waypoints, A, robot.hand_q(0.05))
+    assert [s[0] for s in traj.stages] == ["open", "approach", "push", "close"]
+    assert np.all(np.diff(traj.times) > 0)
+    assert traj.positions.shape == (len(traj.times), 11)
+    vel = np.abs(traj.velocities[:, :7]).max(axis=0)
+    assert np.all(vel <= robot.limits.velocity * 1.02)
+    for q in traj.positions[:, :7]:
+        assert robot.within_limits(q, tol=1e-6)
+    np.testing.assert_allclose(traj.positions[-1, :7], push.path[-1], atol=1e-9)
+    # Sampled trajectory stays collision-free (hand at its commanded state).
+    for p in traj.positions[:: max(1, len(traj.times) // 200)]:
+        assert not scene.in_collision(robot.full_q(p[:7], p[7:])) or p is traj.positions[-1]
+
+
+def test_invalid_goal_is_reported_as_such(robot, scene):
+    q_bad = np.array([0.0, 1.5, 0.0, 1.0, 0.0, 0.5, 0.0])  # forearm through the table
+    res = plan_approach(scene, np.array(robot.config.home_joints), q_bad, A)
+    assert res.status.value == "goal_invalid" and "table" in res.message
