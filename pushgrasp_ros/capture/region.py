@@ -169,6 +169,38 @@ class CaptureRegion:
         return planar_hand(self.aperture, self.hand)
 
     # ------------------------------------------------------------------
+    def line_bounds(self, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Conservative line parameters at object poses [n, 3]: (x_ref, b, capturable).
+
+        ``x_ref``: smallest x at which the object does not overlap the hand;
+        ``b``: a pose with ``x <= b`` needs no push, otherwise ``x - b``;
+        ``capturable``: the line captures at all.  Worst of the cell's corners.
+        """
+        p = np.asarray(poses, dtype=float).reshape(-1, 3)
+        y, th = p[:, 1], p[:, 2]
+        ny = self.ys.shape[0]
+        fy = (y - self.ys[0]) / self.grid.dy
+        j0 = np.floor(np.where(np.isfinite(fy), fy, -1.0)).astype(np.int64)
+        in_grid = (j0 >= 0) & (j0 + 1 < ny)
+        j0 = np.clip(j0, 0, ny - 2)
+        j1 = j0 + 1
+        nt = self.thetas.shape[0]
+        if nt == 1:
+            k0 = k1 = np.zeros_like(j0)
+        else:
+            dth = self.period / nt
+            ft = np.mod(np.where(np.isfinite(th), th, 0.0), self.period) / dth
+            k0 = np.floor(ft).astype(np.int64) % nt
+            k1 = (k0 + 1) % nt
+        valid = in_grid & np.all(np.isfinite(p), axis=1)
+        x_ref = np.full(p.shape[0], -np.inf)
+        b = np.full(p.shape[0], np.inf)
+        for k, j in ((k0, j0), (k0, j1), (k1, j0), (k1, j1)):
+            valid &= self.valid[k, j]
+            x_ref = np.maximum(x_ref, self.x_ref[k, j])
+            b = np.minimum(b, self.b[k, j])
+        return x_ref, b, valid
+
     def min_push_distance(self, poses: np.ndarray) -> np.ndarray:
         """Minimum push distance for object poses in the hand frame.
 
@@ -177,31 +209,10 @@ class CaptureRegion:
         captures the object.  One vectorized call for any number of poses.
         """
         p = np.asarray(poses, dtype=float).reshape(-1, 3)
-        x, y, th = p[:, 0], p[:, 1], p[:, 2]
-        ny = self.ys.shape[0]
-        fy = (y - self.ys[0]) / self.grid.dy
-        j0 = np.floor(fy).astype(np.int64)
-        in_grid = (j0 >= 0) & (j0 + 1 < ny) & np.isfinite(fy)
-        j0 = np.clip(j0, 0, ny - 2)
-        j1 = j0 + 1
-        nt = self.thetas.shape[0]
-        if nt == 1:
-            k0 = k1 = np.zeros_like(j0)
-        else:
-            dth = self.period / nt
-            ft = np.mod(th, self.period) / dth
-            k0 = np.floor(ft).astype(np.int64) % nt
-            k1 = (k0 + 1) % nt
-        corners = ((k0, j0), (k0, j1), (k1, j0), (k1, j1))
-        valid = in_grid.copy()
-        x_ref = np.full(p.shape[0], -np.inf)
-        b = np.full(p.shape[0], np.inf)
-        for k, j in corners:
-            valid &= self.valid[k, j]
-            x_ref = np.maximum(x_ref, self.x_ref[k, j])
-            b = np.minimum(b, self.b[k, j])
+        x_ref, b, valid = self.line_bounds(p)
+        x = p[:, 0]
         d = np.maximum(0.0, x - b)
-        ok = valid & np.isfinite(x) & (x >= x_ref) & (d <= self.grid.dmax)
+        ok = valid & (x >= x_ref) & (d <= self.grid.dmax)
         return np.where(ok, d, np.nan)
 
     def dense(self, xs: np.ndarray, theta: float = 0.0) -> np.ndarray:

@@ -1,0 +1,483 @@
+"""The push-grasp planner (paper Algorithm 1) and the Uncertainty-TSR baseline.
+
+Both planners share everything but the hand poses they may use:
+
+1. ``n`` pose samples per object (seeded ``rng``); the goal's capture
+   regions for every aperture of the search (precomputed, cached).
+2. Candidates: push direction ``v`` over [0, 2 pi), aperture ``a`` from the
+   set, lateral offset ``o`` (hand moved sideways by ``o``).  For each, all
+   goal and obstacle samples are put in the hand frame at once (numpy) and:
+
+   - push-grasp: the hand backs up along ``-v`` from over the goal until it
+     is clear of every sample (``FindInitialHandPose``); every goal sample
+     must be in the capture region; push distance = the largest needed;
+   - TSR: a static hand pose that grasps every goal sample where it is
+     (minimum push distance 0 for all), placed mid-way in the feasible range.
+
+   Cheap rejections come first and are vectorized over samples and
+   candidates: capture lookup, planar overlap and planar sweep against the
+   obstacle samples, arm reach.  Push-grasp candidates are then tried in
+   order of push distance, static grasps first, so the push-grasp planner
+   finds a plan whenever the static planner's candidate works.
+3. Each surviving candidate is checked in full, stopping at the first that
+   passes: IK of the start pose (collision-free against every sample),
+   smooth path IK along the push, the swept hand against obstacle samples
+   and the table (the goal may be touched), then the OMPL approach.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from pushgrasp_ros.capture.cache import get_capture_region
+from pushgrasp_ros.capture.region import CaptureRegion, GridOptions, ParameterBounds
+from pushgrasp_ros.hand.barrett import PlanarHand
+from pushgrasp_ros.objects import ObjectSpec
+from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
+from pushgrasp_ros.robot.ik import IKOptions, cartesian_path_ik, solve_ik
+from pushgrasp_ros.robot.model import RobotModel, pose_from_se3, push_tool_pose
+from pushgrasp_ros.robot.planning import ApproachOptions, JointTrajectory, TrajectoryOptions, build_trajectory, plan_approach
+from pushgrasp_ros.scene import Scene, SceneError, SceneObject
+
+#: Shoulder-to-wrist-centre reach of the WAM (m): upper arm 0.55, forearm 0.30, offsets 0.045.
+ARM_REACH = math.hypot(0.55, 0.045) + math.hypot(0.30, 0.045)
+#: Tool frame to wrist centre along the palm normal (m): palm 0.0795 + wrist 0.06.
+TOOL_TO_WRIST = 0.0795 + 0.06
+
+
+class Outcome(enum.Enum):
+    SUCCESS = "success"
+    NO_PLAN = "no_plan"
+    INVALID_INPUT = "invalid_input"
+    TIMEOUT = "timeout"
+
+
+class PlannerKind(enum.Enum):
+    PUSHGRASP = "pushgrasp"
+    TSR = "tsr"
+
+
+@dataclass(frozen=True)
+class PlannerOptions:
+    """Search ranges and budgets.
+
+    direction_step_deg: step of the push direction over [0, 360) (deg).
+    apertures: hand apertures to try (m), widest first.
+    offset_step: lateral offset step (m); offsets span +-aperture/2.
+    backoff_margin: extra back-up beyond the first clear pose (m).
+    samples: pose samples per object when the scene does not say.
+    fresh_samples: independent goal samples for the capture estimate.
+    time_budget: planning time bound (s).
+    max_full_checks: bound on candidates checked in full (IK, sweep, RRT).
+    ik_restarts: random IK restarts for a push start pose.
+    fallback_time: time bound (s) of the approach planned against every
+        sample, used when the quick route through the per-object hulls fails.
+    """
+
+    direction_step_deg: float = 15.0
+    apertures: tuple[float, ...] = (0.28, 0.24, 0.20, 0.16, 0.12)
+    offset_step: float = 0.01
+    backoff_margin: float = 0.01
+    samples: int = 30
+    fresh_samples: int = 1000
+    time_budget: float = 5.0
+    max_full_checks: int = 60
+    ik_restarts: int = 8
+    fallback_time: float = 0.3
+    approach: ApproachOptions = field(default_factory=ApproachOptions)
+    trajectory: TrajectoryOptions = field(default_factory=TrajectoryOptions)
+
+    def __post_init__(self) -> None:
+        if not 1.0 <= self.direction_step_deg <= 90.0:
+            raise ValueError(f"direction_step_deg must be in [1, 90], got {self.direction_step_deg}")
+        if not self.apertures or any(not (0 < a < 0.5) for a in self.apertures):
+            raise ValueError(f"apertures must be a non-empty list of widths in (0, 0.5) m, got {self.apertures}")
+        if not 0.001 <= self.offset_step <= 0.1:
+            raise ValueError(f"offset_step must be in [0.001, 0.1] m, got {self.offset_step}")
+        if self.samples < 1 or self.fresh_samples < 1:
+            raise ValueError("samples and fresh_samples must be >= 1")
+        if not self.time_budget > 0:
+            raise ValueError(f"time_budget must be positive, got {self.time_budget}")
+
+
+@dataclass(frozen=True)
+class PushGrasp:
+    """The chosen push-grasp: direction (unit, world), distance, aperture, offset, hand start."""
+
+    direction: tuple[float, float]
+    distance: float
+    aperture: float
+    lateral_offset: float
+    hand_start: list[float]  # x y z qx qy qz qw, world, tool frame
+    hand_end: list[float]
+
+
+@dataclass
+class PlanResult:
+    outcome: Outcome
+    message: str
+    planner: PlannerKind
+    planning_time: float
+    push: PushGrasp | None = None
+    trajectory: JointTrajectory | None = None
+    capture_estimate: float | None = None
+    candidates: int = 0
+    full_checks: int = 0
+    samples: dict[str, np.ndarray] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return self.outcome is Outcome.SUCCESS
+
+    def to_json(self) -> dict:
+        doc = {
+            "status": self.outcome.value,
+            "message": self.message,
+            "planner": self.planner.value,
+            "planning_time_s": self.planning_time,
+            "candidates": self.candidates,
+            "full_checks": self.full_checks,
+            "capture_estimate": self.capture_estimate,
+            "push": None,
+            "joint_names": None,
+            "trajectory": None,
+        }
+        if self.push is not None:
+            p = self.push
+            doc["push"] = {
+                "direction": list(p.direction),
+                "distance": p.distance,
+                "aperture": p.aperture,
+                "lateral_offset": p.lateral_offset,
+                "hand_start": p.hand_start,
+                "hand_end": p.hand_end,
+            }
+        if self.trajectory is not None:
+            tj = self.trajectory.to_json()
+            doc["joint_names"] = tj["joint_names"]
+            doc["trajectory"] = [{"t": pt["t"], "positions": pt["positions"]} for pt in tj["points"]]
+            doc["stages"] = tj["stages"]
+        return doc
+
+
+# ---------------------------------------------------------------------------
+def clearance_points(hand: PlanarHand, spacing: float = 0.01) -> np.ndarray:
+    """Discs covering the planar hand and the palm body behind it: [m, 3] (x, y, r).
+
+    Discs every ``spacing`` along each capsule, their radii grown by
+    ``spacing / 2`` so that the chain covers the whole capsule.
+    """
+    pts = []
+    segs = [(c.p0, c.p1, c.radius) for c in hand.capsules]
+    # Palm body and wrist behind the palm face (tool frame z from -0.14 to 0).
+    segs.append(((-TOOL_TO_WRIST, 0.0), (-0.02, 0.0), 0.047))
+    for p0, p1, r in segs:
+        p0, p1 = np.asarray(p0), np.asarray(p1)
+        n = max(2, int(math.ceil(np.linalg.norm(p1 - p0) / spacing)) + 1)
+        for t in np.linspace(0, 1, n):
+            q = p0 + t * (p1 - p0)
+            pts.append((q[0], q[1], r + spacing / 2))
+    return np.array(pts)
+
+
+def planar_clearance(points: np.ndarray, y: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For discs of ``radius`` at lateral ``y`` (hand frame) [n]: (x_front, x_back).
+
+    A disc at x >= x_front is clear of the hand in front of it, at x <= x_back
+    clear behind it; in between it overlaps.  -inf / +inf: laterally clear.
+    """
+    front = np.full(y.shape, -np.inf)
+    back = np.full(y.shape, np.inf)
+    reach = float(np.max(np.abs(points[:, 1]) + points[:, 2]))
+    near = np.flatnonzero(np.abs(y) < reach + radius)
+    if near.size == 0:
+        return front, back
+    dy = y[near, None] - points[None, :, 1]  # [k, m]
+    rr = radius[near, None] + points[None, :, 2]
+    h2 = rr**2 - dy**2
+    hit = h2 > 0
+    h = np.sqrt(np.where(hit, h2, 0.0))
+    front[near] = np.where(hit, points[None, :, 0] + h, -np.inf).max(axis=1)
+    back[near] = np.where(hit, points[None, :, 0] - h, np.inf).min(axis=1)
+    return front, back
+
+
+@dataclass(frozen=True)
+class _Candidate:
+    v: float  # push direction angle (rad, world)
+    a_idx: int
+    offset: float
+    backoff: float  # hand origin = goal mean + offset * perp - backoff * v_hat
+    distance: float
+    static: bool
+
+
+def _bounding_radius(o: SceneObject) -> float:
+    d = o.dims
+    return d["radius"] if o.shape == "cylinder" else 0.5 * math.hypot(d["x"], d["y"])
+
+
+def object_spec(o: SceneObject) -> ObjectSpec:
+    if o.shape == "cylinder":
+        return ObjectSpec("cylinder", (("radius", o.dims["radius"]), ("height", o.dims["height"])))
+    return ObjectSpec("box", (("x", o.dims["x"]), ("y", o.dims["y"]), ("z", o.dims["z"])))
+
+
+class Planner:
+    """Plans push-grasps (or static TSR grasps) in scenes with one robot set-up."""
+
+    def __init__(
+        self,
+        robot: RobotModel | None = None,
+        options: PlannerOptions | None = None,
+        *,
+        bounds: ParameterBounds | None = None,
+        grid: GridOptions | None = None,
+        cache_dir=None,
+    ):
+        self.robot = robot or RobotModel()
+        self.options = options or PlannerOptions()
+        self.bounds = bounds or ParameterBounds()
+        self.grid = grid or GridOptions()
+        self.cache_dir = cache_dir
+        self._regions: dict[tuple[ObjectSpec, float], CaptureRegion] = {}
+        import toppra  # noqa: F401 - imported once here, not inside the first plan's time
+
+    def regions(self, obj: ObjectSpec) -> list[tuple[float, CaptureRegion]]:
+        """Capture regions of ``obj`` for the apertures that can hold it."""
+        width = 2 * obj.footprint().bounding_radius if obj.shape == "cylinder" else min(obj.dim["x"], obj.dim["y"])
+        hand = self.robot.hand
+        out = []
+        for a in self.options.apertures:
+            if a < width + 2 * hand.finger_radius or not hand.min_aperture <= a <= hand.max_aperture:
+                continue
+            key = (obj, a)
+            if key not in self._regions:
+                self._regions[key], _ = get_capture_region(obj, a, bounds=self.bounds, grid=self.grid, hand=hand, cache_dir=self.cache_dir)
+            out.append((a, self._regions[key]))
+        return out
+
+    # ------------------------------------------------------------------
+    def plan(self, scene: Scene, goal: str | None = None, *, kind: PlannerKind = PlannerKind.PUSHGRASP, seed: int = 0, start_joints=None) -> PlanResult:
+        t0 = time.perf_counter()
+        opts = self.options
+        try:
+            goal_id = goal or scene.goal
+            if goal_id is None:
+                raise SceneError("no goal object: the scene has no 'goal' and none was given")
+            goal_obj = scene.object(goal_id)
+            start = np.asarray(start_joints if start_joints is not None else (scene.start_joints or self.robot.config.home_joints), dtype=float)
+            if start.shape != (7,) or not np.all(np.isfinite(start)):
+                raise SceneError(f"start joints must be 7 finite values, got {start.tolist()}")
+            if not self.robot.within_limits(start):
+                raise SceneError("start joints are outside the joint limits")
+        except SceneError as exc:
+            return PlanResult(Outcome.INVALID_INPUT, str(exc), kind, time.perf_counter() - t0)
+        rng = np.random.default_rng(seed)
+        n = scene.samples or opts.samples
+        samples = {o.id: o.sample_poses(n, rng) for o in scene.objects}  # [n, 3] each
+        fresh = goal_obj.sample_poses(opts.fresh_samples, np.random.default_rng(seed + 1_000_003))
+        result = self._search(scene, goal_obj, samples, fresh, start, kind, t0, seed)
+        result.samples = samples
+        result.planning_time = time.perf_counter() - t0
+        return result
+
+    # ------------------------------------------------------------------
+    def _candidates(self, goal_obj: SceneObject, samples: dict[str, np.ndarray], kind: PlannerKind, regions) -> list[_Candidate]:
+        """Candidates that pass every cheap, vectorized check, best first."""
+        opts = self.options
+        robot = self.robot
+        g = samples[goal_obj.id]  # [n, 3]
+        mean = np.asarray(goal_obj.pose[:2], dtype=float)
+        obstacles = [(o, samples[o.id]) for o in self._scene_objects if o.id != goal_obj.id]
+        obs_xy = np.concatenate([s[:, :2] for _, s in obstacles]) if obstacles else np.zeros((0, 2))
+        obs_r = np.concatenate([np.full(len(s), _bounding_radius(o)) for o, s in obstacles]) if obstacles else np.zeros(0)
+        X_WB = robot.X_WB
+        shoulder = X_WB.act(np.array([0.0, 0.0, 0.346]))
+        z_push = robot.config.table.height + robot.config.push_height
+        out: list[_Candidate] = []
+        dirs = np.radians(np.arange(0.0, 360.0, opts.direction_step_deg))
+        for a_idx, (a, region) in enumerate(regions):
+            pts = clearance_points(region.planar_hand)
+            offsets = np.arange(-a / 2, a / 2 + 1e-9, opts.offset_step)
+            for v in dirs:
+                c, s = math.cos(v), math.sin(v)
+                vh, ph = np.array([c, s]), np.array([-s, c])
+                rel = g[:, :2] - mean  # [n, 2]
+                gx0 = rel @ vh  # [n] x in the hand frame with the hand origin at the mean (b = 0, o = 0)
+                gy0 = rel @ ph
+                gth = g[:, 2] - v
+                orel = obs_xy - mean
+                ox0, oy0 = orel @ vh, orel @ ph  # [nobs]
+                no, ng = len(offsets), len(gx0)
+                # All offsets at once: goal samples [no, ng], obstacle samples [no, nobs].
+                poses0 = np.column_stack([np.tile(gx0, no), (gy0[None, :] - offsets[:, None]).ravel(), np.tile(gth, no)])
+                x_ref, b_line, cap = (arr.reshape(no, ng) for arr in region.line_bounds(poses0))
+                cap_all = cap.all(axis=1)
+                if not cap_all.any():
+                    continue
+                lo = np.max(x_ref - gx0[None, :], axis=1)  # smallest back-up clear of every goal sample
+                hi = np.min(b_line - gx0[None, :], axis=1)  # largest back-up with every sample in the hand
+                oy = oy0[None, :] - offsets[:, None]  # [no, nobs]
+                front, back = planar_clearance(pts, oy.ravel(), np.tile(obs_r, no))
+                front, back = front.reshape(oy.shape), back.reshape(oy.shape)
+                for k in np.flatnonzero(cap_all):
+                    o = offsets[k]
+                    cands = []
+                    if lo[k] <= hi[k]:
+                        cands.append(((lo[k] + hi[k]) / 2, 0.0, True))
+                    if kind is PlannerKind.PUSHGRASP:
+                        fk, bk = front[k], back[k]
+                        ahead = np.isfinite(fk) & (ox0 + lo[k] > bk)
+                        b = max(lo[k], float(np.max(fk[ahead] - ox0[ahead]))) if ahead.any() else lo[k]
+                        b += opts.backoff_margin
+                        d = max(0.0, float(np.max(gx0 + b - b_line[k])))
+                        if d <= region.dmax and not (cands and d == 0.0):
+                            cands.append((b, d, d == 0.0))
+                    for b, d, static in cands:
+                        ox = ox0 + b
+                        if np.any((ox < front[k]) & (ox > back[k])):
+                            continue  # the hand overlaps an obstacle sample
+                        if d > 0 and np.any((ox >= front[k]) & (ox - d < front[k])):
+                            continue  # the planar sweep reaches an obstacle sample
+                        # Arm reach at the start and end of the push.
+                        hx = mean + o * ph - b * vh
+                        ok = True
+                        for p in (hx, hx + d * vh):
+                            wrist = np.array([p[0] - TOOL_TO_WRIST * c, p[1] - TOOL_TO_WRIST * s, z_push])
+                            if np.linalg.norm(wrist - shoulder) > ARM_REACH - 0.005:
+                                ok = False
+                        if ok:
+                            out.append(_Candidate(float(v), a_idx, float(o), float(b), float(d), static))
+        # Static grasps first, then by push distance; widest aperture and centred offset break ties.
+        out.sort(key=lambda k: (not k.static, round(k.distance, 3), k.a_idx, abs(k.offset)))
+        return out
+
+    def _approach(self, full, coarse, start, q_pre, X0, cand, goal_hull_r, hq, rng):
+        """RRTConnect to the push start: coarse scene to a retreat pose, then a checked straight line."""
+        robot = self.robot
+        opts = self.options
+        c, s = math.cos(cand.v), math.sin(cand.v)
+        # Back far enough that the fingertips (at most 0.17 m ahead of the palm) leave the goal's hull.
+        back = max(0.05, goal_hull_r + 0.18 - cand.backoff)
+        p = X0.translation - back * np.array([c, s, 0.0]) + np.array([0.0, 0.0, 0.03])
+        X_r = push_tool_pose(p[0], p[1], cand.v, p[2])
+        # The straight retreat, solved backwards from the push start so that it ends exactly there.
+        line = cartesian_path_ik(robot, X0, X_r, q_pre, hand_q=hq, resolution=0.01)
+        if line.ok and not coarse.in_collision(robot.full_q(line.path[-1], hq)):
+            Q = np.array([robot.full_q(q, hq) for q in line.path])
+            seg_ok = not np.any(full.in_collision_batch(Q)) and all(
+                not full.segment_in_collision(a, b) for a, b in zip(Q[:-1], Q[1:], strict=True)
+            )
+            if seg_ok:
+                appr = plan_approach(coarse, start, line.path[-1], hq, opts.approach)
+                if appr.ok:
+                    from dataclasses import replace
+
+                    return replace(appr, path=np.concatenate([appr.path, line.path[::-1][1:]]))
+        from dataclasses import replace
+
+        # Fall back to planning against every sample, briefly: the next candidate may be easier.
+        return plan_approach(full, start, q_pre, hq, replace(opts.approach, time_limit=min(opts.approach.time_limit, opts.fallback_time)))
+
+    def _search(self, scene: Scene, goal_obj: SceneObject, samples, fresh, start, kind: PlannerKind, t0: float, seed: int) -> PlanResult:
+        opts = self.options
+        robot = self.robot
+        self._scene_objects = scene.objects
+        obj = object_spec(goal_obj)
+        try:
+            regions = self.regions(obj)
+        except ValueError as exc:
+            return PlanResult(Outcome.INVALID_INPUT, f"goal {goal_obj.id!r}: {exc}", kind, 0.0)
+        if not regions:
+            return PlanResult(Outcome.NO_PLAN, f"goal {goal_obj.id!r} is too wide for every aperture in {opts.apertures}", kind, 0.0)
+        cands = self._candidates(goal_obj, samples, kind, regions)
+        if not cands:
+            what = "static hand pose grasps every goal sample" if kind is PlannerKind.TSR else "push-grasp captures every goal sample"
+            return PlanResult(Outcome.NO_PLAN, f"no {what} clear of the obstacle samples within reach", kind, 0.0)
+        # Collision scenes: every sample of every object (approach, start pose), and obstacles only (push).
+        def sample_obstacles(include_goal: bool) -> list[Obstacle]:
+            out = []
+            for o in scene.objects:
+                if o.id == goal_obj.id and not include_goal:
+                    continue
+                for k, p in enumerate(samples[o.id]):
+                    out.append(Obstacle(f"{o.id}#{k}", o.shape, dict(o.dims), tuple(map(float, p))))
+            return out
+
+        full = CollisionScene(robot, scene.table, sample_obstacles(True))
+        push_scene = CollisionScene(robot, scene.table, sample_obstacles(False))
+        # The approach plans against one cylinder per object that holds all its samples
+        # (few shapes: fast checks), to a retreat pose behind the push start; the last
+        # straight stretch to the push start is checked against every sample.
+        hulls = []
+        for o in scene.objects:
+            sp = samples[o.id]
+            r = float(np.max(np.linalg.norm(sp[:, :2] - np.asarray(o.pose[:2]), axis=1))) + _bounding_radius(o) + 0.005
+            hulls.append(Obstacle(f"{o.id}_hull", "cylinder", {"radius": r, "height": o.dims.get("height", o.dims.get("z"))}, tuple(map(float, o.pose))))
+        coarse = CollisionScene(robot, scene.table, hulls)
+        goal_hull_r = hulls[[o.id for o in scene.objects].index(goal_obj.id)].dims["radius"]
+        obstacle_samples = [(o.obstacle(), samples[o.id]) for o in scene.objects if o.id != goal_obj.id]
+        z_push = robot.config.table.height + robot.config.push_height
+        mean = np.asarray(goal_obj.pose[:2], dtype=float)
+        rng = np.random.default_rng(seed + 17)
+        checked = 0
+        reasons: dict[str, int] = {}
+        for cand in cands:
+            if time.perf_counter() - t0 > opts.time_budget:
+                return PlanResult(Outcome.TIMEOUT, f"time budget {opts.time_budget} s spent after {checked} full checks of {len(cands)} candidates", kind, 0.0, candidates=len(cands), full_checks=checked)
+            if checked >= opts.max_full_checks:
+                break
+            checked += 1
+            a, region = regions[cand.a_idx]
+            c, s = math.cos(cand.v), math.sin(cand.v)
+            vh, ph = np.array([c, s]), np.array([-s, c])
+            h0 = mean + cand.offset * ph - cand.backoff * vh
+            h1 = h0 + cand.distance * vh
+            X0 = push_tool_pose(h0[0], h0[1], cand.v, z_push)
+            X1 = push_tool_pose(h1[0], h1[1], cand.v, z_push)
+            hq = robot.hand_q(a)
+            accept_full = lambda q, hq=hq: not full.in_collision(robot.full_q(q, hq))  # noqa: E731
+            ik = solve_ik(robot, X0, start, hand_q=hq, rng=rng, accept=accept_full, options=IKOptions(restarts=opts.ik_restarts))
+            if not ik.reached:
+                reasons["start pose: no collision-free IK"] = reasons.get("start pose: no collision-free IK", 0) + 1
+                continue
+            accept_push = lambda q, hq=hq: not push_scene.in_collision(robot.full_q(q, hq))  # noqa: E731
+            path = cartesian_path_ik(robot, X0, X1, ik.arm_q, hand_q=hq, accept=accept_push)
+            if not path.ok:
+                reasons["push path: no smooth collision-free IK"] = reasons.get("push path: no smooth collision-free IK", 0) + 1
+                continue
+            if cand.distance > 0:
+                hits = push_scene.push_sweep_hits(robot.full_q(ik.arm_q, hq), np.array([*(h1 - h0), 0.0]), obstacle_samples)
+                if hits:
+                    reasons["swept hand hits an obstacle sample or the table"] = reasons.get("swept hand hits an obstacle sample or the table", 0) + 1
+                    continue
+            appr = self._approach(full, coarse, start, ik.arm_q, X0, cand, goal_hull_r, hq, rng)
+            if not appr.ok:
+                reasons[f"approach: {appr.status.value}"] = reasons.get(f"approach: {appr.status.value}", 0) + 1
+                continue
+            width = 2 * _bounding_radius(goal_obj) if goal_obj.shape == "cylinder" else min(goal_obj.dims["x"], goal_obj.dims["y"])
+            close = robot.hand_q(max(robot.hand.min_aperture, min(a, width - 0.01)))
+            traj = build_trajectory(robot, robot.hand_q(None), appr.path, path.path, path.waypoints, a, close, opts.trajectory)
+            # Capture estimate: fresh goal samples captured by this push (d_i <= d).
+            rel = fresh[:, :2] - h0
+            fposes = np.column_stack([rel @ vh, rel @ ph, fresh[:, 2] - cand.v])
+            fd = region.min_push_distance(fposes)
+            est = float(np.mean(np.isfinite(fd) & (fd <= cand.distance + 1e-9)))
+            push = PushGrasp(
+                direction=(c, s),
+                distance=cand.distance,
+                aperture=a,
+                lateral_offset=cand.offset,
+                hand_start=pose_from_se3(X0),
+                hand_end=pose_from_se3(X1),
+            )
+            kind_txt = "static grasp" if cand.distance == 0 else f"push of {cand.distance:.3f} m"
+            return PlanResult(Outcome.SUCCESS, f"{kind_txt} at aperture {a:.2f} m after {checked} full checks of {len(cands)} candidates", kind, 0.0, push, traj, est, len(cands), checked)
+        why = "; ".join(f"{k}: {v}" for k, v in sorted(reasons.items(), key=lambda kv: -kv[1]))
+        return PlanResult(Outcome.NO_PLAN, f"{len(cands)} candidates passed the capture and clearance checks, {checked} checked in full, none feasible ({why})", kind, 0.0, candidates=len(cands), full_checks=checked)
