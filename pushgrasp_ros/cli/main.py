@@ -252,6 +252,54 @@ def cmd_check(args) -> int:
     return 1 if hits else 0
 
 
+def _planner(args):
+    from pushgrasp_ros.config import ConfigError, load_capture_config
+    from pushgrasp_ros.planning.config import load_planner_config
+    from pushgrasp_ros.planning.planner import Planner
+    from pushgrasp_ros.robot.model import RobotModel
+
+    try:
+        bounds, grid = load_capture_config(getattr(args, "config", None))
+        options = load_planner_config(args.planner_config)
+    except ConfigError as exc:
+        raise UsageError(str(exc)) from None
+    robot = _robot(args)
+    return lambda scene: Planner(RobotModel(scene.robot_config(robot.config)), options, bounds=bounds, grid=grid, cache_dir=args.cache_dir)
+
+
+def cmd_plan(args) -> int:
+    from pushgrasp_ros.planning.planner import PlannerKind
+    from pushgrasp_ros.scene import SceneError, load_scene
+
+    try:
+        scene = load_scene(args.scene)
+    except SceneError as exc:
+        raise UsageError(str(exc)) from None
+    planner = _planner(args)(scene)
+    result = planner.plan(scene, args.goal, kind=PlannerKind(args.planner), seed=args.seed)
+    doc = result.to_json()
+    if args.png:
+        from pushgrasp_ros.cli.plots import plot_plan
+
+        Path(args.png).parent.mkdir(parents=True, exist_ok=True)
+        hand = None
+        if result.push is not None:
+            from pushgrasp_ros.hand.barrett import planar_hand
+
+            hand = planar_hand(result.push.aperture, planner.robot.hand)
+        plot_plan(scene, result, args.png, hand, args.goal)
+        doc["png"] = args.png
+    _emit(doc, args.json)
+    if args.json:
+        summary = {k: doc[k] for k in ("status", "message", "planner", "planning_time_s", "capture_estimate")}
+        summary["push"] = doc["push"]
+        _emit(summary, None)
+    if result.outcome.value == "invalid_input":
+        print(f"pushgrasp plan: error: {result.message}", file=sys.stderr)
+        return 2
+    return 0 if result.ok else 1
+
+
 def cmd_bench(args) -> int:
     if args.what == "mechanics":
         from pushgrasp_ros.bench.mechanics import run_mechanics_bench
@@ -262,6 +310,11 @@ def cmd_bench(args) -> int:
         from pushgrasp_ros.bench.robot import run_robot_bench
 
         run_robot_bench(problems=args.problems, seed=args.seed, compare_roboplan=not args.no_roboplan)
+        return 0
+    if args.what == "table1":
+        from pushgrasp_ros.bench.table1 import run_table1
+
+        run_table1(scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out)
         return 0
     raise UsageError(f"unknown benchmark {args.what!r}")
 
@@ -317,8 +370,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default=None)
     p.set_defaults(func=cmd_check)
 
+    p = sub.add_parser("plan", help="plan a push-grasp (or a static TSR grasp) in a scene file")
+    p.add_argument("--scene", default=str(Path(__file__).resolve().parents[2] / "config" / "scenes" / "default.yaml"), help="scene YAML (default: the built-in default scene)")
+    p.add_argument("--goal", default=None, help="goal object id (default: the scene's goal)")
+    p.add_argument("--planner", choices=["pushgrasp", "tsr"], default="pushgrasp")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--json", default=None, help="write the full result here (default: stdout)")
+    p.add_argument("--png", default=None, help="top view of the plan")
+    p.add_argument("--planner-config", default=None, help="planner config YAML (default config/planner.yaml)")
+    p.add_argument("--robot-config", default=None)
+    p.add_argument("--cache-dir", default=None)
+    p.set_defaults(func=cmd_plan)
+
     p = sub.add_parser("bench", help="benchmarks that print figures")
-    p.add_argument("what", choices=["mechanics", "robot"])
+    p.add_argument("what", choices=["mechanics", "robot", "table1"])
+    p.add_argument("--scenes-per-cell", type=int, default=10, help="table1: scenes per clutter level")
+    p.add_argument("--out", default=None, help="table1: directory for table1.md and table1_runs.csv")
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--problems", type=int, default=100, help="robot: random problems")
     p.add_argument("--seed", type=int, default=0)

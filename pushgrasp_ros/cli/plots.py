@@ -96,3 +96,68 @@ def plot_validation(region: CaptureRegion, poses: np.ndarray, predicted: np.ndar
     ax.set_ylabel("position along the push (m)")
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def plot_plan(scene, result, path: str, hand: PlanarHand | None = None, goal: str | None = None) -> None:
+    """Top view like the paper's Fig. 7: table, objects and samples, hand at start and end, swept area."""
+    from matplotlib.patches import Circle, Rectangle
+
+    fig, ax = plt.subplots(figsize=(7.5, 6))
+    t = scene.table
+    ax.add_patch(Rectangle((t.center[0] - t.size[0] / 2, t.center[1] - t.size[1] / 2), t.size[0], t.size[1], fc="0.93", ec="0.6"))
+
+    def footprint(o, pose):
+        x, y, yaw = pose
+        if o.shape == "cylinder":
+            return Circle((x, y), o.dims["radius"])
+        c, s = math.cos(yaw), math.sin(yaw)
+        hx, hy = o.dims["x"] / 2, o.dims["y"] / 2
+        corners = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]]) @ np.array([[c, s], [-s, c]]) + [x, y]
+        return Polygon(corners, closed=True)
+
+    for o in scene.objects:
+        color = "tab:orange" if o.id == (goal or scene.goal) else "tab:blue"
+        for p in result.samples.get(o.id, [])[:60] if result is not None else []:
+            patch = footprint(o, p)
+            patch.set(fc="none", ec=color, alpha=0.18, lw=0.6)
+            ax.add_patch(patch)
+        patch = footprint(o, o.pose)
+        patch.set(fc=color, ec="k", alpha=0.6, lw=1.0)
+        ax.add_patch(patch)
+        ax.annotate(o.id, o.pose[:2], textcoords="offset points", xytext=(6, 6), fontsize=8)
+    if result is not None and result.push is not None and hand is not None:
+        p = result.push
+        v = np.array(p.direction)
+        ph = np.array([-v[1], v[0]])
+        h0 = np.array(p.hand_start[:2])
+        h1 = np.array(p.hand_end[:2])
+
+        def to_world(xy, origin):
+            xy = np.atleast_2d(xy)
+            return origin + xy[:, :1] * v + xy[:, 1:2] * ph
+
+        for cap in hand.capsules:
+            o0 = capsule_outline(cap.p0, cap.p1, cap.radius)
+            w0, w1 = to_world(o0, h0), to_world(o0, h1)
+            hull = np.concatenate([w0, w1])
+            from scipy.spatial import ConvexHull
+
+            hv = hull[ConvexHull(hull).vertices]
+            ax.add_patch(Polygon(hv, closed=True, fc="tab:green", ec="none", alpha=0.15))
+            ax.add_patch(Polygon(w0, closed=True, fc="0.3", ec="k", lw=0.5))
+            ax.add_patch(Polygon(w1, closed=True, fc="none", ec="k", lw=0.8, ls="--"))
+        ax.annotate("", xy=h1, xytext=h0, arrowprops={"arrowstyle": "->", "color": "tab:green"})
+    ax.set_aspect("equal")
+    ax.set_xlim(t.center[0] - t.size[0] / 2 - 0.3, t.center[0] + t.size[0] / 2 + 0.05)
+    ax.set_ylim(t.center[1] - t.size[1] / 2 - 0.05, t.center[1] + t.size[1] / 2 + 0.05)
+    ax.set_xlabel("x (m, world)")
+    ax.set_ylabel("y (m, world)")
+    if result is not None:
+        title = f"{result.planner.value}: {result.outcome.value} ({result.planning_time:.2f} s)"
+        if result.push is not None:
+            title += f"\npush {result.push.distance:.3f} m, aperture {result.push.aperture:.2f} m, capture estimate {result.capture_estimate:.2f}"
+        else:
+            title += "\n" + result.message[:110]
+        ax.set_title(title, fontsize=9)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)

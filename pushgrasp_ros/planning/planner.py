@@ -79,8 +79,8 @@ class PlannerOptions:
         sample, used when the quick route through the per-object hulls fails.
     """
 
-    direction_step_deg: float = 15.0
-    apertures: tuple[float, ...] = (0.28, 0.24, 0.20, 0.16, 0.12)
+    direction_step_deg: float = 10.0
+    apertures: tuple[float, ...] = (0.30, 0.26, 0.22, 0.18, 0.14, 0.12)
     offset_step: float = 0.01
     backoff_margin: float = 0.01
     samples: int = 30
@@ -207,6 +207,38 @@ def planar_clearance(points: np.ndarray, y: np.ndarray, radius: np.ndarray) -> t
     return front, back
 
 
+class ClearanceTable:
+    """:func:`planar_clearance` tabulated over lateral position, per disc radius.
+
+    The profile is evaluated every ``dy`` metres; a query takes the worse of
+    its two neighbouring nodes and a further ``margin`` (conservative).
+    """
+
+    def __init__(self, points: np.ndarray, radii: np.ndarray, dy: float = 0.0005, margin: float = 0.001):
+        self.points = points
+        self.dy = dy
+        self.margin = margin
+        self.reach = float(np.max(np.abs(points[:, 1]) + points[:, 2]))
+        self.tables: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        for r in np.unique(radii):
+            lim = self.reach + r + 2 * dy
+            ys = np.arange(-lim, lim + dy, dy)
+            f, b = planar_clearance(points, ys, np.full(ys.shape, r))
+            self.tables[float(r)] = (ys, f, b)
+
+    def __call__(self, y: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        front = np.full(y.shape, -np.inf)
+        back = np.full(y.shape, np.inf)
+        for r, (ys, f, b) in self.tables.items():
+            sel = np.flatnonzero(radius == r)
+            if sel.size == 0:
+                continue
+            i = np.clip(np.floor((y[sel] - ys[0]) / self.dy).astype(np.int64), 0, len(ys) - 2)
+            front[sel] = np.maximum(f[i], f[i + 1]) + self.margin
+            back[sel] = np.minimum(b[i], b[i + 1]) - self.margin
+        return front, back
+
+
 @dataclass(frozen=True)
 class _Candidate:
     v: float  # push direction angle (rad, world)
@@ -220,6 +252,28 @@ class _Candidate:
 def _bounding_radius(o: SceneObject) -> float:
     d = o.dims
     return d["radius"] if o.shape == "cylinder" else 0.5 * math.hypot(d["x"], d["y"])
+
+
+def covering_discs(o: SceneObject, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Discs that cover the object's footprint at each pose: centres [m, 2], radii [m].
+
+    A cylinder is one disc; a box is a row of ``k = ceil(long / short)`` discs
+    along its long side, each of radius ``hypot(short / 2, long / (2 k))``.
+    """
+    poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+    if o.shape == "cylinder":
+        return poses[:, :2].copy(), np.full(len(poses), o.dims["radius"])
+    hx, hy = o.dims["x"] / 2, o.dims["y"] / 2
+    long_x = hx >= hy
+    L, S = (hx, hy) if long_x else (hy, hx)
+    k = max(1, int(math.ceil(L / S)))
+    r = math.hypot(S, L / k)
+    t = (np.arange(k) + 0.5) / k * 2 * L - L  # centres along the long axis, object frame
+    local = np.stack([t, np.zeros(k)], 1) if long_x else np.stack([np.zeros(k), t], 1)  # [k, 2]
+    c, s_ = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    wx = poses[:, None, 0] + c[:, None] * local[None, :, 0] - s_[:, None] * local[None, :, 1]
+    wy = poses[:, None, 1] + s_[:, None] * local[None, :, 0] + c[:, None] * local[None, :, 1]
+    return np.stack([wx.ravel(), wy.ravel()], 1), np.full(wx.size, r)
 
 
 def object_spec(o: SceneObject) -> ObjectSpec:
@@ -246,6 +300,7 @@ class Planner:
         self.grid = grid or GridOptions()
         self.cache_dir = cache_dir
         self._regions: dict[tuple[ObjectSpec, float], CaptureRegion] = {}
+        self._seeds: tuple[np.ndarray, np.ndarray] | None = None
         import toppra  # noqa: F401 - imported once here, not inside the first plan's time
 
     def regions(self, obj: ObjectSpec) -> list[tuple[float, CaptureRegion]]:
@@ -261,6 +316,40 @@ class Planner:
                 self._regions[key], _ = get_capture_region(obj, a, bounds=self.bounds, grid=self.grid, hand=hand, cache_dir=self.cache_dir)
             out.append((a, self._regions[key]))
         return out
+
+    def seed_library(self) -> tuple[np.ndarray, np.ndarray]:
+        """Collision-free (table only) IK solutions on a grid of push poses: (poses [k, 3], joints [k, 7]).
+
+        Built once per planner (about a second); IK for a push start tries the
+        nearest entries first, which avoids elbow-down solutions through the table.
+        """
+        if self._seeds is None:
+            robot = self.robot
+            table_only = CollisionScene(robot)
+            z = robot.config.table.height + robot.config.push_height
+            rng = np.random.default_rng(12345)
+            home = np.array(robot.config.home_joints)
+            hq = robot.hand_q(self.options.apertures[len(self.options.apertures) // 2])
+            accept = lambda q: not table_only.in_collision(robot.full_q(q, hq))  # noqa: E731
+            poses, joints = [], []
+            t = robot.config.table
+            for x in np.linspace(t.center[0] - t.size[0] / 2 + 0.4, t.center[0] + 0.15, 4):
+                for y in np.linspace(-0.3, 0.3, 5):
+                    for yaw in np.radians(np.arange(0, 360, 45)):
+                        res = solve_ik(robot, push_tool_pose(x, y, yaw, z), home, hand_q=hq, rng=rng, accept=accept, options=IKOptions(restarts=15))
+                        if res.reached:
+                            poses.append((x, y, yaw))
+                            joints.append(res.arm_q)
+            self._seeds = (np.array(poses).reshape(-1, 3), np.array(joints).reshape(-1, 7))
+        return self._seeds
+
+    def _nearest_seeds(self, x: float, y: float, yaw: float, k: int = 4) -> list[np.ndarray]:
+        poses, joints = self.seed_library()
+        if len(poses) == 0:
+            return []
+        dyaw = np.abs((poses[:, 2] - yaw + np.pi) % (2 * np.pi) - np.pi)
+        d = np.hypot(poses[:, 0] - x, poses[:, 1] - y) + 0.15 * dyaw
+        return [joints[i] for i in np.argsort(d)[:k]]
 
     # ------------------------------------------------------------------
     def plan(self, scene: Scene, goal: str | None = None, *, kind: PlannerKind = PlannerKind.PUSHGRASP, seed: int = 0, start_joints=None) -> PlanResult:
@@ -295,15 +384,17 @@ class Planner:
         g = samples[goal_obj.id]  # [n, 3]
         mean = np.asarray(goal_obj.pose[:2], dtype=float)
         obstacles = [(o, samples[o.id]) for o in self._scene_objects if o.id != goal_obj.id]
-        obs_xy = np.concatenate([s[:, :2] for _, s in obstacles]) if obstacles else np.zeros((0, 2))
-        obs_r = np.concatenate([np.full(len(s), _bounding_radius(o)) for o, s in obstacles]) if obstacles else np.zeros(0)
+        discs = [covering_discs(o, s) for o, s in obstacles]
+        obs_xy = np.concatenate([d[0] for d in discs]) if discs else np.zeros((0, 2))  # [m, 2]
+        obs_r = np.concatenate([d[1] for d in discs]) if discs else np.zeros(0)  # [m]
         X_WB = robot.X_WB
         shoulder = X_WB.act(np.array([0.0, 0.0, 0.346]))
         z_push = robot.config.table.height + robot.config.push_height
         out: list[_Candidate] = []
+        self._rejects = rejects = {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0}
         dirs = np.radians(np.arange(0.0, 360.0, opts.direction_step_deg))
         for a_idx, (a, region) in enumerate(regions):
-            pts = clearance_points(region.planar_hand)
+            clearance = ClearanceTable(clearance_points(region.planar_hand), obs_r)
             offsets = np.arange(-a / 2, a / 2 + 1e-9, opts.offset_step)
             for v in dirs:
                 c, s = math.cos(v), math.sin(v)
@@ -319,18 +410,21 @@ class Planner:
                 poses0 = np.column_stack([np.tile(gx0, no), (gy0[None, :] - offsets[:, None]).ravel(), np.tile(gth, no)])
                 x_ref, b_line, cap = (arr.reshape(no, ng) for arr in region.line_bounds(poses0))
                 cap_all = cap.all(axis=1)
+                rejects["capture"] += int(np.sum(~cap_all))
                 if not cap_all.any():
                     continue
                 lo = np.max(x_ref - gx0[None, :], axis=1)  # smallest back-up clear of every goal sample
                 hi = np.min(b_line - gx0[None, :], axis=1)  # largest back-up with every sample in the hand
                 oy = oy0[None, :] - offsets[:, None]  # [no, nobs]
-                front, back = planar_clearance(pts, oy.ravel(), np.tile(obs_r, no))
+                front, back = clearance(oy.ravel(), np.tile(obs_r, no))
                 front, back = front.reshape(oy.shape), back.reshape(oy.shape)
                 for k in np.flatnonzero(cap_all):
                     o = offsets[k]
                     cands = []
                     if lo[k] <= hi[k]:
                         cands.append(((lo[k] + hi[k]) / 2, 0.0, True))
+                    elif kind is PlannerKind.TSR:
+                        rejects["capture"] += 1
                     if kind is PlannerKind.PUSHGRASP:
                         fk, bk = front[k], back[k]
                         ahead = np.isfinite(fk) & (ox0 + lo[k] > bk)
@@ -339,11 +433,15 @@ class Planner:
                         d = max(0.0, float(np.max(gx0 + b - b_line[k])))
                         if d <= region.dmax and not (cands and d == 0.0):
                             cands.append((b, d, d == 0.0))
+                        elif d > region.dmax:
+                            rejects["capture"] += 1
                     for b, d, static in cands:
                         ox = ox0 + b
                         if np.any((ox < front[k]) & (ox > back[k])):
+                            rejects["overlap"] += 1
                             continue  # the hand overlaps an obstacle sample
                         if d > 0 and np.any((ox >= front[k]) & (ox - d < front[k])):
+                            rejects["sweep"] += 1
                             continue  # the planar sweep reaches an obstacle sample
                         # Arm reach at the start and end of the push.
                         hx = mean + o * ph - b * vh
@@ -354,6 +452,8 @@ class Planner:
                                 ok = False
                         if ok:
                             out.append(_Candidate(float(v), a_idx, float(o), float(b), float(d), static))
+                        else:
+                            rejects["reach"] += 1
         # Static grasps first, then by push distance; widest aperture and centred offset break ties.
         out.sort(key=lambda k: (not k.static, round(k.distance, 3), k.a_idx, abs(k.offset)))
         return out
@@ -399,7 +499,12 @@ class Planner:
         cands = self._candidates(goal_obj, samples, kind, regions)
         if not cands:
             what = "static hand pose grasps every goal sample" if kind is PlannerKind.TSR else "push-grasp captures every goal sample"
-            return PlanResult(Outcome.NO_PLAN, f"no {what} clear of the obstacle samples within reach", kind, 0.0)
+            r = self._rejects
+            why = (
+                f"rejected: {r['capture']} (direction, aperture, offset) choices miss goal samples, "
+                f"{r['overlap']} overlap obstacle samples, {r['sweep']} sweep into them, {r['reach']} are out of the arm's reach"
+            )
+            return PlanResult(Outcome.NO_PLAN, f"no {what} clear of the obstacle samples within reach ({why})", kind, 0.0)
         # Collision scenes: every sample of every object (approach, start pose), and obstacles only (push).
         def sample_obstacles(include_goal: bool) -> list[Obstacle]:
             out = []
@@ -442,16 +547,26 @@ class Planner:
             X0 = push_tool_pose(h0[0], h0[1], cand.v, z_push)
             X1 = push_tool_pose(h1[0], h1[1], cand.v, z_push)
             hq = robot.hand_q(a)
-            accept_full = lambda q, hq=hq: not full.in_collision(robot.full_q(q, hq))  # noqa: E731
-            ik = solve_ik(robot, X0, start, hand_q=hq, rng=rng, accept=accept_full, options=IKOptions(restarts=opts.ik_restarts))
-            if not ik.reached:
-                reasons["start pose: no collision-free IK"] = reasons.get("start pose: no collision-free IK", 0) + 1
-                continue
             accept_push = lambda q, hq=hq: not push_scene.in_collision(robot.full_q(q, hq))  # noqa: E731
-            path = cartesian_path_ik(robot, X0, X1, ik.arm_q, hand_q=hq, accept=accept_push)
-            if not path.ok:
-                reasons["push path: no smooth collision-free IK"] = reasons.get("push path: no smooth collision-free IK", 0) + 1
+            paths = {}
+
+            def accept_start(q, hq=hq, X0=X0, X1=X1, paths=paths, accept_push=accept_push):
+                # A start configuration must be collision-free against every sample and
+                # lead to a smooth, collision-free push: IK keeps restarting until both hold.
+                if full.in_collision(robot.full_q(q, hq)):
+                    paths["collision"] = paths.get("collision", 0) + 1
+                    return False
+                path = cartesian_path_ik(robot, X0, X1, q, hand_q=hq, accept=accept_push)
+                paths["last"] = path
+                return path.ok
+
+            seeds = self._nearest_seeds(h0[0], h0[1], cand.v)
+            ik = solve_ik(robot, X0, start, hand_q=hq, rng=rng, accept=accept_start, options=IKOptions(restarts=opts.ik_restarts), seeds=seeds)
+            if not ik.reached:
+                key = "push path: no smooth collision-free IK" if "last" in paths else "start pose: no collision-free IK"
+                reasons[key] = reasons.get(key, 0) + 1
                 continue
+            path = paths["last"]
             if cand.distance > 0:
                 hits = push_scene.push_sweep_hits(robot.full_q(ik.arm_q, hq), np.array([*(h1 - h0), 0.0]), obstacle_samples)
                 if hits:

@@ -109,6 +109,7 @@ def solve_ik(
     rng: np.random.Generator | None = None,
     options: IKOptions | None = None,
     accept=None,
+    seeds=(),
 ) -> IKResult:
     """Arm joints that put the tool frame at ``X_WT_target`` (world frame).
 
@@ -116,7 +117,8 @@ def solve_ik(
     random configurations drawn from ``rng`` (``default_rng(0)`` if omitted,
     so results are repeatable).  ``accept(arm_q) -> bool``, if given, must
     also hold for a solution (e.g. collision-free); rejected solutions count
-    as failed attempts.  Never raises for an unreachable target: returns
+    as failed attempts.  ``seeds``: further starting configurations tried
+    after ``seed`` and before the random restarts.  Never raises for an unreachable target: returns
     ``NOT_REACHED`` with the smallest error found.
     """
     opts = options or IKOptions()
@@ -127,8 +129,15 @@ def solve_ik(
     best = None
     total_it = 0
     rejected = 0
-    for attempt in range(opts.restarts + 1):
-        start = seed if attempt == 0 else robot.random_arm_q(rng)
+    extra = [np.asarray(q, dtype=float) for q in seeds]
+    n_attempts = opts.restarts + 1 + len(extra)
+    for attempt in range(n_attempts):
+        if attempt == 0:
+            start = seed
+        elif attempt <= len(extra):
+            start = extra[attempt - 1]
+        else:
+            start = robot.random_arm_q(rng)
         q, err, it, ok = _dls(robot, X_BT, start, hq, opts)
         total_it += it
         pe, re = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
@@ -143,7 +152,7 @@ def solve_ik(
     why = f"best position error {pe:.4f} m, rotation error {re:.4f} rad"
     if rejected:
         why = f"{rejected} solution(s) reached the target but were rejected (in collision); " + why
-    return IKResult(IKStatus.NOT_REACHED, q, pe, re, total_it, opts.restarts + 1, f"target not reached after {opts.restarts + 1} attempts: {why}")
+    return IKResult(IKStatus.NOT_REACHED, q, pe, re, total_it, n_attempts, f"target not reached after {n_attempts} attempts: {why}")
 
 
 @dataclass(frozen=True)

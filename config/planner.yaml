@@ -1,0 +1,20 @@
+# Push-grasp planner search and budgets (pushgrasp_ros/planning/planner.py: PlannerOptions).
+search:
+  direction_step_deg: 10       # push directions over [0, 360)
+  apertures: [0.30, 0.26, 0.22, 0.18, 0.14, 0.12]   # m; capture regions are precomputed for each
+  offset_step: 0.01            # lateral offset step (m), over +-aperture/2
+  backoff_margin: 0.01         # extra back-up past the first clear hand pose (m)
+samples:
+  default: 30                  # pose samples per object when the scene gives none
+  fresh: 1000                  # independent goal samples for the capture estimate
+budget:
+  time: 5.0                    # s per plan
+  max_full_checks: 60          # candidates checked with IK, sweep and RRT
+  ik_restarts: 8
+  fallback_time: 0.3           # s for the approach against every sample
+approach:
+  time_limit: 1.0              # s
+  max_iterations: 20000
+trajectory:
+  push_speed: 0.05             # m/s
+  push_accel: 0.25             # m/s^2

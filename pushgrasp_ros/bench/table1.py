@@ -1,0 +1,147 @@
+"""``pushgrasp bench table1``: the paper's Table I experiment on seeded scenes.
+
+Scenes: the juice bottle is the goal, placed in the reachable band in front
+of the robot; obstacles are HERB's objects from the notes.  No clutter: the
+goal alone; medium: 1-2 obstacles at least 0.2 m from the goal and each other
+(2-3 objects placed apart); high: 2-3 obstacles, each placed 1-5 cm (surface
+to surface, bounding circles) from an object already placed, the goal or an
+obstacle: a cluster (3-4 objects placed close to each other).  Each
+scene is planned at the paper's four uncertainty levels (every object gets
+the same standard deviations) with both planners, the same samples and the
+same time budget.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import statistics
+import sys
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from pushgrasp_ros.planning.planner import Planner, PlannerKind, object_spec
+from pushgrasp_ros.scene import parse_scene
+
+SIGMAS = {  # name: (translation std (m), rotation std (rad), samples)
+    "sigma1": (0.0, 0.0, 1),
+    "sigma2": (0.005, 0.034, 30),
+    "sigma3": (0.02, 0.175, 50),
+    "sigma4": (0.06, 0.785, 50),
+}
+CLUTTER = ("none", "medium", "high")
+GOAL = {"id": "juice_bottle", "shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}}
+OBSTACLES = [
+    {"shape": "cylinder", "dims": {"radius": 0.036, "height": 0.216}, "name": "fuze"},
+    {"shape": "box", "dims": {"x": 0.093, "y": 0.097, "z": 0.141}, "name": "poptarts"},
+    {"shape": "box", "dims": {"x": 0.062, "y": 0.162, "z": 0.208}, "name": "crackers"},
+    {"shape": "box", "dims": {"x": 0.039, "y": 0.058, "z": 0.113}, "name": "juicebox"},
+]
+
+
+def _radius(o: dict) -> float:
+    d = o["dims"]
+    return d["radius"] if o["shape"] == "cylinder" else 0.5 * math.hypot(d["x"], d["y"])
+
+
+def make_scene(clutter: str, rng: np.random.Generator) -> dict:
+    """Object layout (means only) of one scene."""
+    for _ in range(1000):
+        gx, gy = rng.uniform(0.5, 0.62), rng.uniform(-0.2, 0.2)
+        objs = [dict(GOAL, pose=[float(gx), float(gy), 0.0])]
+        n_obs = {"none": 0, "medium": int(rng.integers(1, 3)), "high": int(rng.integers(2, 4))}[clutter]
+        ok = True
+        for k in range(n_obs):
+            spec = OBSTACLES[int(rng.integers(len(OBSTACLES)))]
+            placed = False
+            for _ in range(200):
+                if clutter == "medium":
+                    x, y = rng.uniform(0.35, 0.85), rng.uniform(-0.35, 0.35)
+                    dmin = 0.2
+                else:
+                    # Grow a cluster: next to an object already placed (the goal or an obstacle).
+                    near = objs[int(rng.integers(len(objs)))]
+                    ang = rng.uniform(0, 2 * math.pi)
+                    dist = rng.uniform(0.01, 0.05) + _radius(spec) + _radius(near)
+                    x, y = near["pose"][0] + dist * math.cos(ang), near["pose"][1] + dist * math.sin(ang)
+                    dmin = 0.0
+                clear = all(math.hypot(x - o["pose"][0], y - o["pose"][1]) >= max(dmin, _radius(spec) + _radius(o) + 0.01) for o in objs)
+                if clear and abs(y) < 0.37 and 0.05 < x < 1.15:
+                    objs.append({"id": f"{spec['name']}{k}", "shape": spec["shape"], "dims": dict(spec["dims"]), "pose": [float(x), float(y), float(rng.uniform(-math.pi, math.pi))]})
+                    placed = True
+                    break
+            ok &= placed
+        if ok:
+            return {"objects": objs, "goal": GOAL["id"]}
+    raise RuntimeError("could not place a scene")
+
+
+def with_sigma(layout: dict, sigma: str) -> dict:
+    st, sr, n = SIGMAS[sigma]
+    doc = {"goal": layout["goal"], "samples": n, "objects": []}
+    for o in layout["objects"]:
+        doc["objects"].append(dict(o, sigma=[st, st, sr]))
+    return doc
+
+
+def run_table1(scenes_per_cell: int = 10, seed: int = 0, out: str | None = None, planner: Planner | None = None) -> dict:
+    rng = np.random.default_rng(seed)
+    layouts = {c: [make_scene(c, rng) for _ in range(scenes_per_cell)] for c in CLUTTER}
+    planner = planner or Planner()
+    first = parse_scene(with_sigma(layouts["none"][0], "sigma1"))
+    planner.regions(object_spec(first.object(GOAL["id"])))  # precompute / load before timing
+    planner.seed_library()
+    rows = []
+    total = len(CLUTTER) * scenes_per_cell * len(SIGMAS) * 2
+    with tqdm(total=total, desc="table1", unit="plan", file=sys.stderr) as bar:
+        for clutter in CLUTTER:
+            for i, layout in enumerate(layouts[clutter]):
+                for sigma in SIGMAS:
+                    scene = parse_scene(with_sigma(layout, sigma))
+                    for kind in (PlannerKind.TSR, PlannerKind.PUSHGRASP):
+                        res = planner.plan(scene, kind=kind, seed=seed * 1000 + i)
+                        rows.append(
+                            {
+                                "clutter": clutter,
+                                "scene": i,
+                                "sigma": sigma,
+                                "planner": "TSR" if kind is PlannerKind.TSR else "PG",
+                                "status": res.outcome.value,
+                                "time_s": round(res.planning_time, 4),
+                                "push_distance": None if res.push is None else round(res.push.distance, 4),
+                                "aperture": None if res.push is None else res.push.aperture,
+                                "capture_estimate": res.capture_estimate,
+                                "message": res.message,
+                            }
+                        )
+                        bar.update(1)
+    table = format_table(rows, scenes_per_cell)
+    print(table)
+    if out:
+        outdir = Path(out)
+        outdir.mkdir(parents=True, exist_ok=True)
+        (outdir / "table1.md").write_text(table + "\n")
+        with open(outdir / "table1_runs.csv", "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+        print(f"wrote {outdir / 'table1.md'} and {outdir / 'table1_runs.csv'}", file=sys.stderr)
+    return {"rows": rows, "table": table}
+
+
+def format_table(rows: list[dict], n: int) -> str:
+    head = "| | " + " | ".join(f"{c} clutter TSR | {c} clutter PG" for c in CLUTTER) + " |"
+    sep = "|---" * (1 + 2 * len(CLUTTER)) + "|"
+    lines = ["Successes of " + str(n) + " (mean / median / max planning time, s)", "", head, sep]
+    for sigma in SIGMAS:
+        cells = []
+        for clutter in CLUTTER:
+            for planner in ("TSR", "PG"):
+                sel = [r for r in rows if r["clutter"] == clutter and r["sigma"] == sigma and r["planner"] == planner]
+                ok = sum(r["status"] == "success" for r in sel)
+                t = [r["time_s"] for r in sel]
+                cells.append(f"{ok} ({statistics.mean(t):.2f} / {statistics.median(t):.2f} / {max(t):.2f})" if t else "-")
+        lines.append(f"| {sigma} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)

@@ -1,0 +1,56 @@
+"""``config/planner.yaml`` -> :class:`PlannerOptions` (unknown keys rejected)."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import yaml
+
+from pushgrasp_ros.config import CONFIG_DIR, ConfigError
+from pushgrasp_ros.planning.planner import PlannerOptions
+
+DEFAULT_PLANNER_CONFIG = CONFIG_DIR / "planner.yaml"
+
+_SCHEMA = {
+    "search": {"direction_step_deg", "apertures", "offset_step", "backoff_margin"},
+    "samples": {"default", "fresh"},
+    "budget": {"time", "max_full_checks", "ik_restarts", "fallback_time"},
+    "approach": {"time_limit", "max_iterations"},
+    "trajectory": {"push_speed", "push_accel"},
+}
+
+
+def load_planner_config(path: str | Path | None = None) -> PlannerOptions:
+    path = Path(path) if path else DEFAULT_PLANNER_CONFIG
+    try:
+        doc = yaml.safe_load(path.read_text()) or {}
+    except OSError as exc:
+        raise ConfigError(f"cannot read config {path}: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path} is not valid YAML: {exc}") from None
+    if not isinstance(doc, dict) or set(doc) - set(_SCHEMA):
+        raise ConfigError(f"{path}: sections must be among {', '.join(_SCHEMA)}")
+    for sec, keys in _SCHEMA.items():
+        d = doc.get(sec, {}) or {}
+        if not isinstance(d, dict) or set(d) - keys:
+            raise ConfigError(f"{path}: unknown key(s) in '{sec}': {', '.join(sorted(set(d) - keys))}; allowed: {', '.join(sorted(keys))}")
+    g = lambda sec, key, default: (doc.get(sec) or {}).get(key, default)  # noqa: E731
+    base = PlannerOptions()
+    try:
+        return PlannerOptions(
+            direction_step_deg=float(g("search", "direction_step_deg", base.direction_step_deg)),
+            apertures=tuple(float(a) for a in g("search", "apertures", base.apertures)),
+            offset_step=float(g("search", "offset_step", base.offset_step)),
+            backoff_margin=float(g("search", "backoff_margin", base.backoff_margin)),
+            samples=int(g("samples", "default", base.samples)),
+            fresh_samples=int(g("samples", "fresh", base.fresh_samples)),
+            time_budget=float(g("budget", "time", base.time_budget)),
+            max_full_checks=int(g("budget", "max_full_checks", base.max_full_checks)),
+            ik_restarts=int(g("budget", "ik_restarts", base.ik_restarts)),
+            fallback_time=float(g("budget", "fallback_time", base.fallback_time)),
+            approach=replace(base.approach, time_limit=float(g("approach", "time_limit", base.approach.time_limit)), max_iterations=int(g("approach", "max_iterations", base.approach.max_iterations))),
+            trajectory=replace(base.trajectory, push_speed=float(g("trajectory", "push_speed", base.trajectory.push_speed)), push_accel=float(g("trajectory", "push_accel", base.trajectory.push_accel))),
+        )
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"{path}: {exc}") from None
