@@ -19,6 +19,7 @@ $(STAMP): requirements.lock setup.py
 venv: $(STAMP)
 
 demo: $(STAMP)
+	$(BIN)/pushgrasp plan --scene config/scenes/default.yaml --png $(OUT)/plan.png --json $(OUT)/plan.json
 	$(BIN)/pushgrasp capture-region --object bottle --aperture 0.20 --png $(OUT)/capture_bottle.png --json $(OUT)/capture_bottle.json
 
 test: $(STAMP)
@@ -27,6 +28,8 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/pushgrasp bench mechanics
+	$(BIN)/pushgrasp bench robot
+	$(BIN)/pushgrasp bench table1 --out $(OUT)/table1
 
 clean:
 	rm -rf $(OUT) .cache .pytest_cache

@@ -300,6 +300,33 @@ def cmd_plan(args) -> int:
     return 0 if result.ok else 1
 
 
+def cmd_validate_plan(args) -> int:
+    from pushgrasp_ros.planning.planner import PlannerKind, object_spec
+    from pushgrasp_ros.scene import SceneError, load_scene
+    from pushgrasp_ros.validation.mujoco_capture import validate_plan
+
+    if args.trials < 1:
+        raise UsageError("--trials must be at least 1")
+    try:
+        scene = load_scene(args.scene)
+    except SceneError as exc:
+        raise UsageError(str(exc)) from None
+    planner = _planner(args)(scene)
+    result = planner.plan(scene, args.goal, kind=PlannerKind.PUSHGRASP, seed=args.seed)
+    if result.outcome.value == "invalid_input":
+        raise UsageError(result.message)
+    if not result.ok:
+        _emit({"status": result.outcome.value, "message": result.message}, args.json)
+        return 1
+    goal = scene.object(args.goal or scene.goal)
+    doc = validate_plan(result, goal, object_spec(goal), planner.robot.hand, planner.bounds.mu_max, args.trials, seed=args.seed)
+    doc["status"] = "success"
+    doc["planning_time_s"] = result.planning_time
+    print(f"executed capture rate {doc['executed_capture_rate']:.3f} ({doc['captured']}/{doc['trials']}); planner's estimate {doc['capture_estimate']:.3f}", file=sys.stderr)
+    _emit(doc, args.json)
+    return 0
+
+
 def cmd_bench(args) -> int:
     if args.what == "mechanics":
         from pushgrasp_ros.bench.mechanics import run_mechanics_bench
@@ -381,6 +408,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--robot-config", default=None)
     p.add_argument("--cache-dir", default=None)
     p.set_defaults(func=cmd_plan)
+
+    p = sub.add_parser("validate-plan", help="execute a plan's push in MuJoCo on true poses drawn from the uncertainty")
+    p.add_argument("--scene", required=True)
+    p.add_argument("--goal", default=None)
+    p.add_argument("--trials", type=int, default=100)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--json", default=None)
+    p.add_argument("--planner-config", default=None)
+    p.add_argument("--robot-config", default=None)
+    p.add_argument("--cache-dir", default=None)
+    p.set_defaults(func=cmd_validate_plan)
 
     p = sub.add_parser("bench", help="benchmarks that print figures")
     p.add_argument("what", choices=["mechanics", "robot", "table1"])

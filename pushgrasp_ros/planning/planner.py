@@ -352,14 +352,30 @@ class Planner:
         return [joints[i] for i in np.argsort(d)[:k]]
 
     # ------------------------------------------------------------------
+    def prepare(self, obj: ObjectSpec) -> float:
+        """Load (or precompute) the goal's capture regions and the IK seed library: seconds spent.
+
+        One-off work, not counted in planning time.
+        """
+        t = time.perf_counter()
+        self.regions(obj)
+        self.seed_library()
+        return time.perf_counter() - t
+
     def plan(self, scene: Scene, goal: str | None = None, *, kind: PlannerKind = PlannerKind.PUSHGRASP, seed: int = 0, start_joints=None) -> PlanResult:
-        t0 = time.perf_counter()
+        """Plan for ``goal`` (default: the scene's goal).  Never raises for bad input: INVALID_INPUT."""
         opts = self.options
+        t0 = time.perf_counter()
         try:
             goal_id = goal or scene.goal
             if goal_id is None:
                 raise SceneError("no goal object: the scene has no 'goal' and none was given")
             goal_obj = scene.object(goal_id)
+            try:
+                self.prepare(object_spec(goal_obj))
+            except ValueError as exc:
+                raise SceneError(f"goal {goal_id!r}: {exc}") from None
+            t0 = time.perf_counter()
             start = np.asarray(start_joints if start_joints is not None else (scene.start_joints or self.robot.config.home_joints), dtype=float)
             if start.shape != (7,) or not np.all(np.isfinite(start)):
                 raise SceneError(f"start joints must be 7 finite values, got {start.tolist()}")

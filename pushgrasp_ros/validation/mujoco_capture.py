@@ -315,3 +315,60 @@ def run_validation_cli(region: CaptureRegion, opts: ValidationOptions, png: str 
     for c in doc["combinations"]:
         del c["captured"]
     return doc
+
+
+def _plan_trials(args) -> list[bool]:
+    obj, aperture, hand_geometry, trials, opts = args
+    from pushgrasp_ros.hand.barrett import planar_hand
+
+    hand = planar_hand(aperture, hand_geometry)
+    contact = HandContactModel(*hand.segments(), obj.footprint())
+    scenes: dict[tuple[str, float], MujocoPushScene] = {}
+    out = []
+    for pose, distance, pressure, mu in trials:
+        if contact.min_gap(np.asarray(pose)) < 0.0:
+            out.append(False)  # the true object overlaps the hand's start pose
+            continue
+        key = (pressure, round(mu, 3))
+        if key not in scenes:
+            scenes[key] = MujocoPushScene(obj, hand, pressure, mu, opts)
+        out.append(scenes[key].captured(np.asarray(pose), max(distance, 1e-3)))
+    return out
+
+
+def validate_plan(plan, goal, obj: ObjectSpec, hand_geometry, mu_max: float, trials: int, seed: int = 0, workers: int | None = None) -> dict:
+    """Execute a plan's push in MuJoCo on ``trials`` true goal poses.
+
+    True poses are drawn from the goal's pose distribution with their own
+    seed (independent of the planner's samples); each trial draws a pressure
+    distribution and a finger friction in [0.1, mu_max].  Only the goal and
+    the hand are simulated: the question is whether the push captures it.
+    """
+    rng = np.random.default_rng(seed + 7_777_777)
+    true = goal.sample_poses(trials, rng)
+    p = plan.push
+    v = np.array(p.direction)
+    ph = np.array([-v[1], v[0]])
+    h0 = np.array(p.hand_start[:2])
+    rel = true[:, :2] - h0
+    yaw_v = math.atan2(v[1], v[0])
+    poses = np.column_stack([rel @ v, rel @ ph, true[:, 2] - yaw_v])
+    pressures = rng.choice(PRESSURES, trials)
+    mus = rng.uniform(0.1, mu_max, trials)
+    opts = ValidationOptions(trials=max(2, trials))
+    items = [(poses[i].tolist(), p.distance, str(pressures[i]), float(mus[i])) for i in range(trials)]
+    workers = workers or 2
+    chunks = [items[i::workers] for i in range(workers)]
+    with ProcessPoolExecutor(max_workers=workers) as ex:
+        parts = list(ex.map(_plan_trials, [(obj, p.aperture, hand_geometry, c, opts) for c in chunks]))
+    captured = np.zeros(trials, dtype=bool)
+    for w, part in enumerate(parts):
+        captured[w::workers] = part
+    return {
+        "trials": trials,
+        "captured": int(captured.sum()),
+        "executed_capture_rate": float(captured.mean()),
+        "capture_estimate": plan.capture_estimate,
+        "push": {"distance": p.distance, "aperture": p.aperture, "direction": list(p.direction)},
+        "failures_hand_frame": poses[~captured].round(4).tolist(),
+    }

@@ -84,3 +84,23 @@ def test_ik_and_check_commands(tmp_path):
     assert p.returncode == 0 and json.loads(p.stdout)["in_collision"] is False
     p = run(["check", "--scene", "config/scenes/default.yaml", "--joints", "0", "0"], tmp_path)
     assert p.returncode == 2 and "needs 7 joint values" in p.stderr
+
+
+def test_plan_command(tmp_path):
+    png, js = tmp_path / "plan.png", tmp_path / "plan.json"
+    p = run(["plan", "--png", str(png), "--json", str(js)], tmp_path)
+    assert p.returncode == 0, p.stderr
+    doc = json.loads(js.read_text())
+    for key in ("status", "message", "planner", "planning_time_s", "push", "joint_names", "trajectory", "capture_estimate"):
+        assert key in doc
+    assert doc["status"] == "success" and doc["planner"] == "pushgrasp"
+    assert set(doc["push"]) >= {"direction", "distance", "aperture", "lateral_offset", "hand_start"}
+    assert len(doc["push"]["hand_start"]) == 7
+    assert len(doc["trajectory"][0]["positions"]) == len(doc["joint_names"]) == 11
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("objects:\n  - {id: b, shape: cylinder, dims: {radius: 0.03, height: 0.1}, pose: [0.5, .nan, 0]}\n")
+    p = run(["plan", "--scene", str(bad)], tmp_path)
+    assert p.returncode == 2 and "non-finite" in p.stderr
+    p = run(["plan", "--goal", "nope"], tmp_path)
+    assert p.returncode == 2 and "unknown object id 'nope'" in p.stderr

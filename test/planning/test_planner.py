@@ -1,0 +1,94 @@
+"""Seeded planner scenes with known answers."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from pushgrasp_ros.planning.planner import Outcome, Planner, PlannerKind, PlannerOptions
+from pushgrasp_ros.scene import parse_scene
+
+BOTTLE = {"shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}}
+
+
+def scene(objects, goal="bottle", samples=None):
+    doc = {"objects": objects, "goal": goal}
+    if samples:
+        doc["samples"] = samples
+    return parse_scene(doc)
+
+
+@pytest.fixture(scope="module")
+def planner():
+    return Planner(options=replace(PlannerOptions(), apertures=(0.26, 0.22, 0.18), time_budget=5.0))
+
+
+def wall(y: float, x0: float = 0.42, n: int = 4) -> list[dict]:
+    return [{"id": f"box{i}", "shape": "box", "dims": {"x": 0.093, "y": 0.097, "z": 0.141}, "pose": [x0 + 0.1 * i, y, 0.0]} for i in range(n)]
+
+
+def test_lone_bottle_without_uncertainty_gets_a_plan(planner):
+    s = scene([dict(BOTTLE, id="bottle", pose=[0.55, 0.0, 0.0])])
+    res = planner.plan(s, seed=0)
+    assert res.outcome is Outcome.SUCCESS, res.message
+    p = res.push
+    assert p.distance >= 0 and p.aperture in (0.26, 0.22, 0.18)
+    assert np.hypot(*p.direction) == pytest.approx(1.0)
+    traj = res.trajectory
+    assert traj.joint_names[:7] == tuple(f"wam_j{i}" for i in range(1, 8))
+    assert np.all(np.diff(traj.times) > 0)
+    assert res.capture_estimate == 1.0  # no uncertainty: every fresh sample is the mean
+    # The tool ends where the push ends.
+    X = planner.robot.tool_pose(planner.robot.full_q(traj.positions[-1, :7], traj.positions[-1, 7:]))
+    np.testing.assert_allclose(X.translation, p.hand_end[:3], atol=1e-3)
+    # TSR finds a static grasp here too.
+    assert planner.plan(s, kind=PlannerKind.TSR, seed=0).outcome is Outcome.SUCCESS
+
+
+def test_bottle_by_a_wall_with_uncertainty_needs_a_push(planner):
+    s = scene([dict(BOTTLE, id="bottle", pose=[0.56, -0.02, 0.0], sigma=[0.02, 0.02, 0.0])] + wall(0.11), samples=30)
+    pg = planner.plan(s, seed=1)
+    tsr = planner.plan(s, kind=PlannerKind.TSR, seed=1)
+    assert pg.outcome is Outcome.SUCCESS, pg.message
+    assert pg.push.distance > 0
+    assert tsr.outcome is Outcome.NO_PLAN and "static hand pose" in tsr.message
+    assert 0.8 < pg.capture_estimate <= 1.0
+    # The swept hand misses every wall box (checked independently of the planner's samples).
+    from pushgrasp_ros.robot.collision import CollisionScene
+
+    boxes = [o.obstacle() for o in s.objects if o.id != "bottle"]
+    cs = CollisionScene(planner.robot, s.table, boxes)
+    push_stage = next(st for st in pg.trajectory.stages if st[0] == "push")
+    i0 = int(np.searchsorted(pg.trajectory.times, push_stage[1]))
+    q0 = pg.trajectory.positions[i0]
+    push = np.array(pg.push.hand_end[:3]) - np.array(pg.push.hand_start[:3])
+    assert cs.push_sweep_hits(planner.robot.full_q(q0[:7], q0[7:]), push, [(b, np.array([b.pose])) for b in boxes]) == []
+    for q in pg.trajectory.positions[:: max(1, len(pg.trajectory.times) // 100)]:
+        assert not cs.in_collision(planner.robot.full_q(q[:7], q[7:]))
+
+
+def test_same_seed_same_push(planner):
+    s = scene([dict(BOTTLE, id="bottle", pose=[0.55, 0.05, 0.0], sigma=[0.01, 0.01, 0.0])], samples=20)
+    a, b = planner.plan(s, seed=4), planner.plan(s, seed=4)
+    assert a.ok and b.ok
+    assert a.push == b.push
+
+
+def test_out_of_reach_gets_no_plan_with_the_reason(planner):
+    s = scene([dict(BOTTLE, id="bottle", pose=[1.12, 0.35, 0.0])])
+    res = planner.plan(s, seed=0)
+    assert res.outcome is Outcome.NO_PLAN
+    assert "reach" in res.message
+
+
+def test_bad_requests_are_invalid_input(planner):
+    s = scene([dict(BOTTLE, id="bottle", pose=[0.55, 0.0, 0.0])])
+    res = planner.plan(s, goal="nope")
+    assert res.outcome is Outcome.INVALID_INPUT and "unknown object id 'nope'" in res.message
+    res = planner.plan(s, start_joints=[0.0] * 6)
+    assert res.outcome is Outcome.INVALID_INPUT and "7 finite" in res.message
+    res = planner.plan(s, start_joints=[0, 0, 0, 5.0, 0, 0, 0])
+    assert res.outcome is Outcome.INVALID_INPUT and "joint limits" in res.message
+    too_wide = scene([{"id": "bottle", "shape": "cylinder", "dims": {"radius": 0.2, "height": 0.2}, "pose": [0.55, 0, 0]}])
+    res = planner.plan(too_wide)
+    assert res.outcome is Outcome.NO_PLAN and "too wide" in res.message
