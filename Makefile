@@ -9,6 +9,9 @@ export PUSHGRASP_CACHE_DIR ?= $(CURDIR)/.cache/pushgrasp
 
 .PHONY: demo test venv lint bench clean
 
+MSGS := $(VENV)/.pushgrasp_msgs
+MSG_SRC := $(wildcard pushgrasp_msgs_py/msg/*.msg pushgrasp_msgs_py/srv/*.srv) pushgrasp_msgs_py/CMakeLists.txt pushgrasp_msgs_py/package.xml
+
 $(STAMP): requirements.lock setup.py
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
@@ -16,17 +19,28 @@ $(STAMP): requirements.lock setup.py
 	$(BIN)/python -m pip install -q --no-deps -e .
 	touch $(STAMP)
 
-venv: $(STAMP)
+# The ROS interface package, built by rosidl with plain cmake into the venv (a ROS prefix).
+$(MSGS): $(STAMP) $(MSG_SRC)
+	rm -rf build/pushgrasp_msgs && mkdir -p build
+	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake -S pushgrasp_msgs_py -B build/pushgrasp_msgs -DCMAKE_PREFIX_PATH=$(CURDIR)/$(VENV) \
+	  -DCMAKE_INSTALL_PREFIX=$(CURDIR)/$(VENV) -DPython3_EXECUTABLE=$(CURDIR)/$(BIN)/python -DBUILD_TESTING=OFF > build/pushgrasp_msgs.log 2>&1 \
+	  || (cat build/pushgrasp_msgs.log; false)
+	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake --build build/pushgrasp_msgs -j2 >> build/pushgrasp_msgs.log 2>&1 || (tail -50 build/pushgrasp_msgs.log; false)
+	cmake --install build/pushgrasp_msgs >> build/pushgrasp_msgs.log 2>&1
+	$(BIN)/python -c "from pushgrasp_msgs.srv import PlanPushGrasp"
+	touch $(MSGS)
 
-demo: $(STAMP)
+venv: $(STAMP) $(MSGS)
+
+demo: $(STAMP) $(MSGS)
 	$(BIN)/pushgrasp plan --scene config/scenes/default.yaml --png $(OUT)/plan.png --json $(OUT)/plan.json
 	$(BIN)/pushgrasp capture-region --object bottle --aperture 0.20 --png $(OUT)/capture_bottle.png --json $(OUT)/capture_bottle.json
 
-test: $(STAMP)
+test: $(STAMP) $(MSGS)
 	$(BIN)/ruff check pushgrasp_ros test
 	$(BIN)/python -m pytest -q test
 
-bench: $(STAMP)
+bench: $(STAMP) $(MSGS)
 	$(BIN)/pushgrasp bench mechanics
 	$(BIN)/pushgrasp bench robot
 	$(BIN)/pushgrasp bench table1 --out $(OUT)/table1
