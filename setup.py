@@ -23,5 +23,5 @@ setup(
     maintainer_email="pushgrasp@example.com",
     description="Push-grasp planning under pose uncertainty (Dogar & Srinivasa, IROS 2010).",
     license="BSD-3-Clause",
-    entry_points={"console_scripts": ["pushgrasp = pushgrasp_ros.cli.main:main"]},
+    entry_points={"console_scripts": ["pushgrasp = pushgrasp_ros.cli.main:main", "pushgrasp_node = pushgrasp_ros.ros.node:main"]},
 )

@@ -327,6 +327,57 @@ def cmd_validate_plan(args) -> int:
     return 0
 
 
+DEFAULT_PARAMS = Path(__file__).resolve().parents[2] / "config" / "pushgrasp.yaml"
+DEFAULT_SCENE = Path(__file__).resolve().parents[2] / "config" / "scenes" / "default.yaml"
+
+
+def cmd_serve(args) -> int:
+    from pushgrasp_ros.ros.node import main as node_main
+
+    params = args.params or str(DEFAULT_PARAMS)
+    if not Path(params).is_file():
+        raise UsageError(f"parameter file {params} not found")
+    return node_main(["--ros-args", "--params-file", params])
+
+
+def cmd_call(args) -> int:
+    from pushgrasp_ros.ros.tools import call_service, response_to_json
+
+    try:
+        res = call_service(args.goal, args.planner or "", service=args.service, timeout=args.timeout, samples=args.samples, time_budget=args.time_budget)
+    except TimeoutError as exc:
+        print(f"pushgrasp call: error: {exc}", file=sys.stderr)
+        return 3
+    doc = response_to_json(res)
+    if args.json:
+        _emit(doc, None)
+    else:
+        print(f"{doc['status']}: {doc['message']} ({doc['planning_time_s']:.3f} s)")
+        if doc["push"]:
+            p = doc["push"]
+            print(f"push {p['distance']:.3f} m along ({p['direction'][0]:.3f}, {p['direction'][1]:.3f}), aperture {p['aperture']:.2f} m; {len(doc['trajectory'])} trajectory points")
+    return 0 if doc["status"] == "success" else 1
+
+
+def cmd_publish(args) -> int:
+    from pushgrasp_ros.ros.tools import publish_detections, scene_to_detections
+    from pushgrasp_ros.scene import SceneError, load_scene
+
+    try:
+        scene = load_scene(args.scene)
+    except SceneError as exc:
+        raise UsageError(str(exc)) from None
+    n = publish_detections(scene_to_detections(scene, args.frame_id), topic=args.topic, duration=args.duration, rate=args.rate)
+    print(f"published {n} detection sets of {len(scene.objects)} objects on {args.topic}", file=sys.stderr)
+    return 0
+
+
+def cmd_demo(args) -> int:
+    from pushgrasp_ros.ros.tools import run_demo
+
+    return run_demo(args.scene, args.out)
+
+
 def cmd_bench(args) -> int:
     if args.what == "mechanics":
         from pushgrasp_ros.bench.mechanics import run_mechanics_bench
@@ -419,6 +470,33 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--robot-config", default=None)
     p.add_argument("--cache-dir", default=None)
     p.set_defaults(func=cmd_validate_plan)
+
+    p = sub.add_parser("serve", help="run the ROS 2 node")
+    p.add_argument("--params", default=None, help="ROS parameter file (ros__parameters form; default config/pushgrasp.yaml)")
+    p.set_defaults(func=cmd_serve)
+
+    p = sub.add_parser("call", help="call the node's plan service and print the result")
+    p.add_argument("--goal", required=True)
+    p.add_argument("--planner", choices=["pushgrasp", "tsr"], default=None)
+    p.add_argument("--samples", type=int, default=0)
+    p.add_argument("--time-budget", type=_finite_float("--time-budget"), default=0.0)
+    p.add_argument("--service", default="plan_push_grasp")
+    p.add_argument("--timeout", type=_finite_float("--timeout"), default=60.0)
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_call)
+
+    p = sub.add_parser("publish", help="publish a scene file's objects as detections")
+    p.add_argument("--scene", default=str(DEFAULT_SCENE))
+    p.add_argument("--topic", default="detections")
+    p.add_argument("--frame-id", default="world")
+    p.add_argument("--duration", type=_finite_float("--duration"), default=3.0)
+    p.add_argument("--rate", type=_finite_float("--rate"), default=5.0)
+    p.set_defaults(func=cmd_publish)
+
+    p = sub.add_parser("demo", help="full loop: start the node, publish the default scene, call, print, draw, stop")
+    p.add_argument("--scene", default=str(DEFAULT_SCENE))
+    p.add_argument("--out", default="out")
+    p.set_defaults(func=cmd_demo)
 
     p = sub.add_parser("bench", help="benchmarks that print figures")
     p.add_argument("what", choices=["mechanics", "robot", "table1"])

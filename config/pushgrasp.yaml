@@ -1,0 +1,19 @@
+# Parameters of the pushgrasp node (`pushgrasp serve --params FILE`, or
+# `ros2 run pushgrasp_ros pushgrasp_node --ros-args --params-file FILE`).
+pushgrasp:
+  ros__parameters:
+    detections_topic: detections
+    joint_states_topic: joint_states
+    trajectory_topic: planned_trajectory
+    markers_topic: markers
+    service_name: plan_push_grasp
+    frame_id: world
+    detection_timeout: 10.0      # s; older detection sets are ignored
+    joint_state_timeout: 2.0     # s; older joint states are not used as the start
+    default_samples: 30          # pose samples per object when a request says 0
+    time_budget: 5.0             # s, when a request says 0
+    default_planner: pushgrasp   # pushgrasp | tsr
+    seed: 0
+    robot_config: ""             # empty: config/robot.yaml
+    planner_config: ""
+    capture_config: ""

@@ -1,0 +1,168 @@
+"""Conversions between ROS messages and the core's types (the node's boundary)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from builtin_interfaces.msg import Duration
+from geometry_msgs.msg import Point, Pose, PoseStamped, Vector3
+from pushgrasp_msgs.msg import DetectedObject, PushGrasp
+from std_msgs.msg import ColorRGBA, Header
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+from visualization_msgs.msg import Marker, MarkerArray
+
+from pushgrasp_ros.scene import Scene, SceneError, parse_scene
+
+XY_YAW = [0, 1, 5]  # rows/columns of (x, y, rot z) in ROS's 6x6 pose covariance
+
+
+def yaw_of(q) -> float:
+    n = math.sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w)
+    if not math.isfinite(n) or n < 1e-9:
+        raise SceneError(f"orientation quaternion ({q.x}, {q.y}, {q.z}, {q.w}) is not a rotation")
+    x, y, z, w = q.x / n, q.y / n, q.z / n, q.w / n
+    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+def detections_to_scene(objects: list[DetectedObject], goal: str, table, samples: int | None) -> Scene:
+    """Validate detected objects into a :class:`Scene` (errors name the object and field)."""
+    if not objects:
+        raise SceneError("the detection set is empty")
+    doc_objects = []
+    for i, o in enumerate(objects):
+        where = f"detection {i} ({o.id!r})"
+        if o.shape == DetectedObject.SHAPE_CYLINDER:
+            shape, keys = "cylinder", ("radius", "height")
+        elif o.shape == DetectedObject.SHAPE_BOX:
+            shape, keys = "box", ("x", "y", "z")
+        else:
+            raise SceneError(f"{where}: unknown shape {o.shape} (0 cylinder, 1 box)")
+        dims = list(o.dimensions)
+        if len(dims) != len(keys):
+            raise SceneError(f"{where}: {shape} needs {len(keys)} dimensions ({', '.join(keys)}), got {len(dims)}")
+        p = o.pose.pose.position
+        try:
+            yaw = yaw_of(o.pose.pose.orientation)
+        except SceneError as exc:
+            raise SceneError(f"{where}: {exc}") from None
+        cov6 = np.asarray(o.pose.covariance, dtype=float).reshape(6, 6)
+        cov = cov6[np.ix_(XY_YAW, XY_YAW)]
+        doc_objects.append(
+            {"id": o.id, "shape": shape, "dims": dict(zip(keys, dims, strict=True)), "pose": [p.x, p.y, yaw], "covariance": cov.tolist()}
+        )
+    doc = {
+        "table": {"height": table.height, "size": list(table.size), "center": list(table.center), "thickness": table.thickness},
+        "objects": doc_objects,
+    }
+    if samples:
+        doc["samples"] = int(samples)
+    scene = parse_scene(doc, "detections")
+    scene.object(goal)  # raises for an unknown id, listing the known ones
+    return scene
+
+
+def duration(t: float) -> Duration:
+    sec = int(math.floor(t))
+    return Duration(sec=sec, nanosec=int(round((t - sec) * 1e9)) % 1_000_000_000)
+
+
+def trajectory_msg(traj, frame_id: str, stamp) -> JointTrajectory:
+    msg = JointTrajectory(header=Header(frame_id=frame_id, stamp=stamp), joint_names=list(traj.joint_names))
+    for t, q, v in zip(traj.times, traj.positions, traj.velocities, strict=True):
+        msg.points.append(JointTrajectoryPoint(positions=[float(x) for x in q], velocities=[float(x) for x in v], time_from_start=duration(float(t))))
+    return msg
+
+
+def pose_msg(xyzquat) -> Pose:
+    p = Pose()
+    p.position.x, p.position.y, p.position.z = map(float, xyzquat[:3])
+    p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w = map(float, xyzquat[3:])
+    return p
+
+
+def push_grasp_msg(push, capture_estimate: float | None, frame_id: str, stamp) -> PushGrasp:
+    return PushGrasp(
+        direction=Vector3(x=float(push.direction[0]), y=float(push.direction[1]), z=0.0),
+        distance=float(push.distance),
+        aperture=float(push.aperture),
+        lateral_offset=float(push.lateral_offset),
+        hand_start=PoseStamped(header=Header(frame_id=frame_id, stamp=stamp), pose=pose_msg(push.hand_start)),
+        capture_estimate=float(capture_estimate or 0.0),
+    )
+
+
+def _color(r, g, b, a=1.0) -> ColorRGBA:
+    return ColorRGBA(r=float(r), g=float(g), b=float(b), a=float(a))
+
+
+def plan_markers(scene: Scene, result, goal: str, hand, region, frame_id: str, stamp, table_height: float) -> MarkerArray:
+    """RViz markers: objects, pose samples, hand at start and end, swept region, capture region."""
+    arr = MarkerArray()
+    arr.markers.append(Marker(header=Header(frame_id=frame_id, stamp=stamp), ns="pushgrasp", id=0, action=Marker.DELETEALL))
+    mid = 1
+
+    def new(ns: str, kind: int) -> Marker:
+        nonlocal mid
+        m = Marker(header=Header(frame_id=frame_id, stamp=stamp), ns=ns, id=mid, type=kind, action=Marker.ADD)
+        m.pose.orientation.w = 1.0
+        mid += 1
+        return m
+
+    for o in scene.objects:
+        m = new("objects", Marker.CYLINDER if o.shape == "cylinder" else Marker.CUBE)
+        h = o.dims["height"] if o.shape == "cylinder" else o.dims["z"]
+        m.pose.position = Point(x=float(o.pose[0]), y=float(o.pose[1]), z=table_height + h / 2)
+        m.pose.orientation.z, m.pose.orientation.w = math.sin(o.pose[2] / 2), math.cos(o.pose[2] / 2)
+        if o.shape == "cylinder":
+            m.scale = Vector3(x=2 * o.dims["radius"], y=2 * o.dims["radius"], z=h)
+        else:
+            m.scale = Vector3(x=o.dims["x"], y=o.dims["y"], z=h)
+        m.color = _color(1.0, 0.55, 0.1, 0.8) if o.id == goal else _color(0.2, 0.45, 0.9, 0.8)
+        arr.markers.append(m)
+        s = new("samples", Marker.SPHERE_LIST)
+        s.scale = Vector3(x=0.006, y=0.006, z=0.006)
+        s.color = m.color
+        for p in result.samples.get(o.id, []):
+            s.points.append(Point(x=float(p[0]), y=float(p[1]), z=table_height + 0.002))
+        arr.markers.append(s)
+    if result.push is None or hand is None:
+        return arr
+    p = result.push
+    v = np.array(p.direction)
+    ph = np.array([-v[1], v[0]])
+    z = float(p.hand_start[2])
+
+    def world(xy, origin):
+        return [Point(x=float(origin[0] + a * v[0] + b * ph[0]), y=float(origin[1] + a * v[1] + b * ph[1]), z=z) for a, b in xy]
+
+    for ns, origin, col in (("hand_start", np.array(p.hand_start[:2]), _color(0.2, 0.2, 0.2)), ("hand_end", np.array(p.hand_end[:2]), _color(0.1, 0.7, 0.2))):
+        m = new(ns, Marker.LINE_LIST)
+        m.scale.x = 0.02
+        m.color = col
+        for c in hand.capsules:
+            m.points.extend(world([c.p0, c.p1], origin))
+        arr.markers.append(m)
+    sw = new("swept_region", Marker.LINE_STRIP)
+    sw.scale.x = 0.004
+    sw.color = _color(0.1, 0.7, 0.2, 0.6)
+    pts = np.array([q for c in hand.capsules for q in (c.p0, c.p1)])
+    ymin, ymax = pts[:, 1].min() - 0.01, pts[:, 1].max() + 0.01
+    xmin, xmax = pts[:, 0].min() - 0.01, pts[:, 0].max() + 0.01 + p.distance
+    sw.points = world([(xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax), (xmin, ymin)], np.array(p.hand_start[:2]))
+    arr.markers.append(sw)
+    if region is not None:
+        cr = new("capture_region", Marker.LINE_STRIP)
+        cr.scale.x = 0.003
+        cr.color = _color(0.9, 0.1, 0.1, 0.8)
+        row = 0
+        valid = region.valid[row]
+        ys = region.ys[valid]
+        near = region.x_ref[row][valid]
+        far = np.minimum(region.b[row][valid] + p.distance, region.dmax)
+        outline = list(zip(near, ys, strict=True)) + list(zip(far[::-1], ys[::-1], strict=True))
+        if outline:
+            outline.append(outline[0])
+            cr.points = world(outline, np.array(p.hand_start[:2]))
+            arr.markers.append(cr)
+    return arr

@@ -1,0 +1,260 @@
+"""The ROS 2 node: detections in, push-grasp plans out.
+
+Topics (names are parameters):
+- subscribes ``detections`` (pushgrasp_msgs/DetectedObjectArray; the latest
+  set wins; a set older than ``detection_timeout`` is ignored) and
+  ``joint_states`` (sensor_msgs/JointState, the default start);
+- serves ``plan_push_grasp`` (pushgrasp_msgs/PlanPushGrasp);
+- publishes ``planned_trajectory`` (trajectory_msgs/JointTrajectory) and
+  ``markers`` (visualization_msgs/MarkerArray) after each successful plan.
+
+Planning runs in the service callback on a multi-threaded executor, so the
+node keeps receiving messages and answering while it plans; one plan at a
+time: a request that arrives meanwhile is answered at once with BUSY.
+OMPL holds the GIL inside ``solve()`` but takes it back at each Python
+validity check, so the other executor threads keep running.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+from dataclasses import replace
+
+import numpy as np
+import rclpy
+from pushgrasp_msgs.msg import DetectedObjectArray
+from pushgrasp_msgs.srv import PlanPushGrasp
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType, SetParametersResult
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory
+from visualization_msgs.msg import MarkerArray
+
+from pushgrasp_ros.planning.planner import Outcome, Planner, PlannerKind
+from pushgrasp_ros.ros.convert import detections_to_scene, plan_markers, push_grasp_msg, trajectory_msg
+from pushgrasp_ros.scene import SceneError
+
+Response = PlanPushGrasp.Response
+STATUS = {
+    Outcome.SUCCESS: Response.SUCCESS,
+    Outcome.NO_PLAN: Response.NO_PLAN,
+    Outcome.INVALID_INPUT: Response.INVALID_INPUT,
+    Outcome.TIMEOUT: Response.TIMEOUT,
+}
+
+PARAMS = {
+    # name: (default, description, range or choices)
+    "detections_topic": ("detections", "DetectedObjectArray input topic", None),
+    "joint_states_topic": ("joint_states", "JointState input topic (start configuration)", None),
+    "trajectory_topic": ("planned_trajectory", "JointTrajectory output topic", None),
+    "markers_topic": ("markers", "MarkerArray output topic for RViz", None),
+    "service_name": ("plan_push_grasp", "PlanPushGrasp service name", None),
+    "frame_id": ("world", "frame of detections and outputs (the table frame)", None),
+    "detection_timeout": (10.0, "seconds after which a detection set is stale", (0.1, 3600.0)),
+    "joint_state_timeout": (2.0, "seconds after which the last joint state is not used as start", (0.0, 3600.0)),
+    "default_samples": (30, "pose samples per object when a request says 0", (1, 500)),
+    "time_budget": (5.0, "planning time budget (s) when a request says 0", (0.1, 120.0)),
+    "default_planner": ("pushgrasp", "planner when a request leaves it empty: pushgrasp or tsr", ("pushgrasp", "tsr")),
+    "seed": (0, "seed of the pose samples and IK restarts", (0, 2**31 - 1)),
+    "robot_config": ("", "robot config YAML (empty: config/robot.yaml)", None),
+    "planner_config": ("", "planner config YAML (empty: config/planner.yaml)", None),
+    "capture_config": ("", "capture-region config YAML (empty: config/capture.yaml)", None),
+}
+
+
+def _descriptor(name: str, default, desc: str, rng) -> ParameterDescriptor:
+    d = ParameterDescriptor(name=name, description=desc, read_only=name.endswith("_config") or name.endswith("_topic") or name == "service_name")
+    if isinstance(default, float) and rng:
+        d.type = ParameterType.PARAMETER_DOUBLE
+        d.floating_point_range = [FloatingPointRange(from_value=float(rng[0]), to_value=float(rng[1]), step=0.0)]
+    elif isinstance(default, int) and rng:
+        d.type = ParameterType.PARAMETER_INTEGER
+        d.integer_range = [IntegerRange(from_value=int(rng[0]), to_value=int(rng[1]), step=1)]
+    else:
+        d.type = ParameterType.PARAMETER_STRING
+        if rng:
+            d.additional_constraints = "one of: " + ", ".join(rng)
+    return d
+
+
+class PushGraspNode(Node):
+    def __init__(self, **kwargs):
+        super().__init__("pushgrasp", **kwargs)
+        for name, (default, desc, rng) in PARAMS.items():
+            self.declare_parameter(name, default, _descriptor(name, default, desc, rng))
+        self.add_on_set_parameters_callback(self._check_params)
+        problem = self._check_params(self.get_parameters(list(PARAMS)))
+        if not problem.successful:
+            raise ValueError(f"invalid parameter: {problem.reason}")
+        self._planner = self._build_planner()
+        self._planner.seed_library()  # warm-up (a few seconds) before the first request, not during it
+        self._lock = threading.Lock()
+        self._detections: tuple[DetectedObjectArray, float] | None = None
+        self._joint_state: tuple[JointState, float] | None = None
+        self._data_lock = threading.Lock()
+        p = self.get_parameter
+        topics = MutuallyExclusiveCallbackGroup()
+        self.create_subscription(DetectedObjectArray, p("detections_topic").value, self._on_detections, 10, callback_group=topics)
+        self.create_subscription(JointState, p("joint_states_topic").value, self._on_joint_state, 10, callback_group=topics)
+        self._traj_pub = self.create_publisher(JointTrajectory, p("trajectory_topic").value, 10)
+        self._marker_pub = self.create_publisher(MarkerArray, p("markers_topic").value, 10)
+        self.create_service(PlanPushGrasp, p("service_name").value, self._on_plan, callback_group=ReentrantCallbackGroup())
+        self.get_logger().info(f"ready: service {p('service_name').value}, detections on {p('detections_topic').value}")
+
+    # ------------------------------------------------------------------
+    def _check_params(self, params) -> SetParametersResult:
+        for prm in params:
+            spec = PARAMS.get(prm.name)
+            if spec is None:
+                continue
+            default, _, rng = spec
+            v = prm.value
+            if isinstance(default, float) and rng and not (isinstance(v, float | int) and math.isfinite(v) and rng[0] <= v <= rng[1]):
+                return SetParametersResult(successful=False, reason=f"{prm.name} must be a number in [{rng[0]}, {rng[1]}], got {v!r}")
+            if isinstance(default, int) and not isinstance(default, bool) and rng and not isinstance(default, float):
+                if not (isinstance(v, int) and rng[0] <= v <= rng[1]):
+                    return SetParametersResult(successful=False, reason=f"{prm.name} must be an integer in [{rng[0]}, {rng[1]}], got {v!r}")
+            if isinstance(default, str) and rng and v not in rng:
+                return SetParametersResult(successful=False, reason=f"{prm.name} must be one of {', '.join(rng)}, got {v!r}")
+        return SetParametersResult(successful=True)
+
+    def _build_planner(self) -> Planner:
+        from pushgrasp_ros.config import load_capture_config
+        from pushgrasp_ros.planning.config import load_planner_config
+        from pushgrasp_ros.robot.config import load_robot_config
+        from pushgrasp_ros.robot.model import RobotModel
+
+        p = self.get_parameter
+        robot = RobotModel(load_robot_config(p("robot_config").value or None))
+        options = load_planner_config(p("planner_config").value or None)
+        bounds, grid = load_capture_config(p("capture_config").value or None)
+        return Planner(robot, options, bounds=bounds, grid=grid)
+
+    def _on_detections(self, msg: DetectedObjectArray) -> None:
+        with self._data_lock:
+            self._detections = (msg, time.monotonic())
+
+    def _on_joint_state(self, msg: JointState) -> None:
+        with self._data_lock:
+            self._joint_state = (msg, time.monotonic())
+
+    # ------------------------------------------------------------------
+    def _start_joints(self, state: JointState) -> np.ndarray | None:
+        """7 arm joints from a JointState by name; raises SceneError naming what is missing."""
+        names = list(self._planner.robot.joint_names[:7])
+        if len(state.name) != len(state.position):
+            raise SceneError(f"start state has {len(state.name)} names but {len(state.position)} positions")
+        lookup = dict(zip(state.name, state.position, strict=True))
+        missing = [n for n in names if n not in lookup]
+        if missing:
+            raise SceneError(f"start state lacks joint(s) {', '.join(missing)}; expected {', '.join(names)}")
+        q = np.array([lookup[n] for n in names], dtype=float)
+        if not np.all(np.isfinite(q)):
+            raise SceneError("start state has a non-finite joint position")
+        return q
+
+    def _on_plan(self, req: PlanPushGrasp.Request, res: PlanPushGrasp.Response) -> PlanPushGrasp.Response:
+        if not self._lock.acquire(blocking=False):
+            res.status = Response.BUSY
+            res.message = "another plan is running; one plan at a time: retry when it is done"
+            return res
+        try:
+            return self._plan(req, res)
+        except Exception as exc:  # noqa: BLE001 - the node must answer and keep running
+            self.get_logger().error(f"planning failed: {exc!r}")
+            res.status = Response.INVALID_INPUT
+            res.message = f"planning failed: {exc}"
+            return res
+        finally:
+            self._lock.release()
+
+    def _plan(self, req, res):
+        p = self.get_parameter
+        with self._data_lock:
+            det = self._detections
+            js = self._joint_state
+        if det is None:
+            res.status, res.message = Response.NO_DETECTIONS, f"no detections received on {p('detections_topic').value}"
+            return res
+        msg, received = det
+        age = time.monotonic() - received
+        if age > p("detection_timeout").value:
+            res.status, res.message = Response.NO_DETECTIONS, f"latest detections are {age:.1f} s old (detection_timeout {p('detection_timeout').value} s)"
+            return res
+        if not msg.objects:
+            res.status, res.message = Response.NO_DETECTIONS, "the latest detection set is empty"
+            return res
+        ids = [o.id for o in msg.objects]
+        if req.goal_id not in ids:
+            res.status, res.message = Response.UNKNOWN_OBJECT, f"unknown object id {req.goal_id!r}; detected: {', '.join(ids)}"
+            return res
+        kind_name = req.planner or p("default_planner").value
+        if kind_name not in ("pushgrasp", "tsr"):
+            res.status, res.message = Response.INVALID_INPUT, f"planner must be 'pushgrasp' or 'tsr', got {req.planner!r}"
+            return res
+        if not (math.isfinite(req.time_budget) and 0.0 <= req.time_budget <= 600.0):
+            res.status, res.message = Response.INVALID_INPUT, f"time_budget must be in [0, 600] s, got {req.time_budget}"
+            return res
+        samples = int(req.samples) or int(p("default_samples").value)
+        try:
+            scene = detections_to_scene(list(msg.objects), req.goal_id, self._planner.robot.config.table, samples)
+            if req.start_state.name or req.start_state.position:
+                start = self._start_joints(req.start_state)
+            elif js is not None and time.monotonic() - js[1] <= p("joint_state_timeout").value:
+                start = self._start_joints(js[0])
+            else:
+                start = None
+        except SceneError as exc:
+            res.status, res.message = Response.INVALID_INPUT, str(exc)
+            return res
+        budget = req.time_budget or p("time_budget").value
+        planner = self._planner
+        planner.options = replace(planner.options, time_budget=float(budget))
+        result = planner.plan(scene, req.goal_id, kind=PlannerKind(kind_name), seed=int(p("seed").value), start_joints=start)
+        res.status = STATUS[result.outcome]
+        res.message = result.message
+        res.planning_time = float(result.planning_time)
+        frame = p("frame_id").value
+        stamp = self.get_clock().now().to_msg()
+        if result.ok:
+            res.push_grasp = push_grasp_msg(result.push, result.capture_estimate, frame, stamp)
+            res.trajectory = trajectory_msg(result.trajectory, frame, stamp)
+            self._traj_pub.publish(res.trajectory)
+            from pushgrasp_ros.hand.barrett import planar_hand
+            from pushgrasp_ros.planning.planner import object_spec
+
+            regions = dict(planner.regions(object_spec(scene.object(req.goal_id))))
+            hand = planar_hand(result.push.aperture, planner.robot.hand)
+            table_h = planner.robot.config.table.height
+            self._marker_pub.publish(plan_markers(scene, result, req.goal_id, hand, regions.get(result.push.aperture), frame, stamp, table_h))
+        return res
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the node until interrupted (``pushgrasp serve`` and the ament entry point)."""
+    rclpy.init(args=args)
+    try:
+        node = PushGraspNode()
+    except Exception as exc:  # noqa: BLE001 - a bad configuration ends the process with the reason
+        print(f"pushgrasp serve: error: {exc}", flush=True)
+        rclpy.try_shutdown()
+        return 2
+    executor = MultiThreadedExecutor(num_threads=4)
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

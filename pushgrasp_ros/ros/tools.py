@@ -1,0 +1,167 @@
+"""Client-side tools: publish a scene's detections, call the plan service, the full demo loop."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import PoseWithCovariance
+from pushgrasp_msgs.msg import DetectedObject, DetectedObjectArray
+from pushgrasp_msgs.srv import PlanPushGrasp
+from std_msgs.msg import Header
+
+STATUS_NAMES = {getattr(PlanPushGrasp.Response, n): n.lower() for n in ("SUCCESS", "NO_PLAN", "UNKNOWN_OBJECT", "NO_DETECTIONS", "INVALID_INPUT", "TIMEOUT", "BUSY")}
+
+
+def scene_to_detections(scene, frame_id: str = "world", stamp=None) -> DetectedObjectArray:
+    """A DetectedObjectArray for a scene's objects (means and covariances)."""
+    msg = DetectedObjectArray(header=Header(frame_id=frame_id))
+    if stamp is not None:
+        msg.header.stamp = stamp
+    for o in scene.objects:
+        d = DetectedObject(id=o.id)
+        if o.shape == "cylinder":
+            d.shape, d.dimensions = DetectedObject.SHAPE_CYLINDER, [o.dims["radius"], o.dims["height"]]
+            h = o.dims["height"]
+        else:
+            d.shape, d.dimensions = DetectedObject.SHAPE_BOX, [o.dims["x"], o.dims["y"], o.dims["z"]]
+            h = o.dims["z"]
+        pc = PoseWithCovariance()
+        pc.pose.position.x, pc.pose.position.y = float(o.pose[0]), float(o.pose[1])
+        pc.pose.position.z = scene.table.height + h / 2
+        pc.pose.orientation.z, pc.pose.orientation.w = math.sin(o.pose[2] / 2), math.cos(o.pose[2] / 2)
+        cov = np.zeros((6, 6))
+        idx = [0, 1, 5]
+        cov[np.ix_(idx, idx)] = o.covariance
+        pc.covariance = [float(v) for v in cov.ravel()]
+        d.pose = pc
+        msg.objects.append(d)
+    return msg
+
+
+def response_to_json(res) -> dict:
+    doc = {
+        "status": STATUS_NAMES.get(res.status, str(res.status)),
+        "message": res.message,
+        "planning_time_s": res.planning_time,
+        "push": None,
+        "joint_names": list(res.trajectory.joint_names),
+        "trajectory": [
+            {"t": p.time_from_start.sec + p.time_from_start.nanosec * 1e-9, "positions": list(p.positions)} for p in res.trajectory.points
+        ],
+    }
+    if res.status == PlanPushGrasp.Response.SUCCESS:
+        g = res.push_grasp
+        hs = g.hand_start.pose
+        doc["push"] = {
+            "direction": [g.direction.x, g.direction.y],
+            "distance": g.distance,
+            "aperture": g.aperture,
+            "lateral_offset": g.lateral_offset,
+            "hand_start": [hs.position.x, hs.position.y, hs.position.z, hs.orientation.x, hs.orientation.y, hs.orientation.z, hs.orientation.w],
+            "frame_id": g.hand_start.header.frame_id,
+        }
+        doc["capture_estimate"] = g.capture_estimate
+    return doc
+
+
+def call_service(goal: str, planner: str = "", *, service: str = "plan_push_grasp", timeout: float = 30.0, samples: int = 0, time_budget: float = 0.0, node=None):
+    """Call the plan service once; returns the response or raises TimeoutError naming what timed out."""
+    own = node is None
+    if own:
+        rclpy.init()
+        node = rclpy.create_node("pushgrasp_call")
+    try:
+        client = node.create_client(PlanPushGrasp, service)
+        if not client.wait_for_service(timeout_sec=min(timeout, 10.0)):
+            raise TimeoutError(f"service {service} not available after {min(timeout, 10.0):.0f} s: is `pushgrasp serve` running?")
+        req = PlanPushGrasp.Request(goal_id=goal, planner=planner, samples=samples, time_budget=time_budget)
+        fut = client.call_async(req)
+        rclpy.spin_until_future_complete(node, fut, timeout_sec=timeout)
+        if not fut.done():
+            raise TimeoutError(f"no answer from {service} within {timeout} s")
+        return fut.result()
+    finally:
+        if own:
+            node.destroy_node()
+            rclpy.try_shutdown()
+
+
+def publish_detections(msg: DetectedObjectArray, *, topic: str = "detections", duration: float = 2.0, rate: float = 5.0, node=None) -> int:
+    """Publish ``msg`` at ``rate`` Hz for ``duration`` s (after a subscriber appears, or the full time)."""
+    own = node is None
+    if own:
+        rclpy.init()
+        node = rclpy.create_node("pushgrasp_publish")
+    try:
+        pub = node.create_publisher(DetectedObjectArray, topic, 10)
+        end = time.monotonic() + duration
+        n = 0
+        while time.monotonic() < end:
+            msg.header.stamp = node.get_clock().now().to_msg()
+            pub.publish(msg)
+            n += 1
+            rclpy.spin_once(node, timeout_sec=1.0 / rate)
+        return n
+    finally:
+        if own:
+            node.destroy_node()
+            rclpy.try_shutdown()
+
+
+def run_demo(scene_path: str, out_dir: str, *, timeout: float = 120.0) -> int:
+    """The full loop: start the node, publish the scene's detections, call, print, draw, stop."""
+    from pushgrasp_ros.scene import load_scene
+
+    scene = load_scene(scene_path)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    env = dict(os.environ)
+    node_log = open(out / "node.log", "w")  # noqa: SIM115 - closed below
+    proc = subprocess.Popen([sys.executable, "-m", "pushgrasp_ros.cli.main", "serve"], stdout=node_log, stderr=subprocess.STDOUT, env=env)
+    rclpy.init()
+    node = rclpy.create_node("pushgrasp_demo")
+    try:
+        client = node.create_client(PlanPushGrasp, "plan_push_grasp")
+        deadline = time.monotonic() + 60.0
+        while not client.wait_for_service(timeout_sec=1.0):
+            if proc.poll() is not None or time.monotonic() > deadline:
+                raise RuntimeError(f"the node did not come up (see {out / 'node.log'})")
+        print("node up; publishing detections", file=sys.stderr)
+        publish_detections(scene_to_detections(scene), duration=1.5, node=node)
+        res = call_service(scene.goal, "", timeout=timeout, node=node)
+        doc = response_to_json(res)
+        (out / "plan_service.json").write_text(json.dumps(doc, indent=2) + "\n")
+        summary = {k: doc[k] for k in ("status", "message", "planning_time_s", "push")}
+        summary["trajectory_points"] = len(doc["trajectory"])
+        print(json.dumps(summary, indent=2))
+        if doc["status"] == "success":
+            from pushgrasp_ros.cli.plots import plot_plan
+            from pushgrasp_ros.hand.barrett import planar_hand
+            from pushgrasp_ros.planning.planner import Outcome, PlannerKind, PlanResult, PushGrasp
+
+            p = doc["push"]
+            hs = p["hand_start"]
+            v = np.array(p["direction"])
+            he = [hs[0] + p["distance"] * v[0], hs[1] + p["distance"] * v[1], *hs[2:]]
+            push = PushGrasp(tuple(p["direction"]), p["distance"], p["aperture"], p["lateral_offset"], hs, he)
+            result = PlanResult(Outcome.SUCCESS, doc["message"], PlannerKind.PUSHGRASP, doc["planning_time_s"], push=push, capture_estimate=doc.get("capture_estimate"))
+            plot_plan(scene, result, str(out / "plan_service.png"), planar_hand(p["aperture"]), scene.goal)
+            print(f"wrote {out / 'plan_service.png'} and {out / 'plan_service.json'}", file=sys.stderr)
+        return 0 if doc["status"] == "success" else 1
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        proc.terminate()
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+        node_log.close()

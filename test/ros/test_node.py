@@ -1,0 +1,155 @@
+"""The node as a user meets it: a real `pushgrasp serve` process, called over ROS with bounded waits."""
+
+import math
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import rclpy
+from pushgrasp_msgs.srv import PlanPushGrasp
+from sensor_msgs.msg import JointState
+
+from pushgrasp_ros.robot.model import RobotModel
+from pushgrasp_ros.ros.tools import publish_detections, scene_to_detections
+from pushgrasp_ros.scene import load_scene
+
+R = PlanPushGrasp.Response
+DOMAIN = str(40 + os.getpid() % 150)  # keep test graphs apart
+
+
+@pytest.fixture(scope="module")
+def node_process(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("node")
+    params = tmp / "params.yaml"
+    params.write_text("pushgrasp:\n  ros__parameters:\n    detection_timeout: 30.0\n    default_samples: 20\n    time_budget: 5.0\n")
+    env = dict(os.environ, ROS_DOMAIN_ID=DOMAIN)
+    log = open(tmp / "node.log", "w")  # noqa: SIM115
+    proc = subprocess.Popen([sys.executable, "-m", "pushgrasp_ros.cli.main", "serve", "--params", str(params)], stdout=log, stderr=subprocess.STDOUT, env=env)
+    os.environ["ROS_DOMAIN_ID"] = DOMAIN
+    rclpy.init()
+    node = rclpy.create_node("pushgrasp_test_client")
+    client = node.create_client(PlanPushGrasp, "plan_push_grasp")
+    ok = client.wait_for_service(timeout_sec=60.0)
+    if not ok:
+        proc.kill()
+        pytest.fail("node did not offer its service within 60 s: " + (tmp / "node.log").read_text()[-2000:])
+    yield node, client, proc
+    node.destroy_node()
+    rclpy.try_shutdown()
+    proc.terminate()
+    proc.wait(timeout=20)
+    log.close()
+
+
+def call(node, client, timeout=60.0, **kw):
+    fut = client.call_async(PlanPushGrasp.Request(**kw))
+    rclpy.spin_until_future_complete(node, fut, timeout_sec=timeout)
+    assert fut.done(), "no answer within the time bound"
+    return fut.result()
+
+
+def publish(node, msg):
+    publish_detections(msg, duration=1.0, rate=10.0, node=node)
+
+
+def test_no_detections_yet(node_process):
+    node, client, _ = node_process
+    res = call(node, client, goal_id="bottle")
+    assert res.status == R.NO_DETECTIONS and "no detections" in res.message
+
+
+def test_plan_over_ros(node_process):
+    node, client, proc = node_process
+    scene = load_scene("config/scenes/default.yaml")
+    publish(node, scene_to_detections(scene))
+    res = call(node, client, goal_id="bottle")
+    assert res.status == R.SUCCESS, res.message
+    robot = RobotModel()
+    traj = res.trajectory
+    assert list(traj.joint_names) == list(robot.joint_names)
+    t = np.array([p.time_from_start.sec + 1e-9 * p.time_from_start.nanosec for p in traj.points])
+    assert np.all(np.diff(t) > 0)
+    q = np.array([p.positions for p in traj.points])
+    assert np.all(q[:, :7] >= robot.limits.lower - 1e-6) and np.all(q[:, :7] <= robot.limits.upper + 1e-6)
+    v = np.array([p.velocities for p in traj.points])
+    assert np.all(np.abs(v[:, :7]) <= robot.limits.velocity * 1.02)
+    g = res.push_grasp
+    assert math.hypot(g.direction.x, g.direction.y) == pytest.approx(1.0)
+    assert g.hand_start.header.frame_id == "world" and 0 < g.capture_estimate <= 1
+    assert res.planning_time > 0
+    # The TSR baseline cannot grasp this bottle statically under its uncertainty.
+    res = call(node, client, goal_id="bottle", planner="tsr")
+    assert res.status == R.NO_PLAN and "static" in res.message
+    assert proc.poll() is None
+
+
+def bad_detections(mutate):
+    msg = scene_to_detections(load_scene("config/scenes/default.yaml"))
+    mutate(msg.objects[0])
+    return msg
+
+
+def nan_pose(o):
+    o.pose.pose.position.x = float("nan")
+
+
+def not_psd(o):
+    c = list(o.pose.covariance)
+    c[0] = -0.01
+    o.pose.covariance = c
+
+
+def negative_dims(o):
+    o.dimensions = [-0.03, 0.17]
+
+
+def bad_shape(o):
+    o.shape = 7
+
+
+@pytest.mark.parametrize(
+    "mutate, message",
+    [(nan_pose, "non-finite"), (not_psd, "not positive semi-definite"), (negative_dims, "must be positive"), (bad_shape, "unknown shape")],
+)
+def test_bad_detections_are_invalid_input(node_process, mutate, message):
+    node, client, proc = node_process
+    publish(node, bad_detections(mutate))
+    res = call(node, client, goal_id="bottle")
+    assert res.status == R.INVALID_INPUT and message in res.message, res.message
+    assert proc.poll() is None
+
+
+def test_bad_requests(node_process):
+    node, client, proc = node_process
+    publish(node, scene_to_detections(load_scene("config/scenes/default.yaml")))
+    res = call(node, client, goal_id="teapot")
+    assert res.status == R.UNKNOWN_OBJECT and "'teapot'" in res.message and "bottle" in res.message
+    res = call(node, client, goal_id="bottle", start_state=JointState(name=["j1", "j2"], position=[0.0, 0.0]))
+    assert res.status == R.INVALID_INPUT and "lacks joint" in res.message
+    res = call(node, client, goal_id="bottle", planner="rrt")
+    assert res.status == R.INVALID_INPUT and "planner must be" in res.message
+    empty = scene_to_detections(load_scene("config/scenes/default.yaml"))
+    empty.objects = []
+    publish(node, empty)
+    res = call(node, client, goal_id="bottle")
+    assert res.status == R.NO_DETECTIONS and "empty" in res.message
+    assert proc.poll() is None
+
+
+def test_second_request_while_planning_is_busy(node_process):
+    node, client, proc = node_process
+    publish(node, scene_to_detections(load_scene("config/scenes/default.yaml")))
+    futs = [client.call_async(PlanPushGrasp.Request(goal_id="bottle", samples=150)) for _ in range(2)]
+    deadline = time.monotonic() + 90
+    while not all(f.done() for f in futs) and time.monotonic() < deadline:
+        rclpy.spin_once(node, timeout_sec=0.1)
+    statuses = sorted(f.result().status for f in futs)
+    assert R.BUSY in statuses, statuses
+    busy = next(f.result() for f in futs if f.result().status == R.BUSY)
+    assert "one plan at a time" in busy.message
+    # And the node still plans afterwards.
+    assert call(node, client, goal_id="bottle").status == R.SUCCESS
+    assert proc.poll() is None
