@@ -378,6 +378,30 @@ def cmd_demo(args) -> int:
     return run_demo(args.scene, args.out)
 
 
+def cmd_bag(args) -> int:
+    from pushgrasp_ros.ros import bags
+
+    try:
+        if args.bag_cmd == "record":
+            n = bags.record(args.out, args.duration, storage=args.storage)
+            print(f"recorded {n} messages into {args.out}", file=sys.stderr)
+        elif args.bag_cmd == "play":
+            n = bags.play(args.bag, rate=args.rate, loop=args.loop)
+            print(f"published {n} messages", file=sys.stderr)
+        elif args.bag_cmd == "example":
+            n = bags.write_example(args.out, storage=args.storage)
+            print(f"wrote {n} messages into {args.out}", file=sys.stderr)
+        elif args.bag_cmd == "plan":
+            from tqdm import tqdm
+
+            with tqdm(desc="bag plan", unit="plan", file=sys.stderr) as bar:
+                counts = bags.plan_offline(args.bag, args.out, goal=args.goal, storage=args.storage, seed=args.seed, progress=bar.update)
+            _emit({"input": args.bag, "output": args.out, **counts}, None)
+    except bags.BagError as exc:
+        raise UsageError(str(exc)) from None
+    return 0
+
+
 def cmd_bench(args) -> int:
     if args.what == "mechanics":
         from pushgrasp_ros.bench.mechanics import run_mechanics_bench
@@ -497,6 +521,27 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scene", default=str(DEFAULT_SCENE))
     p.add_argument("--out", default="out")
     p.set_defaults(func=cmd_demo)
+
+    p = sub.add_parser("bag", help="record, play, make and plan bag files of detections")
+    bsub = p.add_subparsers(dest="bag_cmd", required=True)
+    q = bsub.add_parser("record", help="record detections and joint states from a live graph")
+    q.add_argument("out")
+    q.add_argument("--duration", type=_finite_float("--duration"), required=True, help="seconds")
+    q.add_argument("--storage", choices=["mcap", "sqlite3"], default="mcap")
+    q = bsub.add_parser("play", help="publish a bag's messages with their recorded timing")
+    q.add_argument("bag")
+    q.add_argument("--rate", type=_finite_float("--rate"), default=1.0)
+    q.add_argument("--loop", action="store_true")
+    q = bsub.add_parser("plan", help="plan offline for every detection set; write inputs, requests and results to a new bag")
+    q.add_argument("bag")
+    q.add_argument("out")
+    q.add_argument("--goal", default=None, help="goal id (default: the first detected object)")
+    q.add_argument("--storage", choices=["mcap", "sqlite3"], default="mcap")
+    q.add_argument("--seed", type=int, default=0)
+    q = bsub.add_parser("example", help="write a small bag of the default scene's detections")
+    q.add_argument("out")
+    q.add_argument("--storage", choices=["mcap", "sqlite3"], default="mcap")
+    p.set_defaults(func=cmd_bag)
 
     p = sub.add_parser("bench", help="benchmarks that print figures")
     p.add_argument("what", choices=["mechanics", "robot", "table1"])

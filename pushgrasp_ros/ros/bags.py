@@ -1,0 +1,266 @@
+"""Bag files of detections (rosbags; sqlite3 and mcap storage).
+
+- :func:`record`: subscribe to the detections and joint-state topics of a live
+  graph and write what arrives for a duration.
+- :func:`play`: publish a bag's messages with their recorded timing.
+- :func:`plan_offline`: without a ROS graph, plan for every detection set of a
+  bag and write a new bag with the inputs, the requests and the results.
+- :func:`write_example`: a small bag of the default scene, made by our code.
+
+Every writer writes into a temporary directory next to ``OUT`` and renames it
+at the end, so an interrupted run never leaves a half-written ``OUT``; an
+existing ``OUT`` is never overwritten.  Messages are serialized by rclpy
+(CDR, as ``ros2 bag`` does) and the bag carries our message definitions so
+other tools can decode it.
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+import time
+from contextlib import contextmanager
+from pathlib import Path
+
+from pushgrasp_msgs.msg import DetectedObjectArray
+from pushgrasp_msgs.srv import PlanPushGrasp
+from rclpy.serialization import deserialize_message, serialize_message
+from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+from sensor_msgs.msg import JointState
+
+MSG_DIR = Path(__file__).resolve().parents[2] / "pushgrasp_msgs_py"
+DETECTIONS = "pushgrasp_msgs/msg/DetectedObjectArray"
+JOINT_STATE = "sensor_msgs/msg/JointState"
+REQUEST = "pushgrasp_msgs/srv/PlanPushGrasp_Request"
+RESPONSE = "pushgrasp_msgs/srv/PlanPushGrasp_Response"
+PY_TYPES = {DETECTIONS: DetectedObjectArray, JOINT_STATE: JointState, REQUEST: PlanPushGrasp.Request, RESPONSE: PlanPushGrasp.Response}
+
+
+class BagError(RuntimeError):
+    """A bag that cannot be read or written; the message names the file and the problem."""
+
+
+def typestore():
+    """Jazzy's types plus ours, from the .msg/.srv files."""
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    types = {}
+    msg_dir = _msg_dir()
+    for f in sorted((msg_dir / "msg").glob("*.msg")):
+        types.update(get_types_from_msg(f.read_text(), f"pushgrasp_msgs/msg/{f.stem}"))
+    for f in sorted((msg_dir / "srv").glob("*.srv")):
+        req, _, res = f.read_text().partition("\n---\n")
+        for text, part in ((req, "Request"), (res, "Response")):
+            name = f"pushgrasp_msgs/srv/{f.stem}_{part}"
+            # rosbags files a name without a msg/ part under srv/msg/: keep ROS 2's own name.
+            (definition,) = get_types_from_msg(text, name).values()
+            types[name] = definition
+    ts.register(types)
+    return ts
+
+
+def _msg_dir() -> Path:
+    if MSG_DIR.is_dir():
+        return MSG_DIR
+    from ament_index_python.packages import get_package_share_directory
+
+    return Path(get_package_share_directory("pushgrasp_msgs"))
+
+
+def _storage(name: str) -> StoragePlugin:
+    try:
+        return {"mcap": StoragePlugin.MCAP, "sqlite3": StoragePlugin.SQLITE3}[name]
+    except KeyError:
+        raise BagError(f"unknown storage {name!r}: mcap or sqlite3") from None
+
+
+@contextmanager
+def atomic_bag(out: str | Path, storage: str):
+    """A rosbags Writer on a temporary path, moved to ``out`` only on success."""
+    out = Path(out)
+    if out.exists():
+        raise BagError(f"{out} exists: refusing to overwrite a bag")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmpdir = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    path = tmpdir / out.name
+    try:
+        with Writer(path, version=9, storage_plugin=_storage(storage)) as w:
+            yield w
+        path.rename(out)
+    finally:
+        shutil.rmtree(tmpdir, ignore_errors=True)
+
+
+def _connections(writer, topics: dict[str, str], ts) -> dict[str, object]:
+    return {topic: writer.add_connection(topic, msgtype, typestore=ts) for topic, msgtype in topics.items()}
+
+
+def read_messages(path: str | Path):
+    """(topic, msgtype, timestamp ns, rclpy message) for every message of a bag, in time order.
+
+    Raw CDR from rosbags' reader, decoded by rclpy (the types need no typestore).
+    """
+    from rosbags.rosbag2 import Reader
+
+    path = Path(path)
+    if not path.exists():
+        raise BagError(f"bag {path} not found")
+    try:
+        with Reader(path) as reader:
+            out = []
+            for conn, stamp, raw in reader.messages():
+                cls = PY_TYPES.get(conn.msgtype)
+                if cls is None:
+                    continue
+                out.append((conn.topic, conn.msgtype, stamp, deserialize_message(bytes(raw), cls)))
+    except Exception as exc:  # noqa: BLE001 - rosbags raises many types for damaged files
+        raise BagError(f"bag {path} is truncated or corrupt: {exc}") from None
+    out.sort(key=lambda m: m[2])
+    return out
+
+
+# ---------------------------------------------------------------------------
+def write_example(out: str | Path, *, storage: str = "mcap", seconds: float = 2.0, rate: float = 2.0) -> int:
+    """The default scene's detections at ``rate`` Hz and the home joint state: a bag without a live graph."""
+    from builtin_interfaces.msg import Time
+
+    from pushgrasp_ros.robot.config import load_robot_config
+    from pushgrasp_ros.robot.model import ARM_JOINTS
+    from pushgrasp_ros.ros.tools import scene_to_detections
+    from pushgrasp_ros.scene import load_scene
+
+    scene = load_scene(Path(__file__).resolve().parents[2] / "config" / "scenes" / "default.yaml")
+    home = load_robot_config().home_joints
+    ts = typestore()
+    t0 = int(time.time() * 1e9)
+    n = 0
+    with atomic_bag(out, storage) as w:
+        conns = _connections(w, {"/detections": DETECTIONS, "/joint_states": JOINT_STATE}, ts)
+        for k in range(max(1, int(seconds * rate))):
+            t = t0 + int(k * 1e9 / rate)
+            stamp = Time(sec=t // 1_000_000_000, nanosec=t % 1_000_000_000)
+            det = scene_to_detections(scene, stamp=stamp)
+            w.write(conns["/detections"], t, serialize_message(det))
+            js = JointState(name=list(ARM_JOINTS), position=list(home))
+            js.header.stamp = stamp
+            w.write(conns["/joint_states"], t + 1000, serialize_message(js))
+            n += 2
+    return n
+
+
+def record(out: str | Path, duration: float, *, storage: str = "mcap", detections_topic: str = "/detections", joint_states_topic: str = "/joint_states") -> int:
+    """Record the detections and joint states of a live graph for ``duration`` seconds."""
+    import rclpy
+
+    ts = typestore()
+    rclpy.init()
+    node = rclpy.create_node("pushgrasp_bag_record")
+    n = 0
+    try:
+        with atomic_bag(out, storage) as w:
+            conns = _connections(w, {detections_topic: DETECTIONS, joint_states_topic: JOINT_STATE}, ts)
+
+            def writer(topic):
+                def cb(raw):
+                    nonlocal n
+                    w.write(conns[topic], time.time_ns(), raw)
+                    n += 1
+
+                return cb
+
+            node.create_subscription(DetectedObjectArray, detections_topic, writer(detections_topic), 50, raw=True)
+            node.create_subscription(JointState, joint_states_topic, writer(joint_states_topic), 50, raw=True)
+            end = time.monotonic() + duration
+            while time.monotonic() < end:
+                rclpy.spin_once(node, timeout_sec=min(0.05, max(0.0, end - time.monotonic())))
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return n
+
+
+def play(path: str | Path, *, rate: float = 1.0, loop: bool = False, max_loops: int | None = None, wait: float = 2.0) -> int:
+    """Publish a bag's messages on their topics with the recorded timing (scaled by ``rate``)."""
+    import rclpy
+
+    if not rate > 0:
+        raise BagError(f"rate must be positive, got {rate}")
+    msgs = read_messages(path)
+    if not msgs:
+        raise BagError(f"bag {path} holds no messages of a known type")
+    rclpy.init()
+    node = rclpy.create_node("pushgrasp_bag_play")
+    pubs = {}
+    for topic, msgtype, _, _ in msgs:
+        if topic not in pubs:
+            pubs[topic] = node.create_publisher(PY_TYPES[msgtype], topic, 50)
+    # Give subscribers up to `wait` seconds to discover us (DDS discovery takes a moment).
+    deadline = time.monotonic() + wait
+    while time.monotonic() < deadline and not all(p.get_subscription_count() > 0 for p in pubs.values()):
+        rclpy.spin_once(node, timeout_sec=0.05)
+    time.sleep(0.2)
+    n = loops = 0
+    try:
+        while True:
+            t_first = msgs[0][2]
+            start = time.monotonic()
+            for topic, _, stamp, msg in msgs:
+                delay = (stamp - t_first) / 1e9 / rate - (time.monotonic() - start)
+                if delay > 0:
+                    time.sleep(delay)
+                pubs[topic].publish(msg)
+                n += 1
+            loops += 1
+            if not loop or (max_loops is not None and loops >= max_loops):
+                break
+    except KeyboardInterrupt:
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return n
+
+
+def plan_offline(path: str | Path, out: str | Path, *, goal: str | None = None, storage: str = "mcap", planner=None, seed: int = 0, progress=None) -> dict:
+    """Plan for every detection set in ``path``; write inputs, requests and results to ``out``."""
+    from pushgrasp_ros.planning.planner import Planner, PlannerKind
+    from pushgrasp_ros.ros.convert import detections_to_scene, push_grasp_msg, trajectory_msg
+    from pushgrasp_ros.ros.node import STATUS
+    from pushgrasp_ros.scene import SceneError
+
+    msgs = read_messages(path)
+    dets = [m for m in msgs if m[1] == DETECTIONS]
+    if not dets:
+        raise BagError(f"bag {path} has no {DETECTIONS} messages")
+    planner = planner or Planner()
+    ts = typestore()
+    R = PlanPushGrasp.Response
+    counts = {"plans": 0, "success": 0}
+    with atomic_bag(out, storage) as w:
+        topics = {t: mt for t, mt, _, _ in msgs}
+        topics.update({"/pushgrasp/plan_request": REQUEST, "/pushgrasp/plan_response": RESPONSE})
+        conns = _connections(w, topics, ts)
+        for topic, _, stamp, msg in msgs:
+            w.write(conns[topic], stamp, serialize_message(msg))
+            if topic not in {t for t, *_ in dets}:
+                continue
+            gid = goal or (msg.objects[0].id if msg.objects else "")
+            req = PlanPushGrasp.Request(goal_id=gid)
+            res = PlanPushGrasp.Response()
+            try:
+                scene = detections_to_scene(list(msg.objects), gid, planner.robot.config.table, None)
+                result = planner.plan(scene, gid, kind=PlannerKind.PUSHGRASP, seed=seed)
+                res.status, res.message, res.planning_time = STATUS[result.outcome], result.message, float(result.planning_time)
+                if result.ok:
+                    res.push_grasp = push_grasp_msg(result.push, result.capture_estimate, msg.header.frame_id, msg.header.stamp)
+                    res.trajectory = trajectory_msg(result.trajectory, msg.header.frame_id, msg.header.stamp)
+                    counts["success"] += 1
+            except SceneError as exc:
+                res.status = R.UNKNOWN_OBJECT if "unknown object id" in str(exc) else (R.NO_DETECTIONS if "empty" in str(exc) else R.INVALID_INPUT)
+                res.message = str(exc)
+            counts["plans"] += 1
+            w.write(conns["/pushgrasp/plan_request"], stamp + 1, serialize_message(req))
+            w.write(conns["/pushgrasp/plan_response"], stamp + 2, serialize_message(res))
+            if progress:
+                progress(1)
+    return counts

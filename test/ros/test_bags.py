@@ -1,0 +1,109 @@
+"""Bag round trip: record from a live publisher, play back, plan offline; decoded messages equal what was sent."""
+
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import rclpy
+from pushgrasp_msgs.msg import DetectedObjectArray
+from pushgrasp_msgs.srv import PlanPushGrasp
+
+from pushgrasp_ros.ros import bags
+from pushgrasp_ros.ros.tools import scene_to_detections
+from pushgrasp_ros.scene import load_scene
+
+DOMAIN = str(40 + (os.getpid() + 77) % 150)
+CLI = [sys.executable, "-m", "pushgrasp_ros.cli.main"]
+
+
+def same_detections(a: DetectedObjectArray, b: DetectedObjectArray) -> bool:
+    if a.header.frame_id != b.header.frame_id or len(a.objects) != len(b.objects):
+        return False
+    for x, y in zip(a.objects, b.objects, strict=True):
+        if x.id != y.id or x.shape != y.shape or list(x.dimensions) != list(y.dimensions):
+            return False
+        if not np.array_equal(np.array(x.pose.covariance), np.array(y.pose.covariance)):
+            return False
+        if (x.pose.pose.position.x, x.pose.pose.position.y, x.pose.pose.orientation.z) != (y.pose.pose.position.x, y.pose.pose.position.y, y.pose.pose.orientation.z):
+            return False
+    return True
+
+
+@pytest.fixture(scope="module")
+def ros_node():
+    os.environ["ROS_DOMAIN_ID"] = DOMAIN
+    rclpy.init()
+    node = rclpy.create_node("pushgrasp_bag_test")
+    yield node
+    node.destroy_node()
+    rclpy.try_shutdown()
+
+
+@pytest.mark.parametrize("storage", ["mcap", "sqlite3"])
+def test_record_play_plan_round_trip(ros_node, tmp_path, storage):
+    node = ros_node
+    env = dict(os.environ, ROS_DOMAIN_ID=DOMAIN)
+    sent = scene_to_detections(load_scene("config/scenes/default.yaml"))
+    out = tmp_path / "rec"
+    rec = subprocess.Popen(CLI + ["bag", "record", str(out), "--duration", "4", "--storage", storage], env=env, stderr=subprocess.PIPE, text=True)
+    pub = node.create_publisher(DetectedObjectArray, "/detections", 10)
+    end = time.monotonic() + 3.5
+    while time.monotonic() < end:
+        pub.publish(sent)
+        time.sleep(0.2)
+    _, err = rec.communicate(timeout=30)
+    assert rec.returncode == 0, err
+    got = [m for t, _, _, m in bags.read_messages(out) if t == "/detections"]
+    assert len(got) >= 3
+    assert all(same_detections(sent, m) for m in got)
+
+    # Play it back into the graph and receive what was recorded.
+    received = []
+    sub = node.create_subscription(DetectedObjectArray, "/detections", received.append, 50)
+    play = subprocess.Popen(CLI + ["bag", "play", str(out), "--rate", "4"], env=env, stderr=subprocess.PIPE, text=True)
+    end = time.monotonic() + 20
+    while play.poll() is None and time.monotonic() < end:
+        rclpy.spin_once(node, timeout_sec=0.05)
+    for _ in range(20):
+        rclpy.spin_once(node, timeout_sec=0.05)
+    assert play.returncode == 0, play.stderr.read()
+    node.destroy_subscription(sub)
+    node.destroy_publisher(pub)
+    assert len(received) >= len(got) - 1 and all(same_detections(sent, m) for m in received)
+
+    # Plan offline: requests and results land next to the inputs.
+    planned = tmp_path / "planned"
+    counts = bags.plan_offline(out, planned, goal="bottle", storage=storage)
+    assert counts["plans"] == len(got)
+    msgs = bags.read_messages(planned)
+    res = [m for t, _, _, m in msgs if t == "/pushgrasp/plan_response"]
+    req = [m for t, _, _, m in msgs if t == "/pushgrasp/plan_request"]
+    assert len(res) == len(req) == len(got)
+    assert all(r.goal_id == "bottle" for r in req)
+    assert sum(r.status == PlanPushGrasp.Response.SUCCESS for r in res) == counts["success"] >= 1
+    assert all(same_detections(sent, m) for t, _, _, m in msgs if t == "/detections")
+
+
+def test_example_bag_and_bad_bags(tmp_path):
+    ex = tmp_path / "example"
+    assert bags.write_example(ex) > 0
+    with pytest.raises(bags.BagError, match="exists: refusing to overwrite"):
+        bags.write_example(ex)
+    # A truncated bag is reported, and no output appears.
+    (mcap,) = ex.glob("*.mcap")
+    broken = tmp_path / "broken"
+    broken.mkdir()
+    (broken / "metadata.yaml").write_text((ex / "metadata.yaml").read_text())
+    (broken / mcap.name).write_bytes(mcap.read_bytes()[: mcap.stat().st_size // 2])
+    with pytest.raises(bags.BagError, match="truncated or corrupt"):
+        bags.plan_offline(broken, tmp_path / "never")
+    assert not (tmp_path / "never").exists()
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".never")]
+    with pytest.raises(bags.BagError, match="not found"):
+        bags.read_messages(tmp_path / "missing")
+    # The CLI names the problem and exits 2.
+    p = subprocess.run(CLI + ["bag", "plan", str(broken), str(tmp_path / "x")], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2 and "truncated or corrupt" in p.stderr
