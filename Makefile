@@ -33,8 +33,7 @@ $(MSGS): $(STAMP) $(MSG_SRC)
 venv: $(STAMP) $(MSGS)
 
 demo: $(STAMP) $(MSGS)
-	$(BIN)/pushgrasp plan --scene config/scenes/default.yaml --png $(OUT)/plan.png --json $(OUT)/plan.json
-	$(BIN)/pushgrasp capture-region --object bottle --aperture 0.20 --png $(OUT)/capture_bottle.png --json $(OUT)/capture_bottle.json
+	$(BIN)/pushgrasp demo --scene config/scenes/default.yaml --out $(OUT)
 
 test: $(STAMP) $(MSGS)
 	$(BIN)/ruff check pushgrasp_ros test
@@ -44,6 +43,7 @@ bench: $(STAMP) $(MSGS)
 	$(BIN)/pushgrasp bench mechanics
 	$(BIN)/pushgrasp bench robot
 	$(BIN)/pushgrasp bench table1 --out $(OUT)/table1
+	$(BIN)/pushgrasp bench service
 
 clean:
 	rm -rf $(OUT) .cache .pytest_cache

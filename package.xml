@@ -8,6 +8,9 @@
   <license>BSD-3-Clause</license>
 
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>pushgrasp_msgs</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
@@ -21,6 +24,7 @@
   <exec_depend>pinocchio</exec_depend>
   <exec_depend>coal</exec_depend>
   <exec_depend>ompl</exec_depend>
+  <!-- From PyPI (no rosdep keys): rosbags, mujoco, toppra, example-robot-data; see requirements.in -->
 
   <test_depend>python3-pytest</test_depend>
 

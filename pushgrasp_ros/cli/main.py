@@ -413,6 +413,11 @@ def cmd_bench(args) -> int:
 
         run_robot_bench(problems=args.problems, seed=args.seed, compare_roboplan=not args.no_roboplan)
         return 0
+    if args.what == "service":
+        from pushgrasp_ros.bench.service import run_service_bench
+
+        run_service_bench(requests=args.problems if args.problems != 100 else 30)
+        return 0
     if args.what == "table1":
         from pushgrasp_ros.bench.table1 import run_table1
 
@@ -544,11 +549,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_bag)
 
     p = sub.add_parser("bench", help="benchmarks that print figures")
-    p.add_argument("what", choices=["mechanics", "robot", "table1"])
+    p.add_argument("what", choices=["mechanics", "robot", "table1", "service"])
     p.add_argument("--scenes-per-cell", type=int, default=10, help="table1: scenes per clutter level")
     p.add_argument("--out", default=None, help="table1: directory for table1.md and table1_runs.csv")
     p.add_argument("--repeats", type=int, default=3)
-    p.add_argument("--problems", type=int, default=100, help="robot: random problems")
+    p.add_argument("--problems", type=int, default=100, help="robot: random problems; service: requests (default 30)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--no-roboplan", action="store_true", help="robot: skip the roboplan comparison")
     p.set_defaults(func=cmd_bench)

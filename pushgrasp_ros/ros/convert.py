@@ -68,9 +68,14 @@ def duration(t: float) -> Duration:
 
 
 def trajectory_msg(traj, frame_id: str, stamp) -> JointTrajectory:
-    msg = JointTrajectory(header=Header(frame_id=frame_id, stamp=stamp), joint_names=list(traj.joint_names))
-    for t, q, v in zip(traj.times, traj.positions, traj.velocities, strict=True):
-        msg.points.append(JointTrajectoryPoint(positions=[float(x) for x in q], velocities=[float(x) for x in v], time_from_start=duration(float(t))))
+    msg = JointTrajectory(header=Header(frame_id=frame_id), joint_names=list(traj.joint_names))
+    if stamp is not None:
+        msg.header.stamp = stamp
+    pos, vel = traj.positions.tolist(), traj.velocities.tolist()
+    msg.points = [
+        JointTrajectoryPoint(positions=q, velocities=v, time_from_start=duration(t))
+        for t, q, v in zip(traj.times.tolist(), pos, vel, strict=True)
+    ]
     return msg
 
 

@@ -18,6 +18,7 @@ validity check, so the other executor threads keep running.
 from __future__ import annotations
 
 import math
+import queue
 import threading
 import time
 from dataclasses import replace
@@ -102,6 +103,9 @@ class PushGraspNode(Node):
         self.create_subscription(JointState, p("joint_states_topic").value, self._on_joint_state, 10, callback_group=topics)
         self._traj_pub = self.create_publisher(JointTrajectory, p("trajectory_topic").value, 10)
         self._marker_pub = self.create_publisher(MarkerArray, p("markers_topic").value, 10)
+        # Trajectory and markers are published by a worker after the response has gone out.
+        self._outbox: queue.Queue = queue.Queue()
+        threading.Thread(target=self._publish_worker, name="pushgrasp_publish", daemon=True).start()
         self.create_service(PlanPushGrasp, p("service_name").value, self._on_plan, callback_group=ReentrantCallbackGroup())
         self.get_logger().info(f"ready: service {p('service_name').value}, detections on {p('detections_topic').value}")
 
@@ -133,6 +137,22 @@ class PushGraspNode(Node):
         options = load_planner_config(p("planner_config").value or None)
         bounds, grid = load_capture_config(p("capture_config").value or None)
         return Planner(robot, options, bounds=bounds, grid=grid)
+
+    def _publish_worker(self) -> None:
+        while True:
+            job = self._outbox.get()
+            if job is None:
+                return
+            try:
+                traj, marker_args = job
+                self._traj_pub.publish(traj)
+                self._marker_pub.publish(plan_markers(*marker_args))
+            except Exception as exc:  # noqa: BLE001 - a failed visualization must not stop the node
+                self.get_logger().warning(f"could not publish trajectory/markers: {exc!r}")
+
+    def destroy_node(self):
+        self._outbox.put(None)
+        return super().destroy_node()
 
     def _on_detections(self, msg: DetectedObjectArray) -> None:
         with self._data_lock:
@@ -223,14 +243,13 @@ class PushGraspNode(Node):
         if result.ok:
             res.push_grasp = push_grasp_msg(result.push, result.capture_estimate, frame, stamp)
             res.trajectory = trajectory_msg(result.trajectory, frame, stamp)
-            self._traj_pub.publish(res.trajectory)
             from pushgrasp_ros.hand.barrett import planar_hand
             from pushgrasp_ros.planning.planner import object_spec
 
             regions = dict(planner.regions(object_spec(scene.object(req.goal_id))))
             hand = planar_hand(result.push.aperture, planner.robot.hand)
             table_h = planner.robot.config.table.height
-            self._marker_pub.publish(plan_markers(scene, result, req.goal_id, hand, regions.get(result.push.aperture), frame, stamp, table_h))
+            self._outbox.put((res.trajectory, (scene, result, req.goal_id, hand, regions.get(result.push.aperture), frame, stamp, table_h)))
         return res
 
 

@@ -63,10 +63,22 @@ def test_no_detections_yet(node_process):
 
 def test_plan_over_ros(node_process):
     node, client, proc = node_process
+    from trajectory_msgs.msg import JointTrajectory
+    from visualization_msgs.msg import MarkerArray
+
+    got_traj, got_markers = [], []
+    node.create_subscription(JointTrajectory, "planned_trajectory", got_traj.append, 10)
+    node.create_subscription(MarkerArray, "markers", got_markers.append, 10)
     scene = load_scene("config/scenes/default.yaml")
     publish(node, scene_to_detections(scene))
     res = call(node, client, goal_id="bottle")
     assert res.status == R.SUCCESS, res.message
+    end = time.monotonic() + 10
+    while (not got_traj or not got_markers) and time.monotonic() < end:
+        rclpy.spin_once(node, timeout_sec=0.1)
+    assert got_traj and len(got_traj[-1].points) == len(res.trajectory.points)
+    namespaces = {m.ns for m in got_markers[-1].markers}
+    assert {"objects", "samples", "hand_start", "hand_end", "swept_region", "capture_region"} <= namespaces
     robot = RobotModel()
     traj = res.trajectory
     assert list(traj.joint_names) == list(robot.joint_names)

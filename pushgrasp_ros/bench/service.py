@@ -1,0 +1,73 @@
+"""``pushgrasp bench service``: ROS service overhead over the planning itself.
+
+Starts the node in its own process, publishes a one-object scene without
+uncertainty (fast plans), then sends ``requests`` calls back to back and
+reports, as medians: client round-trip time, the node's planning time, and
+their difference (the service overhead: transport, message conversion,
+trajectory and marker messages); plus the throughput in plans per second.
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+import rclpy
+from pushgrasp_msgs.srv import PlanPushGrasp
+
+from pushgrasp_ros.ros.tools import publish_detections, scene_to_detections
+from pushgrasp_ros.scene import parse_scene
+
+SCENE = {"objects": [{"id": "bottle", "shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}, "pose": [0.55, 0.0, 0.0]}], "goal": "bottle"}
+
+
+def run_service_bench(requests: int = 30) -> dict:
+    env = dict(os.environ)
+    proc = subprocess.Popen([sys.executable, "-m", "pushgrasp_ros.cli.main", "serve"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    rclpy.init()
+    node = rclpy.create_node("pushgrasp_bench_service")
+    try:
+        client = node.create_client(PlanPushGrasp, "plan_push_grasp")
+        if not client.wait_for_service(timeout_sec=60.0):
+            raise RuntimeError("the node did not offer plan_push_grasp within 60 s")
+        publish_detections(scene_to_detections(parse_scene(SCENE)), duration=1.0, node=node)
+
+        def once():
+            t = time.perf_counter()
+            fut = client.call_async(PlanPushGrasp.Request(goal_id="bottle"))
+            rclpy.spin_until_future_complete(node, fut, timeout_sec=60.0)
+            dt = time.perf_counter() - t
+            res = fut.result()
+            if res is None or res.status != PlanPushGrasp.Response.SUCCESS:
+                raise RuntimeError(f"plan failed: {None if res is None else res.message}")
+            return dt, res.planning_time
+
+        once()  # warm-up: loads the capture regions
+        rtt, plan = [], []
+        t0 = time.perf_counter()
+        for _ in range(requests):
+            a, b = once()
+            rtt.append(a)
+            plan.append(b)
+        wall = time.perf_counter() - t0
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        proc.terminate()
+        proc.wait(timeout=20)
+    over = [a - b for a, b in zip(rtt, plan, strict=True)]
+    rows = {
+        "round trip (client), median": f"{1e3 * statistics.median(rtt):.1f} ms",
+        "planning time (node), median": f"{1e3 * statistics.median(plan):.1f} ms",
+        "service overhead = round trip - planning, median": f"{1e3 * statistics.median(over):.1f} ms (target < 10 ms)",
+        "service overhead, max": f"{1e3 * max(over):.1f} ms",
+        "throughput, back-to-back requests": f"{requests / wall:.2f} plans/s",
+    }
+    width = max(map(len, rows))
+    print(f"pushgrasp bench service  ({requests} requests, one-object scene without uncertainty)")
+    for k, v in rows.items():
+        print(f"  {k:<{width}}  {v}")
+    return {"overhead_ms": 1e3 * statistics.median(over), "throughput": requests / wall}
