@@ -165,3 +165,15 @@ def test_second_request_while_planning_is_busy(node_process):
     # And the node still plans afterwards.
     assert call(node, client, goal_id="bottle").status == R.SUCCESS
     assert proc.poll() is None
+
+
+def test_invalid_parameters_are_rejected_with_the_reason(tmp_path):
+    params = tmp_path / "bad.yaml"
+    params.write_text("pushgrasp:\n  ros__parameters:\n    default_planner: rrt\n")
+    env = dict(os.environ, ROS_DOMAIN_ID=str(int(DOMAIN) + 1))
+    p = subprocess.run([sys.executable, "-m", "pushgrasp_ros.cli.main", "serve", "--params", str(params)], capture_output=True, text=True, env=env, timeout=60)
+    assert p.returncode == 2
+    assert "default_planner" in p.stdout + p.stderr and "pushgrasp, tsr" in p.stdout + p.stderr
+    params.write_text("pushgrasp:\n  ros__parameters:\n    detection_timeout: -1.0\n")
+    p = subprocess.run([sys.executable, "-m", "pushgrasp_ros.cli.main", "serve", "--params", str(params)], capture_output=True, text=True, env=env, timeout=60)
+    assert p.returncode == 2 and "detection_timeout" in p.stdout + p.stderr
