@@ -34,8 +34,29 @@ class ConfigError(ValueError):
     """A configuration file that does not match its schema."""
 
 
+def read_yaml_mapping(path: Path) -> dict:
+    """A YAML file whose top level is a mapping (empty file: {}); ConfigError naming the file otherwise."""
+    try:
+        doc = yaml.safe_load(path.read_text()) or {}
+    except OSError as exc:
+        raise ConfigError(f"cannot read config {path}: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path} is not valid YAML: {exc}") from None
+    if not isinstance(doc, dict):
+        raise ConfigError(f"{path}: top level must be a mapping")
+    return doc
+
+
+def check_sections(where: str, doc: dict, schema: dict[str, set[str]]) -> dict[str, dict]:
+    """Check ``doc``'s sections and their keys against ``schema``; returns each section (missing: {})."""
+    unknown = set(doc) - set(schema)
+    if unknown:
+        raise ConfigError(f"{where}: unknown section(s) {', '.join(sorted(map(str, unknown)))}; allowed: {', '.join(schema)}")
+    return {name: _section(doc, name, keys, where) for name, keys in schema.items()}
+
+
 def _section(doc: dict, name: str, allowed: set[str], where: str) -> dict:
-    sec = doc.get(name, {})
+    sec = doc.get(name, {}) or {}
     if not isinstance(sec, dict):
         raise ConfigError(f"{where}: '{name}' must be a mapping")
     unknown = set(sec) - allowed
@@ -48,19 +69,8 @@ def load_capture_config(path: str | Path | None = None) -> tuple[ParameterBounds
     """Read ``bounds`` and ``grid`` from a capture config file."""
     path = Path(path) if path else DEFAULT_CAPTURE_CONFIG
     where = str(path)
-    try:
-        doc = yaml.safe_load(path.read_text()) or {}
-    except OSError as exc:
-        raise ConfigError(f"cannot read config {where}: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{where} is not valid YAML: {exc}") from None
-    if not isinstance(doc, dict):
-        raise ConfigError(f"{where}: top level must be a mapping")
-    unknown = set(doc) - {"bounds", "grid"}
-    if unknown:
-        raise ConfigError(f"{where}: unknown section(s) {', '.join(sorted(unknown))}; allowed: bounds, grid")
-    b = _section(doc, "bounds", {"mu_max", "mu_levels", "c_fractions", "step"}, where)
-    g = _section(doc, "grid", {"dmax", "dy", "dtheta_deg"}, where)
+    secs = check_sections(where, read_yaml_mapping(path), {"bounds": {"mu_max", "mu_levels", "c_fractions", "step"}, "grid": {"dmax", "dy", "dtheta_deg"}})
+    b, g = secs["bounds"], secs["grid"]
     try:
         bounds = ParameterBounds(
             mu_max=float(b.get("mu_max", ParameterBounds.mu_max)),

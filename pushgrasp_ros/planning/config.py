@@ -5,9 +5,7 @@ from __future__ import annotations
 from dataclasses import replace
 from pathlib import Path
 
-import yaml
-
-from pushgrasp_ros.config import CONFIG_DIR, ConfigError
+from pushgrasp_ros.config import CONFIG_DIR, ConfigError, check_sections, read_yaml_mapping
 from pushgrasp_ros.planning.planner import PlannerOptions
 
 DEFAULT_PLANNER_CONFIG = CONFIG_DIR / "planner.yaml"
@@ -23,19 +21,8 @@ _SCHEMA = {
 
 def load_planner_config(path: str | Path | None = None) -> PlannerOptions:
     path = Path(path) if path else DEFAULT_PLANNER_CONFIG
-    try:
-        doc = yaml.safe_load(path.read_text()) or {}
-    except OSError as exc:
-        raise ConfigError(f"cannot read config {path}: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path} is not valid YAML: {exc}") from None
-    if not isinstance(doc, dict) or set(doc) - set(_SCHEMA):
-        raise ConfigError(f"{path}: sections must be among {', '.join(_SCHEMA)}")
-    for sec, keys in _SCHEMA.items():
-        d = doc.get(sec, {}) or {}
-        if not isinstance(d, dict) or set(d) - keys:
-            raise ConfigError(f"{path}: unknown key(s) in '{sec}': {', '.join(sorted(set(d) - keys))}; allowed: {', '.join(sorted(keys))}")
-    g = lambda sec, key, default: (doc.get(sec) or {}).get(key, default)  # noqa: E731
+    doc = check_sections(str(path), read_yaml_mapping(path), _SCHEMA)
+    g = lambda sec, key, default: doc[sec].get(key, default)  # noqa: E731
     base = PlannerOptions()
     try:
         return PlannerOptions(

@@ -7,9 +7,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import yaml
 
-from pushgrasp_ros.config import CONFIG_DIR, ConfigError
+from pushgrasp_ros.config import CONFIG_DIR, ConfigError, check_sections, read_yaml_mapping
 
 DEFAULT_ROBOT_CONFIG = CONFIG_DIR / "robot.yaml"
 
@@ -76,28 +75,11 @@ class RobotConfig:
         return T
 
 
-def _check_keys(where: str, section: dict, allowed: set[str]) -> None:
-    if not isinstance(section, dict):
-        raise ConfigError(f"{where} must be a mapping")
-    unknown = set(section) - allowed
-    if unknown:
-        raise ConfigError(f"unknown key(s) in {where}: {', '.join(sorted(unknown))}; allowed: {', '.join(sorted(allowed))}")
-
-
 def load_robot_config(path: str | Path | None = None) -> RobotConfig:
     """Read ``config/robot.yaml`` (or ``path``) into a :class:`RobotConfig`."""
     path = Path(path) if path else DEFAULT_ROBOT_CONFIG
-    try:
-        doc = yaml.safe_load(path.read_text()) or {}
-    except OSError as exc:
-        raise ConfigError(f"cannot read config {path}: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path} is not valid YAML: {exc}") from None
-    _check_keys(str(path), doc, {"robot", "table", "push"})
-    r, t, p = doc.get("robot", {}), doc.get("table", {}), doc.get("push", {})
-    _check_keys(f"{path}: robot", r, {"urdf", "base", "home_joints"})
-    _check_keys(f"{path}: table", t, {"height", "size", "center", "thickness"})
-    _check_keys(f"{path}: push", p, {"height"})
+    secs = check_sections(str(path), read_yaml_mapping(path), {"robot": {"urdf", "base", "home_joints"}, "table": {"height", "size", "center", "thickness"}, "push": {"height"}})
+    r, t, p = secs["robot"], secs["table"], secs["push"]
     try:
         table = TableConfig(
             height=float(t.get("height", TableConfig.height)),
