@@ -169,8 +169,9 @@ class PlanResult:
 def clearance_points(hand: PlanarHand, spacing: float = 0.01) -> np.ndarray:
     """Discs covering the planar hand and the palm body behind it: [m, 3] (x, y, r).
 
-    Discs every ``spacing`` along each capsule, their radii grown by
-    ``spacing / 2`` so that the chain covers the whole capsule.
+    Discs every ``spacing`` along each capsule with radius
+    ``hypot(r, spacing / 2)``: the smallest for which the chain of discs
+    covers the whole capsule of radius ``r``.
     """
     pts = []
     segs = [(c.p0, c.p1, c.radius) for c in hand.capsules]
@@ -181,7 +182,7 @@ def clearance_points(hand: PlanarHand, spacing: float = 0.01) -> np.ndarray:
         n = max(2, int(math.ceil(np.linalg.norm(p1 - p0) / spacing)) + 1)
         for t in np.linspace(0, 1, n):
             q = p0 + t * (p1 - p0)
-            pts.append((q[0], q[1], r + spacing / 2))
+            pts.append((q[0], q[1], math.hypot(r, spacing / 2)))
     return np.array(pts)
 
 
