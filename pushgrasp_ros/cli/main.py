@@ -263,8 +263,14 @@ def _planner(args):
         options = load_planner_config(args.planner_config)
     except ConfigError as exc:
         raise UsageError(str(exc)) from None
+    from tqdm import tqdm
+
     robot = _robot(args)
-    return lambda scene: Planner(RobotModel(scene.robot_config(robot.config)), options, bounds=bounds, grid=grid, cache_dir=args.cache_dir)
+
+    def bar(total: int):
+        return tqdm(total=total, desc="capture region (one-off, cached)", unit="line", file=sys.stderr)
+
+    return lambda scene: Planner(RobotModel(scene.robot_config(robot.config)), options, bounds=bounds, grid=grid, cache_dir=args.cache_dir, progress_factory=bar)
 
 
 def cmd_plan(args) -> int:

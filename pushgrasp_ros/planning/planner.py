@@ -294,8 +294,11 @@ class Planner:
         bounds: ParameterBounds | None = None,
         grid: GridOptions | None = None,
         cache_dir=None,
+        progress_factory=None,
     ):
+        """``progress_factory(total)``: a progress bar for capture regions computed on first use."""
         self.robot = robot or RobotModel()
+        self.progress_factory = progress_factory
         self.options = options or PlannerOptions()
         self.bounds = bounds or ParameterBounds()
         self.grid = grid or GridOptions()
@@ -314,7 +317,9 @@ class Planner:
                 continue
             key = (obj, a)
             if key not in self._regions:
-                self._regions[key], _ = get_capture_region(obj, a, bounds=self.bounds, grid=self.grid, hand=hand, cache_dir=self.cache_dir)
+                self._regions[key], _ = get_capture_region(
+                    obj, a, bounds=self.bounds, grid=self.grid, hand=hand, cache_dir=self.cache_dir, progress_factory=self.progress_factory
+                )
             out.append((a, self._regions[key]))
         return out
 
