@@ -130,19 +130,20 @@ def run_robot_bench(problems: int = 100, seed: int = 0, compare_roboplan: bool =
 
 
 def _roboplan_runs(robot: RobotModel, obstacles, home, hq, goals, seed):
+    import pinocchio as pin
+
     try:
         import roboplan.core as rc
         import roboplan.rrt as rr
     except ImportError:
         return None
     sc = rc.Scene("wam", rc.loadUrdfSceneDescription(robot.urdf_path))
-    links = [f.name for f in robot.model.frames if f.type == __import__("pinocchio").FrameType.BODY]
+    links = [f.name for f in robot.model.frames if f.type == pin.FrameType.BODY]
     pairs = [(a, b) for i, a in enumerate(links) for b in links[i + 1 :]]
     sc.setCollisions(pairs, False)
     X_BW = robot.X_BW
     t = robot.config.table
     color = np.array([0.5, 0.5, 0.5, 1.0])
-    import pinocchio as pin
 
     def add(name, geom, x, y, z, yaw, kind):
         X = (X_BW * pin.SE3(pin.utils.rpyToMatrix(0, 0, yaw), np.array([x, y, z]))).homogeneous

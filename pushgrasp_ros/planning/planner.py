@@ -30,7 +30,7 @@ from __future__ import annotations
 import enum
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -399,13 +399,13 @@ class Planner:
         return result
 
     # ------------------------------------------------------------------
-    def _candidates(self, goal_obj: SceneObject, samples: dict[str, np.ndarray], kind: PlannerKind, regions) -> list[_Candidate]:
-        """Candidates that pass every cheap, vectorized check, best first."""
+    def _candidates(self, goal_obj: SceneObject, objects, samples: dict[str, np.ndarray], kind: PlannerKind, regions) -> tuple[list[_Candidate], dict[str, int]]:
+        """Candidates that pass every cheap, vectorized check, best first, and the reject counts by check."""
         opts = self.options
         robot = self.robot
         g = samples[goal_obj.id]  # [n, 3]
         mean = np.asarray(goal_obj.pose[:2], dtype=float)
-        obstacles = [(o, samples[o.id]) for o in self._scene_objects if o.id != goal_obj.id]
+        obstacles = [(o, samples[o.id]) for o in objects if o.id != goal_obj.id]
         discs = [covering_discs(o, s) for o, s in obstacles]
         obs_xy = np.concatenate([d[0] for d in discs]) if discs else np.zeros((0, 2))  # [m, 2]
         obs_r = np.concatenate([d[1] for d in discs]) if discs else np.zeros(0)  # [m]
@@ -413,7 +413,7 @@ class Planner:
         shoulder = X_WB.act(np.array([0.0, 0.0, 0.346]))
         z_push = robot.config.table.height + robot.config.push_height
         out: list[_Candidate] = []
-        self._rejects = rejects = {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0}
+        rejects = {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0}
         dirs = np.radians(np.arange(0.0, 360.0, opts.direction_step_deg))
         for a_idx, (a, region) in enumerate(regions):
             clearance = ClearanceTable(clearance_points(region.planar_hand), obs_r)
@@ -478,7 +478,7 @@ class Planner:
                             rejects["reach"] += 1
         # Static grasps first, then by push distance; widest aperture and centred offset break ties.
         out.sort(key=lambda k: (not k.static, round(k.distance, 3), k.a_idx, abs(k.offset)))
-        return out
+        return out, rejects
 
     def _approach(self, full, coarse, start, q_pre, X0, cand, goal_hull_r, hq, rng):
         """RRTConnect to the push start: coarse scene to a retreat pose, then a checked straight line."""
@@ -499,18 +499,13 @@ class Planner:
             if seg_ok:
                 appr = plan_approach(coarse, start, line.path[-1], hq, opts.approach)
                 if appr.ok:
-                    from dataclasses import replace
-
                     return replace(appr, path=np.concatenate([appr.path, line.path[::-1][1:]]))
-        from dataclasses import replace
-
         # Fall back to planning against every sample, briefly: the next candidate may be easier.
         return plan_approach(full, start, q_pre, hq, replace(opts.approach, time_limit=min(opts.approach.time_limit, opts.fallback_time)))
 
     def _search(self, scene: Scene, goal_obj: SceneObject, samples, fresh, start, kind: PlannerKind, t0: float, seed: int) -> PlanResult:
         opts = self.options
         robot = self.robot
-        self._scene_objects = scene.objects
         obj = object_spec(goal_obj)
         try:
             regions = self.regions(obj)
@@ -518,10 +513,9 @@ class Planner:
             return PlanResult(Outcome.INVALID_INPUT, f"goal {goal_obj.id!r}: {exc}", kind, 0.0)
         if not regions:
             return PlanResult(Outcome.NO_PLAN, f"goal {goal_obj.id!r} is too wide for every aperture in {opts.apertures}", kind, 0.0)
-        cands = self._candidates(goal_obj, samples, kind, regions)
+        cands, r = self._candidates(goal_obj, scene.objects, samples, kind, regions)
         if not cands:
             what = "static hand pose grasps every goal sample" if kind is PlannerKind.TSR else "push-grasp captures every goal sample"
-            r = self._rejects
             why = (
                 f"rejected: {r['capture']} (direction, aperture, offset) choices miss goal samples, "
                 f"{r['overlap']} overlap obstacle samples, {r['sweep']} sweep into them, {r['reach']} are out of the arm's reach"

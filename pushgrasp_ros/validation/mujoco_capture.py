@@ -79,7 +79,7 @@ class ValidationOptions:
             raise ValueError(f"speed must be in (0, 0.5] m/s, got {self.speed}")
 
 
-def _feet(footprint_kind: str, obj: ObjectSpec, pressure: str) -> np.ndarray:
+def _feet(obj: ObjectSpec, pressure: str) -> np.ndarray:
     """Support points [n, 2] in the object frame for a pressure distribution."""
     fp = obj.footprint()
     inset = 0.006
@@ -117,7 +117,7 @@ def build_mjcf(obj: ObjectSpec, hand: PlanarHand, pressure: str, mu_c: float, op
     else:
         d = obj.dim
         side = f'<geom name="side" type="box" size="{d["x"] / 2} {d["y"] / 2} {h / 2}" pos="0 0 {z0 + h / 2}" contype="0" conaffinity="0" rgba="0.2 0.5 0.9 1"/>'
-    feet = _feet(obj.footprint().kind, obj, pressure)
+    feet = _feet(obj, pressure)
     foot_geoms = "\n".join(
         f'<geom name="foot{i}" type="sphere" size="{foot_r}" pos="{p[0]} {p[1]} {foot_r}" contype="0" conaffinity="0" mass="0"/>' for i, p in enumerate(feet)
     )
