@@ -57,7 +57,7 @@ from pushgrasp_ros.objects import ObjectSpec
 
 #: Bump when the mechanics or the meaning of the stored arrays change: it is
 #: part of the cache key.
-MODEL_VERSION = 3
+MODEL_VERSION = 4
 
 #: How far inside the hand polygon the model requires the object's centre to
 #: end (m).  Validation (MuJoCo) uses the polygon itself.
@@ -265,7 +265,7 @@ def _polygon_far_x(polygon: np.ndarray, y: float) -> float:
 
 def _simulate_line(pusher: Pusher, polygon: np.ndarray, x_ref: float, y: float, th: float, dmax: float) -> float:
     """``b`` of one line for one parameter set, NaN if the line does not capture."""
-    traj = pusher.simulate(np.array([x_ref, y, th]), dmax, reject_rolling_out=True)
+    traj = pusher.simulate(np.array([x_ref, y, th]), dmax, reject_rolling_out=True, settled_in=polygon)
     inside = points_in_convex_polygon(traj.poses[:, :2], polygon)
     if traj.stop not in (Stop.DISTANCE, Stop.STABLE) or not inside[-1]:
         return math.nan

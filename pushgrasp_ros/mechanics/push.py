@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pushgrasp_ros.hand.barrett import PlanarHand
+from pushgrasp_ros.hand.barrett import PlanarHand, points_in_convex_polygon
 from pushgrasp_ros.mechanics.contacts import HandContactModel
 from pushgrasp_ros.mechanics.quasistatic import (
     LCPFailure,
@@ -134,11 +134,16 @@ class Pusher:
         return None
 
     def step(self, pose: np.ndarray, ds: float) -> tuple[np.ndarray, int, bool]:
-        """One integration step: (twist, number of contacts, rolls out)."""
+        """One integration step: (twist, number of pushing contacts, rolls out)."""
+        twist, k, rolls_out, _ = self._step(pose, ds)
+        return twist, k, rolls_out
+
+    def _step(self, pose: np.ndarray, ds: float) -> tuple[np.ndarray, int, bool, bool]:
+        """(twist, number of pushing contacts, rolls out, the palm pushes)."""
         cts = self.model.contacts(pose, margin=1.5 * ds)
         k = len(cts)
         if k == 0:
-            return np.zeros(3), 0, False
+            return np.zeros(3), 0, False, False
         r = cts.points - pose[:2]
         rate = cts.gaps / ds
         if k == 1:
@@ -152,7 +157,8 @@ class Pusher:
             if side != 0 and side * pose[1] > self.y_span:
                 sense = voting_rotation_sense(r[0], cts.normals[0], self.options.mu_c, V_HAND)
                 rolls_out = sense * side > 0
-        return sol.twist, int(active.sum()), rolls_out
+        palm = bool(np.any(active & (self.sides[cts.parts] == 0)))
+        return sol.twist, int(active.sum()), rolls_out, palm
 
     def simulate(
         self,
@@ -161,13 +167,18 @@ class Pusher:
         *,
         stop_when_stable: bool = True,
         reject_rolling_out: bool = False,
-        stop_outside_hand: bool = False,
+        settled_in: np.ndarray | None = None,
     ) -> PushTrajectory:
         """Push ``distance`` metres from object pose ``pose0`` (hand frame).
 
         ``reject_rolling_out`` ends the push as soon as the voting theorem says
         the object, touching a finger from outside the hand, rolls away.
         ``stop_when_stable`` ends it once the object moves with the hand.
+        ``settled_in``: a convex polygon (hand frame) inside the hand; the push
+        ends as STABLE once the palm pushes the object with its centre in it:
+        from there the fingers bound it sideways and the palm's push only
+        brings it closer, so it stays in (the rest of the push is not needed
+        to decide capture).
         """
         step = self.options.step
         ds = step
@@ -178,7 +189,7 @@ class Pusher:
         while s < distance - 1e-12:
             h = min(ds, distance - s)
             try:
-                twist, k, rolls_out = self.step(pose, ds)
+                twist, k, rolls_out, palm = self._step(pose, ds)
             except LCPFailure:
                 stop = Stop.LCP_FAILURE
                 break
@@ -200,6 +211,10 @@ class Pusher:
                 twist = np.zeros(3)
             if reject_rolling_out and rolls_out:
                 stop = Stop.ROLLED_OUT
+                break
+            if settled_in is not None and palm and points_in_convex_polygon(pose[None, :2], settled_in)[0]:
+                ss.append(distance), poses.append(pose.copy()), contact.append(True)
+                stop = Stop.STABLE
                 break
             rel = np.array([twist[0] - 1.0, twist[1], twist[2]])
             if stop_when_stable and k > 0 and (abs(rel[0]) + abs(rel[1]) + abs(rel[2]) * self._rb) < 1e-7:
