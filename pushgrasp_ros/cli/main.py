@@ -153,7 +153,7 @@ def _read_poses(path: str) -> np.ndarray:
 
 def cmd_push_distance(args) -> int:
     poses = _read_poses(args.poses)
-    region = _region_from_args(args, quiet=True)
+    region = _region_from_args(args)  # progress and cache messages go to stderr, the answer to stdout
     d = region.min_push_distance(poses)
     _emit([None if np.isnan(v) else float(v) for v in d], args.out)
     return 0

@@ -233,10 +233,12 @@ class PushGraspNode(Node):
             return res
         budget = req.time_budget or p("time_budget").value
         planner = self._planner
+        self.get_logger().info(f"planning {kind_name} for {req.goal_id!r} among {len(scene.objects)} objects, {samples} samples (capture regions are computed on first use of an object, then cached)")
         planner.options = replace(planner.options, time_budget=float(budget))
         result = planner.plan(scene, req.goal_id, kind=PlannerKind(kind_name), seed=int(p("seed").value), start_joints=start)
         res.status = STATUS[result.outcome]
         res.message = result.message
+        self.get_logger().info(f"{result.outcome.value} in {result.planning_time:.3f} s: {result.message}")
         res.planning_time = float(result.planning_time)
         frame = p("frame_id").value
         stamp = self.get_clock().now().to_msg()
