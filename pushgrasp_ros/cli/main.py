@@ -422,7 +422,7 @@ def cmd_bench(args) -> int:
     if args.what == "service":
         from pushgrasp_ros.bench.service import run_service_bench
 
-        run_service_bench(requests=args.problems if args.problems != 100 else 30)
+        run_service_bench(requests=args.requests)
         return 0
     if args.what == "table1":
         from pushgrasp_ros.bench.table1 import run_table1
@@ -559,7 +559,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scenes-per-cell", type=int, default=10, help="table1: scenes per clutter level")
     p.add_argument("--out", default=None, help="table1: directory for table1.md and table1_runs.csv")
     p.add_argument("--repeats", type=int, default=3)
-    p.add_argument("--problems", type=int, default=100, help="robot: random problems; service: requests (default 30)")
+    p.add_argument("--problems", type=int, default=100, help="robot: random problems")
+    p.add_argument("--requests", type=int, default=30, help="service: back-to-back requests")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--no-roboplan", action="store_true", help="robot: skip the roboplan comparison")
     p.set_defaults(func=cmd_bench)
