@@ -6,8 +6,8 @@ Definitions
 polygon bounded by the palm, the inner sides of both fingers and the segment
 joining the fingertips (:attr:`PlanarHand.captured_polygon`), the paper's
 conservative stand-in for the closing fingers.  The model asks for more: the
-centre must end at least :data:`CAPTURE_MARGIN` inside that polygon, so that
-an object pushed "just to the fingertip line" is not counted on a knife edge.
+centre must end at least :data:`CAPTURE_MARGIN` (10 mm) inside that polygon, so
+that an object pushed "just to the fingertip line" is not counted on a knife edge.
 
 *Minimum push distance* ``d(p)`` of an object pose ``p = (x, y, theta)`` in
 the hand frame: the shortest push after which the object is captured and
@@ -57,11 +57,15 @@ from pushgrasp_ros.objects import ObjectSpec
 
 #: Bump when the mechanics or the meaning of the stored arrays change: it is
 #: part of the cache key.
-MODEL_VERSION = 4
+MODEL_VERSION = 5
 
 #: How far inside the hand polygon the model requires the object's centre to
-#: end (m).  Validation (MuJoCo) uses the polygon itself.
-CAPTURE_MARGIN = 0.005
+#: end (m).  Validation (MuJoCo) uses the polygon itself.  In MuJoCo a box
+#: pushed by a wide-open hand rests 6-9 mm further out than the quasi-static
+#: model puts it (it has not finished turning flush when the push ends); with
+#: 5 mm that gave false positives at a = 0.26 m, where the hand polygon is
+#: only 6 cm deep.
+CAPTURE_MARGIN = 0.010
 
 
 @dataclass(frozen=True)

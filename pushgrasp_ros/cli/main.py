@@ -172,7 +172,10 @@ def cmd_validate_capture(args) -> int:
         )
     except ValueError as exc:
         raise UsageError(str(exc)) from None
-    doc = run_validation_cli(region, opts, png=args.png)
+    try:
+        doc = run_validation_cli(region, opts, png=args.png)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
     _emit(doc, args.json)
     return 0 if doc["false_positives"] == 0 else 1
 

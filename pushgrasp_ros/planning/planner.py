@@ -320,7 +320,8 @@ class Planner:
                 self._regions[key], _ = get_capture_region(
                     obj, a, bounds=self.bounds, grid=self.grid, hand=hand, cache_dir=self.cache_dir, progress_factory=self.progress_factory
                 )
-            out.append((a, self._regions[key]))
+            if self._regions[key].valid.any():  # a hand opened too wide holds nothing: skip it
+                out.append((a, self._regions[key]))
         return out
 
     def seed_library(self) -> tuple[np.ndarray, np.ndarray]:

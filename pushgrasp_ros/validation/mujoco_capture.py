@@ -262,6 +262,11 @@ def _run_combo(args) -> dict:
 
 def validate(region: CaptureRegion, opts: ValidationOptions) -> dict:
     """Run every (pressure, mu_c) combination on one shared set of poses."""
+    if not region.valid.any():
+        raise ValueError(
+            f"the capture region of {region.object.spec_string()} at aperture {region.aperture} m is empty: "
+            "no push ends with the object inside the hand (the hand is too open to hold it)"
+        )
     mus = opts.mu_values or tuple(sorted({0.1, 0.3, region.mu_c}))
     for m in mus:
         if m > region.mu_c + 1e-12:

@@ -24,3 +24,14 @@ def test_no_false_positives_small_run(bottle_region):
 def test_friction_above_the_bound_is_refused(bottle_region):
     with pytest.raises(ValueError, match="exceeds the friction bound"):
         validate(bottle_region, ValidationOptions(trials=4, mu_values=(0.9,)))
+
+
+def test_empty_region_is_refused_with_the_reason(tmp_path):
+    from pushgrasp_ros.capture.cache import get_capture_region
+    from pushgrasp_ros.capture.region import GridOptions
+    from pushgrasp_ros.objects import parse_object_spec
+
+    region, _ = get_capture_region(parse_object_spec("bottle"), 0.30, grid=GridOptions(dy=0.01), cache_dir=tmp_path, workers=1)
+    assert not region.valid.any()  # fully open: the hand polygon is shallower than the bottle's radius
+    with pytest.raises(ValueError, match="capture region .* is empty"):
+        validate(region, ValidationOptions(trials=4))
