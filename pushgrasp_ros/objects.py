@@ -83,27 +83,6 @@ class Footprint:
                 return ang
         return 2 * math.pi
 
-    def boundary_points(self, n: int) -> np.ndarray:
-        """``n`` points spread evenly (by arc length) along the boundary, [n, 2]."""
-        if self.is_round:
-            t = np.linspace(0.0, 2 * math.pi, n, endpoint=False)
-            return self.radius * np.stack([np.cos(t), np.sin(t)], axis=1)
-        v = self.vertex_array
-        w = np.roll(v, -1, axis=0)
-        lengths = np.hypot(*(w - v).T)
-        s = (np.arange(n) + 0.5) / n * lengths.sum()
-        cum = np.concatenate([[0.0], np.cumsum(lengths)])
-        idx = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(v) - 1)
-        frac = (s - cum[idx]) / lengths[idx]
-        return v[idx] + frac[:, None] * (w[idx] - v[idx])
-
-    def area_points(self, n_side: int) -> np.ndarray:
-        """A regular grid of points covering the footprint, [m, 2]."""
-        r = self.bounding_radius
-        g = np.linspace(-r, r, n_side)
-        pts = np.stack(np.meshgrid(g, g), axis=-1).reshape(-1, 2)
-        return pts[self.contains(pts)]
-
     def contains(self, pts: np.ndarray) -> np.ndarray:
         """Mask of points [n, 2] (object frame) inside the footprint."""
         if self.is_round:

@@ -133,13 +133,8 @@ class Pusher:
                 return None
         return None
 
-    def step(self, pose: np.ndarray, ds: float) -> tuple[np.ndarray, int, bool]:
-        """One integration step: (twist, number of pushing contacts, rolls out)."""
-        twist, k, rolls_out, _ = self._step(pose, ds)
-        return twist, k, rolls_out
-
-    def _step(self, pose: np.ndarray, ds: float) -> tuple[np.ndarray, int, bool, bool]:
-        """(twist, number of pushing contacts, rolls out, the palm pushes)."""
+    def step(self, pose: np.ndarray, ds: float) -> tuple[np.ndarray, int, bool, bool]:
+        """One integration step: (twist, number of pushing contacts, rolls out, the palm pushes)."""
         cts = self.model.contacts(pose, margin=1.5 * ds)
         k = len(cts)
         if k == 0:
@@ -189,7 +184,7 @@ class Pusher:
         while s < distance - 1e-12:
             h = min(ds, distance - s)
             try:
-                twist, k, rolls_out, palm = self._step(pose, ds)
+                twist, k, rolls_out, palm = self.step(pose, ds)
             except LCPFailure:
                 stop = Stop.LCP_FAILURE
                 break
