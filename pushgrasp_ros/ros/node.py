@@ -17,8 +17,10 @@ validity check, so the other executor threads keep running.
 
 from __future__ import annotations
 
+import faulthandler
 import math
 import queue
+import signal
 import threading
 import time
 from dataclasses import replace
@@ -31,6 +33,7 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import MarkerArray
@@ -256,25 +259,38 @@ class PushGraspNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    """Run the node until interrupted (``pushgrasp serve`` and the ament entry point)."""
-    rclpy.init(args=args)
+    """Run the node until SIGINT or SIGTERM (``pushgrasp serve`` and the ament entry point).
+
+    The signals are handled here rather than by rclpy's handlers: with a
+    MultiThreadedExecutor those sometimes left ``spin()`` waiting after
+    SIGTERM (seen in CI: the process never exited).  A plan in progress
+    finishes (bounded by its time budget) before the process exits.
+    """
+    faulthandler.register(signal.SIGUSR1, all_threads=True)  # `kill -USR1 PID` prints every thread's stack
+    stop = threading.Event()
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
-        node = PushGraspNode()
-    except Exception as exc:  # noqa: BLE001 - a bad configuration ends the process with the reason
-        print(f"pushgrasp serve: error: {exc}", flush=True)
-        rclpy.try_shutdown()
-        return 2
-    executor = MultiThreadedExecutor(num_threads=4)
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        try:
+            node = PushGraspNode()
+        except Exception as exc:  # noqa: BLE001 - a bad configuration ends the process with the reason
+            print(f"pushgrasp serve: error: {exc}", flush=True)
+            return 2
+        executor = MultiThreadedExecutor(num_threads=4)
+        executor.add_node(node)
+        try:
+            while not stop.is_set() and rclpy.ok():
+                executor.spin_once(timeout_sec=0.1)  # returns at least every 0.1 s so the signal handler runs
+        except ExternalShutdownException:
+            pass
+        finally:
+            executor.shutdown()
+            node.destroy_node()
+        return 0
     finally:
-        executor.shutdown()
-        node.destroy_node()
         rclpy.try_shutdown()
-    return 0
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 if __name__ == "__main__":

@@ -2,6 +2,7 @@
 
 import math
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -40,7 +41,14 @@ def node_process(tmp_path_factory):
     node.destroy_node()
     rclpy.try_shutdown()
     proc.terminate()
-    proc.wait(timeout=20)
+    try:
+        proc.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        proc.send_signal(signal.SIGUSR1)  # the node dumps its threads' stacks
+        time.sleep(1.0)
+        proc.kill()
+        log.close()
+        pytest.fail("node did not stop within 20 s of SIGTERM: " + (tmp / "node.log").read_text()[-6000:])
     log.close()
 
 
@@ -177,3 +185,20 @@ def test_invalid_parameters_are_rejected_with_the_reason(tmp_path):
     params.write_text("pushgrasp:\n  ros__parameters:\n    detection_timeout: -1.0\n")
     p = subprocess.run([sys.executable, "-m", "pushgrasp_ros.cli.main", "serve", "--params", str(params)], capture_output=True, text=True, env=env, timeout=60)
     assert p.returncode == 2 and "detection_timeout" in p.stdout + p.stderr
+
+
+def test_ctrl_c_stops_the_node_cleanly(tmp_path):
+    env = dict(os.environ, ROS_DOMAIN_ID=str(int(DOMAIN) + 2))
+    log = open(tmp_path / "node.log", "w")  # noqa: SIM115
+    proc = subprocess.Popen([sys.executable, "-m", "pushgrasp_ros.cli.main", "serve"], stdout=log, stderr=subprocess.STDOUT, env=env)
+    try:
+        deadline = time.monotonic() + 60
+        while "ready: service" not in (tmp_path / "node.log").read_text() and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert proc.poll() is None, (tmp_path / "node.log").read_text()
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=10) == 0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        log.close()
