@@ -8,7 +8,8 @@ to surface, bounding circles) from an object already placed, the goal or an
 obstacle: a cluster (3-4 objects placed close to each other).  Each
 scene is planned at the paper's four uncertainty levels (every object gets
 the same standard deviations) with both planners, the same samples and the
-same time budget.
+same time budget.  ``--exact-obstacles`` gives the goal alone the uncertainty
+(the paper does not say whether its obstacles had it; see the issue note).
 """
 
 from __future__ import annotations
@@ -78,15 +79,18 @@ def make_scene(clutter: str, rng: np.random.Generator) -> dict:
     raise RuntimeError("could not place a scene")
 
 
-def with_sigma(layout: dict, sigma: str) -> dict:
+def with_sigma(layout: dict, sigma: str, obstacles: bool = True) -> dict:
+    """The layout at an uncertainty level: the goal, and the obstacles too unless ``obstacles`` is False."""
     st, sr, n = SIGMAS[sigma]
     doc = {"goal": layout["goal"], "samples": n, "objects": []}
     for o in layout["objects"]:
-        doc["objects"].append(dict(o, sigma=[st, st, sr]))
+        known = not obstacles and o["id"] != layout["goal"]
+        doc["objects"].append(dict(o, sigma=[0.0, 0.0, 0.0] if known else [st, st, sr]))
     return doc
 
 
-def run_table1(scenes_per_cell: int = 10, seed: int = 0, out: str | None = None, planner: Planner | None = None) -> dict:
+def run_table1(scenes_per_cell: int = 10, seed: int = 0, out: str | None = None, planner: Planner | None = None, obstacle_uncertainty: bool = True) -> dict:
+    """Run the experiment; ``obstacle_uncertainty=False`` leaves the obstacles' poses exact (the goal's alone uncertain)."""
     rng = np.random.default_rng(seed)
     layouts = {c: [make_scene(c, rng) for _ in range(scenes_per_cell)] for c in CLUTTER}
     planner = planner or Planner()
@@ -99,7 +103,7 @@ def run_table1(scenes_per_cell: int = 10, seed: int = 0, out: str | None = None,
         for clutter in CLUTTER:
             for i, layout in enumerate(layouts[clutter]):
                 for sigma in SIGMAS:
-                    scene = parse_scene(with_sigma(layout, sigma))
+                    scene = parse_scene(with_sigma(layout, sigma, obstacle_uncertainty))
                     for kind in (PlannerKind.TSR, PlannerKind.PUSHGRASP):
                         res = planner.plan(scene, kind=kind, seed=seed * 1000 + i)
                         rows.append(
@@ -107,6 +111,7 @@ def run_table1(scenes_per_cell: int = 10, seed: int = 0, out: str | None = None,
                                 "clutter": clutter,
                                 "scene": i,
                                 "sigma": sigma,
+                                "obstacles_uncertain": obstacle_uncertainty,
                                 "planner": "TSR" if kind is PlannerKind.TSR else "PG",
                                 "status": res.outcome.value,
                                 "time_s": round(res.planning_time, 4),
@@ -118,6 +123,8 @@ def run_table1(scenes_per_cell: int = 10, seed: int = 0, out: str | None = None,
                         )
                         bar.update(1)
     table = format_table(rows, scenes_per_cell)
+    if not obstacle_uncertainty:
+        table += "\n\nObstacle poses exact; the goal's pose alone has the level's uncertainty."
     print(table)
     if out:
         outdir = Path(out)

@@ -1,0 +1,69 @@
+"""The Table I benchmark: its scene generator keeps the paper's clutter definitions, and a tiny run works end to end."""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from pushgrasp_ros.bench.table1 import CLUTTER, GOAL, SIGMAS, _radius, make_scene, run_table1, with_sigma
+from pushgrasp_ros.planning.planner import Planner, PlannerOptions
+from pushgrasp_ros.scene import parse_scene
+
+
+def gaps(objs):
+    """Surface-to-surface distances of the bounding circles, all pairs."""
+    out = {}
+    for i, a in enumerate(objs):
+        for b in objs[i + 1 :]:
+            d = math.hypot(a["pose"][0] - b["pose"][0], a["pose"][1] - b["pose"][1])
+            out[(a["id"], b["id"])] = d - _radius(a) - _radius(b)
+    return out
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_scenes_keep_the_clutter_definitions(seed):
+    rng = np.random.default_rng(seed)
+    for clutter in CLUTTER:
+        for _ in range(4):
+            layout = make_scene(clutter, rng)
+            objs = layout["objects"]
+            assert objs[0]["id"] == GOAL["id"] == layout["goal"]
+            n = len(objs)
+            g = gaps(objs)
+            assert all(v >= 0.01 - 1e-9 for v in g.values()), g  # never overlapping
+            if clutter == "none":
+                assert n == 1
+            elif clutter == "medium":  # 2-3 objects placed apart
+                assert n in (2, 3)
+                assert all(math.hypot(a["pose"][0] - b["pose"][0], a["pose"][1] - b["pose"][1]) >= 0.2 for i, a in enumerate(objs) for b in objs[i + 1 :])
+            else:  # 3-4 objects, each obstacle within 5 cm of an object placed before it
+                assert n in (3, 4)
+                for k in range(1, n):
+                    assert min(g.get((objs[j]["id"], objs[k]["id"]), 1.0) for j in range(k)) <= 0.05 + 1e-9
+
+
+def test_uncertainty_levels_reach_the_obstacles_unless_told_not_to():
+    layout = make_scene("high", np.random.default_rng(3))
+    for name, (st, sr, n) in SIGMAS.items():
+        doc = with_sigma(layout, name)
+        assert doc["samples"] == n and all(o["sigma"] == [st, st, sr] for o in doc["objects"])
+        exact = with_sigma(layout, name, obstacles=False)
+        assert exact["objects"][0]["sigma"] == [st, st, sr]
+        assert all(o["sigma"] == [0.0, 0.0, 0.0] for o in exact["objects"][1:])
+        parse_scene(exact)  # a valid scene
+
+
+def test_one_scene_per_cell_runs_and_writes_the_table(tmp_path):
+    planner = Planner(options=replace(PlannerOptions(), apertures=(0.26, 0.22, 0.18), time_budget=5.0))
+    out = run_table1(scenes_per_cell=1, seed=0, out=str(tmp_path), planner=planner)
+    rows = out["rows"]
+    assert len(rows) == len(CLUTTER) * len(SIGMAS) * 2
+    assert {r["status"] for r in rows} <= {"success", "no_plan", "timeout"}
+    none1 = {r["planner"]: r["status"] for r in rows if r["clutter"] == "none" and r["sigma"] == "sigma1"}
+    assert none1 == {"TSR": "success", "PG": "success"}  # a lone bottle without uncertainty
+    tsr3 = [r for r in rows if r["planner"] == "TSR" and r["sigma"] in ("sigma3", "sigma4")]
+    assert all(r["status"] == "no_plan" for r in tsr3)  # no static pose grasps every sample at 2 cm / 10 deg
+    md = (tmp_path / "table1.md").read_text()
+    assert md.count("| sigma") == len(SIGMAS) and "none clutter PG" in md
+    assert (tmp_path / "table1_runs.csv").read_text().count("\n") == len(rows) + 1
