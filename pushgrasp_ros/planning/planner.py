@@ -406,7 +406,7 @@ class Planner:
         robot = self.robot
         g = samples[goal_obj.id]  # [n, 3]
         mean = np.asarray(goal_obj.pose[:2], dtype=float)
-        obstacles = [(o, samples[o.id]) for o in objects if o.id != goal_obj.id]
+        obstacles = [(o, np.unique(samples[o.id], axis=0)) for o in objects if o.id != goal_obj.id]  # an exact pose once, not n times
         discs = [covering_discs(o, s) for o, s in obstacles]
         obs_xy = np.concatenate([d[0] for d in discs]) if discs else np.zeros((0, 2))  # [m, 2]
         obs_r = np.concatenate([d[1] for d in discs]) if discs else np.zeros(0)  # [m]
@@ -482,25 +482,36 @@ class Planner:
         return out, rejects
 
     def _approach(self, full, coarse, start, q_pre, X0, cand, goal_hull_r, hq, rng):
-        """RRTConnect to the push start: coarse scene to a retreat pose, then a checked straight line."""
+        """RRTConnect to the push start: coarse scene to a retreat pose, then a checked straight line.
+
+        Two retreats are tried: behind the push start (and 3 cm up), then straight
+        above it, higher than every object.  The hand's footprint at the push start
+        is clear of every sample and the objects are upright prisms, so the line
+        straight up is almost always free, and the RRT then only has to reach a
+        pose above the clutter.
+        """
         robot = self.robot
         opts = self.options
         c, s = math.cos(cand.v), math.sin(cand.v)
         # Back far enough that the fingertips (at most 0.17 m ahead of the palm) leave the goal's hull.
         back = max(0.05, goal_hull_r + 0.18 - cand.backoff)
-        p = X0.translation - back * np.array([c, s, 0.0]) + np.array([0.0, 0.0, 0.03])
-        X_r = push_tool_pose(p[0], p[1], cand.v, p[2])
-        # The straight retreat, solved backwards from the push start so that it ends exactly there.
-        line = cartesian_path_ik(robot, X0, X_r, q_pre, hand_q=hq, resolution=0.01)
-        if line.ok and not coarse.in_collision(robot.full_q(line.path[-1], hq)):
+        top = robot.config.table.height + max((o.height for o in coarse.obstacles), default=0.0) + 0.10
+        retreats = [
+            X0.translation - back * np.array([c, s, 0.0]) + np.array([0.0, 0.0, 0.03]),
+            np.array([X0.translation[0], X0.translation[1], max(top, X0.translation[2] + 0.05)]),
+        ]
+        for p in retreats:
+            X_r = push_tool_pose(p[0], p[1], cand.v, p[2])
+            # The straight retreat, solved backwards from the push start so that it ends exactly there.
+            line = cartesian_path_ik(robot, X0, X_r, q_pre, hand_q=hq, resolution=0.01)
+            if not line.ok or coarse.in_collision(robot.full_q(line.path[-1], hq)):
+                continue
             Q = np.array([robot.full_q(q, hq) for q in line.path])
-            seg_ok = not np.any(full.in_collision_batch(Q)) and all(
-                not full.segment_in_collision(a, b) for a, b in zip(Q[:-1], Q[1:], strict=True)
-            )
-            if seg_ok:
-                appr = plan_approach(coarse, start, line.path[-1], hq, opts.approach)
-                if appr.ok:
-                    return replace(appr, path=np.concatenate([appr.path, line.path[::-1][1:]]))
+            if np.any(full.in_collision_batch(Q)) or any(full.segment_in_collision(a, b) for a, b in zip(Q[:-1], Q[1:], strict=True)):
+                continue
+            appr = plan_approach(coarse, start, line.path[-1], hq, opts.approach)
+            if appr.ok:
+                return replace(appr, path=np.concatenate([appr.path, line.path[::-1][1:]]))
         # Fall back to planning against every sample, briefly: the next candidate may be easier.
         return plan_approach(full, start, q_pre, hq, replace(opts.approach, time_limit=min(opts.approach.time_limit, opts.fallback_time)))
 
@@ -522,13 +533,16 @@ class Planner:
                 f"{r['overlap']} overlap obstacle samples, {r['sweep']} sweep into them, {r['reach']} are out of the arm's reach"
             )
             return PlanResult(Outcome.NO_PLAN, f"no {what} clear of the obstacle samples within reach ({why})", kind, 0.0)
-        # Collision scenes: every sample of every object (approach, start pose), and obstacles only (push).
+        # Collision scenes: every distinct sample of every object (approach, start pose), and
+        # obstacles only (push).  An object with an exact pose has n equal samples: it enters once.
+        distinct = {k: np.unique(v, axis=0) for k, v in samples.items()}
+
         def sample_obstacles(include_goal: bool) -> list[Obstacle]:
             out = []
             for o in scene.objects:
                 if o.id == goal_obj.id and not include_goal:
                     continue
-                for k, p in enumerate(samples[o.id]):
+                for k, p in enumerate(distinct[o.id]):
                     out.append(Obstacle(f"{o.id}#{k}", o.shape, dict(o.dims), tuple(map(float, p))))
             return out
 
@@ -544,7 +558,7 @@ class Planner:
             hulls.append(Obstacle(f"{o.id}_hull", "cylinder", {"radius": r, "height": o.dims.get("height", o.dims.get("z"))}, tuple(map(float, o.pose))))
         coarse = CollisionScene(robot, scene.table, hulls)
         goal_hull_r = hulls[[o.id for o in scene.objects].index(goal_obj.id)].dims["radius"]
-        obstacle_samples = [(o.obstacle(), samples[o.id]) for o in scene.objects if o.id != goal_obj.id]
+        obstacle_samples = [(o.obstacle(), distinct[o.id]) for o in scene.objects if o.id != goal_obj.id]
         z_push = robot.config.table.height + robot.config.push_height
         mean = np.asarray(goal_obj.pose[:2], dtype=float)
         rng = np.random.default_rng(seed + 17)
