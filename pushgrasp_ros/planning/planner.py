@@ -406,7 +406,7 @@ class Planner:
         robot = self.robot
         g = samples[goal_obj.id]  # [n, 3]
         mean = np.asarray(goal_obj.pose[:2], dtype=float)
-        obstacles = [(o, np.unique(samples[o.id], axis=0)) for o in objects if o.id != goal_obj.id]  # an exact pose once, not n times
+        obstacles = [(o, samples[o.id]) for o in objects if o.id != goal_obj.id]
         discs = [covering_discs(o, s) for o, s in obstacles]
         obs_xy = np.concatenate([d[0] for d in discs]) if discs else np.zeros((0, 2))  # [m, 2]
         obs_r = np.concatenate([d[1] for d in discs]) if discs else np.zeros(0)  # [m]
@@ -525,7 +525,9 @@ class Planner:
             return PlanResult(Outcome.INVALID_INPUT, f"goal {goal_obj.id!r}: {exc}", kind, 0.0)
         if not regions:
             return PlanResult(Outcome.NO_PLAN, f"goal {goal_obj.id!r} is too wide for every aperture in {opts.apertures}", kind, 0.0)
-        cands, r = self._candidates(goal_obj, scene.objects, samples, kind, regions)
+        # Every distinct sample: an object with an exact pose has n equal samples and enters once.
+        distinct = {k: np.unique(v, axis=0) for k, v in samples.items()}
+        cands, r = self._candidates(goal_obj, scene.objects, distinct, kind, regions)
         if not cands:
             what = "static hand pose grasps every goal sample" if kind is PlannerKind.TSR else "push-grasp captures every goal sample"
             why = (
@@ -533,10 +535,7 @@ class Planner:
                 f"{r['overlap']} overlap obstacle samples, {r['sweep']} sweep into them, {r['reach']} are out of the arm's reach"
             )
             return PlanResult(Outcome.NO_PLAN, f"no {what} clear of the obstacle samples within reach ({why})", kind, 0.0)
-        # Collision scenes: every distinct sample of every object (approach, start pose), and
-        # obstacles only (push).  An object with an exact pose has n equal samples: it enters once.
-        distinct = {k: np.unique(v, axis=0) for k, v in samples.items()}
-
+        # Collision scenes: every distinct sample of every object (approach, start pose), and obstacles only (push).
         def sample_obstacles(include_goal: bool) -> list[Obstacle]:
             out = []
             for o in scene.objects:
