@@ -8,8 +8,13 @@ to surface, bounding circles) from an object already placed, the goal or an
 obstacle: a cluster (3-4 objects placed close to each other).  Each
 scene is planned at the paper's four uncertainty levels (every object gets
 the same standard deviations) with both planners, the same samples and the
-same time budget.  ``--exact-obstacles`` gives the goal alone the uncertainty
-(the paper does not say whether its obstacles had it; see the issue note).
+same time budget.
+
+Two readings of the experiment, both run by default (``--obstacles``):
+``exact``, the goal alone has the level's uncertainty, and ``uncertain``,
+every object has it.  The paper does not say which it used; its own
+figures fit the first (see README, "Table I").  After each table the run
+checks the issue's targets against the paper's Table I (:data:`PAPER`).
 """
 
 from __future__ import annotations
@@ -18,6 +23,7 @@ import csv
 import math
 import statistics
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +39,16 @@ SIGMAS = {  # name: (translation std (m), rotation std (rad), samples)
     "sigma4": (0.06, 0.785, 50),
 }
 CLUTTER = ("none", "medium", "high")
+#: The paper's Table I: (sigma, clutter) -> (TSR successes, PG successes) of 10 scenes.
+PAPER = {
+    ("sigma1", "none"): (10, 10), ("sigma1", "medium"): (10, 10), ("sigma1", "high"): (5, 8),
+    ("sigma2", "none"): (9, 10), ("sigma2", "medium"): (9, 10), ("sigma2", "high"): (0, 5),
+    ("sigma3", "none"): (0, 10), ("sigma3", "medium"): (0, 10), ("sigma3", "high"): (0, 3),
+    ("sigma4", "none"): (0, 5), ("sigma4", "medium"): (0, 0), ("sigma4", "high"): (0, 0),
+}  # fmt: skip
+#: Planning-time targets per cell (s): median and worst scene.
+TIME_MEDIAN, TIME_MAX = 0.5, 5.0
+READINGS = {"exact": (False,), "uncertain": (True,), "both": (False, True)}
 GOAL = {"id": "juice_bottle", "shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}}
 OBSTACLES = [
     {"shape": "cylinder", "dims": {"radius": 0.036, "height": 0.216}, "name": "fuze"},
@@ -89,8 +105,15 @@ def with_sigma(layout: dict, sigma: str, obstacles: bool = True) -> dict:
     return doc
 
 
-def run_table1(scenes_per_cell: int = 10, seed: int = 0, out: str | None = None, planner: Planner | None = None, obstacle_uncertainty: bool = True) -> dict:
-    """Run the experiment; ``obstacle_uncertainty=False`` leaves the obstacles' poses exact (the goal's alone uncertain)."""
+def run_table1(scenes_per_cell: int = 10, seed: int = 0, out: str | None = None, planner: Planner | None = None, obstacles: str = "both") -> dict:
+    """Run the experiment on seeded scenes; ``obstacles``: ``exact`` (the goal's pose alone uncertain), ``uncertain`` or ``both``.
+
+    Returns ``{"rows": [...], "table": markdown, "targets": {reading: [Target]}}``;
+    both readings use the same layouts and the same goal samples.
+    """
+    if obstacles not in READINGS:
+        raise ValueError(f"obstacles must be one of {sorted(READINGS)}, got {obstacles!r}")
+    readings = READINGS[obstacles]
     rng = np.random.default_rng(seed)
     layouts = {c: [make_scene(c, rng) for _ in range(scenes_per_cell)] for c in CLUTTER}
     planner = planner or Planner()
@@ -98,9 +121,9 @@ def run_table1(scenes_per_cell: int = 10, seed: int = 0, out: str | None = None,
     planner.regions(object_spec(first.object(GOAL["id"])))  # precompute / load before timing
     planner.seed_library()
     rows = []
-    total = len(CLUTTER) * scenes_per_cell * len(SIGMAS) * 2
+    total = len(readings) * len(CLUTTER) * scenes_per_cell * len(SIGMAS) * 2
     with tqdm(total=total, desc="table1", unit="plan", file=sys.stderr) as bar:
-        for clutter in CLUTTER:
+        for obstacle_uncertainty, clutter in ((u, c) for u in readings for c in CLUTTER):
             for i, layout in enumerate(layouts[clutter]):
                 for sigma in SIGMAS:
                     scene = parse_scene(with_sigma(layout, sigma, obstacle_uncertainty))
@@ -122,9 +145,14 @@ def run_table1(scenes_per_cell: int = 10, seed: int = 0, out: str | None = None,
                             }
                         )
                         bar.update(1)
-    table = format_table(rows, scenes_per_cell)
-    if not obstacle_uncertainty:
-        table += "\n\nObstacle poses exact; the goal's pose alone has the level's uncertainty."
+    parts, targets = [], {}
+    for u in readings:
+        name = "uncertain" if u else "exact"
+        sel = [r for r in rows if r["obstacles_uncertain"] == u]
+        targets[name] = check_targets(sel, scenes_per_cell)
+        title = "every object has the level's uncertainty" if u else "obstacle poses exact, the goal's pose has the level's uncertainty"
+        parts.append(f"## Obstacles {name}: {title}\n\n" + format_table(sel, scenes_per_cell) + "\n\n" + format_targets(targets[name]))
+    table = "\n\n".join(parts)
     print(table)
     if out:
         outdir = Path(out)
@@ -135,7 +163,7 @@ def run_table1(scenes_per_cell: int = 10, seed: int = 0, out: str | None = None,
             w.writeheader()
             w.writerows(rows)
         print(f"wrote {outdir / 'table1.md'} and {outdir / 'table1_runs.csv'}", file=sys.stderr)
-    return {"rows": rows, "table": table}
+    return {"rows": rows, "table": table, "targets": targets}
 
 
 def format_table(rows: list[dict], n: int) -> str:
@@ -151,4 +179,63 @@ def format_table(rows: list[dict], n: int) -> str:
                 t = [r["time_s"] for r in sel]
                 cells.append(f"{ok} ({statistics.mean(t):.2f} / {statistics.median(t):.2f} / {max(t):.2f})" if t else "-")
         lines.append(f"| {sigma} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+@dataclass(frozen=True)
+class Target:
+    """One of the issue's targets, checked on one reading's rows."""
+
+    name: str
+    ok: bool
+    misses: tuple[str, ...]  # the cells (or rows) that miss it, with the figures
+
+
+def _cell(rows: list[dict], sigma: str, clutter: str, planner: str) -> list[dict]:
+    return [r for r in rows if r["sigma"] == sigma and r["clutter"] == clutter and r["planner"] == planner]
+
+
+def _wins(rows: list[dict]) -> int:
+    return sum(r["status"] == "success" for r in rows)
+
+
+def check_targets(rows: list[dict], n: int) -> list[Target]:
+    """The issue's targets on one reading: successes against the paper (scaled to ``n`` scenes) and TSR, and times.
+
+    "Strictly more than the baseline at sigma3 and sigma4" is checked per row
+    (summed over the clutter levels): the paper's own Table I has PG = TSR = 0
+    in two sigma4 cells.
+    """
+    vs_paper, vs_tsr, strict, times = [], [], [], []
+    for sigma in SIGMAS:
+        pg_row = tsr_row = 0
+        for clutter in CLUTTER:
+            pg, tsr = _cell(rows, sigma, clutter, "PG"), _cell(rows, sigma, clutter, "TSR")
+            if not pg or not tsr:
+                continue
+            k_pg, k_tsr = _wins(pg), _wins(tsr)
+            pg_row, tsr_row = pg_row + k_pg, tsr_row + k_tsr
+            paper = PAPER[(sigma, clutter)][1]
+            if k_pg * 10 < paper * n:  # fractions: k_pg / n < paper / 10
+                vs_paper.append(f"{sigma}/{clutter}: PG {k_pg}/{n} < paper {paper}/10")
+            if k_pg < k_tsr:
+                vs_tsr.append(f"{sigma}/{clutter}: PG {k_pg} < TSR {k_tsr}")
+            for label, cell in (("PG", pg), ("TSR", tsr)):
+                t = [r["time_s"] for r in cell]
+                if statistics.median(t) >= TIME_MEDIAN or max(t) >= TIME_MAX:
+                    times.append(f"{sigma}/{clutter} {label}: median {statistics.median(t):.2f} s, worst {max(t):.2f} s")
+        if sigma in ("sigma3", "sigma4") and not pg_row > tsr_row:
+            strict.append(f"{sigma}: PG {pg_row} <= TSR {tsr_row} over the row")
+    return [
+        Target("PG successes >= the paper's, every cell", not vs_paper, tuple(vs_paper)),
+        Target("PG successes >= TSR's, every cell", not vs_tsr, tuple(vs_tsr)),
+        Target("PG > TSR at sigma3 and sigma4 (each row)", not strict, tuple(strict)),
+        Target(f"median < {TIME_MEDIAN} s and worst < {TIME_MAX} s, every cell and planner", not times, tuple(times)),
+    ]
+
+
+def format_targets(targets: list[Target]) -> str:
+    lines = ["Targets (the paper's Table I scaled to the scenes per cell):"]
+    for t in targets:
+        lines.append(f"- {'met' if t.ok else 'MISSED'}: {t.name}" + ("" if t.ok else ": " + "; ".join(t.misses)))
     return "\n".join(lines)

@@ -430,7 +430,7 @@ def cmd_bench(args) -> int:
     if args.what == "table1":
         from pushgrasp_ros.bench.table1 import run_table1
 
-        run_table1(scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacle_uncertainty=not args.exact_obstacles)
+        run_table1(scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacles=args.obstacles)
         return 0
     raise UsageError(f"unknown benchmark {args.what!r}")
 
@@ -561,7 +561,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("what", choices=["mechanics", "robot", "table1", "service"])
     p.add_argument("--scenes-per-cell", type=int, default=10, help="table1: scenes per clutter level")
     p.add_argument("--out", default=None, help="table1: directory for table1.md and table1_runs.csv")
-    p.add_argument("--exact-obstacles", action="store_true", help="table1: only the goal's pose is uncertain (default: every object has the level's sigma)")
+    p.add_argument(
+        "--obstacles",
+        choices=["exact", "uncertain", "both"],
+        default="both",
+        help="table1: obstacle poses exact (the goal alone uncertain), uncertain like the goal's, or both tables (default)",
+    )
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--problems", type=int, default=100, help="robot: random problems")
     p.add_argument("--requests", type=int, default=30, help="service: back-to-back requests")

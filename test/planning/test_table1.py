@@ -6,7 +6,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from pushgrasp_ros.bench.table1 import CLUTTER, GOAL, SIGMAS, _radius, make_scene, run_table1, with_sigma
+from pushgrasp_ros.bench.table1 import CLUTTER, GOAL, PAPER, SIGMAS, _radius, check_targets, make_scene, run_table1, with_sigma
 from pushgrasp_ros.planning.planner import Planner, PlannerOptions
 from pushgrasp_ros.scene import parse_scene
 
@@ -56,14 +56,65 @@ def test_uncertainty_levels_reach_the_obstacles_unless_told_not_to():
 
 def test_one_scene_per_cell_runs_and_writes_the_table(tmp_path):
     planner = Planner(options=replace(PlannerOptions(), apertures=(0.26, 0.22, 0.18), time_budget=5.0))
-    out = run_table1(scenes_per_cell=1, seed=0, out=str(tmp_path), planner=planner)
+    out = run_table1(scenes_per_cell=1, seed=0, out=str(tmp_path), planner=planner, obstacles="uncertain")
     rows = out["rows"]
     assert len(rows) == len(CLUTTER) * len(SIGMAS) * 2
+    assert all(r["obstacles_uncertain"] for r in rows) and list(out["targets"]) == ["uncertain"]
     assert {r["status"] for r in rows} <= {"success", "no_plan", "timeout"}
     none1 = {r["planner"]: r["status"] for r in rows if r["clutter"] == "none" and r["sigma"] == "sigma1"}
     assert none1 == {"TSR": "success", "PG": "success"}  # a lone bottle without uncertainty
     tsr3 = [r for r in rows if r["planner"] == "TSR" and r["sigma"] in ("sigma3", "sigma4")]
     assert all(r["status"] == "no_plan" for r in tsr3)  # no static pose grasps every sample at 2 cm / 10 deg
     md = (tmp_path / "table1.md").read_text()
-    assert md.count("| sigma") == len(SIGMAS) and "none clutter PG" in md
+    assert md.count("| sigma") == len(SIGMAS) and "none clutter PG" in md and "Targets" in md
     assert (tmp_path / "table1_runs.csv").read_text().count("\n") == len(rows) + 1
+
+
+def paper_rows(n=10, time_s=0.1):
+    """Rows that reproduce the paper's Table I counts (scaled to n scenes per cell)."""
+    rows = []
+    for (sigma, clutter), counts in PAPER.items():
+        for planner, k in zip(("TSR", "PG"), counts, strict=True):
+            wins = round(k * n / 10)
+            rows += [{"sigma": sigma, "clutter": clutter, "planner": planner, "status": "success" if i < wins else "no_plan", "time_s": time_s} for i in range(n)]
+    return rows
+
+
+def test_the_papers_own_table_meets_every_target():
+    assert all(t.ok for t in check_targets(paper_rows(), 10))
+    assert all(t.ok for t in check_targets(paper_rows(20), 20))
+
+
+def flip(rows, sigma, clutter, planner, status):
+    for r in rows:
+        if (r["sigma"], r["clutter"], r["planner"]) == (sigma, clutter, planner) and r["status"] != status:
+            r["status"] = status
+            return rows
+    raise AssertionError("nothing to flip")
+
+
+def test_targets_name_the_cells_that_miss_them():
+    t = check_targets(flip(paper_rows(), "sigma3", "high", "PG", "no_plan"), 10)
+    assert not t[0].ok and t[0].misses == ("sigma3/high: PG 2/10 < paper 3/10",)
+    assert t[1].ok and t[2].ok and t[3].ok
+    # 20 scenes: 5/20 is short of the paper's 3/10, 6/20 is not
+    rows = flip(paper_rows(20), "sigma3", "high", "PG", "no_plan")
+    assert check_targets(rows, 20)[0].misses == ("sigma3/high: PG 5/20 < paper 3/10",)
+    # TSR beating PG in a cell; the sigma4 row tied
+    rows = paper_rows()
+    for _ in range(4):  # TSR 5 -> 9 against PG's 8
+        flip(rows, "sigma1", "high", "TSR", "success")
+    assert check_targets(rows, 10)[1].misses == ("sigma1/high: PG 8 < TSR 9",)
+    rows = paper_rows()
+    for _ in range(5):
+        flip(rows, "sigma4", "none", "TSR", "success")
+    t = check_targets(rows, 10)
+    assert t[2].misses == ("sigma4: PG 5 <= TSR 5 over the row",) and t[1].ok
+
+
+def test_times_over_the_targets_are_named():
+    rows = paper_rows()
+    slow = [r for r in rows if (r["sigma"], r["clutter"], r["planner"]) == ("sigma2", "medium", "PG")]
+    slow[0]["time_s"] = 5.2  # one worst scene over 5 s: the median is still fine
+    t = check_targets(rows, 10)[3]
+    assert not t.ok and t.misses == ("sigma2/medium PG: median 0.10 s, worst 5.20 s",)
