@@ -63,8 +63,15 @@ def _radius(o: dict) -> float:
     return d["radius"] if o["shape"] == "cylinder" else 0.5 * math.hypot(d["x"], d["y"])
 
 
-def make_scene(clutter: str, rng: np.random.Generator) -> dict:
-    """Object layout (means only) of one scene."""
+#: High clutter: surface-to-surface gap (bounding circles, m) of each obstacle to an object placed before it.
+HIGH_GAP = (0.01, 0.05)
+
+
+def make_scene(clutter: str, rng: np.random.Generator, high_gap: tuple[float, float] = HIGH_GAP) -> dict:
+    """Object layout (means only) of one scene; ``high_gap``: (lo, hi) gap range of high clutter, ``lo`` also the least gap of any pair."""
+    lo, hi = high_gap
+    if not 0.0 <= lo <= hi:
+        raise ValueError(f"high_gap must be 0 <= lo <= hi (m), got {high_gap}")
     for _ in range(1000):
         gx, gy = rng.uniform(0.5, 0.62), rng.uniform(-0.2, 0.2)
         objs = [dict(GOAL, pose=[float(gx), float(gy), 0.0])]
@@ -81,10 +88,11 @@ def make_scene(clutter: str, rng: np.random.Generator) -> dict:
                     # Grow a cluster: next to an object already placed (the goal or an obstacle).
                     near = objs[int(rng.integers(len(objs)))]
                     ang = rng.uniform(0, 2 * math.pi)
-                    dist = rng.uniform(0.01, 0.05) + _radius(spec) + _radius(near)
+                    dist = rng.uniform(lo, hi) + _radius(spec) + _radius(near)
                     x, y = near["pose"][0] + dist * math.cos(ang), near["pose"][1] + dist * math.sin(ang)
                     dmin = 0.0
-                clear = all(math.hypot(x - o["pose"][0], y - o["pose"][1]) >= max(dmin, _radius(spec) + _radius(o) + 0.01) for o in objs)
+                gap = lo if clutter == "high" else 0.01
+                clear = all(math.hypot(x - o["pose"][0], y - o["pose"][1]) >= max(dmin, _radius(spec) + _radius(o) + gap - 1e-9) for o in objs)
                 if clear and abs(y) < 0.37 and 0.05 < x < 1.15:
                     objs.append({"id": f"{spec['name']}{k}", "shape": spec["shape"], "dims": dict(spec["dims"]), "pose": [float(x), float(y), float(rng.uniform(-math.pi, math.pi))]})
                     placed = True
@@ -105,8 +113,17 @@ def with_sigma(layout: dict, sigma: str, obstacles: bool = True) -> dict:
     return doc
 
 
-def run_table1(scenes_per_cell: int = 10, seed: int = 0, out: str | None = None, planner: Planner | None = None, obstacles: str = "both") -> dict:
+def run_table1(
+    scenes_per_cell: int = 10,
+    seed: int = 0,
+    out: str | None = None,
+    planner: Planner | None = None,
+    obstacles: str = "both",
+    high_gap: tuple[float, float] = HIGH_GAP,
+) -> dict:
     """Run the experiment on seeded scenes; ``obstacles``: ``exact`` (the goal's pose alone uncertain), ``uncertain`` or ``both``.
+
+    ``high_gap``: the high-clutter gap range (m), see :func:`make_scene`.
 
     Returns ``{"rows": [...], "table": markdown, "targets": {reading: [Target]}}``;
     both readings use the same layouts and the same goal samples.
@@ -115,7 +132,7 @@ def run_table1(scenes_per_cell: int = 10, seed: int = 0, out: str | None = None,
         raise ValueError(f"obstacles must be one of {sorted(READINGS)}, got {obstacles!r}")
     readings = READINGS[obstacles]
     rng = np.random.default_rng(seed)
-    layouts = {c: [make_scene(c, rng) for _ in range(scenes_per_cell)] for c in CLUTTER}
+    layouts = {c: [make_scene(c, rng, high_gap) for _ in range(scenes_per_cell)] for c in CLUTTER}
     planner = planner or Planner()
     first = parse_scene(with_sigma(layouts["none"][0], "sigma1"))
     planner.regions(object_spec(first.object(GOAL["id"])))  # precompute / load before timing
@@ -153,6 +170,8 @@ def run_table1(scenes_per_cell: int = 10, seed: int = 0, out: str | None = None,
         title = "every object has the level's uncertainty" if u else "obstacle poses exact, the goal's pose has the level's uncertainty"
         parts.append(f"## Obstacles {name}: {title}\n\n" + format_table(sel, scenes_per_cell) + "\n\n" + format_targets(targets[name]))
     table = "\n\n".join(parts)
+    if tuple(high_gap) != HIGH_GAP:
+        table += f"\n\nHigh clutter with gaps of {high_gap[0]:.3f}-{high_gap[1]:.3f} m (default {HIGH_GAP[0]}-{HIGH_GAP[1]})."
     print(table)
     if out:
         outdir = Path(out)

@@ -430,7 +430,12 @@ def cmd_bench(args) -> int:
     if args.what == "table1":
         from pushgrasp_ros.bench.table1 import run_table1
 
-        run_table1(scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacles=args.obstacles)
+        lo, hi = args.high_gap
+        if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo <= hi <= 0.5):
+            raise UsageError(f"--high-gap must be 0 <= LO <= HI <= 0.5 (m), got {lo} {hi}")
+        if args.scenes_per_cell < 1:
+            raise UsageError(f"--scenes-per-cell must be >= 1, got {args.scenes_per_cell}")
+        run_table1(scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacles=args.obstacles, high_gap=(lo, hi))
         return 0
     raise UsageError(f"unknown benchmark {args.what!r}")
 
@@ -566,6 +571,14 @@ def build_parser() -> argparse.ArgumentParser:
         choices=["exact", "uncertain", "both"],
         default="both",
         help="table1: obstacle poses exact (the goal alone uncertain), uncertain like the goal's, or both tables (default)",
+    )
+    p.add_argument(
+        "--high-gap",
+        nargs=2,
+        type=float,
+        default=[0.01, 0.05],
+        metavar=("LO", "HI"),
+        help="table1: high clutter's gap range (m, bounding circles) of each obstacle to an object placed before it",
     )
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--problems", type=int, default=100, help="robot: random problems")

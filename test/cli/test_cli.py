@@ -50,6 +50,8 @@ def test_push_distance_and_capture_region(tmp_path):
         (["capture-region", "--aperture", "0.9"], "outside the BarrettHand's range"),
         (["capture-region", "--aperture", "nan"], "must be finite"),
         (["push-distance", "--poses", "/nonexistent/poses.json"], "cannot read poses file"),
+        (["bench", "table1", "--high-gap", "0.05", "0.01"], "--high-gap must be 0 <= LO <= HI"),
+        (["bench", "table1", "--scenes-per-cell", "0"], "--scenes-per-cell must be >= 1"),
     ],
 )
 def test_bad_input_exits_2_with_a_named_problem(tmp_path, args, message):

@@ -118,3 +118,15 @@ def test_times_over_the_targets_are_named():
     slow[0]["time_s"] = 5.2  # one worst scene over 5 s: the median is still fine
     t = check_targets(rows, 10)[3]
     assert not t.ok and t.misses == ("sigma2/medium PG: median 0.10 s, worst 5.20 s",)
+
+
+def test_high_clutter_gap_range_is_kept():
+    rng = np.random.default_rng(7)
+    for _ in range(10):
+        objs = make_scene("high", rng, high_gap=(0.0, 0.01))["objects"]
+        g = gaps(objs)
+        assert all(v >= -1e-9 for v in g.values()), g
+        for k in range(1, len(objs)):  # each obstacle within 1 cm of an object placed before it
+            assert min(g.get((objs[j]["id"], objs[k]["id"]), 1.0) for j in range(k)) <= 0.01 + 1e-9
+    with pytest.raises(ValueError, match="high_gap"):
+        make_scene("high", rng, high_gap=(0.02, 0.01))
