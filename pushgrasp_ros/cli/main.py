@@ -435,8 +435,19 @@ def cmd_bench(args) -> int:
             raise UsageError(f"--high-gap must be 0 <= LO <= HI <= 0.5 (m), got {lo} {hi}")
         if args.scenes_per_cell < 1:
             raise UsageError(f"--scenes-per-cell must be >= 1, got {args.scenes_per_cell}")
-        run_table1(scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacles=args.obstacles, high_gap=(lo, hi))
+        run_table1(scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacles=args.obstacles or "both", high_gap=(lo, hi))
         return 0
+    if args.what == "execution":
+        from pushgrasp_ros.bench.execution import run_execution_bench
+
+        if args.obstacles == "both":
+            raise UsageError("bench execution takes --obstacles exact or uncertain (default uncertain), not both")
+        if args.scenes_per_cell < 1 or args.trials < 1:
+            raise UsageError("--scenes-per-cell and --trials must be >= 1")
+        out = run_execution_bench(
+            scenes_per_cell=args.scenes_per_cell, trials=args.trials, seed=args.seed, obstacles_uncertain=args.obstacles != "exact", out=args.out
+        )
+        return 0 if all(s["rate"] is not None and s["rate"] >= 0.95 for s in out["summary"].values()) else 1
     raise UsageError(f"unknown benchmark {args.what!r}")
 
 
@@ -563,14 +574,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_bag)
 
     p = sub.add_parser("bench", help="benchmarks that print figures")
-    p.add_argument("what", choices=["mechanics", "robot", "table1", "service"])
-    p.add_argument("--scenes-per-cell", type=int, default=10, help="table1: scenes per clutter level")
-    p.add_argument("--out", default=None, help="table1: directory for table1.md and table1_runs.csv")
+    p.add_argument("what", choices=["mechanics", "robot", "table1", "execution", "service"])
+    p.add_argument("--scenes-per-cell", type=int, default=10, help="table1, execution: scenes per clutter level")
+    p.add_argument("--out", default=None, help="table1, execution: directory for the Markdown table and the CSV of every run")
+    p.add_argument("--trials", type=int, default=40, help="execution: MuJoCo executions per plan (true poses drawn independently)")
     p.add_argument(
         "--obstacles",
         choices=["exact", "uncertain", "both"],
-        default="both",
-        help="table1: obstacle poses exact (the goal alone uncertain), uncertain like the goal's, or both tables (default)",
+        default=None,
+        help="table1: obstacle poses exact (the goal alone uncertain), uncertain like the goal's, or both tables (default); execution: exact or uncertain (default)",
     )
     p.add_argument(
         "--high-gap",

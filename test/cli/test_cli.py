@@ -52,6 +52,8 @@ def test_push_distance_and_capture_region(tmp_path):
         (["push-distance", "--poses", "/nonexistent/poses.json"], "cannot read poses file"),
         (["bench", "table1", "--high-gap", "0.05", "0.01"], "--high-gap must be 0 <= LO <= HI"),
         (["bench", "table1", "--scenes-per-cell", "0"], "--scenes-per-cell must be >= 1"),
+        (["bench", "execution", "--obstacles", "both"], "exact or uncertain"),
+        (["bench", "execution", "--trials", "0"], "must be >= 1"),
     ],
 )
 def test_bad_input_exits_2_with_a_named_problem(tmp_path, args, message):

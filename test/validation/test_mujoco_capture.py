@@ -35,3 +35,18 @@ def test_empty_region_is_refused_with_the_reason(tmp_path):
     assert not region.valid.any()  # fully open: the hand polygon is shallower than the bottle's radius
     with pytest.raises(ValueError, match="capture region .* is empty"):
         validate(region, ValidationOptions(trials=4))
+
+
+def test_execution_bench_runs_plans_in_mujoco(tmp_path):
+    from pushgrasp_ros.bench.execution import run_execution_bench
+
+    out = run_execution_bench(scenes_per_cell=1, trials=6, sigmas=("sigma2",), clutters=("none",), out=str(tmp_path))
+    (row,) = out["rows"]
+    assert row["status"] == "success" and row["trials"] == 6  # a lone bottle at 5 mm always gets a plan
+    s = out["summary"]["sigma2"]
+    assert s["plans"] == 1 and s["trials"] == 6 and 0 <= s["captured"] <= 6
+    assert s["rate"] == s["captured"] / 6 and s["worst_plan"] == s["rate"]
+    assert "| sigma2 | 1 | 6 |" in (tmp_path / "execution.md").read_text()
+    assert (tmp_path / "execution_runs.csv").read_text().count("\n") == 2
+    with pytest.raises(ValueError, match="unknown uncertainty level"):
+        run_execution_bench(sigmas=("sigma9",))

@@ -1,0 +1,112 @@
+"""``pushgrasp bench execution``: push-grasp plans of the Table I scenes executed in MuJoCo.
+
+The issue's target: at sigma2-sigma3 at least 95 % of the executed pushes
+capture the goal.  Each scene of :func:`pushgrasp_ros.bench.table1.make_scene`
+is planned by the push-grasp planner; each plan is executed on ``trials``
+true goal poses drawn independently of the planner's samples, with a random
+pressure distribution and finger friction per trial
+(:func:`pushgrasp_ros.validation.mujoco_capture.validate_plan`).
+"""
+
+from __future__ import annotations
+
+import csv
+import statistics
+import sys
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from pushgrasp_ros.bench.table1 import CLUTTER, SIGMAS, make_scene, with_sigma
+from pushgrasp_ros.planning.planner import Planner, PlannerKind, object_spec
+from pushgrasp_ros.scene import parse_scene
+
+#: Executed capture rate the issue asks for at sigma2-sigma3.
+TARGET_RATE = 0.95
+
+
+def run_execution_bench(
+    scenes_per_cell: int = 4,
+    trials: int = 40,
+    seed: int = 0,
+    sigmas: tuple[str, ...] = ("sigma2", "sigma3"),
+    clutters: tuple[str, ...] = CLUTTER,
+    obstacles_uncertain: bool = True,
+    out: str | None = None,
+    planner: Planner | None = None,
+) -> dict:
+    """Plan every scene at every level, execute each plan ``trials`` times; print and return the rates.
+
+    Returns ``{"rows": [one per plan], "summary": {sigma: {...}}, "table": markdown}``.
+    """
+    for s in sigmas:
+        if s not in SIGMAS:
+            raise ValueError(f"unknown uncertainty level {s!r}; one of {sorted(SIGMAS)}")
+    for c in clutters:
+        if c not in CLUTTER:
+            raise ValueError(f"unknown clutter level {c!r}; one of {list(CLUTTER)}")
+    if scenes_per_cell < 1 or trials < 1:
+        raise ValueError("scenes_per_cell and trials must be >= 1")
+    from pushgrasp_ros.validation.mujoco_capture import validate_plan  # MuJoCo: imported only here
+
+    rng = np.random.default_rng(seed)
+    layouts = {c: [make_scene(c, rng) for _ in range(scenes_per_cell)] for c in CLUTTER}
+    planner = planner or Planner()
+    planner.seed_library()
+    rows = []
+    with tqdm(total=len(sigmas) * len(clutters) * scenes_per_cell, desc="execution", unit="plan", file=sys.stderr) as bar:
+        for sigma in sigmas:
+            for clutter in clutters:
+                for i, layout in enumerate(layouts[clutter]):
+                    scene = parse_scene(with_sigma(layout, sigma, obstacles_uncertain))
+                    res = planner.plan(scene, kind=PlannerKind.PUSHGRASP, seed=seed * 1000 + i)
+                    row = {"sigma": sigma, "clutter": clutter, "scene": i, "status": res.outcome.value, "trials": 0, "captured": 0, "capture_estimate": res.capture_estimate, "push_distance": None, "aperture": None}
+                    if res.ok:
+                        goal = scene.object(scene.goal)
+                        doc = validate_plan(res, goal, object_spec(goal), planner.robot.hand, planner.bounds.mu_max, trials, seed=seed * 1000 + i)
+                        row.update(trials=doc["trials"], captured=doc["captured"], push_distance=round(res.push.distance, 4), aperture=res.push.aperture)
+                    rows.append(row)
+                    bar.update(1)
+    summary = {}
+    for sigma in sigmas:
+        sel = [r for r in rows if r["sigma"] == sigma and r["trials"]]
+        n_trials = sum(r["trials"] for r in sel)
+        captured = sum(r["captured"] for r in sel)
+        summary[sigma] = {
+            "plans": len(sel),
+            "trials": n_trials,
+            "captured": captured,
+            "rate": captured / n_trials if n_trials else None,
+            "mean_estimate": statistics.mean(r["capture_estimate"] for r in sel) if sel else None,
+            "worst_plan": min((r["captured"] / r["trials"] for r in sel), default=None),
+        }
+    table = format_summary(summary, obstacles_uncertain)
+    print(table)
+    if out:
+        outdir = Path(out)
+        outdir.mkdir(parents=True, exist_ok=True)
+        (outdir / "execution.md").write_text(table + "\n")
+        with open(outdir / "execution_runs.csv", "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+        print(f"wrote {outdir / 'execution.md'} and {outdir / 'execution_runs.csv'}", file=sys.stderr)
+    return {"rows": rows, "summary": summary, "table": table}
+
+
+def format_summary(summary: dict, obstacles_uncertain: bool) -> str:
+    lines = [
+        "Push-grasp plans executed in MuJoCo (" + ("every object uncertain" if obstacles_uncertain else "obstacle poses exact") + ")",
+        "",
+        "| level | plans | executed pushes | captured | rate | mean planner estimate | worst plan |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for sigma, s in summary.items():
+        if not s["plans"]:
+            lines.append(f"| {sigma} | 0 | 0 | 0 | - | - | - |")
+            continue
+        lines.append(f"| {sigma} | {s['plans']} | {s['trials']} | {s['captured']} | {s['rate']:.3f} | {s['mean_estimate']:.3f} | {s['worst_plan']:.3f} |")
+    met = all(s["rate"] is not None and s["rate"] >= TARGET_RATE for s in summary.values())
+    lines += ["", f"Target: executed capture rate >= {TARGET_RATE:.0%} at every level: {'met' if met else 'MISSED'}"]
+    return "\n".join(lines)
