@@ -10,14 +10,13 @@ pressure distribution and finger friction per trial
 
 from __future__ import annotations
 
-import csv
 import statistics
 import sys
-from pathlib import Path
 
 import numpy as np
 from tqdm import tqdm
 
+from pushgrasp_ros.bench.report import write_report
 from pushgrasp_ros.bench.table1 import CLUTTER, SIGMAS, make_scene, with_sigma
 from pushgrasp_ros.planning.planner import Planner, PlannerKind, object_spec
 from pushgrasp_ros.scene import parse_scene
@@ -84,14 +83,7 @@ def run_execution_bench(
     table = format_summary(summary, obstacles_uncertain)
     print(table)
     if out:
-        outdir = Path(out)
-        outdir.mkdir(parents=True, exist_ok=True)
-        (outdir / "execution.md").write_text(table + "\n")
-        with open(outdir / "execution_runs.csv", "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
-        print(f"wrote {outdir / 'execution.md'} and {outdir / 'execution_runs.csv'}", file=sys.stderr)
+        write_report(out, "execution", table, rows)
     return {"rows": rows, "summary": summary, "table": table}
 
 

@@ -19,16 +19,15 @@ checks the issue's targets against the paper's Table I (:data:`PAPER`).
 
 from __future__ import annotations
 
-import csv
 import math
 import statistics
 import sys
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 from tqdm import tqdm
 
+from pushgrasp_ros.bench.report import write_report
 from pushgrasp_ros.planning.planner import Planner, PlannerKind, object_spec
 from pushgrasp_ros.scene import parse_scene
 
@@ -174,14 +173,7 @@ def run_table1(
         table += f"\n\nHigh clutter with gaps of {high_gap[0]:.3f}-{high_gap[1]:.3f} m (default {HIGH_GAP[0]}-{HIGH_GAP[1]})."
     print(table)
     if out:
-        outdir = Path(out)
-        outdir.mkdir(parents=True, exist_ok=True)
-        (outdir / "table1.md").write_text(table + "\n")
-        with open(outdir / "table1_runs.csv", "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
-        print(f"wrote {outdir / 'table1.md'} and {outdir / 'table1_runs.csv'}", file=sys.stderr)
+        write_report(out, "table1", table, rows)
     return {"rows": rows, "table": table, "targets": targets}
 
 
