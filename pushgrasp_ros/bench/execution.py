@@ -37,7 +37,8 @@ def run_execution_bench(
 ) -> dict:
     """Plan every scene at every level, execute each plan ``trials`` times; print and return the rates.
 
-    Returns ``{"rows": [one per plan], "summary": {sigma: {...}}, "table": markdown}``.
+    Returns ``{"rows": [one per plan], "summary": {sigma: {...}}, "table": markdown, "met": bool}``
+    (``met``: every level at or above :data:`TARGET_RATE`).
     """
     for s in sigmas:
         if s not in SIGMAS:
@@ -80,14 +81,15 @@ def run_execution_bench(
             "mean_estimate": statistics.mean(r["capture_estimate"] for r in sel) if sel else None,
             "worst_plan": min((r["captured"] / r["trials"] for r in sel), default=None),
         }
-    table = format_summary(summary, obstacles_uncertain)
+    met = all(s["rate"] is not None and s["rate"] >= TARGET_RATE for s in summary.values())
+    table = format_summary(summary, obstacles_uncertain, met)
     print(table)
     if out:
         write_report(out, "execution", table, rows)
-    return {"rows": rows, "summary": summary, "table": table}
+    return {"rows": rows, "summary": summary, "table": table, "met": met}
 
 
-def format_summary(summary: dict, obstacles_uncertain: bool) -> str:
+def format_summary(summary: dict, obstacles_uncertain: bool, met: bool) -> str:
     lines = [
         "Push-grasp plans executed in MuJoCo (" + ("every object uncertain" if obstacles_uncertain else "obstacle poses exact") + ")",
         "",
@@ -99,6 +101,5 @@ def format_summary(summary: dict, obstacles_uncertain: bool) -> str:
             lines.append(f"| {sigma} | 0 | 0 | 0 | - | - | - |")
             continue
         lines.append(f"| {sigma} | {s['plans']} | {s['trials']} | {s['captured']} | {s['rate']:.3f} | {s['mean_estimate']:.3f} | {s['worst_plan']:.3f} |")
-    met = all(s["rate"] is not None and s["rate"] >= TARGET_RATE for s in summary.values())
     lines += ["", f"Target: executed capture rate >= {TARGET_RATE:.0%} at every level: {'met' if met else 'MISSED'}"]
     return "\n".join(lines)

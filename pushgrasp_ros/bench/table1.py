@@ -5,10 +5,9 @@ of the robot; obstacles are HERB's objects from the notes.  No clutter: the
 goal alone; medium: 1-2 obstacles at least 0.2 m from the goal and each other
 (2-3 objects placed apart); high: 2-3 obstacles, each placed 1-5 cm (surface
 to surface, bounding circles) from an object already placed, the goal or an
-obstacle: a cluster (3-4 objects placed close to each other).  Each
-scene is planned at the paper's four uncertainty levels (every object gets
-the same standard deviations) with both planners, the same samples and the
-same time budget.
+obstacle: a cluster (3-4 objects placed close to each other).  Each scene is
+planned at the paper's four uncertainty levels with both planners, the same
+samples and the same time budget.
 
 Two readings of the experiment, both run by default (``--obstacles``):
 ``exact``, the goal alone has the level's uncertainty, and ``uncertain``,

@@ -447,7 +447,7 @@ def cmd_bench(args) -> int:
         out = run_execution_bench(
             scenes_per_cell=args.scenes_per_cell, trials=args.trials, seed=args.seed, obstacles_uncertain=args.obstacles != "exact", out=args.out
         )
-        return 0 if all(s["rate"] is not None and s["rate"] >= 0.95 for s in out["summary"].values()) else 1
+        return 0 if out["met"] else 1
     raise UsageError(f"unknown benchmark {args.what!r}")
 
 

@@ -46,7 +46,7 @@ def test_execution_bench_runs_plans_in_mujoco(tmp_path):
     s = out["summary"]["sigma2"]
     assert s["plans"] == 1 and s["trials"] == 6 and 0 <= s["captured"] <= 6
     assert s["rate"] == s["captured"] / 6 and s["worst_plan"] == s["rate"]
-    assert "| sigma2 | 1 | 6 |" in (tmp_path / "execution.md").read_text()
+    assert out["met"] == (s["rate"] >= 0.95) and "| sigma2 | 1 | 6 |" in (tmp_path / "execution.md").read_text()
     assert (tmp_path / "execution_runs.csv").read_text().count("\n") == 2
     with pytest.raises(ValueError, match="unknown uncertainty level"):
         run_execution_bench(sigmas=("sigma9",))
