@@ -319,6 +319,104 @@ def region_grid(hand: PlanarHand, obj: ObjectSpec, grid: GridOptions) -> tuple[n
     return ys, np.arange(nt) * (period / nt), float(period)
 
 
+#: Integrators of :func:`compute_capture_region`: the compiled batch (default)
+#: and the scalar reference of :mod:`pushgrasp_ros.mechanics.push`.
+INTEGRATORS = ("compiled", "scalar")
+
+
+def kernel_arrays(hand: PlanarHand, footprint, options: list[PushOptions]) -> dict:
+    """Everything :func:`pushgrasp_ros.mechanics.kernel.region_lines` needs but the lines (plain arrays)."""
+    p0, p1, r = hand.segments()
+    cap = np.column_stack([p0, p1, r]).astype(float)
+    if footprint.is_round:
+        verts = np.zeros((1, 2))
+        ux = uy = elen = np.zeros(1)
+        radius_disk = float(footprint.radius)
+    else:
+        verts = footprint.vertex_array.copy()
+        ed = np.roll(verts, -1, axis=0) - verts
+        elen = np.hypot(ed[:, 0], ed[:, 1])
+        ux, uy = ed[:, 0] / elen, ed[:, 1] / elen
+        radius_disk = 0.0
+    rb = float(footprint.bounding_radius)
+    x_min = float(np.min(np.minimum(p0[:, 0], p1[:, 0]) - r))
+    x_max = float(np.max(np.maximum(p0[:, 0], p1[:, 0]) + r))
+    steps = {o.step for o in options}
+    factors = {o.max_step_factor for o in options}
+    if len(steps) != 1 or len(factors) != 1:
+        raise ValueError("the parameter sets of one region must share the integration step")
+    pushers_c = [o.c if o.c is not None else conservative_limit_ratio(footprint) for o in options]
+    return {
+        "params": np.array([[o.mu_c, c] for o, c in zip(options, pushers_c, strict=True)], dtype=float),
+        "step": steps.pop(),
+        "max_step_factor": factors.pop(),
+        "cap": cap,
+        "sides": hand.finger_sides.astype(np.int64),
+        "verts": verts,
+        "radius_disk": radius_disk,
+        "ux": np.ascontiguousarray(ux),
+        "uy": np.ascontiguousarray(uy),
+        "elen": np.ascontiguousarray(elen),
+        "poly": np.ascontiguousarray(shrink_convex_polygon(hand.captured_polygon, CAPTURE_MARGIN)),
+        "y_span": float(np.max(np.abs(hand.captured_polygon[:, 1]))),
+        "rb": rb,
+        "x_min": x_min,
+        "x_max": x_max,
+    }
+
+
+def _compiled_lines(hand: PlanarHand, footprint, options, dmax: float, ys: np.ndarray, ths: np.ndarray, workers: int, progress) -> np.ndarray:
+    """All lines through the compiled kernel, in chunks on ``workers`` threads (the kernel releases the GIL)."""
+    from pushgrasp_ros.mechanics import kernel
+
+    k = kernel_arrays(hand, footprint, options)
+    n = ys.shape[0]
+    out = np.empty((n, 3))
+    # Interleaved chunks: neighbouring lines cost alike, so every thread gets a fair share.
+    chunk = max(1, min(256, n // (workers * 4) or 1))
+    starts = list(range(0, n, chunk))
+
+    def run(i0: int) -> int:
+        i1 = min(n, i0 + chunk)
+        res = np.empty((i1 - i0, 3))
+        kernel.region_lines(
+            np.ascontiguousarray(ys[i0:i1]), np.ascontiguousarray(ths[i0:i1]), float(dmax), k["params"], k["step"], k["max_step_factor"],
+            k["cap"], k["sides"], k["verts"], k["radius_disk"], k["ux"], k["uy"], k["elen"], k["poly"], k["y_span"], k["rb"],
+            k["x_min"], k["x_max"], res,
+        )  # fmt: skip
+        out[i0:i1] = res
+        return i1 - i0
+
+    if workers <= 1:
+        for i0 in starts:
+            done = run(i0)
+            if progress:
+                progress(done)
+    else:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="pushgrasp_region") as ex:
+            for done in ex.map(run, starts):
+                if progress:
+                    progress(done)
+    return out
+
+
+def warm_up_kernel() -> float:
+    """Compile (or load from numba's on-disk cache) the push kernel: seconds spent."""
+    import time
+
+    t = time.perf_counter()
+    hand = planar_hand(0.2)
+    for spec in ("cylinder:radius=0.03,height=0.1", "box:x=0.05,y=0.06,z=0.1"):
+        from pushgrasp_ros.objects import parse_object_spec
+
+        fp = parse_object_spec(spec).footprint()
+        opts = ParameterBounds(mu_levels=2, c_fractions=(1.0,)).push_options(fp)
+        _compiled_lines(hand, fp, opts, 0.3, np.array([0.0, 0.05]), np.array([0.0, 0.3]), 1, None)
+    return time.perf_counter() - t
+
+
 def compute_capture_region(
     obj: ObjectSpec,
     aperture: float,
@@ -328,13 +426,19 @@ def compute_capture_region(
     hand: BarrettHandGeometry | None = None,
     workers: int | None = None,
     progress=None,
+    integrator: str = "compiled",
 ) -> CaptureRegion:
     """Simulate the push lines of a capture region.
 
-    ``workers``: processes (default: CPU count, at most 8).  ``progress``: an
-    optional callable taking the number of lines just finished (e.g. a tqdm
-    bar's ``update``).
+    ``workers``: threads (compiled) or processes (scalar); default: CPU
+    count, at most 8.  ``progress``: an optional callable taking the number
+    of lines just finished (e.g. a tqdm bar's ``update``).  ``integrator``:
+    ``"compiled"`` (:mod:`pushgrasp_ros.mechanics.kernel`, every line and
+    parameter set in one compiled batch) or ``"scalar"`` (the reference
+    :class:`~pushgrasp_ros.mechanics.push.Pusher`, one line at a time).
     """
+    if integrator not in INTEGRATORS:
+        raise ValueError(f"integrator must be one of {', '.join(INTEGRATORS)}, got {integrator!r}")
     bounds = bounds or ParameterBounds()
     grid = grid or GridOptions()
     geometry = hand or BarrettHandGeometry()
@@ -343,24 +447,13 @@ def compute_capture_region(
     options = bounds.push_options(footprint)
     ys, thetas, period = region_grid(hand_planar, obj, grid)
     ny = ys.shape[0]
-    lines = [(float(y), float(t)) for t in thetas for y in ys]
     workers = workers or min(os.cpu_count() or 1, 8)
-    chunk = max(1, min(64, len(lines) // (workers * 8) or 1))
-    batches = [lines[i : i + chunk] for i in range(0, len(lines), chunk)]
-    tasks = [(hand_planar, footprint, options, grid.dmax, batch) for batch in batches]
-    results: list[tuple[float, float, bool]] = []
-    if workers == 1:
-        for t in tasks:
-            results.extend(_line_worker(t))
-            if progress:
-                progress(len(t[-1]))
+    if integrator == "compiled":
+        T, Y = np.meshgrid(thetas, ys, indexing="ij")
+        arr = _compiled_lines(hand_planar, footprint, options, grid.dmax, Y.ravel(), T.ravel(), workers, progress)
+        arr = arr.reshape(len(thetas), ny, 3)
     else:
-        with ProcessPoolExecutor(max_workers=workers) as ex:
-            for t, res in zip(tasks, ex.map(_line_worker, tasks), strict=True):
-                results.extend(res)
-                if progress:
-                    progress(len(t[-1]))
-    arr = np.array(results, dtype=float).reshape(len(thetas), ny, 3)
+        arr = _scalar_lines(hand_planar, footprint, options, grid.dmax, ys, thetas, workers, progress).reshape(len(thetas), ny, 3)
     return CaptureRegion(
         object=obj,
         aperture=float(aperture),
@@ -375,3 +468,24 @@ def compute_capture_region(
         b=arr[..., 1],
         valid=arr[..., 2] > 0.5,
     )
+
+
+def _scalar_lines(hand_planar, footprint, options, dmax, ys, thetas, workers, progress) -> np.ndarray:
+    """The reference: every line through :class:`Pusher`, in processes."""
+    lines = [(float(y), float(t)) for t in thetas for y in ys]
+    chunk = max(1, min(64, len(lines) // (workers * 8) or 1))
+    batches = [lines[i : i + chunk] for i in range(0, len(lines), chunk)]
+    tasks = [(hand_planar, footprint, options, dmax, batch) for batch in batches]
+    results: list[tuple[float, float, bool]] = []
+    if workers == 1:
+        for t in tasks:
+            results.extend(_line_worker(t))
+            if progress:
+                progress(len(t[-1]))
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as ex:
+            for t, res in zip(tasks, ex.map(_line_worker, tasks), strict=True):
+                results.extend(res)
+                if progress:
+                    progress(len(t[-1]))
+    return np.array(results, dtype=float)

@@ -125,8 +125,13 @@ def solve_contacts(
     Jn = np.column_stack([n, r[:, 0] * n[:, 1] - r[:, 1] * n[:, 0]])  # [k, 3]
     Jt = np.column_stack([t, r[:, 0] * t[:, 1] - r[:, 1] * t[:, 0]])  # [k, 3]
     A = np.array([1.0, 1.0, 1.0 / (c * c)])
-    JA = np.concatenate([Jn, Jt]) * A  # [2k, 3]
-    G = JA @ np.concatenate([Jn, Jt]).T  # [2k, 2k]: (N;T) A (N;T)^T
+    J = np.concatenate([Jn, Jt])  # [2k, 3]
+    JA = J * A
+    # G = (N;T) A (N;T)^T [2k, 2k], summed elementwise in a fixed order rather than by
+    # BLAS: a BLAS product rounds differently from build to build (FMA kernels), and in a
+    # degenerate LCP that decides whether Lemke's algorithm ends on a ray.  This way every
+    # machine, and the compiled kernel (pushgrasp_ros.mechanics.kernel), gets the same bits.
+    G = JA[:, None, 0] * J[None, :, 0] + JA[:, None, 1] * J[None, :, 1] + JA[:, None, 2] * J[None, :, 2]
     NAN, NAT, TAT = G[:k, :k], G[:k, k:], G[k:, k:]
     M = np.zeros((4 * k, 4 * k))
     i1, i2, i3 = slice(0, k), slice(k, 2 * k), slice(2 * k, 3 * k)

@@ -1,0 +1,52 @@
+"""The compiled push integrator against the scalar reference (`Pusher`), node for node."""
+
+import math
+
+import numpy as np
+import pytest
+
+from pushgrasp_ros.capture.region import GridOptions, compute_capture_region
+from pushgrasp_ros.objects import parse_object_spec
+
+# The bottle on the default grid; the box on a coarser grid (the scalar reference needs
+# about 12 ms per box line, the default grid has 4464 lines per aperture).
+CASES = [
+    ("bottle", 0.20, GridOptions()),
+    ("bottle", 0.14, GridOptions()),
+    ("box", 0.20, GridOptions(dy=0.006, dtheta=math.radians(15.0))),
+    ("box", 0.26, GridOptions(dy=0.006, dtheta=math.radians(15.0))),
+]
+
+
+@pytest.mark.parametrize(("name", "aperture", "grid"), CASES, ids=[f"{c[0]}-{c[1]}" for c in CASES])
+def test_compiled_region_equals_the_scalar_reference(name, aperture, grid):
+    obj = parse_object_spec(name)
+    ref = compute_capture_region(obj, aperture, grid=grid, workers=2, integrator="scalar")
+    new = compute_capture_region(obj, aperture, grid=grid, workers=2, integrator="compiled")
+    assert np.array_equal(new.ys, ref.ys) and np.array_equal(new.thetas, ref.thetas)
+    assert np.array_equal(np.isnan(new.x_ref), np.isnan(ref.x_ref))
+    np.testing.assert_allclose(new.x_ref, ref.x_ref, rtol=0, atol=1e-12, equal_nan=True)
+    # Never less conservative: no node capturable that the reference rejects ...
+    gained = new.valid & ~ref.valid
+    assert not gained.any(), f"compiled kernel captures where the reference does not: {np.argwhere(gained).tolist()}"
+    # ... and no shorter push (d = x - b: a larger b would mean a shorter push).
+    both = new.valid & ref.valid
+    assert np.all(new.b[both] <= ref.b[both] + 1e-9)
+    # Same result up to round-off everywhere else.
+    np.testing.assert_allclose(new.b[both], ref.b[both], rtol=0, atol=1e-9)
+    assert (ref.valid & ~new.valid).sum() == 0
+    assert ref.valid.sum() > 0
+
+
+def test_compiled_region_is_deterministic_across_worker_counts():
+    obj = parse_object_spec("box:x=0.06,y=0.11,z=0.1")
+    grid = GridOptions(dy=0.005, dtheta=math.radians(15.0))
+    one = compute_capture_region(obj, 0.22, grid=grid, workers=1)
+    two = compute_capture_region(obj, 0.22, grid=grid, workers=2)
+    assert np.array_equal(one.valid, two.valid)
+    np.testing.assert_array_equal(one.b, two.b)
+
+
+def test_unknown_integrator_is_refused():
+    with pytest.raises(ValueError, match="integrator must be one of compiled, scalar"):
+        compute_capture_region(parse_object_spec("bottle"), 0.2, integrator="fast")
