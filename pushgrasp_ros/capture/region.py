@@ -365,11 +365,42 @@ def kernel_arrays(hand: PlanarHand, footprint, options: list[PushOptions]) -> di
     }
 
 
-def _compiled_lines(hand: PlanarHand, footprint, options, dmax: float, ys: np.ndarray, ths: np.ndarray, workers: int, progress) -> np.ndarray:
-    """All lines through the compiled kernel, in chunks on ``workers`` threads (the kernel releases the GIL)."""
+def holds_nothing(hand: PlanarHand, footprint) -> bool:
+    """True if no object centre can end ``CAPTURE_MARGIN`` inside the hand polygon.
+
+    The object cannot pass the palm, so its centre stays at least its inradius
+    (the smallest distance from the centre to its boundary) in front of the
+    palm surface.  A hand opened so wide that the shrunk polygon is shallower
+    than that (less 5 mm for the simulation's contact tolerance) captures
+    nothing: every line is rejected without simulating it, which is what the
+    simulation gives there too (the bottle and the Pop-Tarts box at 0.30 m),
+    only without pushing each line the whole ``D_max`` first.
+    """
+    poly = shrink_convex_polygon(hand.captured_polygon, CAPTURE_MARGIN)
+    p0, p1, r = hand.segments()
+    palm = hand.finger_sides == 0
+    palm_front = float(np.max(np.maximum(p0[palm, 0], p1[palm, 0]) + r[palm]))
+    if footprint.is_round:
+        inradius = footprint.radius
+    else:
+        v = footprint.vertex_array
+        e = np.roll(v, -1, axis=0) - v
+        inradius = float(np.min(np.abs(e[:, 0] * v[:, 1] - e[:, 1] * v[:, 0]) / np.hypot(e[:, 0], e[:, 1])))
+    return float(poly[:, 0].max()) < palm_front + inradius - 0.005
+
+
+def _compiled_lines(
+    hand: PlanarHand, footprint, options, dmax: float, ys: np.ndarray, ths: np.ndarray, workers: int, progress, empty: bool = False
+) -> np.ndarray:
+    """All lines through the compiled kernel, in chunks on ``workers`` threads (the kernel releases the GIL).
+
+    ``empty``: the hand holds nothing (:func:`holds_nothing`): only the lines' ``x_ref``.
+    """
     from pushgrasp_ros.mechanics import kernel
 
     k = kernel_arrays(hand, footprint, options)
+    if empty:
+        k["params"] = k["params"][:0]
     n = ys.shape[0]
     out = np.empty((n, 3))
     # Interleaved chunks: neighbouring lines cost alike, so every thread gets a fair share.
@@ -450,7 +481,7 @@ def compute_capture_region(
     workers = workers or min(os.cpu_count() or 1, 8)
     if integrator == "compiled":
         T, Y = np.meshgrid(thetas, ys, indexing="ij")
-        arr = _compiled_lines(hand_planar, footprint, options, grid.dmax, Y.ravel(), T.ravel(), workers, progress)
+        arr = _compiled_lines(hand_planar, footprint, options, grid.dmax, Y.ravel(), T.ravel(), workers, progress, holds_nothing(hand_planar, footprint))
         arr = arr.reshape(len(thetas), ny, 3)
     else:
         arr = _scalar_lines(hand_planar, footprint, options, grid.dmax, ys, thetas, workers, progress).reshape(len(thetas), ny, 3)

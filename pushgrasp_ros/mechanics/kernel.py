@@ -73,22 +73,23 @@ def min_gap(x, y, th, cap, verts, radius_disk):
         return best
     c, s = math.cos(th), math.sin(th)
     m = verts.shape[0]
-    vx = np.empty(m)
-    vy = np.empty(m)
     for a in range(m):
-        vx[a] = c * verts[a, 0] - s * verts[a, 1] + x
-        vy[a] = s * verts[a, 0] + c * verts[a, 1] + y
-    for a in range(m):
+        vxa = c * verts[a, 0] - s * verts[a, 1] + x
+        vya = s * verts[a, 0] + c * verts[a, 1] + y
         for i in range(k):
-            qx, qy = _seg_closest(vx[a], vy[a], cap[i, 0], cap[i, 1], cap[i, 2], cap[i, 3])
-            best = min(best, math.hypot(vx[a] - qx, vy[a] - qy) - cap[i, 4])
+            qx, qy = _seg_closest(vxa, vya, cap[i, 0], cap[i, 1], cap[i, 2], cap[i, 3])
+            best = min(best, math.hypot(vxa - qx, vya - qy) - cap[i, 4])
     for e in range(2 * k):
         i = e % k
         px = cap[i, 0] if e < k else cap[i, 2]
         py = cap[i, 1] if e < k else cap[i, 3]
         for a in range(m):
             b = a + 1 if a + 1 < m else 0
-            qx, qy = _seg_closest(px, py, vx[a], vy[a], vx[b], vy[b])
+            ax = c * verts[a, 0] - s * verts[a, 1] + x
+            ay = s * verts[a, 0] + c * verts[a, 1] + y
+            bx = c * verts[b, 0] - s * verts[b, 1] + x
+            by = s * verts[b, 0] + c * verts[b, 1] + y
+            qx, qy = _seg_closest(px, py, ax, ay, bx, by)
             best = min(best, math.hypot(px - qx, py - qy) - cap[i, 4])
         # Capsule end inside the footprint (object frame).
         ox, oy = px - x, py - y
@@ -114,8 +115,11 @@ def first_contact(x, y, th, cap, verts, radius_disk, x_end, max_travel):
 
 
 @njit(cache=True, nogil=True)
-def contacts(x, y, th, margin, cap, verts, radius_disk, ux, uy, elen, out_pts, out_n, out_gap, out_part):
-    """Contacts with gap below ``margin``, de-duplicated, in the reference's order: their count."""
+def contacts(x, y, th, margin, cap, verts, radius_disk, ux, uy, elen, out_pts, out_n, out_gap, out_part, scratch, keep):
+    """Contacts with gap below ``margin``, de-duplicated, in the reference's order: their count.
+
+    ``scratch`` [4, m] and ``keep`` [_MAXC] are work space.
+    """
     k = cap.shape[0]
     nc = 0
     if radius_disk > 0.0:
@@ -135,10 +139,7 @@ def contacts(x, y, th, margin, cap, verts, radius_disk, ux, uy, elen, out_pts, o
     else:
         c, s = math.cos(th), math.sin(th)
         m = verts.shape[0]
-        vx = np.empty(m)
-        vy = np.empty(m)
-        eux = np.empty(m)
-        euy = np.empty(m)
+        vx, vy, eux, euy = scratch[0], scratch[1], scratch[2], scratch[3]
         for a in range(m):
             vx[a] = c * verts[a, 0] - s * verts[a, 1] + x
             vy[a] = s * verts[a, 0] + c * verts[a, 1] + y
@@ -183,7 +184,7 @@ def contacts(x, y, th, margin, cap, verts, radius_disk, ux, uy, elen, out_pts, o
         return nc
     # De-duplicate: visit by increasing gap, drop later contacts at the same point and normal.
     order = np.argsort(out_gap[:nc])
-    keep = np.ones(nc, dtype=np.bool_)
+    keep[:nc] = True
     for ii in range(nc):
         i = order[ii]
         if not keep[i]:
@@ -208,20 +209,23 @@ def contacts(x, y, th, margin, cap, verts, radius_disk, ux, uy, elen, out_pts, o
 
 
 @njit(cache=True, nogil=True)
-def lemke(M, q, max_pivots=200):
-    """Lemke's algorithm as :func:`pushgrasp_ros.mechanics.quasistatic.lemke`: (z, ok)."""
+def lemke(M, q, z, T, basis, max_pivots=200):
+    """Lemke's algorithm as :func:`pushgrasp_ros.mechanics.quasistatic.lemke`: fills ``z`` [n]; False on failure.
+
+    ``T`` [n, 2n + 2] and ``basis`` [n] are work space.
+    """
     n = q.shape[0]
-    z = np.zeros(n)
+    z[:] = 0.0
     if np.all(q >= 0):
-        return z, True
-    T = np.zeros((n, 2 * n + 2))
+        return True
+    T[:, :] = 0.0
     for i in range(n):
         T[i, i] = 1.0
         for j in range(n):
             T[i, n + j] = -M[i, j]
         T[i, 2 * n] = -1.0
         T[i, 2 * n + 1] = q[i]
-    basis = np.arange(n)
+        basis[i] = i
     z0 = 2 * n
     ncol = 2 * n + 2
     row = int(np.argmin(q))
@@ -237,7 +241,7 @@ def lemke(M, q, max_pivots=200):
                     anypos = True
                     best = min(best, T[i, ncol - 1] / T[i, entering])
             if not anypos:
-                return z, False
+                return False
             row = -1
             for i in range(n):
                 if T[i, entering] > 1e-11 and T[i, ncol - 1] / T[i, entering] <= best + 1e-12:
@@ -264,25 +268,34 @@ def lemke(M, q, max_pivots=200):
                 b = basis[i]
                 if n <= b < 2 * n:
                     z[b - n] = max(T[i, ncol - 1], 0.0)
-            return z, True
-    return z, False
+            return True
+    return False
 
 
 @njit(cache=True, nogil=True)
-def solve_contacts(rx, ry, nx, ny, gap_rate, c, mu, twist, fn):
-    """The multi-contact LCP (Stewart-Trinkle), as the reference; fills ``twist`` [3], ``fn`` [k]; False on failure."""
-    k = rx.shape[0]
-    J = np.empty((2 * k, 3))
+def solve_contacts(k, rx, ry, nx, ny, gap_rate, c, mu, twist, fn, ws):
+    """The multi-contact LCP (Stewart-Trinkle) of the first ``k`` contacts, as the reference.
+
+    Fills ``twist`` [3] and ``fn`` [k]; False on failure.  ``ws``: a :func:`workspace`.
+    """
+    J, G, Mf, qf, zf, Tf, bf = ws
+    if 4 * k > qf.shape[0]:  # more contacts than the work space holds: allocate
+        J, G, Mf, qf, zf, Tf, bf = workspace(k)
+    n4 = 4 * k
+    M = Mf[:n4, :n4]
+    q = qf[:n4]
+    z = zf[:n4]
+    T = Tf[:n4, : 2 * n4 + 2]
+    basis = bf[:n4]
     for i in range(k):
         tx, ty = -ny[i], nx[i]
         J[i, 0], J[i, 1], J[i, 2] = nx[i], ny[i], rx[i] * ny[i] - ry[i] * nx[i]
         J[k + i, 0], J[k + i, 1], J[k + i, 2] = tx, ty, rx[i] * ty - ry[i] * tx
     A2 = 1.0 / (c * c)
-    G = np.empty((2 * k, 2 * k))
     for i in range(2 * k):
         for j in range(2 * k):
             G[i, j] = J[i, 0] * J[j, 0] + J[i, 1] * J[j, 1] + J[i, 2] * A2 * J[j, 2]
-    M = np.zeros((4 * k, 4 * k))
+    M[:, :] = 0.0
     for i in range(k):
         for j in range(k):
             nan_, nat, tat = G[i, j], G[i, k + j], G[k + i, k + j]
@@ -295,15 +308,14 @@ def solve_contacts(rx, ry, nx, ny, gap_rate, c, mu, twist, fn):
         M[3 * k + i, i] = mu
         M[3 * k + i, k + i] = -1.0
         M[3 * k + i, 2 * k + i] = -1.0
-    q = np.zeros(4 * k)
+    q[:] = 0.0
     for i in range(k):
         vn = nx[i]  # n . v_hand with v_hand = (1, 0)
         vt = -ny[i]
         q[i] = -vn + gap_rate[i]
         q[k + i] = -vt
         q[2 * k + i] = vt
-    z, ok = lemke(M, q)
-    if not ok:
+    if not lemke(M, q, z, T, basis):
         return False
     w0 = w1 = w2 = 0.0
     for i in range(k):
@@ -315,6 +327,21 @@ def solve_contacts(rx, ry, nx, ny, gap_rate, c, mu, twist, fn):
         w2 += J[i, 2] * f_n + J[k + i, 2] * f_t
     twist[0], twist[1], twist[2] = w0, w1, w2 * A2
     return True
+
+
+@njit(cache=True, nogil=True)
+def workspace(kmax):
+    """Work space of :func:`solve_contacts` for up to ``kmax`` contacts."""
+    n = 4 * kmax
+    return (
+        np.empty((2 * kmax, 3)),
+        np.empty((2 * kmax, 2 * kmax)),
+        np.empty((n, n)),
+        np.empty(n),
+        np.empty(n),
+        np.empty((n, 2 * n + 2)),
+        np.empty(n, dtype=np.int64),
+    )
 
 
 @njit(cache=True, nogil=True)
@@ -362,106 +389,103 @@ def voting_sense(rx, ry, nx, ny, mu):
     return _sign(total)
 
 
-@njit(cache=True, nogil=True)
-def push_line(x0, y0, th0, distance, mu, c, step, max_step_factor, cap, sides, verts, radius_disk, ux, uy, elen, poly, y_span, rb, x_end):
-    """One push from (x0, y0, th0) with rolling-out rejection and the settled-in stop.
+# State of one push, a row of a float array: pose, hand travel, next hand step,
+# whether the last sample was inside the polygon, whether any was outside, the
+# travel at the sample after the last one outside, and the stop code (-1: running).
+_X, _Y, _TH, _S, _DS, _PREV_IN, _ANY_OUT, _S_AFTER, _STOP = range(9)
+RUNNING = -1
 
-    Returns ``(stop, final_inside, any_outside, s_after_last_outside)``:
-    ``s_after_last_outside`` is the hand travel at the sample that follows
-    the last sample outside ``poly`` (the reference's ``s[outside[-1] + 1]``).
+
+@njit(cache=True, nogil=True)
+def push_start(st, x0, y0, th0, step, poly):
+    st[_X], st[_Y], st[_TH], st[_S], st[_DS] = x0, y0, th0, 0.0, step
+    inside = _inside(x0, y0, poly)
+    st[_PREV_IN] = 1.0 if inside else 0.0
+    st[_ANY_OUT] = 0.0 if inside else 1.0
+    st[_S_AFTER] = 0.0
+    st[_STOP] = RUNNING
+
+
+@njit(cache=True, nogil=True)
+def _record(st, x, y, th, s, poly):
+    """A new sample of the trajectory (the reference appends it to ``poses``)."""
+    now_in = _inside(x, y, poly)
+    if st[_PREV_IN] == 0.0:
+        st[_S_AFTER] = s
+    if not now_in:
+        st[_ANY_OUT] = 1.0
+    st[_PREV_IN] = 1.0 if now_in else 0.0
+    st[_X], st[_Y], st[_TH], st[_S] = x, y, th, s
+
+
+@njit(cache=True, nogil=True)
+def push_step(st, distance, mu, c, step, max_step_factor, cap, sides, verts, radius_disk, ux, uy, elen, poly, y_span, rb, x_end, buf):
+    """One pass of the reference's loop (:meth:`Pusher.simulate` with rolling-out rejection and the settled-in stop).
+
+    Updates the state row ``st``; sets ``st[_STOP]`` when the push ends.
     """
-    pts = np.empty((_MAXC, 2))
-    nrm = np.empty((_MAXC, 2))
-    gaps = np.empty(_MAXC)
-    parts = np.empty(_MAXC, dtype=np.int64)
-    twist = np.zeros(3)
-    fn = np.zeros(_MAXC)
-    x, y, th = x0, y0, th0
-    s = 0.0
-    ds = step
-    prev_in = _inside(x, y, poly)
-    any_out = not prev_in
-    s_after = 0.0
-    stop = DISTANCE
-    while s < distance - 1e-12:
-        h = min(ds, distance - s)
-        k = contacts(x, y, th, 1.5 * ds, cap, verts, radius_disk, ux, uy, elen, pts, nrm, gaps, parts)
-        nact = 0
-        rolls_out = False
-        palm = False
-        if k == 0:
-            twist[0] = twist[1] = twist[2] = 0.0
+    pts, nrm, gaps, parts, scratch, keep, rxs, rys, nxs, nys, rate, fn, twist, ws = buf
+    x, y, th, s, ds = st[_X], st[_Y], st[_TH], st[_S], st[_DS]
+    if not s < distance - 1e-12:
+        st[_STOP] = DISTANCE
+        return
+    h = min(ds, distance - s)
+    k = contacts(x, y, th, 1.5 * ds, cap, verts, radius_disk, ux, uy, elen, pts, nrm, gaps, parts, scratch, keep)
+    nact = 0
+    rolls_out = False
+    palm = False
+    if k == 0:
+        twist[0] = twist[1] = twist[2] = 0.0
+    else:
+        for i in range(k):
+            rxs[i] = pts[i, 0] - x
+            rys[i] = pts[i, 1] - y
+        if k == 1:
+            fn[0] = solve_single(rxs[0], rys[0], nrm[0, 0], nrm[0, 1], c, mu, gaps[0] / ds, twist)
         else:
-            rxs = pts[:k, 0] - x
-            rys = pts[:k, 1] - y
-            if k == 1:
-                fn[0] = solve_single(rxs[0], rys[0], nrm[0, 0], nrm[0, 1], c, mu, gaps[0] / ds, twist)
-            else:
-                rate = gaps[:k] / ds
-                if not solve_contacts(rxs, rys, nrm[:k, 0].copy(), nrm[:k, 1].copy(), rate, c, mu, twist, fn):
-                    stop = LCP_FAILURE
-                    break
             for i in range(k):
-                if fn[i] > 1e-12:
-                    nact += 1
-                    if sides[parts[i]] == 0:
-                        palm = True
-            if k == 1 and fn[0] > 1e-12:
-                side = sides[parts[0]]
-                if side != 0 and side * y > y_span:
-                    sense = voting_sense(rxs[0], rys[0], nrm[0, 0], nrm[0, 1], mu)
-                    rolls_out = sense * side > 0
-        if nact == 0:
-            travel = first_contact(x, y, th, cap, verts, radius_disk, x_end, distance - s)
-            if travel < 0.0:
-                x -= distance - s
-                s = distance
-                now_in = _inside(x, y, poly)
-                if not prev_in:
-                    s_after = s
-                any_out = any_out or not now_in
-                prev_in = now_in
-                stop = ESCAPED
-                break
-            if travel > 0.0:
-                x -= travel
-                s += travel
-                now_in = _inside(x, y, poly)
-                if not prev_in:
-                    s_after = s
-                any_out = any_out or not now_in
-                prev_in = now_in
-                continue
-            twist[0] = twist[1] = twist[2] = 0.0
-        if rolls_out:
-            stop = ROLLED_OUT
-            break
-        if palm and _inside(x, y, poly):
-            # Settled: the appended sample repeats the pose (inside) at s = distance.
-            if not prev_in:
-                s_after = distance
-            prev_in = True
-            stop = STABLE
-            break
-        r0, r1, r2 = twist[0] - 1.0, twist[1], twist[2]
-        if nact > 0 and (abs(r0) + abs(r1) + abs(r2) * rb) < 1e-7:
-            if not prev_in:
-                s_after = distance
-            # The repeated pose has the previous sample's flag.
-            stop = STABLE
-            break
-        x += h * r0
-        y += h * r1
-        th += h * r2
-        s += h
-        now_in = _inside(x, y, poly)
-        if not prev_in:
-            s_after = s
-        any_out = any_out or not now_in
-        prev_in = now_in
-        speed = math.hypot(r0, r1) + abs(r2) * rb
-        ds = min(max_step_factor * step, max(step, step / max(speed, 1e-9)))
-    return stop, prev_in, any_out, s_after
+                nxs[i] = nrm[i, 0]
+                nys[i] = nrm[i, 1]
+                rate[i] = gaps[i] / ds
+            if not solve_contacts(k, rxs, rys, nxs, nys, rate, c, mu, twist, fn, ws):
+                st[_STOP] = LCP_FAILURE
+                return
+        for i in range(k):
+            if fn[i] > 1e-12:
+                nact += 1
+                if sides[parts[i]] == 0:
+                    palm = True
+        if k == 1 and fn[0] > 1e-12:
+            side = sides[parts[0]]
+            if side != 0 and side * y > y_span:
+                sense = voting_sense(rxs[0], rys[0], nrm[0, 0], nrm[0, 1], mu)
+                rolls_out = sense * side > 0
+    if nact == 0:
+        travel = first_contact(x, y, th, cap, verts, radius_disk, x_end, distance - s)
+        if travel < 0.0:  # free for the rest of the push
+            _record(st, x - (distance - s), y, th, distance, poly)
+            st[_STOP] = ESCAPED
+            return
+        if travel > 0.0:
+            _record(st, x - travel, y, th, s + travel, poly)
+            return
+        twist[0] = twist[1] = twist[2] = 0.0
+    if rolls_out:
+        st[_STOP] = ROLLED_OUT
+        return
+    if palm and _inside(x, y, poly):
+        # Settled: the reference appends the same pose (inside) at s = distance.
+        st[_PREV_IN] = 1.0
+        st[_STOP] = STABLE
+        return
+    r0, r1, r2 = twist[0] - 1.0, twist[1], twist[2]
+    if nact > 0 and (abs(r0) + abs(r1) + abs(r2) * rb) < 1e-7:
+        # Moves with the hand: the repeated pose keeps the last sample's flag.
+        st[_STOP] = STABLE
+        return
+    _record(st, x + h * r0, y + h * r1, th + h * r2, s + h, poly)
+    speed = math.hypot(r0, r1) + abs(r2) * rb
+    st[_DS] = min(max_step_factor * step, max(step, step / max(speed, 1e-9)))
 
 
 @njit(cache=True, nogil=True)
@@ -486,6 +510,18 @@ def region_lines(
     """``(x_ref, b, valid)`` into ``out`` [n, 3] for the lines ``(ys[i], ths[i])``: worst case over ``params``."""
     x_end = x_min - rb
     x_far = x_max + rb + 0.01
+    m = verts.shape[0]
+    buf = (
+        np.empty((_MAXC, 2)), np.empty((_MAXC, 2)), np.empty(_MAXC), np.empty(_MAXC, dtype=np.int64),
+        np.empty((4, m)), np.empty(_MAXC, dtype=np.bool_),
+        np.empty(_MAXC), np.empty(_MAXC), np.empty(_MAXC), np.empty(_MAXC), np.empty(_MAXC), np.zeros(_MAXC), np.zeros(3),
+        workspace(8),
+    )  # fmt: skip
+    # Every parameter set of the worst case is pushed in lock-step, one step each in
+    # turn, and the line is given up as soon as one of them fails: a rejected line
+    # costs (sets) x (steps to the first failure), not a full push of each set.
+    q = params.shape[0]
+    st = np.empty((q, 9))
     for li in range(ys.shape[0]):
         y, th = ys[li], ths[li]
         travel = first_contact(x_far, y, th, cap, verts, radius_disk, x_end, np.inf)
@@ -493,15 +529,33 @@ def region_lines(
             out[li, 0], out[li, 1], out[li, 2] = np.nan, np.nan, 0.0
             continue
         x_ref = x_far - travel
+        for pi in range(q):
+            push_start(st[pi], x_ref, y, th, step, poly)
+        failed = False
+        running = q
+        while running > 0 and not failed:
+            running = 0
+            for pi in range(q):
+                row = st[pi]
+                if row[_STOP] != RUNNING:
+                    continue
+                push_step(
+                    row, dmax, params[pi, 0], params[pi, 1], step, max_step_factor,
+                    cap, sides, verts, radius_disk, ux, uy, elen, poly, y_span, rb, x_end, buf,
+                )  # fmt: skip
+                stop = row[_STOP]
+                if stop == RUNNING:
+                    running += 1
+                elif (stop != DISTANCE and stop != STABLE) or row[_PREV_IN] == 0.0:
+                    failed = True
+                    break
         b = np.inf
-        for pi in range(params.shape[0]):
-            stop, fin, any_out, s_after = push_line(
-                x_ref, y, th, dmax, params[pi, 0], params[pi, 1], step, max_step_factor,
-                cap, sides, verts, radius_disk, ux, uy, elen, poly, y_span, rb, x_end,
-            )  # fmt: skip
-            if (stop != DISTANCE and stop != STABLE) or not fin:
-                b = np.nan
-                break
-            bi = x_ref - s_after if any_out else _polygon_far_x(poly, y)
-            b = min(b, bi)
+        if failed:
+            b = np.nan
+        else:
+            for pi in range(q):
+                bi = x_ref - st[pi, _S_AFTER] if st[pi, _ANY_OUT] != 0.0 else _polygon_far_x(poly, y)
+                b = min(b, bi)
+        if params.shape[0] == 0:  # no parameter set: nothing is simulated, nothing captured
+            b = np.nan
         out[li, 0], out[li, 1], out[li, 2] = x_ref, b, 0.0 if np.isnan(b) else 1.0
