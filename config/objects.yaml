@@ -1,5 +1,6 @@
 # Catalog of known objects (pushgrasp_ros/catalog.py).  A detection is matched to an
-# entry by id or alias (an instance suffix such as "_2" or "#2" is ignored), or by
+# entry by id or alias (an instance suffix such as "_2" or "#2" is ignored; sizes
+# within 2 cm), or by
 # shape and dimensions within a tolerance (default 5 mm); it then plans with the
 # entry's dimensions, whose capture regions are precomputed (`pushgrasp cache warm`,
 # and the node at start).  Units: metres.  Boxes: x, y = footprint, z = height.
@@ -14,7 +15,6 @@ objects:
   juice_bottle:
     shape: cylinder
     dims: {radius: 0.034, height: 0.177}
-    aliases: [bottle]
     source: herb
   fuze_bottle:
     shape: cylinder
@@ -23,7 +23,7 @@ objects:
   poptarts:
     shape: box
     dims: {x: 0.093, y: 0.097, z: 0.141}
-    aliases: [pop_tarts, box]
+    aliases: [pop_tarts]
     source: herb
   cracker_box:
     shape: box

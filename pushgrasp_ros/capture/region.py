@@ -302,6 +302,14 @@ def _line_worker(args: tuple) -> list[tuple[float, float, bool]]:
     return out
 
 
+def apertures_for(obj: ObjectSpec, apertures, hand: BarrettHandGeometry | None = None) -> list[float]:
+    """The apertures of ``apertures`` whose hand can hold ``obj``: wide enough for it and within the hand's range."""
+    g = hand or BarrettHandGeometry()
+    fp = obj.footprint()
+    width = 2 * fp.bounding_radius if obj.shape == "cylinder" else min(obj.dim["x"], obj.dim["y"])
+    return [float(a) for a in apertures if a >= width + 2 * g.finger_radius and g.min_aperture <= a <= g.max_aperture]
+
+
 def region_grid(hand: PlanarHand, obj: ObjectSpec, grid: GridOptions) -> tuple[np.ndarray, np.ndarray, float]:
     """The simulated lines: ``ys`` [ny] (m), ``thetas`` [nt] (rad) and the symmetry period.
 

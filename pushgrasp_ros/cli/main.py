@@ -11,6 +11,7 @@ import json
 import logging
 import math
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -264,6 +265,7 @@ def _planner(args):
     try:
         bounds, grid = load_capture_config(getattr(args, "config", None))
         options = load_planner_config(args.planner_config)
+        catalog = _catalog(args)
     except ConfigError as exc:
         raise UsageError(str(exc)) from None
     from tqdm import tqdm
@@ -273,7 +275,27 @@ def _planner(args):
     def bar(total: int):
         return tqdm(total=total, desc="capture region (one-off, cached)", unit="line", file=sys.stderr)
 
-    return lambda scene: Planner(RobotModel(scene.robot_config(robot.config)), options, bounds=bounds, grid=grid, cache_dir=args.cache_dir, progress_factory=bar)
+    return lambda scene: Planner(
+        RobotModel(scene.robot_config(robot.config)), options, bounds=bounds, grid=grid, cache_dir=args.cache_dir, progress_factory=bar, catalog=catalog
+    )
+
+
+def _catalog(args):
+    """The object catalog of ``--catalog`` (``none``: no catalog); ConfigError naming the problem."""
+    from pushgrasp_ros.catalog import DEFAULT_TOLERANCE, load_catalog
+
+    path = getattr(args, "catalog", None)
+    if path == "none":
+        return None
+    tol = getattr(args, "catalog_tolerance", DEFAULT_TOLERANCE)
+    if not (math.isfinite(tol) and 0 <= tol <= 0.05):
+        raise UsageError(f"--catalog-tolerance must be in [0, 0.05] m, got {tol}")
+    return load_catalog(path, tol)
+
+
+def _add_catalog_args(p) -> None:
+    p.add_argument("--catalog", default=None, help="object catalog YAML (default config/objects.yaml; 'none': match nothing)")
+    p.add_argument("--catalog-tolerance", type=_finite_float("--catalog-tolerance"), default=0.005, help="largest dimension difference (m) for a match")
 
 
 def cmd_plan(args) -> int:
@@ -285,8 +307,15 @@ def cmd_plan(args) -> int:
     except SceneError as exc:
         raise UsageError(str(exc)) from None
     planner = _planner(args)(scene)
+    t = time.perf_counter()
+    try:
+        planner.prepare_scene(scene, args.goal)  # one-off: regions (cached on disk) and IK seeds, not part of the budget
+    except (ValueError, SceneError) as exc:
+        raise UsageError(str(exc)) from None
+    prepared = time.perf_counter() - t
     result = planner.plan(scene, args.goal, kind=PlannerKind(args.planner), seed=args.seed)
     doc = result.to_json()
+    doc["prepare_s"] = prepared
     if args.png:
         from pushgrasp_ros.cli.plots import plot_plan
 
@@ -309,6 +338,60 @@ def cmd_plan(args) -> int:
     return 0 if result.ok else 1
 
 
+def cmd_cache(args) -> int:
+    """``cache warm``: every catalog entry's regions at the planner's apertures, loaded or computed."""
+    from tqdm import tqdm
+
+    from pushgrasp_ros.capture.cache import default_cache_dir, get_capture_region
+    from pushgrasp_ros.capture.region import apertures_for, warm_up_kernel
+    from pushgrasp_ros.capture.store import RegionStore
+    from pushgrasp_ros.catalog import load_catalog
+    from pushgrasp_ros.config import ConfigError, load_capture_config
+    from pushgrasp_ros.planning.config import load_planner_config
+
+    if args.catalog == "none":
+        raise UsageError("--catalog none: nothing to warm")
+    try:
+        catalog = load_catalog(args.catalog)
+        bounds, grid = load_capture_config(args.config)
+        options = load_planner_config(args.planner_config)
+    except ConfigError as exc:
+        raise UsageError(str(exc)) from None
+    entries = list(catalog.entries)
+    if args.object:
+        names = {e.name for e in entries}
+        unknown = [n for n in args.object if n not in names]
+        if unknown:
+            raise UsageError(f"not in the catalog: {', '.join(unknown)}; entries: {', '.join(sorted(names))}")
+        entries = [e for e in entries if e.name in args.object]
+    t0 = time.perf_counter()
+    compile_s = warm_up_kernel()
+    store = RegionStore(bounds, grid, cache_dir=args.cache_dir)
+    rows = []
+    jobs = [(e, a) for e in entries for a in apertures_for(e.spec, options.apertures, store.hand)]
+    with tqdm(total=len(jobs), desc="capture regions", unit="region", file=sys.stderr) as bar:
+        for e, a in jobs:
+            t = time.perf_counter()
+            try:
+                region, loaded = get_capture_region(e.spec, a, bounds=bounds, grid=grid, hand=store.hand, cache_dir=args.cache_dir)
+            except ValueError as exc:
+                raise UsageError(f"{e.name} at aperture {a}: {exc}") from None
+            rows.append({"object": e.name, "aperture": a, "loaded": loaded, "seconds": round(time.perf_counter() - t, 4), "capturable_lines": int(region.valid.sum())})
+            bar.update(1)
+    doc = {
+        "cache_dir": str(Path(args.cache_dir) if args.cache_dir else default_cache_dir()),
+        "objects": len(entries),
+        "regions": len(rows),
+        "computed": sum(not r["loaded"] for r in rows),
+        "loaded": sum(r["loaded"] for r in rows),
+        "kernel_compile_or_load_s": round(compile_s, 3),
+        "total_s": round(time.perf_counter() - t0, 3),
+        "details": rows,
+    }
+    _emit(doc, args.json)
+    return 0
+
+
 def cmd_validate_plan(args) -> int:
     from pushgrasp_ros.planning.planner import PlannerKind, object_spec
     from pushgrasp_ros.scene import SceneError, load_scene
@@ -321,6 +404,10 @@ def cmd_validate_plan(args) -> int:
     except SceneError as exc:
         raise UsageError(str(exc)) from None
     planner = _planner(args)(scene)
+    try:
+        planner.prepare_scene(scene, args.goal)
+    except (ValueError, SceneError) as exc:
+        raise UsageError(str(exc)) from None
     result = planner.plan(scene, args.goal, kind=PlannerKind.PUSHGRASP, seed=args.seed)
     if result.outcome.value == "invalid_input":
         raise UsageError(result.message)
@@ -512,7 +599,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--planner-config", default=None, help="planner config YAML (default config/planner.yaml)")
     p.add_argument("--robot-config", default=None)
     p.add_argument("--cache-dir", default=None)
+    _add_catalog_args(p)
     p.set_defaults(func=cmd_plan)
+
+    p = sub.add_parser("cache", help="the capture-region cache")
+    csub = p.add_subparsers(dest="cache_cmd", required=True)
+    q = csub.add_parser("warm", help="load or compute the capture regions of every catalog object (what the node does at start)")
+    q.add_argument("--object", action="append", default=None, help="only this catalog entry (repeatable)")
+    q.add_argument("--planner-config", default=None, help="planner config YAML: its apertures (default config/planner.yaml)")
+    q.add_argument("--config", default=None, help="capture config YAML (default config/capture.yaml)")
+    q.add_argument("--cache-dir", default=None)
+    q.add_argument("--catalog", default=None, help="object catalog YAML (default config/objects.yaml)")
+    q.add_argument("--json", default=None)
+    p.set_defaults(func=cmd_cache)
 
     p = sub.add_parser("validate-plan", help="execute a plan's push in MuJoCo on true poses drawn from the uncertainty")
     p.add_argument("--scene", required=True)
@@ -523,6 +622,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--planner-config", default=None)
     p.add_argument("--robot-config", default=None)
     p.add_argument("--cache-dir", default=None)
+    _add_catalog_args(p)
     p.set_defaults(func=cmd_validate_plan)
 
     p = sub.add_parser("serve", help="run the ROS 2 node")

@@ -34,14 +34,22 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from pushgrasp_ros.capture.cache import get_capture_region
-from pushgrasp_ros.capture.region import CaptureRegion, GridOptions, ParameterBounds
+from pushgrasp_ros.capture.region import CaptureRegion, GridOptions, ParameterBounds, apertures_for
+from pushgrasp_ros.capture.store import RegionsNotReady, RegionStore
 from pushgrasp_ros.hand.barrett import PlanarHand
 from pushgrasp_ros.objects import ObjectSpec
 from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
 from pushgrasp_ros.robot.ik import IKOptions, cartesian_path_ik, solve_ik
 from pushgrasp_ros.robot.model import RobotModel, pose_from_se3, push_tool_pose
-from pushgrasp_ros.robot.planning import ApproachOptions, JointTrajectory, TrajectoryOptions, build_trajectory, plan_approach
+from pushgrasp_ros.robot.planning import (
+    ApproachOptions,
+    ApproachResult,
+    ApproachStatus,
+    JointTrajectory,
+    TrajectoryOptions,
+    build_trajectory,
+    plan_approach,
+)
 from pushgrasp_ros.scene import Scene, SceneError, SceneObject
 
 #: Shoulder-to-wrist-centre reach of the WAM (m): upper arm 0.55, forearm 0.30, offsets 0.045.
@@ -129,6 +137,12 @@ class PlanResult:
     candidates: int = 0
     full_checks: int = 0
     samples: dict[str, np.ndarray] = field(default_factory=dict)
+    #: Wall time (s) by stage: regions, sampling, search, ik, approach, timing (they add up to planning_time).
+    timing: dict[str, float] = field(default_factory=dict)
+    #: The capture region of the chosen aperture (success only).
+    region: CaptureRegion | None = None
+    #: The scene as planned: catalog objects with their catalog dimensions.
+    scene: Scene | None = None
 
     @property
     def ok(self) -> bool:
@@ -140,6 +154,7 @@ class PlanResult:
             "message": self.message,
             "planner": self.planner.value,
             "planning_time_s": self.planning_time,
+            "timing_s": {k: round(v, 6) for k, v in self.timing.items()},
             "candidates": self.candidates,
             "full_checks": self.full_checks,
             "capture_estimate": self.capture_estimate,
@@ -283,6 +298,10 @@ def object_spec(o: SceneObject) -> ObjectSpec:
     return ObjectSpec("box", (("x", o.dims["x"]), ("y", o.dims["y"]), ("z", o.dims["z"])))
 
 
+#: Stages of :attr:`PlanResult.timing`.
+STAGES = ("regions", "sampling", "search", "ik", "approach", "timing")
+
+
 class Planner:
     """Plans push-grasps (or static TSR grasps) in scenes with one robot set-up."""
 
@@ -295,34 +314,40 @@ class Planner:
         grid: GridOptions | None = None,
         cache_dir=None,
         progress_factory=None,
+        catalog=None,
+        store: RegionStore | None = None,
     ):
-        """``progress_factory(total)``: a progress bar for capture regions computed on first use."""
+        """``progress_factory(total)``: a progress bar for capture regions computed in the caller's thread.
+
+        ``catalog``: a :class:`pushgrasp_ros.catalog.Catalog`; scene objects that
+        match an entry plan with its dimensions.  ``store``: where regions come
+        from (default: a new :class:`RegionStore` on ``cache_dir``).
+        """
         self.robot = robot or RobotModel()
         self.progress_factory = progress_factory
         self.options = options or PlannerOptions()
         self.bounds = bounds or ParameterBounds()
         self.grid = grid or GridOptions()
         self.cache_dir = cache_dir
-        self._regions: dict[tuple[ObjectSpec, float], CaptureRegion] = {}
+        self.catalog = catalog
+        self.store = store or RegionStore(self.bounds, self.grid, self.robot.hand, cache_dir, progress_factory=progress_factory)
         self._seeds: tuple[np.ndarray, np.ndarray] | None = None
         import toppra  # noqa: F401 - imported once here, not inside the first plan's time
 
-    def regions(self, obj: ObjectSpec) -> list[tuple[float, CaptureRegion]]:
-        """Capture regions of ``obj`` for the apertures that can hold it."""
-        width = 2 * obj.footprint().bounding_radius if obj.shape == "cylinder" else min(obj.dim["x"], obj.dim["y"])
-        hand = self.robot.hand
-        out = []
-        for a in self.options.apertures:
-            if a < width + 2 * hand.finger_radius or not hand.min_aperture <= a <= hand.max_aperture:
-                continue
-            key = (obj, a)
-            if key not in self._regions:
-                self._regions[key], _ = get_capture_region(
-                    obj, a, bounds=self.bounds, grid=self.grid, hand=hand, cache_dir=self.cache_dir, progress_factory=self.progress_factory
-                )
-            if self._regions[key].valid.any():  # a hand opened too wide holds nothing: skip it
-                out.append((a, self._regions[key]))
-        return out
+    def apertures(self, obj: ObjectSpec) -> list[float]:
+        """The search's apertures that can hold ``obj``."""
+        return apertures_for(obj, self.options.apertures, self.robot.hand)
+
+    def regions(self, obj: ObjectSpec, deadline: float | None = None) -> list[tuple[float, CaptureRegion]]:
+        """Capture regions of ``obj`` for the apertures that can hold it (empty ones skipped).
+
+        ``deadline`` (``time.perf_counter()`` clock): wait no longer, else
+        :class:`RegionsNotReady`; ``None``: compute what is missing now.
+        """
+        aps = self.apertures(obj)
+        got = self.store.regions(obj, aps, deadline)
+        # A hand opened too wide holds nothing: skip it.
+        return [(a, got[a]) for a in aps if got[a].valid.any()]
 
     def seed_library(self) -> tuple[np.ndarray, np.ndarray]:
         """Collision-free (table only) IK solutions on a grid of push poses: (poses [k, 3], joints [k, 7]).
@@ -369,35 +394,91 @@ class Planner:
         self.seed_library()
         return time.perf_counter() - t
 
-    def plan(self, scene: Scene, goal: str | None = None, *, kind: PlannerKind = PlannerKind.PUSHGRASP, seed: int = 0, start_joints=None) -> PlanResult:
-        """Plan for ``goal`` (default: the scene's goal).  Never raises for bad input: INVALID_INPUT."""
+    def snap(self, scene: Scene, goal: str | None = None) -> tuple[Scene, list[str]]:
+        """The scene with catalog objects given their catalog dimensions, and a note per match.
+
+        A goal that matches no catalog entry but lies within the catalog's
+        tolerance of an object whose regions this planner already has (an
+        earlier detection of the same object, its size a millimetre off) takes
+        that object's dimensions, so that a jittering detection does not mean
+        new regions for every frame.
+        """
+        from pushgrasp_ros.catalog import snap_scene
+
+        return snap_scene(scene, self.catalog, goal=goal, known=self.store.known_specs())
+
+    def prepare_scene(self, scene: Scene, goal: str | None = None) -> float:
+        """:meth:`prepare` for the goal of ``scene`` as it will be planned (catalog applied): seconds spent."""
+        gid = goal or scene.goal
+        if gid is None:
+            return 0.0
+        snapped, _ = self.snap(scene, gid)
+        return self.prepare(object_spec(snapped.object(gid)))
+
+    def plan(
+        self,
+        scene: Scene,
+        goal: str | None = None,
+        *,
+        kind: PlannerKind = PlannerKind.PUSHGRASP,
+        seed: int = 0,
+        start_joints=None,
+        started: float | None = None,
+    ) -> PlanResult:
+        """Plan for ``goal`` (default: the scene's goal).  Never raises for bad input: INVALID_INPUT.
+
+        The time budget covers the whole call, capture regions included, from
+        ``started`` (``time.perf_counter()`` when the request arrived; default:
+        now).  Regions that are not ready by then give TIMEOUT naming them;
+        their computation goes on in the background.
+        """
         opts = self.options
-        t0 = time.perf_counter()
+        t0 = time.perf_counter() if started is None else started
+        deadline = t0 + opts.time_budget
+        timing = dict.fromkeys(STAGES, 0.0)
+
+        def finish(result: PlanResult) -> PlanResult:
+            result.planning_time = time.perf_counter() - t0
+            timing["search"] = max(0.0, result.planning_time - sum(v for k, v in timing.items() if k != "search"))
+            result.timing = timing
+            return result
+
+        notes: list[str] = []
         try:
             goal_id = goal or scene.goal
             if goal_id is None:
                 raise SceneError("no goal object: the scene has no 'goal' and none was given")
+            scene.object(goal_id)
+            scene, notes = self.snap(scene, goal_id)
             goal_obj = scene.object(goal_id)
-            try:
-                self.prepare(object_spec(goal_obj))
-            except ValueError as exc:
-                raise SceneError(f"goal {goal_id!r}: {exc}") from None
-            t0 = time.perf_counter()
             start = np.asarray(start_joints if start_joints is not None else (scene.start_joints or self.robot.config.home_joints), dtype=float)
             if start.shape != (7,) or not np.all(np.isfinite(start)):
                 raise SceneError(f"start joints must be 7 finite values, got {start.tolist()}")
             if not self.robot.within_limits(start):
                 raise SceneError("start joints are outside the joint limits")
+            t = time.perf_counter()
+            try:
+                regions = self.regions(object_spec(goal_obj), deadline)
+            except ValueError as exc:
+                raise SceneError(f"goal {goal_id!r}: {exc}") from None
+            finally:
+                timing["regions"] = time.perf_counter() - t
         except SceneError as exc:
-            return PlanResult(Outcome.INVALID_INPUT, str(exc), kind, time.perf_counter() - t0)
+            return finish(PlanResult(Outcome.INVALID_INPUT, str(exc), kind, 0.0))
+        except RegionsNotReady as exc:
+            return finish(PlanResult(Outcome.TIMEOUT, str(exc), kind, 0.0))
+        t = time.perf_counter()
         rng = np.random.default_rng(seed)
         n = scene.samples or opts.samples
         samples = {o.id: o.sample_poses(n, rng) for o in scene.objects}  # [n, 3] each
         fresh = goal_obj.sample_poses(opts.fresh_samples, np.random.default_rng(seed + 1_000_003))
-        result = self._search(scene, goal_obj, samples, fresh, start, kind, t0, seed)
+        timing["sampling"] = time.perf_counter() - t
+        result = self._search(scene, goal_obj, samples, fresh, start, kind, deadline, seed, regions, timing)
+        if notes:
+            result.message += "; " + "; ".join(notes)
         result.samples = samples
-        result.planning_time = time.perf_counter() - t0
-        return result
+        result.scene = scene
+        return finish(result)
 
     # ------------------------------------------------------------------
     def _candidates(self, goal_obj: SceneObject, objects, samples: dict[str, np.ndarray], kind: PlannerKind, regions) -> tuple[list[_Candidate], dict[str, int]]:
@@ -481,7 +562,7 @@ class Planner:
         out.sort(key=lambda k: (not k.static, round(k.distance, 3), k.a_idx, abs(k.offset)))
         return out, rejects
 
-    def _approach(self, full, coarse, start, q_pre, X0, cand, goal_hull_r, hq, rng):
+    def _approach(self, full, coarse, start, q_pre, X0, cand, goal_hull_r, hq, rng, deadline: float):
         """RRTConnect to the push start: coarse scene to a retreat pose, then a checked straight line.
 
         Two retreats are tried: behind the push start (and 3 cm up), then straight
@@ -492,6 +573,11 @@ class Planner:
         """
         robot = self.robot
         opts = self.options
+
+        def bounded(limit: float) -> ApproachOptions:
+            # Never past the request's deadline (OMPL needs a positive time limit).
+            return replace(opts.approach, time_limit=max(1e-3, min(limit, deadline - time.perf_counter())))
+
         c, s = math.cos(cand.v), math.sin(cand.v)
         # Back far enough that the fingertips (at most 0.17 m ahead of the palm) leave the goal's hull.
         back = max(0.05, goal_hull_r + 0.18 - cand.backoff)
@@ -509,20 +595,17 @@ class Planner:
             Q = np.array([robot.full_q(q, hq) for q in line.path])
             if np.any(full.in_collision_batch(Q)) or any(full.segment_in_collision(a, b) for a, b in zip(Q[:-1], Q[1:], strict=True)):
                 continue
-            appr = plan_approach(coarse, start, line.path[-1], hq, opts.approach)
+            appr = plan_approach(coarse, start, line.path[-1], hq, bounded(opts.approach.time_limit))
             if appr.ok:
                 return replace(appr, path=np.concatenate([appr.path, line.path[::-1][1:]]))
         # Fall back to planning against every sample, briefly: the next candidate may be easier.
-        return plan_approach(full, start, q_pre, hq, replace(opts.approach, time_limit=min(opts.approach.time_limit, opts.fallback_time)))
+        if time.perf_counter() >= deadline:
+            return ApproachResult(ApproachStatus.NO_PATH, np.zeros((0, 7)), 0.0, 0.0, "time budget spent")
+        return plan_approach(full, start, q_pre, hq, bounded(min(opts.approach.time_limit, opts.fallback_time)))
 
-    def _search(self, scene: Scene, goal_obj: SceneObject, samples, fresh, start, kind: PlannerKind, t0: float, seed: int) -> PlanResult:
+    def _search(self, scene: Scene, goal_obj: SceneObject, samples, fresh, start, kind: PlannerKind, deadline: float, seed: int, regions, timing) -> PlanResult:
         opts = self.options
         robot = self.robot
-        obj = object_spec(goal_obj)
-        try:
-            regions = self.regions(obj)
-        except ValueError as exc:
-            return PlanResult(Outcome.INVALID_INPUT, f"goal {goal_obj.id!r}: {exc}", kind, 0.0)
         if not regions:
             return PlanResult(Outcome.NO_PLAN, f"goal {goal_obj.id!r} is too wide for every aperture in {opts.apertures}", kind, 0.0)
         # Every distinct sample: an object with an exact pose has n equal samples and enters once.
@@ -564,7 +647,7 @@ class Planner:
         checked = 0
         reasons: dict[str, int] = {}
         for cand in cands:
-            if time.perf_counter() - t0 > opts.time_budget:
+            if time.perf_counter() > deadline:
                 return PlanResult(Outcome.TIMEOUT, f"time budget {opts.time_budget} s spent after {checked} full checks of {len(cands)} candidates", kind, 0.0, candidates=len(cands), full_checks=checked)
             if checked >= opts.max_full_checks:
                 break
@@ -590,8 +673,10 @@ class Planner:
                 paths["last"] = path
                 return path.ok
 
+            t_ik = time.perf_counter()
             seeds = self._nearest_seeds(h0[0], h0[1], cand.v)
             ik = solve_ik(robot, X0, start, hand_q=hq, rng=rng, accept=accept_start, options=IKOptions(restarts=opts.ik_restarts), seeds=seeds)
+            timing["ik"] += time.perf_counter() - t_ik
             if not ik.reached:
                 key = "push path: no smooth collision-free IK" if "last" in paths else "start pose: no collision-free IK"
                 reasons[key] = reasons.get(key, 0) + 1
@@ -602,13 +687,17 @@ class Planner:
                 if hits:
                     reasons["swept hand hits an obstacle sample or the table"] = reasons.get("swept hand hits an obstacle sample or the table", 0) + 1
                     continue
-            appr = self._approach(full, coarse, start, ik.arm_q, X0, cand, goal_hull_r, hq, rng)
+            t_appr = time.perf_counter()
+            appr = self._approach(full, coarse, start, ik.arm_q, X0, cand, goal_hull_r, hq, rng, deadline)
+            timing["approach"] += time.perf_counter() - t_appr
             if not appr.ok:
                 reasons[f"approach: {appr.status.value}"] = reasons.get(f"approach: {appr.status.value}", 0) + 1
                 continue
             width = 2 * _bounding_radius(goal_obj) if goal_obj.shape == "cylinder" else min(goal_obj.dims["x"], goal_obj.dims["y"])
             close = robot.hand_q(max(robot.hand.min_aperture, min(a, width - 0.01)))
+            t_traj = time.perf_counter()
             traj = build_trajectory(robot, robot.hand_q(None), appr.path, path.path, path.waypoints, a, close, opts.trajectory)
+            timing["timing"] += time.perf_counter() - t_traj
             # Capture estimate: fresh goal samples captured by this push (d_i <= d).
             rel = fresh[:, :2] - h0
             fposes = np.column_stack([rel @ vh, rel @ ph, fresh[:, 2] - cand.v])
@@ -623,6 +712,8 @@ class Planner:
                 hand_end=pose_from_se3(X1),
             )
             kind_txt = "static grasp" if cand.distance == 0 else f"push of {cand.distance:.3f} m"
-            return PlanResult(Outcome.SUCCESS, f"{kind_txt} at aperture {a:.2f} m after {checked} full checks of {len(cands)} candidates", kind, 0.0, push, traj, est, len(cands), checked)
+            res = PlanResult(Outcome.SUCCESS, f"{kind_txt} at aperture {a:.2f} m after {checked} full checks of {len(cands)} candidates", kind, 0.0, push, traj, est, len(cands), checked)
+            res.region = region
+            return res
         why = "; ".join(f"{k}: {v}" for k, v in sorted(reasons.items(), key=lambda kv: -kv[1]))
         return PlanResult(Outcome.NO_PLAN, f"{len(cands)} candidates passed the capture and clearance checks, {checked} checked in full, none feasible ({why})", kind, 0.0, candidates=len(cands), full_checks=checked)

@@ -1,0 +1,216 @@
+"""Capture regions in memory, on disk, and being computed in the background.
+
+One worker thread computes the regions that are missing, one at a time, in
+order of priority (a waiting request before a catalog warm-up); the compiled
+kernel it runs releases the GIL and uses every core.  A caller waits for the
+regions it needs until its own deadline and no longer: what is not ready by
+then is named in :class:`RegionsNotReady`, and its computation goes on, so
+the next request finds it in memory (and every later process on disk).
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import logging
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from pushgrasp_ros.capture.cache import get_capture_region
+from pushgrasp_ros.capture.region import CaptureRegion, GridOptions, ParameterBounds
+from pushgrasp_ros.hand.barrett import BarrettHandGeometry
+from pushgrasp_ros.objects import ObjectSpec
+
+log = logging.getLogger(__name__)
+
+#: Priorities: smaller runs first.
+REQUEST, WARM = 0, 1
+
+
+class RegionsNotReady(RuntimeError):
+    """Some regions were not ready by the deadline: ``missing`` lists ``(spec, aperture)``."""
+
+    def __init__(self, missing: list[tuple[ObjectSpec, float]], ready: int):
+        self.missing = missing
+        self.ready = ready
+        names = sorted({o.spec_string() for o, _ in missing})
+        aps = ", ".join(f"{a:.2f}" for _, a in missing)
+        super().__init__(
+            f"capture regions of {', '.join(names)} not ready within the time budget: "
+            f"{len(missing)} of {len(missing) + ready} apertures missing ({aps} m); "
+            "they are being computed in the background and cached for the next request"
+        )
+
+
+@dataclass
+class _Job:
+    key: tuple[ObjectSpec, float]
+    done: threading.Event = field(default_factory=threading.Event)
+    region: CaptureRegion | None = None
+    error: BaseException | None = None
+    priority: int = WARM
+    seconds: float = 0.0
+    loaded: bool = False
+
+
+class RegionStore:
+    """Thread-safe capture-region provider with a background worker."""
+
+    def __init__(
+        self,
+        bounds: ParameterBounds | None = None,
+        grid: GridOptions | None = None,
+        hand: BarrettHandGeometry | None = None,
+        cache_dir: Path | str | None = None,
+        workers: int | None = None,
+        on_done=None,
+        progress_factory=None,
+    ):
+        """``on_done(job_summary: dict)``: called by the worker after each region (e.g. to log progress);
+        ``progress_factory(total)``: a progress bar for regions computed in the caller's thread."""
+        self.progress_factory = progress_factory
+        self.bounds = bounds or ParameterBounds()
+        self.grid = grid or GridOptions()
+        self.hand = hand or BarrettHandGeometry()
+        self.cache_dir = cache_dir
+        self.workers = workers
+        self.on_done = on_done
+        self._jobs: dict[tuple[ObjectSpec, float], _Job] = {}
+        self._queue: list[tuple[int, int, tuple[ObjectSpec, float]]] = []
+        self._seq = itertools.count()
+        self._cv = threading.Condition()
+        self._thread: threading.Thread | None = None
+        self._closed = False
+
+    # ------------------------------------------------------------------
+    def _get_now(self, key) -> CaptureRegion:
+        region, _ = get_capture_region(
+            key[0], key[1], bounds=self.bounds, grid=self.grid, hand=self.hand, cache_dir=self.cache_dir, workers=self.workers,
+            progress_factory=self.progress_factory,
+        )  # fmt: skip
+        return region
+
+    def _run(self) -> None:
+        while True:
+            with self._cv:
+                while not self._queue and not self._closed:
+                    self._cv.wait()
+                if self._closed:
+                    return
+                _, _, key = heapq.heappop(self._queue)
+                job = self._jobs[key]
+                if job.done.is_set():
+                    continue  # queued twice (priority raised): already done
+            t = time.perf_counter()
+            try:
+                job.region, job.loaded = get_capture_region(
+                    key[0], key[1], bounds=self.bounds, grid=self.grid, hand=self.hand, cache_dir=self.cache_dir, workers=self.workers
+                )
+            except BaseException as exc:  # noqa: BLE001 - handed to whoever waits for it
+                job.error = exc
+            job.seconds = time.perf_counter() - t
+            job.done.set()
+            if self.on_done is not None:
+                try:
+                    self.on_done(self.summary(job))
+                except Exception:  # noqa: BLE001 - progress reporting must not stop the worker
+                    log.exception("region progress callback failed")
+
+    def summary(self, job: _Job | None = None) -> dict:
+        with self._cv:
+            done = sum(j.done.is_set() for j in self._jobs.values())
+            total = len(self._jobs)
+        out = {"done": done, "total": total}
+        if job is not None:
+            out.update(object=job.key[0].spec_string(), aperture=job.key[1], seconds=job.seconds, loaded=job.loaded, error=None if job.error is None else str(job.error))
+        return out
+
+    def submit(self, obj: ObjectSpec, apertures, priority: int = REQUEST) -> list[_Job]:
+        """Queue the regions that are neither ready nor queued at this priority; returns their jobs."""
+        jobs = []
+        with self._cv:
+            if self._closed:
+                raise RuntimeError("region store is shut down")
+            if self._thread is None:
+                self._thread = threading.Thread(target=self._run, name="pushgrasp_regions", daemon=True)
+                self._thread.start()
+            for a in apertures:
+                key = (obj, float(a))
+                job = self._jobs.get(key)
+                if job is None or (job.done.is_set() and job.error is not None):  # new, or failed before: (re)try
+                    job = self._jobs[key] = _Job(key, priority=priority)
+                    heapq.heappush(self._queue, (priority, next(self._seq), key))
+                elif not job.done.is_set() and priority < job.priority:
+                    job.priority = priority
+                    heapq.heappush(self._queue, (priority, next(self._seq), key))
+                jobs.append(job)
+            self._cv.notify()
+        return jobs
+
+    def regions(self, obj: ObjectSpec, apertures, deadline: float | None = None) -> dict[float, CaptureRegion]:
+        """The regions of ``obj`` at ``apertures``, waiting until ``deadline`` (``time.perf_counter()`` clock).
+
+        ``deadline=None`` computes in the calling thread what is missing (the
+        command line, with no budget).  Raises :class:`RegionsNotReady`, or the
+        computation's own error (e.g. ``ValueError`` for a bad aperture).
+        """
+        if deadline is None:
+            out = {}
+            for a in apertures:
+                key = (obj, float(a))
+                with self._cv:
+                    job = self._jobs.get(key)
+                if job is not None and job.done.is_set() and job.region is not None:
+                    out[float(a)] = job.region
+                    continue
+                if job is not None and not job.done.is_set():
+                    job.done.wait()
+                    if job.error is not None:
+                        raise job.error
+                    out[float(a)] = job.region
+                    continue
+                region = self._get_now(key)
+                with self._cv:
+                    j = self._jobs.setdefault(key, _Job(key))
+                    j.region, j.loaded = region, True
+                    j.done.set()
+                out[float(a)] = region
+            return out
+        jobs = self.submit(obj, apertures, REQUEST)
+        for job in jobs:
+            remaining = deadline - time.perf_counter()
+            if remaining <= 0 or not job.done.wait(remaining):
+                break
+        missing = [j.key for j in jobs if not j.done.is_set()]
+        if missing:
+            raise RegionsNotReady(missing, len(jobs) - len(missing))
+        for j in jobs:
+            if j.error is not None:
+                raise j.error
+        return {j.key[1]: j.region for j in jobs}
+
+    def known_specs(self) -> list[ObjectSpec]:
+        """Objects whose regions this store has computed or loaded (for near-duplicate matching)."""
+        with self._cv:
+            return sorted({k[0] for k, j in self._jobs.items() if j.done.is_set() and j.error is None}, key=lambda s: s.spec_string())
+
+    def idle(self) -> bool:
+        with self._cv:
+            return all(j.done.is_set() for j in self._jobs.values())
+
+    def wait_idle(self, timeout: float | None = None) -> bool:
+        t_end = None if timeout is None else time.perf_counter() + timeout
+        with self._cv:
+            jobs = list(self._jobs.values())
+        for j in jobs:
+            left = None if t_end is None else max(0.0, t_end - time.perf_counter())
+            if not j.done.wait(left):
+                return False
+        return True
+
+    def close(self) -> None:
+        with self._cv:
+            self._closed = True
+            self._cv.notify_all()
