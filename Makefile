@@ -5,7 +5,8 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 OUT ?= out
-export PUSHGRASP_CACHE_DIR ?= $(CURDIR)/.cache/pushgrasp
+# Capture regions: one cache for make targets and direct calls alike ($PUSHGRASP_CACHE_DIR,
+# else ~/.cache/pushgrasp), so `pushgrasp plan` after `make demo` reuses what the demo computed.
 
 .PHONY: demo test venv lint bench clean
 

@@ -67,12 +67,18 @@ PARAMS = {
     "robot_config": ("", "robot config YAML (empty: config/robot.yaml)", None),
     "planner_config": ("", "planner config YAML (empty: config/planner.yaml)", None),
     "capture_config": ("", "capture-region config YAML (empty: config/capture.yaml)", None),
+    "catalog": ("", "object catalog YAML (empty: config/objects.yaml; 'none': no catalog)", None),
+    "catalog_tolerance": (0.005, "largest dimension difference (m) for a detection to match a catalog entry", (0.0, 0.05)),
+    "warm_catalog": (True, "load or compute every catalog object's capture regions in the background at start", None),
 }
+STARTUP_ONLY = {"catalog", "catalog_tolerance", "warm_catalog", "service_name"}
 
 
 def _descriptor(name: str, default, desc: str, rng) -> ParameterDescriptor:
-    d = ParameterDescriptor(name=name, description=desc, read_only=name.endswith("_config") or name.endswith("_topic") or name == "service_name")
-    if isinstance(default, float) and rng:
+    d = ParameterDescriptor(name=name, description=desc, read_only=name.endswith("_config") or name.endswith("_topic") or name in STARTUP_ONLY)
+    if isinstance(default, bool):
+        d.type = ParameterType.PARAMETER_BOOL
+    elif isinstance(default, float) and rng:
         d.type = ParameterType.PARAMETER_DOUBLE
         d.floating_point_range = [FloatingPointRange(from_value=float(rng[0]), to_value=float(rng[1]), step=0.0)]
     elif isinstance(default, int) and rng:
@@ -95,7 +101,13 @@ class PushGraspNode(Node):
         if not problem.successful:
             raise ValueError(f"invalid parameter: {problem.reason}")
         self._planner = self._build_planner()
+        from pushgrasp_ros.capture.region import warm_up_kernel
+
+        t = time.perf_counter()
+        kernel_s = warm_up_kernel()  # numba: compiled once, then loaded from its on-disk cache
         self._planner.seed_library()  # warm-up (a few seconds) before the first request, not during it
+        self.get_logger().info(f"push kernel ready in {kernel_s:.2f} s, IK seed library in {time.perf_counter() - t - kernel_s:.2f} s")
+        self._warm_catalog()
         self._lock = threading.Lock()
         self._detections: tuple[DetectedObjectArray, float] | None = None
         self._joint_state: tuple[JointState, float] | None = None
@@ -130,6 +142,8 @@ class PushGraspNode(Node):
         return SetParametersResult(successful=True)
 
     def _build_planner(self) -> Planner:
+        from pushgrasp_ros.capture.store import RegionStore
+        from pushgrasp_ros.catalog import load_catalog
         from pushgrasp_ros.config import load_capture_config
         from pushgrasp_ros.planning.config import load_planner_config
         from pushgrasp_ros.robot.config import load_robot_config
@@ -139,7 +153,35 @@ class PushGraspNode(Node):
         robot = RobotModel(load_robot_config(p("robot_config").value or None))
         options = load_planner_config(p("planner_config").value or None)
         bounds, grid = load_capture_config(p("capture_config").value or None)
-        return Planner(robot, options, bounds=bounds, grid=grid)
+        path = p("catalog").value
+        catalog = None if path == "none" else load_catalog(path or None, float(p("catalog_tolerance").value))
+        store = RegionStore(bounds, grid, robot.hand, on_done=self._region_done)
+        return Planner(robot, options, bounds=bounds, grid=grid, catalog=catalog, store=store)
+
+    def _warm_catalog(self) -> None:
+        """Queue every catalog entry's regions (lowest priority: a request's own regions go first)."""
+        from pushgrasp_ros.capture.store import WARM
+
+        catalog = self._planner.catalog
+        if catalog is None or not self.get_parameter("warm_catalog").value:
+            return
+        self._warm_started = time.perf_counter()
+        n = 0
+        for e in catalog.entries:
+            aps = self._planner.apertures(e.spec)
+            self._planner.store.submit(e.spec, aps, WARM)
+            n += len(aps)
+        self.get_logger().info(f"capture regions: loading or computing {n} regions of {len(catalog.entries)} catalog objects in the background")
+
+    def _region_done(self, info: dict) -> None:
+        how = "loaded" if info["loaded"] else "computed"
+        if info["error"]:
+            self.get_logger().error(f"capture region of {info['object']} at {info['aperture']:.2f} m failed: {info['error']}")
+            return
+        self.get_logger().info(f"capture regions {info['done']}/{info['total']}: {info['object']} at {info['aperture']:.2f} m {how} in {info['seconds']:.2f} s")
+        if info["done"] == info["total"]:
+            since = time.perf_counter() - getattr(self, "_warm_started", time.perf_counter())
+            self.get_logger().info(f"capture regions: all {info['total']} ready ({since:.1f} s after start-up)")
 
     def _publish_worker(self) -> None:
         while True:
@@ -181,21 +223,24 @@ class PushGraspNode(Node):
         return q
 
     def _on_plan(self, req: PlanPushGrasp.Request, res: PlanPushGrasp.Response) -> PlanPushGrasp.Response:
+        started = time.perf_counter()
         if not self._lock.acquire(blocking=False):
             res.status = Response.BUSY
             res.message = "another plan is running; one plan at a time: retry when it is done"
             return res
         try:
-            return self._plan(req, res)
+            return self._plan(req, res, started)
         except Exception as exc:  # noqa: BLE001 - the node must answer and keep running
             self.get_logger().error(f"planning failed: {exc!r}")
             res.status = Response.INVALID_INPUT
             res.message = f"planning failed: {exc}"
             return res
         finally:
+            res.planning_time = time.perf_counter() - started
+            res.timing.total = res.planning_time
             self._lock.release()
 
-    def _plan(self, req, res):
+    def _plan(self, req, res, started: float):
         p = self.get_parameter
         with self._data_lock:
             det = self._detections
@@ -238,23 +283,22 @@ class PushGraspNode(Node):
         planner = self._planner
         self.get_logger().info(f"planning {kind_name} for {req.goal_id!r} among {len(scene.objects)} objects, {samples} samples (capture regions are computed on first use of an object, then cached)")
         planner.options = replace(planner.options, time_budget=float(budget))
-        result = planner.plan(scene, req.goal_id, kind=PlannerKind(kind_name), seed=int(p("seed").value), start_joints=start)
+        result = planner.plan(scene, req.goal_id, kind=PlannerKind(kind_name), seed=int(p("seed").value), start_joints=start, started=started)
         res.status = STATUS[result.outcome]
         res.message = result.message
         self.get_logger().info(f"{result.outcome.value} in {result.planning_time:.3f} s: {result.message}")
-        res.planning_time = float(result.planning_time)
+        for k, v in result.timing.items():
+            setattr(res.timing, k, float(v))
         frame = p("frame_id").value
         stamp = self.get_clock().now().to_msg()
         if result.ok:
             res.push_grasp = push_grasp_msg(result.push, result.capture_estimate, frame, stamp)
             res.trajectory = trajectory_msg(result.trajectory, frame, stamp)
             from pushgrasp_ros.hand.barrett import planar_hand
-            from pushgrasp_ros.planning.planner import object_spec
 
-            regions = dict(planner.regions(object_spec(scene.object(req.goal_id))))
             hand = planar_hand(result.push.aperture, planner.robot.hand)
             table_h = planner.robot.config.table.height
-            self._outbox.put((res.trajectory, (scene, result, req.goal_id, hand, regions.get(result.push.aperture), frame, stamp, table_h)))
+            self._outbox.put((res.trajectory, (result.scene or scene, result, req.goal_id, hand, result.region, frame, stamp, table_h)))
         return res
 
 

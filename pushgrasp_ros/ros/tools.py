@@ -51,6 +51,7 @@ def response_to_json(res) -> dict:
         "status": STATUS_NAMES.get(res.status, str(res.status)),
         "message": res.message,
         "planning_time_s": res.planning_time,
+        "timing_s": {k: getattr(res.timing, k) for k in ("regions", "sampling", "search", "ik", "approach", "timing", "total")},
         "push": None,
         "joint_names": list(res.trajectory.joint_names),
         "trajectory": [

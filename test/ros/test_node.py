@@ -25,7 +25,7 @@ DOMAIN = str(40 + os.getpid() % 150)  # keep test graphs apart
 def node_process(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("node")
     params = tmp / "params.yaml"
-    params.write_text("pushgrasp:\n  ros__parameters:\n    detection_timeout: 30.0\n    default_samples: 20\n    time_budget: 5.0\n")
+    params.write_text("pushgrasp:\n  ros__parameters:\n    detection_timeout: 30.0\n    default_samples: 20\n    time_budget: 5.0\n    warm_catalog: false\n")
     env = dict(os.environ, ROS_DOMAIN_ID=DOMAIN)
     log = open(tmp / "node.log", "w")  # noqa: SIM115
     proc = subprocess.Popen([sys.executable, "-m", "pushgrasp_ros.cli.main", "serve", "--params", str(params)], stdout=log, stderr=subprocess.STDOUT, env=env)
