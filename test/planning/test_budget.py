@@ -1,0 +1,82 @@
+"""The time budget covers the whole request, capture regions included; the catalog saves their computation."""
+
+import time
+from dataclasses import replace
+
+import pytest
+
+from pushgrasp_ros.capture.store import RegionStore
+from pushgrasp_ros.catalog import load_catalog
+from pushgrasp_ros.planning.planner import STAGES, Outcome, Planner, PlannerOptions, object_spec
+from pushgrasp_ros.scene import parse_scene
+
+
+@pytest.fixture(scope="module")
+def planner():
+    p = Planner(options=replace(PlannerOptions(), time_budget=5.0), catalog=load_catalog())
+    p.seed_library()  # robot-only warm-up, as the node does at start
+    return p
+
+
+def fresh_store(planner, tmp_path):
+    planner.store = RegionStore(planner.bounds, planner.grid, planner.robot.hand, cache_dir=tmp_path)
+    return planner.store
+
+
+def box_scene(x, y, z=0.12, sigma=(0.01, 0.01, 0.05)):
+    return parse_scene(
+        {
+            "objects": [{"id": "goal", "shape": "box", "dims": {"x": x, "y": y, "z": z}, "pose": [0.6, 0.0, 0.2], "sigma": list(sigma)}],
+            "goal": "goal",
+            "samples": 20,
+        }
+    )
+
+
+def test_a_never_seen_box_is_answered_within_its_budget(planner, tmp_path):
+    store = fresh_store(planner, tmp_path)
+    s = box_scene(0.0713, 0.0862)
+    budget = 5.0
+    res = planner.plan(replace(s), seed=0)
+    assert res.outcome in (Outcome.SUCCESS, Outcome.NO_PLAN, Outcome.TIMEOUT), res.message
+    assert res.planning_time <= budget + 0.5
+    assert set(res.timing) == set(STAGES)
+    assert sum(res.timing.values()) == pytest.approx(res.planning_time, abs=1e-6)
+    if res.outcome is not Outcome.TIMEOUT:
+        assert res.timing["regions"] > 0
+        assert object_spec(s.object("goal")) in store.known_specs()
+
+
+def test_a_budget_too_small_for_the_regions_answers_timeout_naming_them(planner, tmp_path):
+    store = fresh_store(planner, tmp_path)
+    s = box_scene(0.0641, 0.0777)
+    planner.options = replace(planner.options, time_budget=0.05)
+    try:
+        t = time.perf_counter()
+        res = planner.plan(s, seed=0)
+        wall = time.perf_counter() - t
+    finally:
+        planner.options = replace(planner.options, time_budget=5.0)
+    assert res.outcome is Outcome.TIMEOUT
+    assert "capture regions of box:x=0.0641,y=0.0777,z=0.12 not ready" in res.message
+    assert "apertures missing" in res.message
+    assert res.planning_time <= 0.05 + 0.5 and wall <= 0.05 + 0.5
+    # The computation goes on in the background; the next request finds the regions ready.
+    assert store.wait_idle(timeout=120)
+    assert not any(tmp_path.glob("*.tmp")), "no half-written cache file is left"
+    assert len(list(tmp_path.glob("capture-box-*.npz"))) == len(planner.apertures(object_spec(s.object("goal"))))
+    res = planner.plan(s, seed=0)
+    assert "not ready" not in res.message
+    assert res.timing["regions"] < 0.5
+
+
+def test_a_jittered_catalog_object_uses_the_catalog_regions(planner, tmp_path):
+    store = fresh_store(planner, tmp_path)
+    s = box_scene(0.0945, 0.0958, 0.1425)  # the Pop-Tarts box, 1.5 mm off
+    res = planner.plan(s, seed=0)
+    assert "matched catalog entry 'poptarts'" in res.message
+    assert store.known_specs() == [load_catalog().by_name("poptarts").spec]
+    # A second detection, 1 mm off the other way: nothing new is computed.
+    before = set(tmp_path.glob("*.npz"))
+    planner.plan(box_scene(0.0925, 0.0965, 0.1405), seed=0)
+    assert set(tmp_path.glob("*.npz")) == before

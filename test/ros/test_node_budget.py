@@ -1,0 +1,134 @@
+"""A node on a cold cache: catalog regions warmed at start, never-seen objects answered within their budget."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+import rclpy
+from pushgrasp_msgs.msg import DetectedObjectArray
+from pushgrasp_msgs.srv import PlanPushGrasp
+
+from pushgrasp_ros.ros.tools import scene_to_detections
+from pushgrasp_ros.scene import parse_scene
+
+R = PlanPushGrasp.Response
+DOMAIN = str(40 + (os.getpid() + 77) % 150)
+CATALOG = """objects:
+  juice_bottle: {shape: cylinder, dims: {radius: 0.034, height: 0.177}, source: herb}
+  poptarts: {shape: box, dims: {x: 0.093, y: 0.097, z: 0.141}, source: herb}
+"""
+
+
+@pytest.fixture(scope="module")
+def cold_node(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("cold_node")
+    (tmp / "objects.yaml").write_text(CATALOG)
+    params = tmp / "params.yaml"
+    params.write_text(
+        "pushgrasp:\n  ros__parameters:\n    detection_timeout: 600.0\n    default_samples: 20\n    time_budget: 5.0\n"
+        f"    catalog: {tmp / 'objects.yaml'}\n"
+    )
+    env = dict(os.environ, ROS_DOMAIN_ID=DOMAIN, PUSHGRASP_CACHE_DIR=str(tmp / "cache"))
+    log_path = tmp / "node.log"
+    log = open(log_path, "w")  # noqa: SIM115
+    proc = subprocess.Popen([sys.executable, "-m", "pushgrasp_ros.cli.main", "serve", "--params", str(params)], stdout=log, stderr=subprocess.STDOUT, env=env)
+    os.environ["ROS_DOMAIN_ID"] = DOMAIN
+    rclpy.init()
+    node = rclpy.create_node("pushgrasp_budget_client")
+    client = node.create_client(PlanPushGrasp, "plan_push_grasp")
+    pub = node.create_publisher(DetectedObjectArray, "detections", 10)
+    if not client.wait_for_service(timeout_sec=60.0):
+        proc.kill()
+        pytest.fail("node did not offer its service within 60 s: " + log_path.read_text()[-2000:])
+    yield node, client, pub, proc, log_path, tmp
+    node.destroy_node()
+    rclpy.try_shutdown()
+    proc.terminate()
+    try:
+        proc.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        proc.send_signal(signal.SIGUSR1)
+        proc.wait(timeout=5)
+        pytest.fail("node did not stop within 20 s of SIGTERM: " + log_path.read_text()[-6000:])
+    finally:
+        log.close()
+
+
+def call(node, client, timeout=60.0, **kw):
+    fut = client.call_async(PlanPushGrasp.Request(**kw))
+    rclpy.spin_until_future_complete(node, fut, timeout_sec=timeout)
+    assert fut.done(), "no answer within the time bound"
+    return fut.result()
+
+
+def plan_when_seen(node, client, pub, detections, goal, **kw):
+    """Publish until the node knows ``goal`` (it answers UNKNOWN_OBJECT before), then return its answer."""
+    end = time.monotonic() + 30
+    while time.monotonic() < end:
+        while pub.get_subscription_count() == 0 and time.monotonic() < end:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        detections.header.stamp = node.get_clock().now().to_msg()
+        pub.publish(detections)
+        res = call(node, client, goal_id=goal, **kw)
+        if res.status != R.UNKNOWN_OBJECT and res.status != R.BUSY:
+            return res
+        rclpy.spin_once(node, timeout_sec=0.05)
+    pytest.fail(f"the node never saw {goal!r}")
+
+
+def box(goal, x, y, z=0.12):
+    return scene_to_detections(
+        parse_scene({"objects": [{"id": goal, "shape": "box", "dims": {"x": x, "y": y, "z": z}, "pose": [0.6, 0.0, 0.3], "sigma": [0.01, 0.01, 0.05]}], "goal": goal})
+    )
+
+
+def wait_for_log(path, text, timeout=180.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if text in path.read_text():
+            return
+        time.sleep(0.2)  # polling a file the node writes: the event is the line appearing
+    pytest.fail(f"{text!r} not in the node log within {timeout} s: " + path.read_text()[-3000:])
+
+
+def test_catalog_regions_are_warmed_at_start_with_progress_in_the_log(cold_node):
+    *_, log_path, tmp = cold_node
+    wait_for_log(log_path, "capture regions: all")
+    text = log_path.read_text()
+    assert "capture regions 1/" in text and "box:x=0.093,y=0.097,z=0.141 at 0.22 m computed in" in text
+    assert len(list((tmp / "cache").glob("capture-*.npz"))) >= 6
+
+
+def test_budget_too_small_answers_timeout_naming_the_regions(cold_node):
+    node, client, pub, proc, *_ = cold_node
+    res = plan_when_seen(node, client, pub, box("tiny_budget", 0.0612, 0.0733), "tiny_budget", time_budget=0.05)
+    assert res.status == R.TIMEOUT, res.message
+    assert "capture regions of box:x=0.0612,y=0.0733,z=0.12 not ready" in res.message
+    assert res.planning_time <= 0.05 + 0.5
+    assert res.timing.total == pytest.approx(res.planning_time)
+    assert proc.poll() is None
+
+
+def test_a_never_seen_box_is_answered_within_its_budget(cold_node):
+    node, client, pub, *_ = cold_node
+    budget = 4.0
+    t = time.monotonic()
+    res = plan_when_seen(node, client, pub, box("new_box", 0.0688, 0.0791), "new_box", time_budget=budget)
+    assert res.status in (R.SUCCESS, R.NO_PLAN, R.TIMEOUT), res.message
+    assert res.planning_time <= budget + 0.5
+    parts = res.timing
+    assert parts.regions + parts.sampling + parts.search + parts.ik + parts.approach + parts.timing == pytest.approx(parts.total, abs=0.05)
+    assert time.monotonic() - t < 30
+
+
+def test_a_jittering_catalog_object_is_answered_on_time_from_the_catalog(cold_node):
+    node, client, pub, *_ = cold_node
+    for k, (dx, dy) in enumerate([(0.002, -0.0015), (-0.002, 0.001), (0.0005, 0.002)]):
+        goal = f"jitter_{k}"
+        res = plan_when_seen(node, client, pub, box(goal, 0.093 + dx, 0.097 + dy, 0.141), goal, time_budget=3.0)
+        assert res.status in (R.SUCCESS, R.NO_PLAN), res.message
+        assert "matched catalog entry 'poptarts'" in res.message
+        assert res.planning_time <= 3.0 + 0.5
