@@ -142,12 +142,16 @@ def get_capture_region(
     use_cache: bool = True,
     workers: int | None = None,
     progress_factory=None,
+    integrator: str = "compiled",
 ) -> tuple[CaptureRegion, bool]:
     """Load the region from the cache or compute and store it.
 
     Returns ``(region, loaded_from_cache)``.  ``progress_factory(total)``, if
     given, returns an object with ``update(n)`` and ``close()`` (a tqdm bar).
+    ``integrator``: see :func:`compute_capture_region`; the cache holds
+    compiled regions only (the scalar reference is never read or written).
     """
+    use_cache = use_cache and integrator == "compiled"
     bounds = bounds or ParameterBounds()
     grid = grid or GridOptions()
     hand = hand or BarrettHandGeometry()
@@ -166,7 +170,7 @@ def get_capture_region(
         bar = progress_factory(ys.size * thetas.size)
         progress = bar.update
     try:
-        region = compute_capture_region(obj, aperture, bounds=bounds, grid=grid, hand=hand, workers=workers, progress=progress)
+        region = compute_capture_region(obj, aperture, bounds=bounds, grid=grid, hand=hand, workers=workers, progress=progress, integrator=integrator)
     finally:
         if bar is not None:
             bar.close()

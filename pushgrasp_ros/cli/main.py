@@ -55,7 +55,26 @@ def _add_region_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--mu-c", type=_finite_float("--mu-c"), default=None, help="finger-object friction upper bound mu_c (default 0.5); the region holds for every value below it")
     p.add_argument("--cache-dir", default=None, help="capture-region cache (default $PUSHGRASP_CACHE_DIR or ~/.cache/pushgrasp)")
     p.add_argument("--no-cache", action="store_true", help="compute without reading or writing the cache")
-    p.add_argument("--workers", type=int, default=None, help="processes for the precomputation (default: all cores)")
+    p.add_argument("--workers", type=int, default=None, help="threads (compiled) or processes (scalar) for the precomputation (default: all cores)")
+    p.add_argument(
+        "--integrator",
+        choices=["compiled", "scalar"],
+        default="compiled",
+        help="push integrator: the compiled batch (default) or the scalar reference (slow; never cached)",
+    )
+
+
+def _object_by_name(text: str):
+    """An object spec, or the name of a catalog entry (``cracker_box``)."""
+    from pushgrasp_ros.catalog import load_catalog
+
+    if ":" not in text and text not in DEFAULT_OBJECTS:
+        entry = load_catalog().by_name(text)
+        if entry is None:
+            names = ", ".join(e.name for e in load_catalog().entries)
+            raise ValueError(f"object {text!r} is neither a spec ('cylinder:radius=R,height=H', 'box:x=X,y=Y,z=Z') nor a catalog entry ({names})")
+        return entry.spec
+    return parse_object_spec(text)
 
 
 def _region_from_args(args, *, quiet: bool = False):
@@ -67,7 +86,7 @@ def _region_from_args(args, *, quiet: bool = False):
     from pushgrasp_ros.config import load_capture_config
 
     try:
-        obj = parse_object_spec(args.object)
+        obj = _object_by_name(args.object)
         bounds, grid = load_capture_config(args.config)
         if args.mu_c is not None:
             bounds = replace(bounds, mu_max=args.mu_c)
@@ -81,8 +100,9 @@ def _region_from_args(args, *, quiet: bool = False):
 
     try:
         region, cached = get_capture_region(
-            obj, args.aperture, bounds=bounds, grid=grid, cache_dir=args.cache_dir, use_cache=not args.no_cache, workers=args.workers, progress_factory=bar
-        )
+            obj, args.aperture, bounds=bounds, grid=grid, cache_dir=args.cache_dir, use_cache=not args.no_cache and args.integrator == "compiled",
+            workers=args.workers, progress_factory=bar, integrator=args.integrator,
+        )  # fmt: skip
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     if not quiet:
@@ -502,8 +522,10 @@ def cmd_bench(args) -> int:
     if args.what == "mechanics":
         from pushgrasp_ros.bench.mechanics import run_mechanics_bench
 
-        run_mechanics_bench(repeats=args.repeats)
-        return 0
+        if args.repeats < 1 or args.boxes < 0:
+            raise UsageError("--repeats must be >= 1 and --boxes >= 0")
+        rows = run_mechanics_bench(repeats=args.repeats, boxes=args.boxes, seed=args.seed, reference=not args.no_reference)
+        return 0 if rows["met"] else 1
     if args.what == "robot":
         from pushgrasp_ros.bench.robot import run_robot_bench
 
@@ -692,7 +714,9 @@ def build_parser() -> argparse.ArgumentParser:
         metavar=("LO", "HI"),
         help="table1: high clutter's gap range (m, bounding circles) of each obstacle to an object placed before it",
     )
-    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--repeats", type=int, default=5, help="mechanics: runs per figure (medians)")
+    p.add_argument("--boxes", type=int, default=4, help="mechanics: random boxes (aspect <= 3, sides 4-20 cm) beside the corner cases")
+    p.add_argument("--no-reference", action="store_true", help="mechanics: skip the scalar reference integrator (the speed-up)")
     p.add_argument("--problems", type=int, default=100, help="robot: random problems")
     p.add_argument("--requests", type=int, default=30, help="service: back-to-back requests")
     p.add_argument("--seed", type=int, default=0)

@@ -197,6 +197,7 @@ class PushGraspNode(Node):
 
     def destroy_node(self):
         self._outbox.put(None)
+        self._planner.store.close()  # the region being computed finishes (atomic write), nothing new starts
         return super().destroy_node()
 
     def _on_detections(self, msg: DetectedObjectArray) -> None:
