@@ -466,7 +466,7 @@ class Planner:
         except SceneError as exc:
             return finish(PlanResult(Outcome.INVALID_INPUT, str(exc), kind, 0.0))
         except RegionsNotReady as exc:
-            return finish(PlanResult(Outcome.TIMEOUT, str(exc), kind, 0.0))
+            return finish(PlanResult(Outcome.TIMEOUT, "; ".join([str(exc), *notes]), kind, 0.0))
         t = time.perf_counter()
         rng = np.random.default_rng(seed)
         n = scene.samples or opts.samples

@@ -249,6 +249,11 @@ def plan_offline(path: str | Path, out: str | Path, *, goal: str | None = None, 
             res = PlanPushGrasp.Response()
             try:
                 scene = detections_to_scene(list(msg.objects), gid, planner.robot.config.table, None)
+                try:
+                    # Offline: the regions are computed before the plan (no request waits), as `pushgrasp plan` does.
+                    planner.prepare_scene(scene, gid)
+                except ValueError as exc:
+                    raise SceneError(f"goal {gid!r}: {exc}") from None
                 result = planner.plan(scene, gid, kind=PlannerKind.PUSHGRASP, seed=seed)
                 res.status, res.message, res.planning_time = STATUS[result.outcome], result.message, float(result.planning_time)
                 if result.ok:

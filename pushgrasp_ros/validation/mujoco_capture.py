@@ -4,7 +4,11 @@ Like the paper's 150 robot trials (Fig. 5): object poses are sampled inside
 and outside the predicted region, the same planar hand pushes each one the
 predicted minimum distance (or, outside the region, far enough to reach the
 palm), and the object counts as captured by the same criterion as the model
-(its centre inside the hand polygon at the end of the push).
+(its centre inside the hand polygon at the end of the push).  An object
+that falls over has left the planar model's domain (it slides, it does not
+tip): such pushes are counted as ``tipped``, apart from false positives, with
+the static reason when there is one (support half-width below
+``mu_s x push height``).
 
 The MuJoCo scene
 ----------------
@@ -16,8 +20,8 @@ The MuJoCo scene
   standing on small support spheres ("feet") that carry all of its weight.
   Where the feet sit sets the pressure distribution: ``rim`` (on the
   periphery), ``uniform`` (spread over the footprint) or ``centre``
-  (on a ring at half the radius: the most rotational case that does not
-  tip a tall object over when pushed at the pushing height);
+  (on a ring at half the radius: the most rotational case; on a small box,
+  e.g. the juice box, it tips over when pushed at the pushing height);
 - hand-object friction ``mu_c`` is set per contact pair, independent of the
   table's.  Elliptic friction cones with ``impratio`` 10 keep sticking
   contacts from creeping.
@@ -104,6 +108,22 @@ def _feet(obj: ObjectSpec, pressure: str) -> np.ndarray:
         return 0.5 * np.array([[sx * hx, sy * hy] for sx in (-1, 1) for sy in (-1, 1)])
     g = np.linspace(-1, 1, 3)
     return np.array([[a * hx, b * hy] for a in g for b in g])
+
+
+def support_half_width(obj: ObjectSpec, pressure: str) -> float:
+    """Smallest distance (m) from the object's centre to the edge of its support polygon (the feet).
+
+    A push at height ``h`` with table friction ``mu_s`` tips the object over
+    when ``mu_s * h`` exceeds it (the friction at the feet and the push form a
+    couple that the weight must balance): outside what the planar model
+    describes.
+    """
+    from scipy.spatial import ConvexHull
+
+    feet = _feet(obj, pressure)
+    hull = ConvexHull(feet)
+    # Hull facets: n . x + offset <= 0 inside; the centre's distance to each is -offset.
+    return float(np.min(-hull.equations[:, 2]))
 
 
 def build_mjcf(obj: ObjectSpec, hand: PlanarHand, pressure: str, mu_c: float, opts: ValidationOptions) -> str:
@@ -241,11 +261,17 @@ def _run_combo(args) -> dict:
     scene = MujocoPushScene(region.object, region.planar_hand, pressure, mu, opts)
     predicted = np.isfinite(pred_d)
     captured = np.zeros(len(poses), dtype=bool)
+    upright = np.zeros(len(poses), dtype=bool)
     for i, (p, dd) in enumerate(zip(poses, pred_d, strict=True)):
         # Outside the region: push far enough to bring anything to the palm.
         dist = dd if np.isfinite(dd) else min(region.dmax, p[0] + 0.3)
-        captured[i] = scene.captured(p, max(dist, 1e-3))
-    fp = int(np.sum(predicted & ~captured))
+        final, upright[i] = scene.push(p, max(dist, 1e-3))
+        captured[i] = upright[i] and points_in_convex_polygon(final[None, :2], scene.hand.captured_polygon)[0]
+    # A false positive: predicted captured, and the object slid (upright) but did not end in
+    # the hand.  An object that fell over left the planar model's domain (it assumes sliding,
+    # not tipping): counted apart, as tipped.
+    fp = int(np.sum(predicted & upright & ~captured))
+    tipped = int(np.sum(~upright))
     n_mj = int(captured.sum())
     return {
         "pressure": pressure,
@@ -254,7 +280,11 @@ def _run_combo(args) -> dict:
         "predicted_captured": int(predicted.sum()),
         "mujoco_captured": n_mj,
         "false_positives": fp,
-        "false_positive_poses": poses[predicted & ~captured].tolist(),
+        "false_positive_poses": poses[predicted & upright & ~captured].tolist(),
+        "tipped": tipped,
+        "tipped_predicted": int(np.sum(predicted & ~upright)),
+        "support_half_width": support_half_width(region.object, pressure),
+        "tips_statically": bool(opts.mu_s * opts.push_height >= support_half_width(region.object, pressure)),
         "coverage": float(np.sum(predicted & captured) / n_mj) if n_mj else None,
         "captured": captured.tolist(),
     }
@@ -281,6 +311,7 @@ def validate(region: CaptureRegion, opts: ValidationOptions) -> dict:
         with ProcessPoolExecutor(max_workers=workers) as ex:
             combos = list(ex.map(_run_combo, tasks))
     total_fp = sum(c["false_positives"] for c in combos)
+    total_tipped = sum(c["tipped"] for c in combos)
     covs = [c["coverage"] for c in combos if c["coverage"] is not None]
     return {
         "object": region.object.to_json(),
@@ -289,6 +320,7 @@ def validate(region: CaptureRegion, opts: ValidationOptions) -> dict:
         "model_c": region.c,
         "trials_per_combination": len(poses),
         "false_positives": total_fp,
+        "tipped": total_tipped,
         "coverage_mean": float(np.mean(covs)) if covs else None,
         "coverage_min": float(np.min(covs)) if covs else None,
         "combinations": combos,
@@ -302,10 +334,21 @@ def run_validation_cli(region: CaptureRegion, opts: ValidationOptions, png: str 
     import sys
 
     doc = validate(region, opts)
-    print(f"{'pressure':9s} {'mu_c':>5s} {'pred':>5s} {'mujoco':>6s} {'FP':>3s} {'coverage':>8s}", file=sys.stderr)
+    print(f"{'pressure':9s} {'mu_c':>5s} {'pred':>5s} {'mujoco':>6s} {'FP':>3s} {'tipped':>6s} {'coverage':>8s}", file=sys.stderr)
     for c in doc["combinations"]:
         cov = "-" if c["coverage"] is None else f"{c['coverage']:.3f}"
-        print(f"{c['pressure']:9s} {c['mu_c']:5.2f} {c['predicted_captured']:5d} {c['mujoco_captured']:6d} {c['false_positives']:3d} {cov:>8s}", file=sys.stderr)
+        print(
+            f"{c['pressure']:9s} {c['mu_c']:5.2f} {c['predicted_captured']:5d} {c['mujoco_captured']:6d} {c['false_positives']:3d} {c['tipped']:6d} {cov:>8s}",
+            file=sys.stderr,
+        )
+    for c in doc["combinations"]:
+        if c["tipped"]:
+            why = (
+                f"support half-width {c['support_half_width'] * 1000:.1f} mm < mu_s x push height {opts.mu_s * opts.push_height * 1000:.1f} mm"
+                if c["tips_statically"]
+                else "tipped while turning"
+            )
+            print(f"warning: {c['pressure']} pressure, mu_c {c['mu_c']:g}: the object fell over in {c['tipped']} pushes ({why}); the planar model assumes it slides", file=sys.stderr)
     if png:
         from pushgrasp_ros.cli.plots import plot_validation
 

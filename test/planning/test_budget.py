@@ -72,10 +72,14 @@ def test_a_budget_too_small_for_the_regions_answers_timeout_naming_them(planner,
 
 def test_a_jittered_catalog_object_uses_the_catalog_regions(planner, tmp_path):
     store = fresh_store(planner, tmp_path)
+    poptarts = load_catalog().by_name("poptarts").spec
+    planner.prepare(poptarts)  # what the node's catalog warm-up does at start
     s = box_scene(0.0945, 0.0958, 0.1425)  # the Pop-Tarts box, 1.5 mm off
     res = planner.plan(s, seed=0)
+    assert res.outcome in (Outcome.SUCCESS, Outcome.NO_PLAN), res.message
+    assert res.timing["regions"] < 0.5
     assert "matched catalog entry 'poptarts'" in res.message
-    assert store.known_specs() == [load_catalog().by_name("poptarts").spec]
+    assert store.known_specs() == [poptarts]
     # A second detection, 1 mm off the other way: nothing new is computed.
     before = set(tmp_path.glob("*.npz"))
     planner.plan(box_scene(0.0925, 0.0965, 0.1405), seed=0)
