@@ -65,6 +65,10 @@ class Outcome(enum.Enum):
     TIMEOUT = "timeout"
 
 
+class _BudgetSpent(Exception):
+    """The request's deadline passed during a stage that cannot stop half-way."""
+
+
 class PlannerKind(enum.Enum):
     PUSHGRASP = "pushgrasp"
     TSR = "tsr"
@@ -481,8 +485,13 @@ class Planner:
         return finish(result)
 
     # ------------------------------------------------------------------
-    def _candidates(self, goal_obj: SceneObject, objects, samples: dict[str, np.ndarray], kind: PlannerKind, regions) -> tuple[list[_Candidate], dict[str, int]]:
-        """Candidates that pass every cheap, vectorized check, best first, and the reject counts by check."""
+    def _candidates(
+        self, goal_obj: SceneObject, objects, samples: dict[str, np.ndarray], kind: PlannerKind, regions, deadline: float = math.inf
+    ) -> tuple[list[_Candidate], dict[str, int]]:
+        """Candidates that pass every cheap, vectorized check, best first, and the reject counts by check.
+
+        Raises :class:`_BudgetSpent` once ``deadline`` has passed (checked per push direction).
+        """
         opts = self.options
         robot = self.robot
         g = samples[goal_obj.id]  # [n, 3]
@@ -501,6 +510,8 @@ class Planner:
             clearance = ClearanceTable(clearance_points(region.planar_hand), obs_r)
             offsets = np.arange(-a / 2, a / 2 + 1e-9, opts.offset_step)
             for v in dirs:
+                if time.perf_counter() > deadline:
+                    raise _BudgetSpent(f"time budget {opts.time_budget} s spent in the candidate search (aperture {a:.2f} m of {len(regions)})")
                 c, s = math.cos(v), math.sin(v)
                 vh, ph = np.array([c, s]), np.array([-s, c])
                 rel = g[:, :2] - mean  # [n, 2]
@@ -610,7 +621,10 @@ class Planner:
             return PlanResult(Outcome.NO_PLAN, f"goal {goal_obj.id!r} is too wide for every aperture in {opts.apertures}", kind, 0.0)
         # Every distinct sample: an object with an exact pose has n equal samples and enters once.
         distinct = {k: np.unique(v, axis=0) for k, v in samples.items()}
-        cands, r = self._candidates(goal_obj, scene.objects, distinct, kind, regions)
+        try:
+            cands, r = self._candidates(goal_obj, scene.objects, distinct, kind, regions, deadline)
+        except _BudgetSpent as exc:
+            return PlanResult(Outcome.TIMEOUT, str(exc), kind, 0.0)
         if not cands:
             what = "static hand pose grasps every goal sample" if kind is PlannerKind.TSR else "push-grasp captures every goal sample"
             why = (
@@ -630,6 +644,8 @@ class Planner:
 
         full = CollisionScene(robot, scene.table, sample_obstacles(True))
         push_scene = CollisionScene(robot, scene.table, sample_obstacles(False))
+        if time.perf_counter() > deadline:
+            return PlanResult(Outcome.TIMEOUT, f"time budget {opts.time_budget} s spent building the collision scenes of {len(cands)} candidates", kind, 0.0, candidates=len(cands))
         # The approach plans against one cylinder per object that holds all its samples
         # (few shapes: fast checks), to a retreat pose behind the push start; the last
         # straight stretch to the push start is checked against every sample.
