@@ -108,3 +108,26 @@ def test_plan_command(tmp_path):
     assert p.returncode == 2 and "non-finite" in p.stderr
     p = run(["plan", "--goal", "nope"], tmp_path)
     assert p.returncode == 2 and "unknown object id 'nope'" in p.stderr
+
+
+def test_cache_warm_computes_then_loads_the_catalog_regions(tmp_path):
+    p = run(["cache", "warm", "--object", "juice_bottle", "--object", "tomato_soup_can"], tmp_path)
+    assert p.returncode == 0, p.stderr
+    doc = json.loads(p.stdout)
+    assert doc["objects"] == 2 and doc["regions"] == doc["computed"] == 12 and doc["loaded"] == 0
+    assert len(list((tmp_path / "cache").glob("capture-cylinder-*.npz"))) == 12
+    p = run(["cache", "warm", "--object", "juice_bottle"], tmp_path)
+    doc = json.loads(p.stdout)
+    assert doc["loaded"] == 6 and doc["computed"] == 0
+    p = run(["cache", "warm", "--object", "juice_botle"], tmp_path)
+    assert p.returncode == 2 and "not in the catalog: juice_botle" in p.stderr
+
+
+def test_catalog_names_and_the_scalar_reference_on_the_command_line(tmp_path):
+    js = tmp_path / "r.json"
+    p = run(["capture-region", "--object", "tomato_soup_can", "--aperture", "0.2", "--integrator", "scalar", "--json", str(js), "--workers", "1"], tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert json.loads(js.read_text())["object"]["dims"] == {"radius": 0.033, "height": 0.101}
+    assert not (tmp_path / "cache").exists() or not list((tmp_path / "cache").glob("*.npz"))  # the reference is never cached
+    p = run(["capture-region", "--object", "tomato_can"], tmp_path)
+    assert p.returncode == 2 and "neither a spec" in p.stderr and "tomato_soup_can" in p.stderr
