@@ -48,12 +48,17 @@ def test_record_play_plan_round_trip(ros_node, tmp_path, storage):
     env = dict(os.environ, ROS_DOMAIN_ID=DOMAIN)
     sent = scene_to_detections(load_scene("config/scenes/default.yaml"))
     out = tmp_path / "rec"
-    rec = subprocess.Popen(CLI + ["bag", "record", str(out), "--duration", "4", "--storage", storage], env=env, stderr=subprocess.PIPE, text=True)
+    rec = subprocess.Popen(CLI + ["bag", "record", str(out), "--duration", "6", "--storage", storage], env=env, stderr=subprocess.PIPE, text=True)
     pub = node.create_publisher(DetectedObjectArray, "/detections", 10)
-    end = time.monotonic() + 3.5
-    while time.monotonic() < end:
+    # Publish once the recorder has subscribed (an event, not a guess at its start-up time);
+    # its 6 s of recording start just before it subscribes.
+    deadline = time.monotonic() + 60
+    while pub.get_subscription_count() == 0 and rec.poll() is None and time.monotonic() < deadline:
+        rclpy.spin_once(node, timeout_sec=0.05)
+    assert pub.get_subscription_count() > 0, "the recorder never subscribed"
+    for _ in range(8):
         pub.publish(sent)
-        time.sleep(0.2)
+        rclpy.spin_once(node, timeout_sec=0.2)
     _, err = rec.communicate(timeout=30)
     assert rec.returncode == 0, err
     got = [m for t, _, _, m in bags.read_messages(out) if t == "/detections"]
