@@ -502,7 +502,9 @@ def cmd_bag(args) -> int:
             n = bags.record(args.out, args.duration, storage=args.storage)
             print(f"recorded {n} messages into {args.out}", file=sys.stderr)
         elif args.bag_cmd == "play":
-            n = bags.play(args.bag, rate=args.rate, loop=args.loop)
+            if not (0 <= args.wait <= 600):
+                raise UsageError(f"--wait must be in [0, 600] s, got {args.wait}")
+            n = bags.play(args.bag, rate=args.rate, loop=args.loop, wait=args.wait)
             print(f"published {n} messages", file=sys.stderr)
         elif args.bag_cmd == "example":
             n = bags.write_example(args.out, storage=args.storage)
@@ -682,6 +684,7 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--storage", choices=["mcap", "sqlite3"], default="mcap")
     q = bsub.add_parser("play", help="publish a bag's messages with their recorded timing")
     q.add_argument("bag")
+    q.add_argument("--wait", type=_finite_float("--wait"), default=2.0, help="seconds to wait for a subscriber on every topic before publishing (DDS discovery)")
     q.add_argument("--rate", type=_finite_float("--rate"), default=1.0)
     q.add_argument("--loop", action="store_true")
     q = bsub.add_parser("plan", help="plan offline for every detection set; write inputs, requests and results to a new bag")

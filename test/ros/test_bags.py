@@ -68,8 +68,9 @@ def test_record_play_plan_round_trip(ros_node, tmp_path, storage):
     # Play it back into the graph and receive what was recorded.
     received = []
     sub = node.create_subscription(DetectedObjectArray, "/detections", received.append, 50)
-    play = subprocess.Popen(CLI + ["bag", "play", str(out), "--rate", "4"], env=env, stderr=subprocess.PIPE, text=True)
-    end = time.monotonic() + 20
+    # The player publishes once it sees our subscription (up to 60 s: discovery is slow on a busy machine).
+    play = subprocess.Popen(CLI + ["bag", "play", str(out), "--rate", "4", "--wait", "60"], env=env, stderr=subprocess.PIPE, text=True)
+    end = time.monotonic() + 90
     while play.poll() is None and time.monotonic() < end:
         rclpy.spin_once(node, timeout_sec=0.05)
     for _ in range(20):
