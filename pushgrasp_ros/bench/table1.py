@@ -133,7 +133,7 @@ def run_table1(
     layouts = {c: [make_scene(c, rng, high_gap) for _ in range(scenes_per_cell)] for c in CLUTTER}
     planner = planner or Planner()
     first = parse_scene(with_sigma(layouts["none"][0], "sigma1"))
-    planner.regions(object_spec(first.object(GOAL["id"])))  # precompute / load before timing
+    planner.prepare(object_spec(first.object(GOAL["id"])))  # regions and IK seeds: loaded or computed before timing
     planner.seed_library()
     rows = []
     total = len(readings) * len(CLUTTER) * scenes_per_cell * len(SIGMAS) * 2

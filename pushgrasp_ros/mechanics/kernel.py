@@ -31,7 +31,7 @@ import math
 import numpy as np
 from numba import njit
 
-_MAXC = 96  # most contacts one query can return (polygon: m*k + 2k*m)
+_MAXC = 96  # contact buffer size, at least; region_lines sizes it for the footprint
 
 # Stop reasons, as in :class:`pushgrasp_ros.mechanics.push.Stop`.
 DISTANCE, STABLE, ESCAPED, ROLLED_OUT, LCP_FAILURE = 0, 1, 2, 3, 4
@@ -511,10 +511,12 @@ def region_lines(
     x_end = x_min - rb
     x_far = x_max + rb + 0.01
     m = verts.shape[0]
+    # Room for every contact one query can return (vertices x capsules + capsule ends x edges).
+    nmax = max(_MAXC, 3 * m * cap.shape[0] + cap.shape[0])
     buf = (
-        np.empty((_MAXC, 2)), np.empty((_MAXC, 2)), np.empty(_MAXC), np.empty(_MAXC, dtype=np.int64),
-        np.empty((4, m)), np.empty(_MAXC, dtype=np.bool_),
-        np.empty(_MAXC), np.empty(_MAXC), np.empty(_MAXC), np.empty(_MAXC), np.empty(_MAXC), np.zeros(_MAXC), np.zeros(3),
+        np.empty((nmax, 2)), np.empty((nmax, 2)), np.empty(nmax), np.empty(nmax, dtype=np.int64),
+        np.empty((4, m)), np.empty(nmax, dtype=np.bool_),
+        np.empty(nmax), np.empty(nmax), np.empty(nmax), np.empty(nmax), np.empty(nmax), np.zeros(nmax), np.zeros(3),
         workspace(8),
     )  # fmt: skip
     # Every parameter set of the worst case is pushed in lock-step, one step each in
