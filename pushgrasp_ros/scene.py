@@ -36,6 +36,29 @@ class SceneError(ValueError):
 
 
 @dataclass(frozen=True)
+class Limits:
+    """Bounds on a scene's size: each keeps a request's time and memory bounded.
+
+    max_objects: objects per scene (detection set).
+    min_dim, max_dim: every dimension (m).
+    max_samples: pose samples per object.
+    max_sigma_xy: largest standard deviation of a position (m), along any direction.
+    max_sigma_yaw: largest standard deviation of the yaw (rad).
+    """
+
+    max_objects: int = 64
+    min_dim: float = 0.005
+    max_dim: float = 2.0
+    max_samples: int = 500
+    max_sigma_xy: float = 1.0
+    max_sigma_yaw: float = 2 * math.pi
+
+    def __post_init__(self) -> None:
+        if not (self.max_objects >= 1 and self.max_samples >= 1 and 0 < self.min_dim <= self.max_dim and self.max_sigma_xy > 0 and self.max_sigma_yaw > 0):
+            raise ValueError(f"inconsistent scene limits: {self}")
+
+
+@dataclass(frozen=True)
 class SceneObject:
     id: str
     shape: str
@@ -115,8 +138,13 @@ def _positive(where: str, v) -> float:
     return x
 
 
-def parse_scene(doc, where: str = "scene") -> Scene:
-    """Validate a scene document (the parsed YAML) into a :class:`Scene`."""
+def parse_scene(doc, where: str = "scene", limits: Limits | None = None) -> Scene:
+    """Validate a scene document (the parsed YAML) into a :class:`Scene`.
+
+    Besides the schema, ``limits`` bound its size (:class:`Limits`), and every
+    object must stand at least partly on the table.
+    """
+    limits = limits or Limits()
     _keys(where, doc, {"table", "robot", "objects", "goal", "samples"}, {"objects"})
     t = _keys(f"{where}: table", doc.get("table", {}), {"height", "size", "center", "thickness"})
     try:
@@ -134,6 +162,8 @@ def parse_scene(doc, where: str = "scene") -> Scene:
     objs = doc["objects"]
     if not isinstance(objs, list):
         raise SceneError(f"{where}: objects must be a list")
+    if len(objs) > limits.max_objects:
+        raise SceneError(f"{where}: {len(objs)} objects, more than the limit of {limits.max_objects}")
     objects = []
     for i, o in enumerate(objs):
         w = f"{where}: objects[{i}]"
@@ -148,7 +178,11 @@ def parse_scene(doc, where: str = "scene") -> Scene:
             raise SceneError(f"{w}: shape must be cylinder or box, got {shape!r}")
         dims = _keys(f"{w}.dims", o["dims"], need, need)
         dims = {k: _positive(f"{w}.dims.{k}", v) for k, v in dims.items()}
+        for k, v in dims.items():
+            if not limits.min_dim <= v <= limits.max_dim:
+                raise SceneError(f"{w}.dims.{k} = {v:g} m is outside [{limits.min_dim:g}, {limits.max_dim:g}] m")
         pose = tuple(_numbers(f"{w}.pose", o["pose"], 3))
+        _check_on_table(w, shape, dims, pose, table)
         if "sigma" in o and "covariance" in o:
             raise SceneError(f"{w}: give sigma or covariance, not both")
         if "covariance" in o:
@@ -162,6 +196,7 @@ def parse_scene(doc, where: str = "scene") -> Scene:
             if any(s < 0 for s in sig):
                 raise SceneError(f"{w}.sigma must be non-negative, got {sig}")
             cov = np.diag(np.square(sig))
+        _check_spread(w, cov, limits)
         objects.append(SceneObject(oid, shape, dims, pose, cov))
     ids = [o.id for o in objects]
     dup = {x for x in ids if ids.count(x) > 1}
@@ -173,7 +208,30 @@ def parse_scene(doc, where: str = "scene") -> Scene:
     samples = doc.get("samples")
     if samples is not None and (isinstance(samples, bool) or not isinstance(samples, int) or samples < 1):
         raise SceneError(f"{where}: samples must be a positive integer, got {samples!r}")
+    if samples is not None and samples > limits.max_samples:
+        raise SceneError(f"{where}: samples = {samples} is more than the limit of {limits.max_samples} per object")
     return Scene(table, base, start, tuple(objects), goal, samples)
+
+
+def _check_on_table(where: str, shape: str, dims: dict, pose, table: TableConfig) -> None:
+    """The object's footprint must overlap the table top (an object entirely off it is not on the table)."""
+    r = dims["radius"] if shape == "cylinder" else math.hypot(dims["x"], dims["y"]) / 2
+    cx, cy = table.center
+    hx, hy = table.size[0] / 2, table.size[1] / 2
+    dx = max(abs(pose[0] - cx) - hx, 0.0)
+    dy = max(abs(pose[1] - cy) - hy, 0.0)
+    if math.hypot(dx, dy) >= r:
+        raise SceneError(
+            f"{where} at ({pose[0]:g}, {pose[1]:g}) is off the table (x in [{cx - hx:g}, {cx + hx:g}], y in [{cy - hy:g}, {cy + hy:g}] m)"
+        )
+
+
+def _check_spread(where: str, cov: np.ndarray, limits: Limits) -> None:
+    w = np.linalg.eigvalsh(cov[:2, :2])
+    if w.max() > limits.max_sigma_xy**2:
+        raise SceneError(f"{where}: position standard deviation {math.sqrt(w.max()):.3g} m is more than the limit of {limits.max_sigma_xy:g} m")
+    if cov[2, 2] > limits.max_sigma_yaw**2:
+        raise SceneError(f"{where}: yaw standard deviation {math.sqrt(cov[2, 2]):.3g} rad is more than the limit of {limits.max_sigma_yaw:.3g} rad")
 
 
 def check_covariance(cov: np.ndarray, where: str) -> None:

@@ -25,10 +25,15 @@ def yaw_of(q) -> float:
     return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
 
 
-def detections_to_scene(objects: list[DetectedObject], goal: str, table, samples: int | None) -> Scene:
-    """Validate detected objects into a :class:`Scene` (errors name the object and field)."""
+def detections_to_scene(objects: list[DetectedObject], goal: str, table, samples: int | None, limits=None) -> Scene:
+    """Validate detected objects into a :class:`Scene` (errors name the object and field).
+
+    ``limits``: a :class:`pushgrasp_ros.scene.Limits` (default: its defaults).
+    """
     if not objects:
         raise SceneError("the detection set is empty")
+    if limits is not None and len(objects) > limits.max_objects:
+        raise SceneError(f"the detection set has {len(objects)} objects, more than the limit of {limits.max_objects} (parameter max_objects)")
     doc_objects = []
     for i, o in enumerate(objects):
         where = f"detection {i} ({o.id!r})"
@@ -57,7 +62,7 @@ def detections_to_scene(objects: list[DetectedObject], goal: str, table, samples
     }
     if samples:
         doc["samples"] = int(samples)
-    scene = parse_scene(doc, "detections")
+    scene = parse_scene(doc, "detections", limits)
     scene.object(goal)  # raises for an unknown id, listing the known ones
     return scene
 

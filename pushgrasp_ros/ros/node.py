@@ -61,6 +61,8 @@ PARAMS = {
     "detection_timeout": (10.0, "seconds after which a detection set is stale", (0.1, 3600.0)),
     "joint_state_timeout": (2.0, "seconds after which the last joint state is not used as start", (0.0, 3600.0)),
     "default_samples": (30, "pose samples per object when a request says 0", (1, 500)),
+    "max_samples": (500, "most pose samples per object a request may ask for", (1, 5000)),
+    "max_objects": (64, "most objects in a detection set", (1, 1000)),
     "time_budget": (5.0, "planning time budget (s) when a request says 0", (0.1, 120.0)),
     "default_planner": ("pushgrasp", "planner when a request leaves it empty: pushgrasp or tsr", ("pushgrasp", "tsr")),
     "seed": (0, "seed of the pose samples and IK restarts", (0, 2**31 - 1)),
@@ -214,6 +216,9 @@ class PushGraspNode(Node):
         names = list(self._planner.robot.joint_names[:7])
         if len(state.name) != len(state.position):
             raise SceneError(f"start state has {len(state.name)} names but {len(state.position)} positions")
+        twice = sorted({n for n in state.name if list(state.name).count(n) > 1})
+        if twice:
+            raise SceneError(f"start state names joint(s) {', '.join(twice)} more than once")
         lookup = dict(zip(state.name, state.position, strict=True))
         missing = [n for n in names if n not in lookup]
         if missing:
@@ -232,9 +237,11 @@ class PushGraspNode(Node):
         try:
             return self._plan(req, res, started)
         except Exception as exc:  # noqa: BLE001 - the node must answer and keep running
-            self.get_logger().error(f"planning failed: {exc!r}")
-            res.status = Response.INVALID_INPUT
-            res.message = f"planning failed: {exc}"
+            import traceback
+
+            self.get_logger().error(f"internal error while planning: {exc!r}\n{traceback.format_exc()}")
+            res.status = Response.INTERNAL_ERROR
+            res.message = f"internal error while planning (not a problem with the request; see the node's log): {exc!r}"
             return res
         finally:
             res.planning_time = time.perf_counter() - started
@@ -250,9 +257,20 @@ class PushGraspNode(Node):
             res.status, res.message = Response.NO_DETECTIONS, f"no detections received on {p('detections_topic').value}"
             return res
         msg, received = det
-        age = time.monotonic() - received
+        frame = p("frame_id").value
+        if msg.header.frame_id != frame:
+            res.status = Response.INVALID_INPUT
+            res.message = f"detections are in frame {msg.header.frame_id!r}, the node plans in {frame!r} (parameter frame_id): transform them first"
+            return res
+        stamp = msg.header.stamp
+        if stamp.sec or stamp.nanosec:  # the stamp says when the objects were seen
+            age = (self.get_clock().now().nanoseconds - (stamp.sec * 1_000_000_000 + stamp.nanosec)) * 1e-9
+            what = "stamped"
+        else:  # no stamp: judged by arrival
+            age = time.monotonic() - received
+            what = "received"
         if age > p("detection_timeout").value:
-            res.status, res.message = Response.NO_DETECTIONS, f"latest detections are {age:.1f} s old (detection_timeout {p('detection_timeout').value} s)"
+            res.status, res.message = Response.NO_DETECTIONS, f"latest detections were {what} {age:.1f} s ago (detection_timeout {p('detection_timeout').value} s)"
             return res
         if not msg.objects:
             res.status, res.message = Response.NO_DETECTIONS, "the latest detection set is empty"
@@ -268,9 +286,16 @@ class PushGraspNode(Node):
         if not (math.isfinite(req.time_budget) and 0.0 <= req.time_budget <= 600.0):
             res.status, res.message = Response.INVALID_INPUT, f"time_budget must be in [0, 600] s, got {req.time_budget}"
             return res
-        samples = int(req.samples) or int(p("default_samples").value)
+        max_samples = int(p("max_samples").value)
+        if req.samples > max_samples:
+            res.status, res.message = Response.INVALID_INPUT, f"samples = {req.samples} is more than the limit of {max_samples} per object (parameter max_samples)"
+            return res
+        samples = int(req.samples) or min(int(p("default_samples").value), max_samples)
+        from pushgrasp_ros.scene import Limits
+
+        limits = Limits(max_objects=int(p("max_objects").value), max_samples=max_samples)
         try:
-            scene = detections_to_scene(list(msg.objects), req.goal_id, self._planner.robot.config.table, samples)
+            scene = detections_to_scene(list(msg.objects), req.goal_id, self._planner.robot.config.table, samples, limits)
             if req.start_state.name or req.start_state.position:
                 start = self._start_joints(req.start_state)
             elif js is not None and time.monotonic() - js[1] <= p("joint_state_timeout").value:

@@ -17,7 +17,7 @@ from pushgrasp_msgs.msg import DetectedObject, DetectedObjectArray
 from pushgrasp_msgs.srv import PlanPushGrasp
 from std_msgs.msg import Header
 
-STATUS_NAMES = {getattr(PlanPushGrasp.Response, n): n.lower() for n in ("SUCCESS", "NO_PLAN", "UNKNOWN_OBJECT", "NO_DETECTIONS", "INVALID_INPUT", "TIMEOUT", "BUSY")}
+STATUS_NAMES = {getattr(PlanPushGrasp.Response, n): n.lower() for n in ("SUCCESS", "NO_PLAN", "UNKNOWN_OBJECT", "NO_DETECTIONS", "INVALID_INPUT", "TIMEOUT", "BUSY", "INTERNAL_ERROR")}
 
 
 def scene_to_detections(scene, frame_id: str = "world", stamp=None) -> DetectedObjectArray:

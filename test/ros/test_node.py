@@ -130,9 +130,38 @@ def bad_shape(o):
     o.shape = 7
 
 
+def off_table(o):
+    o.pose.pose.position.x = -1.0  # behind the robot
+
+
+def huge_box(o):
+    o.shape = 1
+    o.dimensions = [1000.0, 1000.0, 0.2]
+
+
+def plank(o):
+    o.shape = 1
+    o.dimensions = [10.0, 0.001, 0.2]
+
+
+def wild_variance(o):
+    c = list(o.pose.covariance)
+    c[0] = 1e100
+    o.pose.covariance = c
+
+
 @pytest.mark.parametrize(
     "mutate, message",
-    [(nan_pose, "non-finite"), (not_psd, "not positive semi-definite"), (negative_dims, "must be positive"), (bad_shape, "unknown shape")],
+    [
+        (nan_pose, "non-finite"),
+        (not_psd, "not positive semi-definite"),
+        (negative_dims, "must be positive"),
+        (bad_shape, "unknown shape"),
+        (off_table, "is off the table"),
+        (huge_box, "outside [0.005, 2] m"),
+        (plank, "outside [0.005, 2] m"),
+        (wild_variance, "more than the limit of 1 m"),
+    ],
 )
 def test_bad_detections_are_invalid_input(node_process, mutate, message):
     node, client, proc = node_process
@@ -151,11 +180,47 @@ def test_bad_requests(node_process):
     assert res.status == R.INVALID_INPUT and "lacks joint" in res.message
     res = call(node, client, goal_id="bottle", planner="rrt")
     assert res.status == R.INVALID_INPUT and "planner must be" in res.message
+    res = call(node, client, goal_id="bottle", start_state=JointState(name=[f"wam_j{i}" for i in (1, 2, 2, 3, 4, 5, 6, 7)], position=[0.0] * 8))
+    assert res.status == R.INVALID_INPUT and "wam_j2 more than once" in res.message
+    res = call(node, client, goal_id="bottle", samples=100000)
+    assert res.status == R.INVALID_INPUT and "limit of 500" in res.message
+    many = scene_to_detections(load_scene("config/scenes/default.yaml"))
+    many.objects = [many.objects[0]] * 65
+    publish(node, many)
+    res = call(node, client, goal_id="bottle")
+    assert res.status == R.INVALID_INPUT and "65 objects" in res.message and "max_objects" in res.message
+    publish(node, scene_to_detections(load_scene("config/scenes/default.yaml"), frame_id="camera_optical_frame"))
+    res = call(node, client, goal_id="bottle")
+    assert res.status == R.INVALID_INPUT and "'camera_optical_frame'" in res.message and "'world'" in res.message
     empty = scene_to_detections(load_scene("config/scenes/default.yaml"))
     empty.objects = []
     publish(node, empty)
     res = call(node, client, goal_id="bottle")
     assert res.status == R.NO_DETECTIONS and "empty" in res.message
+    assert proc.poll() is None
+
+
+def test_staleness_is_judged_by_the_stamp(node_process):
+    node, client, proc = node_process
+    from pushgrasp_ros.ros.tools import publish_detections
+
+    msg = scene_to_detections(load_scene("config/scenes/default.yaml"))
+    pub = node.create_publisher(type(msg), "detections", 10)
+    try:
+        while pub.get_subscription_count() == 0:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        now = node.get_clock().now().nanoseconds
+        old = now - 3600 * 1_000_000_000  # an hour ago: older than detection_timeout (30 s here)
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(old, 1_000_000_000)
+        for _ in range(5):
+            pub.publish(msg)
+            rclpy.spin_once(node, timeout_sec=0.1)
+        res = call(node, client, goal_id="bottle")
+        assert res.status == R.NO_DETECTIONS and "stamped 3600" in res.message, res.message
+    finally:
+        node.destroy_publisher(pub)
+    publish_detections(scene_to_detections(load_scene("config/scenes/default.yaml")), duration=1.0, rate=10.0, node=node)
+    assert call(node, client, goal_id="bottle").status != R.NO_DETECTIONS
     assert proc.poll() is None
 
 
