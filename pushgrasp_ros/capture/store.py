@@ -149,8 +149,9 @@ class RegionStore:
             self._cv.notify()
         return jobs
 
-    def regions(self, obj: ObjectSpec, apertures, deadline: float | None = None) -> dict[float, CaptureRegion]:
-        """The regions of ``obj`` at ``apertures``, waiting until ``deadline`` (``time.perf_counter()`` clock).
+    def regions(self, obj: ObjectSpec, apertures, deadline=None) -> dict[float, CaptureRegion]:
+        """The regions of ``obj`` at ``apertures``, waiting until ``deadline`` (``time.perf_counter()`` clock, or a
+        :class:`pushgrasp_ros.deadline.Deadline`).
 
         ``deadline=None`` computes in the calling thread what is missing (the
         command line, with no budget).  Raises :class:`RegionsNotReady`, or the
@@ -178,10 +179,15 @@ class RegionStore:
                     j.done.set()
                 out[float(a)] = region
             return out
+        from pushgrasp_ros.deadline import Deadline
+
+        dl = Deadline.of(deadline)
         jobs = self.submit(obj, apertures, REQUEST)
         for job in jobs:
-            remaining = deadline - time.perf_counter()
-            if remaining <= 0 or not job.done.wait(remaining):
+            # Wait in short slices, so that a cancelled request stops waiting at once.
+            while not job.done.is_set() and dl.left() > 0:
+                job.done.wait(min(dl.left(), 0.05))
+            if not job.done.is_set():
                 break
         missing = [j.key for j in jobs if not j.done.is_set()]
         if missing:

@@ -36,6 +36,7 @@ import numpy as np
 
 from pushgrasp_ros.capture.region import CaptureRegion, GridOptions, ParameterBounds, apertures_for
 from pushgrasp_ros.capture.store import RegionsNotReady, RegionStore
+from pushgrasp_ros.deadline import Deadline
 from pushgrasp_ros.hand.barrett import PlanarHand
 from pushgrasp_ros.objects import ObjectSpec
 from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
@@ -428,17 +429,20 @@ class Planner:
         seed: int = 0,
         start_joints=None,
         started: float | None = None,
+        cancel=None,
     ) -> PlanResult:
         """Plan for ``goal`` (default: the scene's goal).  Never raises for bad input: INVALID_INPUT.
 
         The time budget covers the whole call, capture regions included, from
         ``started`` (``time.perf_counter()`` when the request arrived; default:
         now).  Regions that are not ready by then give TIMEOUT naming them;
-        their computation goes on in the background.
+        their computation goes on in the background.  ``cancel``: a
+        ``threading.Event``; once set, the plan stops at its next check point
+        with TIMEOUT (a node shutting down sets it).
         """
         opts = self.options
         t0 = time.perf_counter() if started is None else started
-        deadline = t0 + opts.time_budget
+        deadline = Deadline(t0 + opts.time_budget, cancel)
         timing = dict.fromkeys(STAGES, 0.0)
 
         def finish(result: PlanResult) -> PlanResult:
@@ -470,7 +474,8 @@ class Planner:
         except SceneError as exc:
             return finish(PlanResult(Outcome.INVALID_INPUT, str(exc), kind, 0.0))
         except RegionsNotReady as exc:
-            return finish(PlanResult(Outcome.TIMEOUT, "; ".join([str(exc), *notes]), kind, 0.0))
+            text = deadline.why(opts.time_budget) if deadline.cancelled else str(exc)
+            return finish(PlanResult(Outcome.TIMEOUT, "; ".join([text, *notes]), kind, 0.0))
         t = time.perf_counter()
         rng = np.random.default_rng(seed)
         n = scene.samples or opts.samples
@@ -486,12 +491,13 @@ class Planner:
 
     # ------------------------------------------------------------------
     def _candidates(
-        self, goal_obj: SceneObject, objects, samples: dict[str, np.ndarray], kind: PlannerKind, regions, deadline: float = math.inf
+        self, goal_obj: SceneObject, objects, samples: dict[str, np.ndarray], kind: PlannerKind, regions, deadline: Deadline | None = None
     ) -> tuple[list[_Candidate], dict[str, int]]:
         """Candidates that pass every cheap, vectorized check, best first, and the reject counts by check.
 
         Raises :class:`_BudgetSpent` once ``deadline`` has passed (checked per push direction).
         """
+        deadline = deadline or Deadline()
         opts = self.options
         robot = self.robot
         g = samples[goal_obj.id]  # [n, 3]
@@ -510,8 +516,8 @@ class Planner:
             clearance = ClearanceTable(clearance_points(region.planar_hand), obs_r)
             offsets = np.arange(-a / 2, a / 2 + 1e-9, opts.offset_step)
             for v in dirs:
-                if time.perf_counter() > deadline:
-                    raise _BudgetSpent(f"time budget {opts.time_budget} s spent in the candidate search (aperture {a:.2f} m of {len(regions)})")
+                if deadline.passed():
+                    raise _BudgetSpent(f"{deadline.why(opts.time_budget)} in the candidate search (aperture {a:.2f} m of {len(regions)})")
                 c, s = math.cos(v), math.sin(v)
                 vh, ph = np.array([c, s]), np.array([-s, c])
                 rel = g[:, :2] - mean  # [n, 2]
@@ -573,7 +579,7 @@ class Planner:
         out.sort(key=lambda k: (not k.static, round(k.distance, 3), k.a_idx, abs(k.offset)))
         return out, rejects
 
-    def _approach(self, full, coarse, start, q_pre, X0, cand, goal_hull_r, hq, rng, deadline: float):
+    def _approach(self, full, coarse, start, q_pre, X0, cand, goal_hull_r, hq, rng, deadline: Deadline):
         """RRTConnect to the push start: coarse scene to a retreat pose, then a checked straight line.
 
         Two retreats are tried: behind the push start (and 3 cm up), then straight
@@ -587,7 +593,7 @@ class Planner:
 
         def bounded(limit: float) -> ApproachOptions:
             # Never past the request's deadline (OMPL needs a positive time limit).
-            return replace(opts.approach, time_limit=max(1e-3, min(limit, deadline - time.perf_counter())))
+            return replace(opts.approach, time_limit=max(1e-3, min(limit, deadline.left())))
 
         c, s = math.cos(cand.v), math.sin(cand.v)
         # Back far enough that the fingertips (at most 0.17 m ahead of the palm) leave the goal's hull.
@@ -610,11 +616,11 @@ class Planner:
             if appr.ok:
                 return replace(appr, path=np.concatenate([appr.path, line.path[::-1][1:]]))
         # Fall back to planning against every sample, briefly: the next candidate may be easier.
-        if time.perf_counter() >= deadline:
+        if deadline.passed():
             return ApproachResult(ApproachStatus.NO_PATH, np.zeros((0, 7)), 0.0, 0.0, "time budget spent")
         return plan_approach(full, start, q_pre, hq, bounded(min(opts.approach.time_limit, opts.fallback_time)))
 
-    def _search(self, scene: Scene, goal_obj: SceneObject, samples, fresh, start, kind: PlannerKind, deadline: float, seed: int, regions, timing) -> PlanResult:
+    def _search(self, scene: Scene, goal_obj: SceneObject, samples, fresh, start, kind: PlannerKind, deadline: Deadline, seed: int, regions, timing) -> PlanResult:
         opts = self.options
         robot = self.robot
         if not regions:
@@ -644,8 +650,8 @@ class Planner:
 
         full = CollisionScene(robot, scene.table, sample_obstacles(True))
         push_scene = CollisionScene(robot, scene.table, sample_obstacles(False))
-        if time.perf_counter() > deadline:
-            return PlanResult(Outcome.TIMEOUT, f"time budget {opts.time_budget} s spent building the collision scenes of {len(cands)} candidates", kind, 0.0, candidates=len(cands))
+        if deadline.passed():
+            return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} building the collision scenes of {len(cands)} candidates", kind, 0.0, candidates=len(cands))
         # The approach plans against one cylinder per object that holds all its samples
         # (few shapes: fast checks), to a retreat pose behind the push start; the last
         # straight stretch to the push start is checked against every sample.
@@ -663,8 +669,8 @@ class Planner:
         checked = 0
         reasons: dict[str, int] = {}
         for cand in cands:
-            if time.perf_counter() > deadline:
-                return PlanResult(Outcome.TIMEOUT, f"time budget {opts.time_budget} s spent after {checked} full checks of {len(cands)} candidates", kind, 0.0, candidates=len(cands), full_checks=checked)
+            if deadline.passed():
+                return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} after {checked} full checks of {len(cands)} candidates", kind, 0.0, candidates=len(cands), full_checks=checked)
             if checked >= opts.max_full_checks:
                 break
             checked += 1
@@ -682,6 +688,8 @@ class Planner:
             def accept_start(q, hq=hq, X0=X0, X1=X1, paths=paths, accept_push=accept_push):
                 # A start configuration must be collision-free against every sample and
                 # lead to a smooth, collision-free push: IK keeps restarting until both hold.
+                if deadline.passed():
+                    return False  # the remaining restarts end at once
                 if full.in_collision(robot.full_q(q, hq)):
                     paths["collision"] = paths.get("collision", 0) + 1
                     return False

@@ -111,6 +111,7 @@ class PushGraspNode(Node):
         self.get_logger().info(f"push kernel ready in {kernel_s:.2f} s, IK seed library in {time.perf_counter() - t - kernel_s:.2f} s")
         self._warm_catalog()
         self._lock = threading.Lock()
+        self._cancel = threading.Event()  # set on shutdown: a plan in progress stops at its next check point
         self._detections: tuple[DetectedObjectArray, float] | None = None
         self._joint_state: tuple[JointState, float] | None = None
         self._data_lock = threading.Lock()
@@ -197,7 +198,12 @@ class PushGraspNode(Node):
             except Exception as exc:  # noqa: BLE001 - a failed visualization must not stop the node
                 self.get_logger().warning(f"could not publish trajectory/markers: {exc!r}")
 
+    def cancel_planning(self) -> None:
+        """Stop a plan in progress at its next check point (TIMEOUT: the node is shutting down)."""
+        self._cancel.set()
+
     def destroy_node(self):
+        self._cancel.set()
         self._outbox.put(None)
         self._planner.store.close()  # the region being computed finishes (atomic write), nothing new starts
         return super().destroy_node()
@@ -309,7 +315,7 @@ class PushGraspNode(Node):
         planner = self._planner
         self.get_logger().info(f"planning {kind_name} for {req.goal_id!r} among {len(scene.objects)} objects, {samples} samples (capture regions are computed on first use of an object, then cached)")
         planner.options = replace(planner.options, time_budget=float(budget))
-        result = planner.plan(scene, req.goal_id, kind=PlannerKind(kind_name), seed=int(p("seed").value), start_joints=start, started=started)
+        result = planner.plan(scene, req.goal_id, kind=PlannerKind(kind_name), seed=int(p("seed").value), start_joints=start, started=started, cancel=self._cancel)
         res.status = STATUS[result.outcome]
         res.message = result.message
         self.get_logger().info(f"{result.outcome.value} in {result.planning_time:.3f} s: {result.message}")
@@ -333,8 +339,9 @@ def main(args: list[str] | None = None) -> int:
 
     The signals are handled here rather than by rclpy's handlers: with a
     MultiThreadedExecutor those sometimes left ``spin()`` waiting after
-    SIGTERM (seen in CI: the process never exited).  A plan in progress
-    finishes (bounded by its time budget) before the process exits.
+    SIGTERM (seen in CI: the process never exited).  A plan in progress is
+    cancelled and stops at its next check point (the RRT's time limit, 1 s,
+    bounds the longest stretch between two).
     """
     faulthandler.register(signal.SIGUSR1, all_threads=True)  # `kill -USR1 PID` prints every thread's stack
     stop = threading.Event()
@@ -354,6 +361,7 @@ def main(args: list[str] | None = None) -> int:
         except ExternalShutdownException:
             pass
         finally:
+            node.cancel_planning()  # a plan in progress ends at its next check point, not at its budget
             executor.shutdown()
             node.destroy_node()
         return 0

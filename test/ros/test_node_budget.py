@@ -132,3 +132,37 @@ def test_a_jittering_catalog_object_is_answered_on_time_from_the_catalog(cold_no
         assert res.status in (R.SUCCESS, R.NO_PLAN), res.message
         assert "matched catalog entry 'poptarts'" in res.message
         assert res.planning_time <= 3.0 + 0.5
+
+
+def test_sigterm_mid_plan_stops_the_node_promptly(tmp_path):
+    """A plan in progress is cancelled at its next check point: the node does not wait out the budget."""
+    params = tmp_path / "params.yaml"
+    params.write_text("pushgrasp:\n  ros__parameters:\n    detection_timeout: 600.0\n    warm_catalog: false\n")
+    scene = tmp_path / "scene.yaml"
+    # A never-seen box with a wide spread, many samples, a long budget: the plan would take many seconds.
+    scene.write_text(
+        "objects:\n  - {id: slow, shape: box, dims: {x: 0.0691, y: 0.0913, z: 0.12}, pose: [0.6, 0.0, 0.3], sigma: [0.03, 0.03, 0.3]}\ngoal: slow\n"
+    )
+    env = dict(os.environ, ROS_DOMAIN_ID=str(int(DOMAIN) + 3), PUSHGRASP_CACHE_DIR=str(tmp_path / "cache"))
+    cli = [sys.executable, "-m", "pushgrasp_ros.cli.main"]
+    log_path = tmp_path / "node.log"
+    with open(log_path, "w") as log:
+        proc = subprocess.Popen(cli + ["serve", "--params", str(params)], stdout=log, stderr=subprocess.STDOUT, env=env)
+        caller = None
+        try:
+            wait_for_log(log_path, "ready: service", timeout=120)
+            subprocess.run(cli + ["publish", "--scene", str(scene), "--duration", "3"], env=env, timeout=60, check=True, capture_output=True)
+            caller = subprocess.Popen(cli + ["call", "--goal", "slow", "--samples", "500", "--time-budget", "60", "--timeout", "90"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            wait_for_log(log_path, "planning pushgrasp for 'slow'", timeout=60)
+            t = time.monotonic()
+            proc.send_signal(signal.SIGTERM)
+            rc = proc.wait(timeout=30)
+            stopped_in = time.monotonic() - t
+        finally:
+            if caller is not None:
+                caller.kill()
+            if proc.poll() is None:
+                proc.kill()
+    assert rc == 0, log_path.read_text()[-3000:]
+    print(f"node stopped {stopped_in:.2f} s after SIGTERM mid-plan")
+    assert stopped_in < 10.0, f"the node took {stopped_in:.1f} s to stop mid-plan"
