@@ -80,6 +80,8 @@ def _object_by_name(text: str):
 def _region_from_args(args, *, quiet: bool = False):
     from dataclasses import replace
 
+    if args.workers is not None:
+        _at_least("--workers", args.workers, 1)
     from tqdm import tqdm
 
     from pushgrasp_ros.capture.cache import get_capture_region
@@ -456,9 +458,20 @@ def cmd_serve(args) -> int:
     return node_main(["--ros-args", "--params-file", params])
 
 
+def _at_least(name: str, value, low, *, strict: bool = False) -> None:
+    """UsageError unless ``value`` >= ``low`` (> with ``strict``)."""
+    if value < low or (strict and value == low):
+        raise UsageError(f"{name} must be {'>' if strict else '>='} {low}, got {value}")
+
+
 def cmd_call(args) -> int:
     from pushgrasp_ros.ros.tools import call_service, response_to_json
 
+    _at_least("--samples", args.samples, 0)
+    if args.samples > 2**32 - 1:
+        raise UsageError(f"--samples must fit an unsigned 32-bit integer, got {args.samples}")
+    _at_least("--time-budget", args.time_budget, 0.0)
+    _at_least("--timeout", args.timeout, 0.0, strict=True)
     try:
         res = call_service(args.goal, args.planner or "", service=args.service, timeout=args.timeout, samples=args.samples, time_budget=args.time_budget)
     except TimeoutError as exc:
@@ -479,6 +492,8 @@ def cmd_publish(args) -> int:
     from pushgrasp_ros.ros.tools import publish_detections, scene_to_detections
     from pushgrasp_ros.scene import SceneError, load_scene
 
+    _at_least("--rate", args.rate, 0.0, strict=True)
+    _at_least("--duration", args.duration, 0.0, strict=True)
     try:
         scene = load_scene(args.scene)
     except SceneError as exc:
@@ -490,7 +505,12 @@ def cmd_publish(args) -> int:
 
 def cmd_demo(args) -> int:
     from pushgrasp_ros.ros.tools import run_demo
+    from pushgrasp_ros.scene import SceneError, load_scene
 
+    try:
+        load_scene(args.scene)  # a bad scene is a usage error before any node starts
+    except SceneError as exc:
+        raise UsageError(str(exc)) from None
     return run_demo(args.scene, args.out)
 
 
@@ -499,6 +519,7 @@ def cmd_bag(args) -> int:
 
     try:
         if args.bag_cmd == "record":
+            _at_least("--duration", args.duration, 0.0, strict=True)
             n = bags.record(args.out, args.duration, storage=args.storage)
             print(f"recorded {n} messages into {args.out}", file=sys.stderr)
         elif args.bag_cmd == "play":
@@ -531,11 +552,13 @@ def cmd_bench(args) -> int:
     if args.what == "robot":
         from pushgrasp_ros.bench.robot import run_robot_bench
 
+        _at_least("--problems", args.problems, 1)
         run_robot_bench(problems=args.problems, seed=args.seed, compare_roboplan=not args.no_roboplan)
         return 0
     if args.what == "service":
         from pushgrasp_ros.bench.service import run_service_bench
 
+        _at_least("--requests", args.requests, 1)
         run_service_bench(requests=args.requests)
         return 0
     if args.what == "table1":
