@@ -559,8 +559,7 @@ def cmd_bench(args) -> int:
         from pushgrasp_ros.bench.service import run_service_bench
 
         _at_least("--requests", args.requests, 1)
-        run_service_bench(requests=args.requests)
-        return 0
+        return 0 if run_service_bench(requests=args.requests)["met"] else 1
     if args.what == "table1":
         from pushgrasp_ros.bench.table1 import run_table1
 
