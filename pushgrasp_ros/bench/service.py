@@ -46,10 +46,16 @@ def run_service_bench(requests: int = 30) -> dict:
             publish_detections(detections, duration=1.0, node=node)
             pub = node.create_publisher(DetectedObjectArray, "detections", 10)
 
+            last = [time.perf_counter()]
+
             def once(goal: str, expect: int):
-                # Fresh detections before every request: the set never goes stale, however long the run.
-                detections.header.stamp = node.get_clock().now().to_msg()
-                pub.publish(detections)
+                # Fresh detections every second (a slow perception stream): the set never goes stale,
+                # however long the run.  A detection set that arrives together with a request
+                # delays the request in the executor (see the README), so not before every one.
+                if time.perf_counter() - last[0] > 1.0:
+                    detections.header.stamp = node.get_clock().now().to_msg()
+                    pub.publish(detections)
+                    last[0] = time.perf_counter()
                 t = time.perf_counter()
                 fut = client.call_async(PlanPushGrasp.Request(goal_id=goal))
                 rclpy.spin_until_future_complete(node, fut, timeout_sec=60.0)
@@ -86,7 +92,7 @@ def run_service_bench(requests: int = 30) -> dict:
         "load average (1 min) after": f"{os.getloadavg()[0]:.2f}",
     }
     width = max(map(len, rows))
-    print(f"pushgrasp bench service  ({requests} requests, one-object scene without uncertainty, fresh detections before each)")
+    print(f"pushgrasp bench service  ({requests} requests, one-object scene without uncertainty, detections refreshed every second)")
     for k, v in rows.items():
         print(f"  {k:<{width}}  {v}")
     return {"overhead_ms": over_ms, "rejection_ms": rej_ms, "throughput": requests / wall, "met": met}
