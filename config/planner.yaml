@@ -12,6 +12,7 @@ budget:
   max_full_checks: 60          # candidates checked with IK, sweep and RRT
   ik_restarts: 8
   fallback_time: 0.3           # s for the approach against every sample
+  max_sample_poses: 1000       # distinct pose samples of all objects together (each one a collision object)
 approach:
   time_limit: 1.0              # s
   max_iterations: 20000

@@ -11,6 +11,9 @@ pushgrasp:
     detection_timeout: 10.0      # s; older detection sets are ignored
     joint_state_timeout: 2.0     # s; older joint states are not used as the start
     default_samples: 30          # pose samples per object when a request says 0
+    max_samples: 500             # most samples per object a request may ask for
+    max_objects: 64              # most objects in a detection set
+    max_sample_poses: 1000       # most distinct pose samples of all objects together
     time_budget: 5.0             # s, when a request says 0
     default_planner: pushgrasp   # pushgrasp | tsr
     seed: 0

@@ -13,7 +13,7 @@ DEFAULT_PLANNER_CONFIG = CONFIG_DIR / "planner.yaml"
 _SCHEMA = {
     "search": {"direction_step_deg", "apertures", "offset_step", "backoff_margin"},
     "samples": {"default", "fresh"},
-    "budget": {"time", "max_full_checks", "ik_restarts", "fallback_time"},
+    "budget": {"time", "max_full_checks", "ik_restarts", "fallback_time", "max_sample_poses"},
     "approach": {"time_limit", "max_iterations"},
     "trajectory": {"push_speed", "push_accel"},
 }
@@ -36,6 +36,7 @@ def load_planner_config(path: str | Path | None = None) -> PlannerOptions:
             max_full_checks=int(g("budget", "max_full_checks", base.max_full_checks)),
             ik_restarts=int(g("budget", "ik_restarts", base.ik_restarts)),
             fallback_time=float(g("budget", "fallback_time", base.fallback_time)),
+            max_sample_poses=int(g("budget", "max_sample_poses", base.max_sample_poses)),
             approach=replace(base.approach, time_limit=float(g("approach", "time_limit", base.approach.time_limit)), max_iterations=int(g("approach", "max_iterations", base.approach.max_iterations))),
             trajectory=replace(base.trajectory, push_speed=float(g("trajectory", "push_speed", base.trajectory.push_speed)), push_accel=float(g("trajectory", "push_accel", base.trajectory.push_accel))),
         )

@@ -39,7 +39,7 @@ from pushgrasp_ros.capture.store import RegionsNotReady, RegionStore
 from pushgrasp_ros.deadline import Deadline
 from pushgrasp_ros.hand.barrett import PlanarHand
 from pushgrasp_ros.objects import ObjectSpec
-from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
+from pushgrasp_ros.robot.collision import BuildStopped, CollisionScene, Obstacle
 from pushgrasp_ros.robot.ik import IKOptions, cartesian_path_ik, solve_ik
 from pushgrasp_ros.robot.model import RobotModel, pose_from_se3, push_tool_pose
 from pushgrasp_ros.robot.planning import (
@@ -90,6 +90,11 @@ class PlannerOptions:
     ik_restarts: random IK restarts for a push start pose.
     fallback_time: time bound (s) of the approach planned against every
         sample, used when the quick route through the per-object hulls fails.
+    max_sample_poses: bound on the distinct pose samples of all objects
+        together.  Each is a collision object of the 3-D checks, and
+        pinocchio's geometry model grows with their square (its pair map):
+        1000 take about 0.7 s to build and 4 MB; 4000, 21 s.  A request
+        beyond it is INVALID_INPUT.
     """
 
     direction_step_deg: float = 10.0
@@ -102,6 +107,7 @@ class PlannerOptions:
     max_full_checks: int = 60
     ik_restarts: int = 8
     fallback_time: float = 0.3
+    max_sample_poses: int = 1000
     approach: ApproachOptions = field(default_factory=ApproachOptions)
     trajectory: TrajectoryOptions = field(default_factory=TrajectoryOptions)
 
@@ -116,6 +122,8 @@ class PlannerOptions:
             raise ValueError("samples and fresh_samples must be >= 1")
         if not self.time_budget > 0:
             raise ValueError(f"time_budget must be positive, got {self.time_budget}")
+        if not 1 <= self.max_sample_poses <= 20000:
+            raise ValueError(f"max_sample_poses must be in [1, 20000], got {self.max_sample_poses}")
 
 
 @dataclass(frozen=True)
@@ -464,6 +472,13 @@ class Planner:
                 raise SceneError(f"start joints must be 7 finite values, got {start.tolist()}")
             if not self.robot.within_limits(start):
                 raise SceneError("start joints are outside the joint limits")
+            n = scene.samples or opts.samples
+            poses = sum(n if np.any(o.covariance) else 1 for o in scene.objects)
+            if poses > opts.max_sample_poses:
+                raise SceneError(
+                    f"{len(scene.objects)} objects with {n} samples each make {poses} sample poses, more than the limit of "
+                    f"{opts.max_sample_poses} (max_sample_poses): ask for fewer samples"
+                )
             t = time.perf_counter()
             try:
                 regions = self.regions(object_spec(goal_obj), deadline)
@@ -648,8 +663,11 @@ class Planner:
                     out.append(Obstacle(f"{o.id}#{k}", o.shape, dict(o.dims), tuple(map(float, p))))
             return out
 
-        full = CollisionScene(robot, scene.table, sample_obstacles(True))
-        push_scene = CollisionScene(robot, scene.table, sample_obstacles(False))
+        try:
+            full = CollisionScene(robot, scene.table, sample_obstacles(True), should_stop=deadline.passed)
+            push_scene = CollisionScene(robot, scene.table, sample_obstacles(False), should_stop=deadline.passed)
+        except BuildStopped:
+            return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} building the collision scenes of {len(cands)} candidates", kind, 0.0, candidates=len(cands))
         if deadline.passed():
             return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} building the collision scenes of {len(cands)} candidates", kind, 0.0, candidates=len(cands))
         # The approach plans against one cylinder per object that holds all its samples

@@ -105,6 +105,14 @@ def _geometry_points(geom: coal.CollisionGeometry, n: int = 16) -> np.ndarray:
     raise TypeError(f"no point set for {type(geom).__name__}")
 
 
+#: Above this many robot-object pairs, batches use the broad phase instead of the parallel pool.
+POOL_MAX_PAIRS = 2000
+
+
+class BuildStopped(RuntimeError):
+    """``should_stop`` said so while a :class:`CollisionScene` was being built."""
+
+
 class CollisionScene:
     """The robot against the table and a set of obstacles."""
 
@@ -116,7 +124,9 @@ class CollisionScene:
         *,
         segment_resolution: float = 0.02,
         pool_size: int = 2,
+        should_stop=None,
     ):
+        """``should_stop()``: asked every 64 obstacles while building; True raises :class:`BuildStopped`."""
         self.robot = robot
         self.table = table or robot.config.table
         self.obstacles = tuple(obstacles)
@@ -135,23 +145,43 @@ class CollisionScene:
             x, y, yaw = o.pose
             world_objects.append((o.name, o.geometry(), _placement(x, y, t.height + o.height / 2, yaw)))
         self.world_ids = []
-        for name, geom, X_WO in world_objects:
+        for k, (name, geom, X_WO) in enumerate(world_objects):
+            if should_stop is not None and k % 64 == 63 and should_stop():
+                raise BuildStopped(f"stopped after {k} of {len(world_objects)} objects")
             go = pin.GeometryObject(name, 0, X_BW * X_WO, geom)
             self.world_ids.append(self.gmodel.addGeometryObject(go))
-        for i in range(self.n_robot):
-            for j in self.world_ids:
-                self.gmodel.addCollisionPair(pin.CollisionPair(i, j))
-        self.gdata = pin.GeometryData(self.gmodel)
+        # Every robot geometry against every world object, set in one call: adding the pairs
+        # one by one is quadratic in their number (pinocchio looks each one up first).
+        n = self.gmodel.ngeoms
+        pairs = np.zeros((n, n), dtype=bool)
+        pairs[: self.n_robot, self.world_ids] = True
+        self.gmodel.setCollisionPairs(pairs, True)
         self.data = m.createData()
-        # A second geometry data behind an AABB-tree broad phase for the yes/no check.
+        # The geometry data behind an AABB-tree broad phase for the yes/no check.  The
+        # per-pair data (collision and distance requests and results) take about 5 kB a
+        # pair, so the copies for the per-pair report and the parallel batches are made
+        # only when first used.
         self._bp_gdata = pin.GeometryData(self.gmodel)
         self._bp_data = m.createData()
         self._broadphase = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(m, self.gmodel, self._bp_gdata)
-        self.pool = pin.GeometryPool(m, self.gmodel, pool_size)
+        self._gdata = None
+        self._pool = None
         self.pool_size = pool_size
         self._robot_names = [self.gmodel.geometryObjects[i].name for i in range(self.n_robot)]
         self._parent_frame_names = [m.frames[self.gmodel.geometryObjects[i].parentFrame].name for i in range(self.n_robot)]
         self._hand_geoms = [i for i, f in enumerate(self._parent_frame_names) if f in HAND_LINKS]
+
+    @property
+    def gdata(self):
+        if self._gdata is None:
+            self._gdata = pin.GeometryData(self.gmodel)
+        return self._gdata
+
+    @property
+    def pool(self):
+        if self._pool is None:
+            self._pool = pin.GeometryPool(self.robot.model, self.gmodel, self.pool_size)
+        return self._pool
 
     # ------------------------------------------------------------------
     def in_collision(self, q: np.ndarray) -> bool:
@@ -176,6 +206,10 @@ class CollisionScene:
         Q = np.asarray(Q, dtype=float)
         if Q.shape[0] == 0:
             return np.zeros(0, dtype=bool)
+        if len(self.gmodel.collisionPairs) > POOL_MAX_PAIRS:
+            # Many objects: the broad phase, one configuration at a time, is faster than
+            # testing every pair in parallel, and needs no per-thread copies of the pair data.
+            return np.array([self.in_collision(q) for q in Q], dtype=bool)
         res = pin.computeCollisionsInParallel(self.pool_size, self.pool, np.asfortranarray(Q.T), True, False)
         return np.asarray(res, dtype=bool)
 

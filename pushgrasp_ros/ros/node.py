@@ -63,6 +63,7 @@ PARAMS = {
     "default_samples": (30, "pose samples per object when a request says 0", (1, 500)),
     "max_samples": (500, "most pose samples per object a request may ask for", (1, 5000)),
     "max_objects": (64, "most objects in a detection set", (1, 1000)),
+    "max_sample_poses": (1000, "most distinct pose samples of all objects together (each a collision object)", (1, 20000)),
     "time_budget": (5.0, "planning time budget (s) when a request says 0", (0.1, 120.0)),
     "default_planner": ("pushgrasp", "planner when a request leaves it empty: pushgrasp or tsr", ("pushgrasp", "tsr")),
     "seed": (0, "seed of the pose samples and IK restarts", (0, 2**31 - 1)),
@@ -314,7 +315,7 @@ class PushGraspNode(Node):
         budget = req.time_budget or p("time_budget").value
         planner = self._planner
         self.get_logger().info(f"planning {kind_name} for {req.goal_id!r} among {len(scene.objects)} objects, {samples} samples (capture regions are computed on first use of an object, then cached)")
-        planner.options = replace(planner.options, time_budget=float(budget))
+        planner.options = replace(planner.options, time_budget=float(budget), max_sample_poses=int(p("max_sample_poses").value))
         result = planner.plan(scene, req.goal_id, kind=PlannerKind(kind_name), seed=int(p("seed").value), start_joints=start, started=started, cancel=self._cancel)
         res.status = STATUS[result.outcome]
         res.message = result.message

@@ -3,6 +3,7 @@
 import time
 from dataclasses import replace
 
+import numpy as np
 import pytest
 
 from pushgrasp_ros.capture.store import RegionStore
@@ -84,3 +85,24 @@ def test_a_jittered_catalog_object_uses_the_catalog_regions(planner, tmp_path):
     before = set(tmp_path.glob("*.npz"))
     planner.plan(box_scene(0.0925, 0.0965, 0.1405), seed=0)
     assert set(tmp_path.glob("*.npz")) == before
+
+
+def crowd(samples: int):
+    """The largest detection set the limits allow: 64 objects, the goal in front, 63 boxes at the far side."""
+    rng = np.random.default_rng(0)
+    objs = [{"id": "goal", "shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}, "pose": [0.6, 0.0, 0.0], "sigma": [0.02, 0.02, 0.2]}]
+    for i in range(63):
+        x, y = rng.uniform(0.95, 1.15), rng.uniform(-0.38, 0.38)
+        objs.append({"id": f"o{i}", "shape": "box", "dims": {"x": 0.05, "y": 0.06, "z": 0.1}, "pose": [float(x), float(y), 0.0], "sigma": [0.02, 0.02, 0.2]})
+    return parse_scene({"objects": objs, "goal": "goal", "samples": samples})
+
+
+def test_the_largest_allowed_request_is_answered_within_its_budget(planner):
+    s = crowd(15)  # 64 x 15 = 960 sample poses, under max_sample_poses = 1000
+    planner.prepare_scene(s)
+    res = planner.plan(s, seed=0)
+    assert res.outcome in (Outcome.SUCCESS, Outcome.NO_PLAN, Outcome.TIMEOUT), res.message
+    assert res.planning_time <= planner.options.time_budget + 0.5
+    res = planner.plan(crowd(500), seed=0)
+    assert res.outcome is Outcome.INVALID_INPUT
+    assert "32000 sample poses, more than the limit of 1000 (max_sample_poses)" in res.message
