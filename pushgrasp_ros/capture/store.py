@@ -15,6 +15,7 @@ import itertools
 import logging
 import threading
 import time
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -71,13 +72,15 @@ class RegionStore:
         """``on_done(job_summary: dict)``: called by the worker after each region (e.g. to log progress);
         ``progress_factory(total)``: a progress bar for regions computed in the caller's thread."""
         self.progress_factory = progress_factory
+        #: Regions kept in memory (each about 0.1-0.2 MB); older ones are reloaded from disk when needed.
+        self.max_regions = 400
         self.bounds = bounds or ParameterBounds()
         self.grid = grid or GridOptions()
         self.hand = hand or BarrettHandGeometry()
         self.cache_dir = cache_dir
         self.workers = workers
         self.on_done = on_done
-        self._jobs: dict[tuple[ObjectSpec, float], _Job] = {}
+        self._jobs: OrderedDict[tuple[ObjectSpec, float], _Job] = OrderedDict()  # least recently used first
         self._queue: list[tuple[int, int, tuple[ObjectSpec, float]]] = []
         self._seq = itertools.count()
         self._cv = threading.Condition()
@@ -100,9 +103,9 @@ class RegionStore:
                 if self._closed:
                     return
                 _, _, key = heapq.heappop(self._queue)
-                job = self._jobs[key]
-                if job.done.is_set():
-                    continue  # queued twice (priority raised): already done
+                job = self._jobs.get(key)
+                if job is None or job.done.is_set():
+                    continue  # queued twice (priority raised): already done, maybe forgotten since
             t = time.perf_counter()
             try:
                 job.region, job.loaded = get_capture_region(
@@ -142,9 +145,11 @@ class RegionStore:
                 if job is None or (job.done.is_set() and job.error is not None):  # new, or failed before: (re)try
                     job = self._jobs[key] = _Job(key, priority=priority)
                     heapq.heappush(self._queue, (priority, next(self._seq), key))
+                    self._evict()
                 elif not job.done.is_set() and priority < job.priority:
                     job.priority = priority
                     heapq.heappush(self._queue, (priority, next(self._seq), key))
+                self._jobs.move_to_end(key)
                 jobs.append(job)
             self._cv.notify()
         return jobs
@@ -177,6 +182,8 @@ class RegionStore:
                     j = self._jobs.setdefault(key, _Job(key))
                     j.region, j.loaded = region, True
                     j.done.set()
+                    self._jobs.move_to_end(key)
+                    self._evict()
                 out[float(a)] = region
             return out
         from pushgrasp_ros.deadline import Deadline
@@ -196,6 +203,14 @@ class RegionStore:
             if j.error is not None:
                 raise j.error
         return {j.key[1]: j.region for j in jobs}
+
+    def _evict(self) -> None:
+        """Forget the least recently used finished regions beyond ``max_regions`` (the disk cache keeps them)."""
+        extra = len(self._jobs) - self.max_regions
+        if extra <= 0:
+            return
+        for key in [k for k, j in self._jobs.items() if j.done.is_set()][:extra]:
+            del self._jobs[key]
 
     def known_specs(self) -> list[ObjectSpec]:
         """Objects whose regions this store has computed or loaded (for near-duplicate matching)."""

@@ -31,7 +31,7 @@ from pushgrasp_msgs.msg import DetectedObjectArray
 from pushgrasp_msgs.srv import PlanPushGrasp
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType, SetParametersResult
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
@@ -117,9 +117,13 @@ class PushGraspNode(Node):
         self._joint_state: tuple[JointState, float] | None = None
         self._data_lock = threading.Lock()
         p = self.get_parameter
+        # The inputs live on a node of their own, spun by its own executor (main()): with the
+        # subscriptions and the service in one multi-threaded executor, a request that arrived
+        # together with a detection set waited tens to hundreds of milliseconds to be taken.
+        self.inputs = Node("pushgrasp_inputs", context=self.context)
         topics = MutuallyExclusiveCallbackGroup()
-        self.create_subscription(DetectedObjectArray, p("detections_topic").value, self._on_detections, 10, callback_group=topics)
-        self.create_subscription(JointState, p("joint_states_topic").value, self._on_joint_state, 10, callback_group=topics)
+        self.inputs.create_subscription(DetectedObjectArray, p("detections_topic").value, self._on_detections, 10, callback_group=topics)
+        self.inputs.create_subscription(JointState, p("joint_states_topic").value, self._on_joint_state, 10, callback_group=topics)
         self._traj_pub = self.create_publisher(JointTrajectory, p("trajectory_topic").value, 10)
         self._marker_pub = self.create_publisher(MarkerArray, p("markers_topic").value, 10)
         # Trajectory and markers are published by a worker after the response has gone out.
@@ -206,6 +210,7 @@ class PushGraspNode(Node):
     def destroy_node(self):
         self._cancel.set()
         self._outbox.put(None)
+        self.inputs.destroy_node()
         self._planner.store.close()  # the region being computed finishes (atomic write), nothing new starts
         return super().destroy_node()
 
@@ -335,6 +340,13 @@ class PushGraspNode(Node):
         return res
 
 
+def _spin_inputs(executor) -> None:
+    try:
+        executor.spin()
+    except ExternalShutdownException:
+        pass
+
+
 def main(args: list[str] | None = None) -> int:
     """Run the node until SIGINT or SIGTERM (``pushgrasp serve`` and the ament entry point).
 
@@ -356,6 +368,10 @@ def main(args: list[str] | None = None) -> int:
             return 2
         executor = MultiThreadedExecutor(num_threads=4)
         executor.add_node(node)
+        inputs = SingleThreadedExecutor()
+        inputs.add_node(node.inputs)
+        input_thread = threading.Thread(target=_spin_inputs, args=(inputs,), name="pushgrasp_inputs", daemon=True)
+        input_thread.start()
         try:
             while not stop.is_set() and rclpy.ok():
                 executor.spin_once(timeout_sec=0.1)  # returns at least every 0.1 s so the signal handler runs
@@ -364,6 +380,8 @@ def main(args: list[str] | None = None) -> int:
         finally:
             node.cancel_planning()  # a plan in progress ends at its next check point, not at its budget
             executor.shutdown()
+            inputs.shutdown()
+            input_thread.join(timeout=5.0)
             node.destroy_node()
         return 0
     finally:
