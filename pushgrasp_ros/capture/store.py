@@ -73,7 +73,7 @@ class RegionStore:
         ``progress_factory(total)``: a progress bar for regions computed in the caller's thread."""
         self.progress_factory = progress_factory
         #: Regions kept in memory (each about 0.1-0.2 MB); older ones are reloaded from disk when needed.
-        self.max_regions = 400
+        self.max_regions = 200
         self.bounds = bounds or ParameterBounds()
         self.grid = grid or GridOptions()
         self.hand = hand or BarrettHandGeometry()

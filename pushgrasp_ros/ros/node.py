@@ -340,6 +340,20 @@ class PushGraspNode(Node):
         return res
 
 
+def _limit_malloc_arenas(n: int = 2) -> None:
+    """At most ``n`` glibc malloc arenas: every executor thread otherwise gets its own, and the
+    collision scenes of successive plans, built in different threads, fragment them (the fuzz
+    test's resident memory grew 80-107 MB over 1000 requests).  A no-op off glibc."""
+    import ctypes
+    import ctypes.util
+
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
+        libc.mallopt(-8, n)  # M_ARENA_MAX
+    except (OSError, AttributeError):
+        pass
+
+
 def _spin_inputs(executor) -> None:
     try:
         executor.spin()
@@ -357,6 +371,7 @@ def main(args: list[str] | None = None) -> int:
     bounds the longest stretch between two).
     """
     faulthandler.register(signal.SIGUSR1, all_threads=True)  # `kill -USR1 PID` prints every thread's stack
+    _limit_malloc_arenas()
     stop = threading.Event()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
