@@ -65,7 +65,7 @@ def call(node, client, timeout=60.0, **kw):
 
 
 def plan_when_seen(node, client, pub, detections, goal, **kw):
-    """Publish until the node knows ``goal`` (it answers UNKNOWN_OBJECT before), then return its answer."""
+    """Publish until the node knows ``goal`` (before, it answers NO_DETECTIONS or UNKNOWN_OBJECT), then return its answer."""
     end = time.monotonic() + 30
     while time.monotonic() < end:
         while pub.get_subscription_count() == 0 and time.monotonic() < end:
@@ -73,7 +73,7 @@ def plan_when_seen(node, client, pub, detections, goal, **kw):
         detections.header.stamp = node.get_clock().now().to_msg()
         pub.publish(detections)
         res = call(node, client, goal_id=goal, **kw)
-        if res.status != R.UNKNOWN_OBJECT and res.status != R.BUSY:
+        if res.status not in (R.UNKNOWN_OBJECT, R.NO_DETECTIONS, R.BUSY):  # the set has arrived
             return res
         rclpy.spin_once(node, timeout_sec=0.05)
     pytest.fail(f"the node never saw {goal!r}")
