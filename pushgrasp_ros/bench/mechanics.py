@@ -51,9 +51,10 @@ def random_boxes(n: int, seed: int) -> list[str]:
     return out
 
 
-def _per_aperture(spec: str, apertures, repeats: int, workers: int, integrator: str = "compiled") -> dict[float, float]:
+def _per_aperture(spec: str, apertures, repeats: int, workers: int) -> dict[float, float]:
+    """Median time of the compiled integrator per aperture (s)."""
     obj = parse_object_spec(spec)
-    return {a: _median_time(lambda a=a: compute_capture_region(obj, a, workers=workers, integrator=integrator), repeats) for a in apertures}
+    return {a: _median_time(lambda a=a: compute_capture_region(obj, a, workers=workers), repeats) for a in apertures}
 
 
 def _mark(ok: bool) -> str:

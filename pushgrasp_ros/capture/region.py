@@ -353,9 +353,9 @@ def kernel_arrays(hand: PlanarHand, footprint, options: list[PushOptions]) -> di
     factors = {o.max_step_factor for o in options}
     if len(steps) != 1 or len(factors) != 1:
         raise ValueError("the parameter sets of one region must share the integration step")
-    pushers_c = [o.c if o.c is not None else conservative_limit_ratio(footprint) for o in options]
+    c_max = conservative_limit_ratio(footprint)
     return {
-        "params": np.array([[o.mu_c, c] for o, c in zip(options, pushers_c, strict=True)], dtype=float),
+        "params": np.array([[o.mu_c, c_max if o.c is None else o.c] for o in options], dtype=float),
         "step": steps.pop(),
         "max_step_factor": factors.pop(),
         "cap": cap,
@@ -445,11 +445,11 @@ def warm_up_kernel() -> float:
     """Compile (or load from numba's on-disk cache) the push kernel: seconds spent."""
     import time
 
+    from pushgrasp_ros.objects import parse_object_spec
+
     t = time.perf_counter()
     hand = planar_hand(0.2)
     for spec in ("cylinder:radius=0.03,height=0.1", "box:x=0.05,y=0.06,z=0.1"):
-        from pushgrasp_ros.objects import parse_object_spec
-
         fp = parse_object_spec(spec).footprint()
         opts = ParameterBounds(mu_levels=2, c_fractions=(1.0,)).push_options(fp)
         _compiled_lines(hand, fp, opts, 0.3, np.array([0.0, 0.05]), np.array([0.0, 0.3]), 1, None)

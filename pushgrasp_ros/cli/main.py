@@ -366,9 +366,9 @@ def cmd_cache(args) -> int:
 
     from pushgrasp_ros.capture.cache import default_cache_dir, get_capture_region
     from pushgrasp_ros.capture.region import apertures_for, warm_up_kernel
-    from pushgrasp_ros.capture.store import RegionStore
     from pushgrasp_ros.catalog import load_catalog
     from pushgrasp_ros.config import ConfigError, load_capture_config
+    from pushgrasp_ros.hand.barrett import BarrettHandGeometry
     from pushgrasp_ros.planning.config import load_planner_config
 
     if args.catalog == "none":
@@ -388,14 +388,14 @@ def cmd_cache(args) -> int:
         entries = [e for e in entries if e.name in args.object]
     t0 = time.perf_counter()
     compile_s = warm_up_kernel()
-    store = RegionStore(bounds, grid, cache_dir=args.cache_dir)
+    hand = BarrettHandGeometry()
     rows = []
-    jobs = [(e, a) for e in entries for a in apertures_for(e.spec, options.apertures, store.hand)]
+    jobs = [(e, a) for e in entries for a in apertures_for(e.spec, options.apertures, hand)]
     with tqdm(total=len(jobs), desc="capture regions", unit="region", file=sys.stderr) as bar:
         for e, a in jobs:
             t = time.perf_counter()
             try:
-                region, loaded = get_capture_region(e.spec, a, bounds=bounds, grid=grid, hand=store.hand, cache_dir=args.cache_dir)
+                region, loaded = get_capture_region(e.spec, a, bounds=bounds, grid=grid, hand=hand, cache_dir=args.cache_dir)
             except ValueError as exc:
                 raise UsageError(f"{e.name} at aperture {a}: {exc}") from None
             rows.append({"object": e.name, "aperture": a, "loaded": loaded, "seconds": round(time.perf_counter() - t, 4), "capturable_lines": int(region.valid.sum())})

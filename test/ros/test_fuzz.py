@@ -8,15 +8,13 @@ less than 100 MB over the run (after a warm-up).
 
 import math
 import os
-import signal
-import subprocess
-import sys
 import time
 
 import numpy as np
 import pytest
 import rclpy
 from geometry_msgs.msg import PoseWithCovariance
+from live_node import serving
 from pushgrasp_msgs.msg import DetectedObject, DetectedObjectArray
 from pushgrasp_msgs.srv import PlanPushGrasp
 from sensor_msgs.msg import JointState
@@ -107,37 +105,12 @@ def request(rng, goal: str) -> PlanPushGrasp.Request:
 
 @pytest.fixture(scope="module")
 def fuzz_node(tmp_path_factory):
-    tmp = tmp_path_factory.mktemp("fuzz")
-    params = tmp / "params.yaml"
-    params.write_text("pushgrasp:\n  ros__parameters:\n    detection_timeout: 30.0\n    warm_catalog: false\n    time_budget: 0.5\n")
-    env = dict(os.environ, ROS_DOMAIN_ID=DOMAIN)
-    log_path = tmp / "node.log"
-    log = open(log_path, "w")  # noqa: SIM115
-    proc = subprocess.Popen([sys.executable, "-m", "pushgrasp_ros.cli.main", "serve", "--params", str(params)], stdout=log, stderr=subprocess.STDOUT, env=env)
-    os.environ["ROS_DOMAIN_ID"] = DOMAIN
-    rclpy.init()
-    node = rclpy.create_node("pushgrasp_fuzzer")
-    client = node.create_client(PlanPushGrasp, "plan_push_grasp")
-    pub = node.create_publisher(DetectedObjectArray, "detections", 10)
-    if not client.wait_for_service(timeout_sec=60.0):
-        proc.kill()
-        pytest.fail("node did not offer its service within 60 s: " + log_path.read_text()[-2000:])
-    deadline = time.monotonic() + 30
-    while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
-        rclpy.spin_once(node, timeout_sec=0.05)
-    yield node, client, pub, proc, log_path
-    node.destroy_node()
-    rclpy.try_shutdown()
-    proc.terminate()
-    try:
-        proc.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        proc.send_signal(signal.SIGUSR1)
-        proc.kill()
-        pytest.fail("node did not stop within 20 s of SIGTERM: " + log_path.read_text()[-4000:])
-    finally:
-        log.close()
-
+    params = "    detection_timeout: 30.0\n    warm_catalog: false\n    time_budget: 0.5\n"
+    with serving(tmp_path_factory.mktemp("fuzz"), params, DOMAIN, "pushgrasp_fuzzer") as live:
+        deadline = time.monotonic() + 30
+        while live.pub.get_subscription_count() == 0 and time.monotonic() < deadline:
+            rclpy.spin_once(live.node, timeout_sec=0.05)
+        yield live.node, live.client, live.pub, live.proc, live.log_path
 
 def test_fuzzed_requests_are_all_answered_on_time(fuzz_node):
     node, client, pub, proc, log_path = fuzz_node

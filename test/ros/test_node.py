@@ -10,6 +10,7 @@ import time
 import numpy as np
 import pytest
 import rclpy
+from live_node import call, serving
 from pushgrasp_msgs.srv import PlanPushGrasp
 from sensor_msgs.msg import JointState
 
@@ -23,41 +24,9 @@ DOMAIN = str(40 + os.getpid() % 150)  # keep test graphs apart
 
 @pytest.fixture(scope="module")
 def node_process(tmp_path_factory):
-    tmp = tmp_path_factory.mktemp("node")
-    params = tmp / "params.yaml"
-    params.write_text("pushgrasp:\n  ros__parameters:\n    detection_timeout: 30.0\n    default_samples: 20\n    time_budget: 5.0\n    warm_catalog: false\n")
-    env = dict(os.environ, ROS_DOMAIN_ID=DOMAIN)
-    log = open(tmp / "node.log", "w")  # noqa: SIM115
-    proc = subprocess.Popen([sys.executable, "-m", "pushgrasp_ros.cli.main", "serve", "--params", str(params)], stdout=log, stderr=subprocess.STDOUT, env=env)
-    os.environ["ROS_DOMAIN_ID"] = DOMAIN
-    rclpy.init()
-    node = rclpy.create_node("pushgrasp_test_client")
-    client = node.create_client(PlanPushGrasp, "plan_push_grasp")
-    ok = client.wait_for_service(timeout_sec=60.0)
-    if not ok:
-        proc.kill()
-        pytest.fail("node did not offer its service within 60 s: " + (tmp / "node.log").read_text()[-2000:])
-    yield node, client, proc
-    node.destroy_node()
-    rclpy.try_shutdown()
-    proc.terminate()
-    try:
-        proc.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        proc.send_signal(signal.SIGUSR1)  # the node dumps its threads' stacks
-        time.sleep(1.0)
-        proc.kill()
-        log.close()
-        pytest.fail("node did not stop within 20 s of SIGTERM: " + (tmp / "node.log").read_text()[-6000:])
-    log.close()
-
-
-def call(node, client, timeout=60.0, **kw):
-    fut = client.call_async(PlanPushGrasp.Request(**kw))
-    rclpy.spin_until_future_complete(node, fut, timeout_sec=timeout)
-    assert fut.done(), "no answer within the time bound"
-    return fut.result()
-
+    params = "    detection_timeout: 30.0\n    default_samples: 20\n    time_budget: 5.0\n    warm_catalog: false\n"
+    with serving(tmp_path_factory.mktemp("node"), params, DOMAIN, "pushgrasp_test_client") as live:
+        yield live.node, live.client, live.proc
 
 def publish(node, msg):
     publish_detections(msg, duration=1.0, rate=10.0, node=node)

@@ -8,7 +8,7 @@ import time
 
 import pytest
 import rclpy
-from pushgrasp_msgs.msg import DetectedObjectArray
+from live_node import call, serving
 from pushgrasp_msgs.srv import PlanPushGrasp
 
 from pushgrasp_ros.ros.tools import scene_to_detections
@@ -26,43 +26,9 @@ CATALOG = """objects:
 def cold_node(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("cold_node")
     (tmp / "objects.yaml").write_text(CATALOG)
-    params = tmp / "params.yaml"
-    params.write_text(
-        "pushgrasp:\n  ros__parameters:\n    detection_timeout: 600.0\n    default_samples: 20\n    time_budget: 5.0\n"
-        f"    catalog: {tmp / 'objects.yaml'}\n"
-    )
-    env = dict(os.environ, ROS_DOMAIN_ID=DOMAIN, PUSHGRASP_CACHE_DIR=str(tmp / "cache"))
-    log_path = tmp / "node.log"
-    log = open(log_path, "w")  # noqa: SIM115
-    proc = subprocess.Popen([sys.executable, "-m", "pushgrasp_ros.cli.main", "serve", "--params", str(params)], stdout=log, stderr=subprocess.STDOUT, env=env)
-    os.environ["ROS_DOMAIN_ID"] = DOMAIN
-    rclpy.init()
-    node = rclpy.create_node("pushgrasp_budget_client")
-    client = node.create_client(PlanPushGrasp, "plan_push_grasp")
-    pub = node.create_publisher(DetectedObjectArray, "detections", 10)
-    if not client.wait_for_service(timeout_sec=60.0):
-        proc.kill()
-        pytest.fail("node did not offer its service within 60 s: " + log_path.read_text()[-2000:])
-    yield node, client, pub, proc, log_path, tmp
-    node.destroy_node()
-    rclpy.try_shutdown()
-    proc.terminate()
-    try:
-        proc.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        proc.send_signal(signal.SIGUSR1)
-        proc.wait(timeout=5)
-        pytest.fail("node did not stop within 20 s of SIGTERM: " + log_path.read_text()[-6000:])
-    finally:
-        log.close()
-
-
-def call(node, client, timeout=60.0, **kw):
-    fut = client.call_async(PlanPushGrasp.Request(**kw))
-    rclpy.spin_until_future_complete(node, fut, timeout_sec=timeout)
-    assert fut.done(), "no answer within the time bound"
-    return fut.result()
-
+    params = f"    detection_timeout: 600.0\n    default_samples: 20\n    time_budget: 5.0\n    catalog: {tmp / 'objects.yaml'}\n"
+    with serving(tmp, params, DOMAIN, "pushgrasp_budget_client", PUSHGRASP_CACHE_DIR=str(tmp / "cache")) as live:
+        yield live.node, live.client, live.pub, live.proc, live.log_path, tmp
 
 def plan_when_seen(node, client, pub, detections, goal, **kw):
     """Publish until the node knows ``goal`` (before, it answers NO_DETECTIONS or UNKNOWN_OBJECT), then return its answer."""
