@@ -14,6 +14,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/DetectedObjectArray.msg"
   "msg/PushGrasp.msg"
   "msg/PlanTiming.msg"
+  "msg/PlanPushGraspRequest.msg"
+  "msg/PlanPushGraspResponse.msg"
   "srv/PlanPushGrasp.srv"
   DEPENDENCIES builtin_interfaces std_msgs geometry_msgs sensor_msgs trajectory_msgs
 )

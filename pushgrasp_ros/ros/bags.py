@@ -9,32 +9,47 @@
 
 Every writer writes into a temporary directory next to ``OUT`` and renames it
 at the end, so an interrupted run never leaves a half-written ``OUT``; an
-existing ``OUT`` is never overwritten.  Messages are serialized by rclpy
-(CDR, as ``ros2 bag`` does) and the bag carries our message definitions so
-other tools can decode it.
+existing ``OUT`` is never overwritten, and the temporary directories of killed
+runs are removed by the next run into the same directory.  Messages are stored
+as rosbags serializes them (plain CDR, no surplus bytes: rclpy's serializer
+appends a few uninitialised ones), with our message definitions in the bag, so
+any tool (``ros2 bag``, rosbags' AnyReader, Foxglove) decodes them.  Plan
+requests and results are plain topics of the message types
+``pushgrasp_msgs/msg/PlanPushGraspRequest`` / ``PlanPushGraspResponse``
+(field for field the service's halves): rosbags cannot read Jazzy's service
+event types.  MCAP files get their CRCs filled in, and every bag is checked
+whole before it is used (:func:`check_bag`).
 """
 
 from __future__ import annotations
 
+import os
+import re
 import shutil
+import sqlite3
 import tempfile
 import time
 from contextlib import contextmanager
 from pathlib import Path
 
-from pushgrasp_msgs.msg import DetectedObjectArray
+from pushgrasp_msgs.msg import DetectedObjectArray, PlanPushGraspRequest, PlanPushGraspResponse
 from pushgrasp_msgs.srv import PlanPushGrasp
 from rclpy.serialization import deserialize_message, serialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from sensor_msgs.msg import JointState
 
+from pushgrasp_ros.ros import mcap_check
+
 MSG_DIR = Path(__file__).resolve().parents[2] / "pushgrasp_msgs_py"
 DETECTIONS = "pushgrasp_msgs/msg/DetectedObjectArray"
 JOINT_STATE = "sensor_msgs/msg/JointState"
-REQUEST = "pushgrasp_msgs/srv/PlanPushGrasp_Request"
-RESPONSE = "pushgrasp_msgs/srv/PlanPushGrasp_Response"
-PY_TYPES = {DETECTIONS: DetectedObjectArray, JOINT_STATE: JointState, REQUEST: PlanPushGrasp.Request, RESPONSE: PlanPushGrasp.Response}
+REQUEST = "pushgrasp_msgs/msg/PlanPushGraspRequest"
+RESPONSE = "pushgrasp_msgs/msg/PlanPushGraspResponse"
+PY_TYPES = {DETECTIONS: DetectedObjectArray, JOINT_STATE: JointState, REQUEST: PlanPushGraspRequest, RESPONSE: PlanPushGraspResponse}
+# Bags written before the plain message types (read only).
+PY_TYPES.update({"pushgrasp_msgs/srv/PlanPushGrasp_Request": PlanPushGrasp.Request, "pushgrasp_msgs/srv/PlanPushGrasp_Response": PlanPushGrasp.Response})
+TMP_PREFIX = ".pushgrasp-tmp-"
 
 
 class BagError(RuntimeError):
@@ -42,21 +57,21 @@ class BagError(RuntimeError):
 
 
 def typestore():
-    """Jazzy's types plus ours, from the .msg/.srv files."""
+    """Jazzy's types plus ours, from the .msg files."""
     ts = get_typestore(Stores.ROS2_JAZZY)
     types = {}
-    msg_dir = _msg_dir()
-    for f in sorted((msg_dir / "msg").glob("*.msg")):
+    for f in sorted((_msg_dir() / "msg").glob("*.msg")):
         types.update(get_types_from_msg(f.read_text(), f"pushgrasp_msgs/msg/{f.stem}"))
-    for f in sorted((msg_dir / "srv").glob("*.srv")):
-        req, _, res = f.read_text().partition("\n---\n")
-        for text, part in ((req, "Request"), (res, "Response")):
-            name = f"pushgrasp_msgs/srv/{f.stem}_{part}"
-            # rosbags files a name without a msg/ part under srv/msg/: keep ROS 2's own name.
-            (definition,) = get_types_from_msg(text, name).values()
-            types[name] = definition
     ts.register(types)
     return ts
+
+
+def clean_cdr(raw: bytes | memoryview, msgtype: str, ts) -> memoryview:
+    """``raw`` CDR re-serialized by rosbags: the same message without surplus or uninitialised bytes."""
+    msgdef = ts.get_msgdef(msgtype)
+    decode = msgdef.deserialize_cdr_le if raw[1] else msgdef.deserialize_cdr_be
+    msg, _ = decode(memoryview(raw)[4:], 0, msgdef.cls, ts)
+    return ts.serialize_cdr(msg, msgtype)
 
 
 def _msg_dir() -> Path:
@@ -74,6 +89,20 @@ def _storage(name: str) -> StoragePlugin:
         raise BagError(f"unknown storage {name!r}: mcap or sqlite3") from None
 
 
+def _remove_stale_temporaries(parent: Path) -> None:
+    """Temporary directories of our runs into ``parent`` whose process is gone (killed recordings)."""
+    for d in parent.glob(f"{TMP_PREFIX}*"):
+        m = re.match(rf"{re.escape(TMP_PREFIX)}(\d+)-", d.name)
+        if not (m and d.is_dir()):
+            continue
+        try:
+            os.kill(int(m.group(1)), 0)
+        except ProcessLookupError:
+            shutil.rmtree(d, ignore_errors=True)
+        except PermissionError:
+            pass  # alive, another user's
+
+
 @contextmanager
 def atomic_bag(out: str | Path, storage: str):
     """A rosbags Writer on a temporary path, moved to ``out`` only on success."""
@@ -81,11 +110,14 @@ def atomic_bag(out: str | Path, storage: str):
     if out.exists():
         raise BagError(f"{out} exists: refusing to overwrite a bag")
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmpdir = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    _remove_stale_temporaries(out.parent)
+    tmpdir = Path(tempfile.mkdtemp(prefix=f"{TMP_PREFIX}{os.getpid()}-", dir=out.parent))
     path = tmpdir / out.name
     try:
         with Writer(path, version=9, storage_plugin=_storage(storage)) as w:
             yield w
+        for f in path.glob("*.mcap"):
+            mcap_check.seal(f)
         path.rename(out)
     finally:
         shutil.rmtree(tmpdir, ignore_errors=True)
@@ -95,9 +127,35 @@ def _connections(writer, topics: dict[str, str], ts) -> dict[str, object]:
     return {topic: writer.add_connection(topic, msgtype, typestore=ts) for topic, msgtype in topics.items()}
 
 
+def check_bag(path: str | Path) -> None:
+    """Raise BagError naming the file and the damage unless every storage file of the bag is intact.
+
+    MCAP: every record walked and every CRC checked (:mod:`mcap_check`); a file
+    without its summary (index) is damaged.  SQLite: ``PRAGMA integrity_check``
+    (SQLite keeps no checksums of the messages' bytes, so a byte changed inside
+    a message is found only when it breaks the message's structure).
+    """
+    path = Path(path)
+    for f in sorted(path.glob("*.mcap")):
+        try:
+            mcap_check.check(f)
+        except mcap_check.McapDamage as exc:
+            raise BagError(f"bag {path} is damaged: {exc}") from None
+    for f in sorted(path.glob("*.db3")):
+        try:
+            with sqlite3.connect(f"file:{f}?mode=ro", uri=True) as db:
+                problems = [r[0] for r in db.execute("PRAGMA integrity_check")]
+        except sqlite3.DatabaseError as exc:
+            raise BagError(f"bag {path} is damaged: {f}: {exc}") from None
+        if problems != ["ok"]:
+            raise BagError(f"bag {path} is damaged: {f}: {'; '.join(problems[:3])}")
+
+
 def read_messages(path: str | Path):
     """(topic, msgtype, timestamp ns, rclpy message) for every message of a bag, in time order.
 
+    The bag is checked whole first (:func:`check_bag`); every message must
+    decode and each topic hold as many messages as the bag's metadata says.
     Raw CDR from rosbags' reader, decoded by rclpy (the types need no typestore).
     """
     from rosbags.rosbag2 import Reader
@@ -107,12 +165,24 @@ def read_messages(path: str | Path):
         raise BagError(f"bag {path} not found")
     try:
         with Reader(path) as reader:
+            check_bag(path)
             out = []
+            counts = {c.id: 0 for c in reader.connections}
             for conn, stamp, raw in reader.messages():
+                counts[conn.id] += 1
                 cls = PY_TYPES.get(conn.msgtype)
                 if cls is None:
                     continue
-                out.append((conn.topic, conn.msgtype, stamp, deserialize_message(bytes(raw), cls)))
+                try:
+                    msg = deserialize_message(bytes(raw), cls)
+                except Exception as exc:  # noqa: BLE001 - rclpy raises RuntimeError, TypeError, ...
+                    raise BagError(f"bag {path} is damaged: message {counts[conn.id]} on {conn.topic} ({conn.msgtype}) does not decode: {exc}") from None
+                out.append((conn.topic, conn.msgtype, stamp, msg))
+            for conn in reader.connections:
+                if conn.msgcount != (n := counts[conn.id]):
+                    raise BagError(f"bag {path} is damaged: its metadata counts {conn.msgcount} messages on {conn.topic}, the storage holds {n}")
+    except BagError:
+        raise
     except Exception as exc:  # noqa: BLE001 - rosbags raises many types for damaged files
         raise BagError(f"bag {path} is truncated or corrupt: {exc}") from None
     out.sort(key=lambda m: m[2])
@@ -140,10 +210,10 @@ def write_example(out: str | Path, *, storage: str = "mcap", seconds: float = 2.
             t = t0 + int(k * 1e9 / rate)
             stamp = Time(sec=t // 1_000_000_000, nanosec=t % 1_000_000_000)
             det = scene_to_detections(scene, stamp=stamp)
-            w.write(conns["/detections"], t, serialize_message(det))
+            w.write(conns["/detections"], t, clean_cdr(serialize_message(det), DETECTIONS, ts))
             js = JointState(name=list(ARM_JOINTS), position=list(home))
             js.header.stamp = stamp
-            w.write(conns["/joint_states"], t + 1000, serialize_message(js))
+            w.write(conns["/joint_states"], t + 1000, clean_cdr(serialize_message(js), JOINT_STATE, ts))
             n += 2
     return n
 
@@ -158,12 +228,13 @@ def record(out: str | Path, duration: float, *, storage: str = "mcap", detection
     n = 0
     try:
         with atomic_bag(out, storage) as w:
-            conns = _connections(w, {detections_topic: DETECTIONS, joint_states_topic: JOINT_STATE}, ts)
+            topics = {detections_topic: DETECTIONS, joint_states_topic: JOINT_STATE}
+            conns = _connections(w, topics, ts)
 
             def writer(topic):
                 def cb(raw):
                     nonlocal n
-                    w.write(conns[topic], time.time_ns(), raw)
+                    w.write(conns[topic], time.time_ns(), clean_cdr(raw, topics[topic], ts))
                     n += 1
 
                 return cb
@@ -228,7 +299,8 @@ def plan_offline(path: str | Path, out: str | Path, *, goal: str | None = None, 
     from pushgrasp_ros.ros.node import STATUS
     from pushgrasp_ros.scene import SceneError
 
-    msgs = read_messages(path)
+    # The inputs only: plans already in the bag (a planned bag planned again) are replaced.
+    msgs = [m for m in read_messages(path) if m[1] in (DETECTIONS, JOINT_STATE)]
     dets = [m for m in msgs if m[1] == DETECTIONS]
     if not dets:
         raise BagError(f"bag {path} has no {DETECTIONS} messages")
@@ -240,8 +312,8 @@ def plan_offline(path: str | Path, out: str | Path, *, goal: str | None = None, 
         topics = {t: mt for t, mt, _, _ in msgs}
         topics.update({"/pushgrasp/plan_request": REQUEST, "/pushgrasp/plan_response": RESPONSE})
         conns = _connections(w, topics, ts)
-        for topic, _, stamp, msg in msgs:
-            w.write(conns[topic], stamp, serialize_message(msg))
+        for topic, msgtype, stamp, msg in msgs:
+            w.write(conns[topic], stamp, clean_cdr(serialize_message(msg), msgtype, ts))
             if topic not in {t for t, *_ in dets}:
                 continue
             gid = goal or (msg.objects[0].id if msg.objects else "")
@@ -264,8 +336,9 @@ def plan_offline(path: str | Path, out: str | Path, *, goal: str | None = None, 
                 res.status = R.UNKNOWN_OBJECT if "unknown object id" in str(exc) else (R.NO_DETECTIONS if "empty" in str(exc) else R.INVALID_INPUT)
                 res.message = str(exc)
             counts["plans"] += 1
-            w.write(conns["/pushgrasp/plan_request"], stamp + 1, serialize_message(req))
-            w.write(conns["/pushgrasp/plan_response"], stamp + 2, serialize_message(res))
+            # The service's halves have the message types' layout, field for field.
+            w.write(conns["/pushgrasp/plan_request"], stamp + 1, clean_cdr(serialize_message(req), REQUEST, ts))
+            w.write(conns["/pushgrasp/plan_response"], stamp + 2, clean_cdr(serialize_message(res), RESPONSE, ts))
             if progress:
                 progress(1)
     return counts

@@ -1,6 +1,7 @@
 """Bag round trip: record from a live publisher, play back, plan offline; decoded messages equal what was sent."""
 
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -113,3 +114,110 @@ def test_example_bag_and_bad_bags(tmp_path):
     # The CLI names the problem and exits 2.
     p = subprocess.run(CLI + ["bag", "plan", str(broken), str(tmp_path / "x")], capture_output=True, text=True, timeout=60)
     assert p.returncode == 2 and "truncated or corrupt" in p.stderr
+
+
+def test_plan_messages_are_declared_types_of_the_service_layout():
+    from pushgrasp_msgs.msg import PlanPushGraspRequest, PlanPushGraspResponse
+
+    for msg, half in ((PlanPushGraspRequest, PlanPushGrasp.Request), (PlanPushGraspResponse, PlanPushGrasp.Response)):
+        assert msg.get_fields_and_field_types() == half.get_fields_and_field_types()
+        consts = {k: getattr(half, k) for k in dir(half) if k.isupper()}
+        assert consts and consts == {k: getattr(msg, k) for k in dir(msg) if k.isupper()}
+
+
+@pytest.fixture(scope="module")
+def planned(tmp_path_factory):
+    """The example bag and its offline plans, in both storages."""
+    root = tmp_path_factory.mktemp("planned")
+    out = {}
+    for storage in ("mcap", "sqlite3"):
+        ex = root / f"example-{storage}"
+        bags.write_example(ex, storage=storage)
+        bags.plan_offline(ex, root / f"plans-{storage}", storage=storage)
+        out[storage] = (ex, root / f"plans-{storage}")
+    return out
+
+
+@pytest.mark.parametrize("storage", ["mcap", "sqlite3"])
+def test_bags_open_with_anyreader_and_strict_cdr(planned, storage):
+    from rosbags.highlevel import AnyReader
+
+    for path in planned[storage]:
+        with AnyReader([path]) as reader:  # the bag's own type definitions, no typestore given
+            types = {c.topic: c.msgtype for c in reader.connections}
+            n = 0
+            for conn, _, raw in reader.messages():
+                msg = reader.typestore.deserialize_cdr(raw, conn.msgtype)  # strict: no surplus bytes
+                assert bytes(reader.typestore.serialize_cdr(msg, conn.msgtype)) == bytes(raw)
+                n += 1
+            assert n == sum(c.msgcount for c in reader.connections) > 0
+    assert types["/pushgrasp/plan_request"] == "pushgrasp_msgs/msg/PlanPushGraspRequest"
+    assert types["/pushgrasp/plan_response"] == "pushgrasp_msgs/msg/PlanPushGraspResponse"
+
+
+def _damaged_copy(src, dst, edit):
+    shutil.copytree(src, dst)
+    (f,) = [p for p in dst.iterdir() if p.suffix in (".mcap", ".db3")]
+    f.write_bytes(edit(bytearray(f.read_bytes())))
+    return dst
+
+
+def _overwrite(at_fraction, n, seed):
+    def edit(b):
+        rng = np.random.default_rng(seed)
+        at = int(len(b) * at_fraction)
+        b[at : at + n] = rng.bytes(n)
+        return bytes(b)
+
+    return edit
+
+
+def _no_index(b):
+    """The file cut at its data end, closed by a footer without a summary (what a killed writer leaves)."""
+    import struct
+
+    (summary_start,) = struct.unpack_from("<Q", b, len(b) - 8 - 20)
+    footer = bytes([0x02]) + struct.pack("<QQQI", 20, 0, 0, 0)
+    return bytes(b[:summary_start]) + footer + bytes(b[:8])
+
+
+@pytest.mark.parametrize(
+    "storage, damage, edit",
+    [
+        *[("mcap", f"400 random bytes at {f:.2f} (seed {s})", _overwrite(f, 400, s)) for f, s in ((1 / 3, 0), (1 / 3, 1), (0.1, 2), (0.6, 3), (0.9, 4))],
+        ("mcap", "one byte changed", lambda b: bytes(b[:1000]) + bytes([b[1000] ^ 1]) + bytes(b[1001:])),
+        ("mcap", "index missing", _no_index),
+        ("mcap", "truncated", lambda b: bytes(b[: len(b) * 2 // 3])),
+        ("sqlite3", "truncated", lambda b: bytes(b[: len(b) // 2])),
+        ("sqlite3", "header overwritten", _overwrite(0.0, 100, 5)),
+    ],
+)
+def test_damaged_bags_are_refused_naming_the_file(planned, tmp_path, storage, damage, edit):
+    for src in planned[storage]:
+        bad = _damaged_copy(src, tmp_path / f"bad-{src.name}", edit)
+        with pytest.raises(bags.BagError, match=f"bag {bad}.*(damaged|truncated or corrupt)"):
+            bags.read_messages(bad)
+        with pytest.raises(bags.BagError):
+            bags.plan_offline(bad, tmp_path / "never", storage=storage)
+        assert not (tmp_path / "never").exists()
+    p = subprocess.run(CLI + ["bag", "plan", str(bad), str(tmp_path / "x")], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and str(bad) in p.stderr and "Traceback" not in p.stderr, (damage, p.stderr)
+    assert not (tmp_path / "x").exists()
+    assert not [q for q in tmp_path.iterdir() if q.name.startswith(bags.TMP_PREFIX)]
+
+
+def test_a_killed_recording_leaves_no_output_and_the_next_run_cleans_up(tmp_path):
+    env = dict(os.environ, ROS_DOMAIN_ID=DOMAIN)
+    out = tmp_path / "rec"
+    rec = subprocess.Popen(CLI + ["bag", "record", str(out), "--duration", "600"], env=env, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 60
+    while not list(tmp_path.glob(f"{bags.TMP_PREFIX}*/rec/metadata.yaml")) and not list(tmp_path.glob(f"{bags.TMP_PREFIX}*/rec/*.mcap")):
+        assert rec.poll() is None and time.monotonic() < deadline, "the recorder never opened its bag"
+        time.sleep(0.05)
+    rec.kill()
+    rec.wait(timeout=30)
+    assert not out.exists()
+    assert list(tmp_path.glob(f"{bags.TMP_PREFIX}*"))
+    bags.write_example(tmp_path / "next")
+    assert not list(tmp_path.glob(f"{bags.TMP_PREFIX}*"))
+    assert (tmp_path / "next").is_dir() and not out.exists()

@@ -1,0 +1,17 @@
+# The request of srv/PlanPushGrasp as a message: `pushgrasp bag plan` records each
+# exchange on plain topics of these types, which every bag tool can read.
+# Same fields, in the same order, as the service's request (a test keeps them equal).
+# Plan a push-grasp of one detected object.
+
+# Id of the goal object in the latest DetectedObjectArray.
+string goal_id
+# Start configuration; empty name and position: the latest
+# sensor_msgs/JointState received, else the configured home configuration.
+sensor_msgs/JointState start_state
+# "pushgrasp" (default when empty) or "tsr" (the static Uncertainty-TSR baseline).
+string planner
+# Pose samples per object; 0: the configured default.
+uint32 samples
+# Time budget of the whole request (s), capture regions included; 0: the configured
+# default.  Past it the answer is TIMEOUT, naming what was not done.
+float64 time_budget
