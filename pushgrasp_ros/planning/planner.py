@@ -39,7 +39,7 @@ from pushgrasp_ros.capture.store import RegionsNotReady, RegionStore
 from pushgrasp_ros.deadline import Deadline
 from pushgrasp_ros.hand.barrett import PlanarHand
 from pushgrasp_ros.objects import ObjectSpec
-from pushgrasp_ros.robot.collision import BuildStopped, CollisionScene, Obstacle
+from pushgrasp_ros.robot.collision import CollisionScene, Obstacle, Stopped
 from pushgrasp_ros.robot.ik import IKOptions, cartesian_path_ik, solve_ik
 from pushgrasp_ros.robot.model import RobotModel, pose_from_se3, push_tool_pose
 from pushgrasp_ros.robot.planning import (
@@ -627,13 +627,13 @@ class Planner:
             Q = np.array([robot.full_q(q, hq) for q in line.path])
             if np.any(full.in_collision_batch(Q)) or any(full.segment_in_collision(a, b) for a, b in zip(Q[:-1], Q[1:], strict=True)):
                 continue
-            appr = plan_approach(coarse, start, line.path[-1], hq, bounded(opts.approach.time_limit))
+            appr = plan_approach(coarse, start, line.path[-1], hq, bounded(opts.approach.time_limit), should_stop=deadline.passed)
             if appr.ok:
                 return replace(appr, path=np.concatenate([appr.path, line.path[::-1][1:]]))
         # Fall back to planning against every sample, briefly: the next candidate may be easier.
         if deadline.passed():
             return ApproachResult(ApproachStatus.NO_PATH, np.zeros((0, 7)), 0.0, 0.0, "time budget spent")
-        return plan_approach(full, start, q_pre, hq, bounded(min(opts.approach.time_limit, opts.fallback_time)))
+        return plan_approach(full, start, q_pre, hq, bounded(min(opts.approach.time_limit, opts.fallback_time)), should_stop=deadline.passed)
 
     def _search(self, scene: Scene, goal_obj: SceneObject, samples, fresh, start, kind: PlannerKind, deadline: Deadline, seed: int, regions, timing) -> PlanResult:
         opts = self.options
@@ -666,7 +666,7 @@ class Planner:
         try:
             full = CollisionScene(robot, scene.table, sample_obstacles(True), should_stop=deadline.passed)
             push_scene = CollisionScene(robot, scene.table, sample_obstacles(False), should_stop=deadline.passed)
-        except BuildStopped:
+        except Stopped:
             return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} building the collision scenes of {len(cands)} candidates", kind, 0.0, candidates=len(cands))
         if deadline.passed():
             return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} building the collision scenes of {len(cands)} candidates", kind, 0.0, candidates=len(cands))
@@ -725,7 +725,10 @@ class Planner:
                 continue
             path = paths["last"]
             if cand.distance > 0:
-                hits = push_scene.push_sweep_hits(robot.full_q(ik.arm_q, hq), np.array([*(h1 - h0), 0.0]), obstacle_samples)
+                try:
+                    hits = push_scene.push_sweep_hits(robot.full_q(ik.arm_q, hq), np.array([*(h1 - h0), 0.0]), obstacle_samples)
+                except Stopped:
+                    return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} in the push sweep check of full check {checked} of {len(cands)} candidates", kind, 0.0, candidates=len(cands), full_checks=checked)
                 if hits:
                     reasons["swept hand hits an obstacle sample or the table"] = reasons.get("swept hand hits an obstacle sample or the table", 0) + 1
                     continue
@@ -737,6 +740,8 @@ class Planner:
                 continue
             width = 2 * _bounding_radius(goal_obj) if goal_obj.shape == "cylinder" else min(goal_obj.dims["x"], goal_obj.dims["y"])
             close = robot.hand_q(max(robot.hand.min_aperture, min(a, width - 0.01)))
+            if deadline.passed():
+                return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} before the time parameterisation of full check {checked} of {len(cands)} candidates", kind, 0.0, candidates=len(cands), full_checks=checked)
             t_traj = time.perf_counter()
             traj = build_trajectory(robot, robot.hand_q(None), appr.path, path.path, path.waypoints, a, close, opts.trajectory)
             timing["timing"] += time.perf_counter() - t_traj

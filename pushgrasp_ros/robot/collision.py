@@ -109,8 +109,8 @@ def _geometry_points(geom: coal.CollisionGeometry, n: int = 16) -> np.ndarray:
 POOL_MAX_PAIRS = 2000
 
 
-class BuildStopped(RuntimeError):
-    """``should_stop`` said so while a :class:`CollisionScene` was being built."""
+class Stopped(RuntimeError):
+    """``should_stop`` said so while a :class:`CollisionScene` was being built or a sweep checked."""
 
 
 class CollisionScene:
@@ -126,8 +126,10 @@ class CollisionScene:
         pool_size: int = 2,
         should_stop=None,
     ):
-        """``should_stop()``: asked every 64 obstacles while building; True raises :class:`BuildStopped`."""
+        """``should_stop()``: asked every 64 obstacles while building and per obstacle in the
+        sweep checks; True raises :class:`Stopped`."""
         self.robot = robot
+        self.should_stop = should_stop
         self.table = table or robot.config.table
         self.obstacles = tuple(obstacles)
         names = [o.name for o in self.obstacles]
@@ -147,7 +149,7 @@ class CollisionScene:
         self.world_ids = []
         for k, (name, geom, X_WO) in enumerate(world_objects):
             if should_stop is not None and k % 64 == 63 and should_stop():
-                raise BuildStopped(f"stopped after {k} of {len(world_objects)} objects")
+                raise Stopped(f"stopped after {k} of {len(world_objects)} objects")
             go = pin.GeometryObject(name, 0, X_BW * X_WO, geom)
             self.world_ids.append(self.gmodel.addGeometryObject(go))
         # Every robot geometry against every world object, set in one call: adding the pairs
@@ -285,7 +287,9 @@ class CollisionScene:
                         return hits
         centres = np.array([h[2] for h in hulls])  # [L, 3]
         radii = np.array([h[3] for h in hulls])  # [L]
-        for obst, poses in samples:
+        for k, (obst, poses) in enumerate(samples):
+            if self.should_stop is not None and self.should_stop():
+                raise Stopped(f"sweep check stopped after {k} of {len(samples)} obstacles")
             poses = np.asarray(poses, dtype=float).reshape(-1, 3)
             z = t.height + obst.height / 2
             oc = np.column_stack([poses[:, :2], np.full(len(poses), z)])  # [n, 3]

@@ -98,8 +98,13 @@ def plan_approach(
     goal: np.ndarray,
     hand_q: np.ndarray | float | None,
     options: ApproachOptions | None = None,
+    should_stop=None,
 ) -> ApproachResult:
     """RRTConnect from arm configuration ``start`` to ``goal`` (7 each).
+
+    ``should_stop()``: asked by OMPL's termination condition (every planner
+    iteration) beside the time and iteration limits; True ends the search
+    (e.g. a request's deadline or a node shutting down).
 
     ``hand_q`` is the hand state held during the approach (an aperture or
     the 4 hand angles).  Start and goal are checked first so that an invalid
@@ -152,7 +157,7 @@ def plan_approach(
 
     def stop() -> bool:
         calls[0] += 1
-        return calls[0] > opts.max_iterations or time.perf_counter() > deadline
+        return calls[0] > opts.max_iterations or time.perf_counter() > deadline or (should_stop is not None and should_stop())
 
     t0 = time.perf_counter()
     solved = ss.solve(ob.PlannerTerminationCondition(stop))
