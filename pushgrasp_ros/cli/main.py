@@ -10,6 +10,7 @@ import argparse
 import json
 import logging
 import math
+import os
 import sys
 import time
 from pathlib import Path
@@ -38,6 +39,70 @@ def _finite_float(name: str):
     return conv
 
 
+def _int_in(name: str, low: int, high: int = 2**31 - 1):
+    """An integer option in [low, high] (counts, seeds), checked when parsed."""
+
+    def conv(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+        if not low <= v <= high:
+            raise argparse.ArgumentTypeError(f"{name} must be in [{low}, {high}], got {v}")
+        return v
+
+    return conv
+
+
+SEED = _int_in("--seed", 0, 2**32 - 1)
+
+
+def _float_list(name: str):
+    """Comma-separated finite numbers."""
+    one = _finite_float(name)
+
+    def conv(text: str) -> tuple[float, ...]:
+        return tuple(one(v) for v in text.split(","))
+
+    return conv
+
+
+def _writable(name: str, *, directory: bool = False):
+    """An output path we can create: the nearest existing ancestor is a writable directory.
+
+    A file output must not be an existing directory; ``-`` (stdout) passes.
+    Checked when parsed, so a typo fails before any work is done.
+    """
+
+    def conv(text: str) -> str:
+        if text == "-" and not directory:
+            return text
+        if not text:
+            raise argparse.ArgumentTypeError(f"{name} must not be empty")
+        path = Path(text)
+        if not directory and path.is_dir():
+            raise argparse.ArgumentTypeError(f"{name} {text} is a directory, not a file")
+        anc = path.parent if not directory else path
+        while not anc.exists() and anc != anc.parent:
+            anc = anc.parent
+        if not anc.is_dir() or not os.access(anc, os.W_OK | os.X_OK):
+            raise argparse.ArgumentTypeError(f"{name} {text}: cannot create it ({anc} is not a writable directory)")
+        return text
+
+    return conv
+
+
+def _readable(name: str):
+    """An input file that exists (checked when parsed)."""
+
+    def conv(text: str) -> str:
+        if not Path(text).is_file():
+            raise argparse.ArgumentTypeError(f"{name} {text}: no such file")
+        return text
+
+    return conv
+
+
 def _emit(doc: dict | list, out: str | None) -> None:
     text = json.dumps(doc, indent=2)
     if out in (None, "-"):
@@ -51,11 +116,11 @@ def _add_region_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--object", default=DEFAULT_OBJECTS["bottle"], help="object SPEC: cylinder:radius=R,height=H | box:x=X,y=Y,z=Z | bottle | box (default: the bottle)")
     p.add_argument("--aperture", type=_finite_float("--aperture"), default=DEFAULT_APERTURE, help="hand aperture, fingertip to fingertip (m)")
     p.add_argument("--dmax", type=_finite_float("--dmax"), default=None, help="push distance D_max of the precomputed region (m; default from the config, 1.0)")
-    p.add_argument("--config", default=None, help="capture config YAML (default config/capture.yaml)")
+    p.add_argument("--config", type=_readable("--config"), default=None, help="capture config YAML (default config/capture.yaml)")
     p.add_argument("--mu-c", type=_finite_float("--mu-c"), default=None, help="finger-object friction upper bound mu_c (default 0.5); the region holds for every value below it")
-    p.add_argument("--cache-dir", default=None, help="capture-region cache (default $PUSHGRASP_CACHE_DIR or ~/.cache/pushgrasp)")
+    p.add_argument("--cache-dir", type=_writable("--cache-dir", directory=True), default=None, help="capture-region cache (default $PUSHGRASP_CACHE_DIR or ~/.cache/pushgrasp)")
     p.add_argument("--no-cache", action="store_true", help="compute without reading or writing the cache")
-    p.add_argument("--workers", type=int, default=None, help="threads (compiled) or processes (scalar) for the precomputation (default: all cores)")
+    p.add_argument("--workers", type=_int_in("--workers", 1, 1024), default=None, help="threads (compiled) or processes (scalar) for the precomputation (default: all cores)")
     p.add_argument(
         "--integrator",
         choices=["compiled", "scalar"],
@@ -80,8 +145,6 @@ def _object_by_name(text: str):
 def _region_from_args(args, *, quiet: bool = False):
     from dataclasses import replace
 
-    if args.workers is not None:
-        _at_least("--workers", args.workers, 1)
     from tqdm import tqdm
 
     from pushgrasp_ros.capture.cache import get_capture_region
@@ -121,7 +184,7 @@ def cmd_hand(args) -> int:
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     doc = hand.to_json()
-    if args.json:
+    if args.json or args.out:
         _emit(doc, args.out)
     else:
         print(f"aperture {hand.aperture:.4f} m; proximal {doc['finger_joints']['proximal']:.4f} rad")
@@ -185,16 +248,11 @@ def cmd_push_distance(args) -> int:
 def cmd_validate_capture(args) -> int:
     from pushgrasp_ros.validation.mujoco_capture import ValidationOptions, run_validation_cli
 
-    region = _region_from_args(args)
     try:
-        opts = ValidationOptions(
-            trials=args.trials,
-            pressures=tuple(args.pressures.split(",")),
-            mu_values=tuple(float(v) for v in args.mu_values.split(",")) if args.mu_values else None,
-            seed=args.seed,
-        )
+        opts = ValidationOptions(trials=args.trials, pressures=tuple(args.pressures.split(",")), mu_values=args.mu_values, seed=args.seed)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
+    region = _region_from_args(args)
     try:
         doc = run_validation_cli(region, opts, png=args.png)
     except ValueError as exc:
@@ -464,14 +522,25 @@ def _at_least(name: str, value, low, *, strict: bool = False) -> None:
         raise UsageError(f"{name} must be {'>' if strict else '>='} {low}, got {value}")
 
 
+def _ros_name(option: str, name: str, kind: str) -> None:
+    """UsageError unless ``name`` is a valid ROS 2 topic or service name."""
+    from rclpy.exceptions import InvalidServiceNameException, InvalidTopicNameException
+    from rclpy.validate_topic_name import validate_topic_name
+
+    try:
+        validate_topic_name(name, is_service=kind == "service")
+    except (InvalidTopicNameException, InvalidServiceNameException) as exc:
+        raise UsageError(f"{option} {name!r} is not a valid ROS {kind} name: {str(exc).splitlines()[0]}") from None
+
+
 def cmd_call(args) -> int:
     from pushgrasp_ros.ros.tools import call_service, response_to_json
 
-    _at_least("--samples", args.samples, 0)
-    if args.samples > 2**32 - 1:
-        raise UsageError(f"--samples must fit an unsigned 32-bit integer, got {args.samples}")
     _at_least("--time-budget", args.time_budget, 0.0)
     _at_least("--timeout", args.timeout, 0.0, strict=True)
+    if not args.goal:
+        raise UsageError("--goal must not be empty")
+    _ros_name("--service", args.service, "service")
     try:
         res = call_service(args.goal, args.planner or "", service=args.service, timeout=args.timeout, samples=args.samples, time_budget=args.time_budget)
     except TimeoutError as exc:
@@ -494,6 +563,9 @@ def cmd_publish(args) -> int:
 
     _at_least("--rate", args.rate, 0.0, strict=True)
     _at_least("--duration", args.duration, 0.0, strict=True)
+    _ros_name("--topic", args.topic, "topic")
+    if not args.frame_id:
+        raise UsageError("--frame-id must not be empty (the node checks detections against its frame)")
     try:
         scene = load_scene(args.scene)
     except SceneError as exc:
@@ -545,29 +617,23 @@ def cmd_bench(args) -> int:
     if args.what == "mechanics":
         from pushgrasp_ros.bench.mechanics import run_mechanics_bench
 
-        if args.repeats < 1 or args.boxes < 0:
-            raise UsageError("--repeats must be >= 1 and --boxes >= 0")
         rows = run_mechanics_bench(repeats=args.repeats, boxes=args.boxes, seed=args.seed, reference=not args.no_reference)
         return 0 if rows["met"] else 1
     if args.what == "robot":
         from pushgrasp_ros.bench.robot import run_robot_bench
 
-        _at_least("--problems", args.problems, 1)
         run_robot_bench(problems=args.problems, seed=args.seed, compare_roboplan=not args.no_roboplan)
         return 0
     if args.what == "service":
         from pushgrasp_ros.bench.service import run_service_bench
 
-        _at_least("--requests", args.requests, 1)
         return 0 if run_service_bench(requests=args.requests)["met"] else 1
     if args.what == "table1":
         from pushgrasp_ros.bench.table1 import run_table1
 
         lo, hi = args.high_gap
-        if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo <= hi <= 0.5):
+        if not 0.0 <= lo <= hi <= 0.5:
             raise UsageError(f"--high-gap must be 0 <= LO <= HI <= 0.5 (m), got {lo} {hi}")
-        if args.scenes_per_cell < 1:
-            raise UsageError(f"--scenes-per-cell must be >= 1, got {args.scenes_per_cell}")
         run_table1(scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacles=args.obstacles or "both", high_gap=(lo, hi))
         return 0
     if args.what == "execution":
@@ -575,8 +641,6 @@ def cmd_bench(args) -> int:
 
         if args.obstacles == "both":
             raise UsageError("bench execution takes --obstacles exact or uncertain (default uncertain), not both")
-        if args.scenes_per_cell < 1 or args.trials < 1:
-            raise UsageError("--scenes-per-cell and --trials must be >= 1")
         out = run_execution_bench(
             scenes_per_cell=args.scenes_per_cell, trials=args.trials, seed=args.seed, obstacles_uncertain=args.obstacles != "exact", out=args.out
         )
@@ -592,59 +656,59 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("hand", help="the planar hand cross-section for an aperture")
     p.add_argument("--aperture", type=_finite_float("--aperture"), default=DEFAULT_APERTURE)
     p.add_argument("--json", action="store_true", help="print JSON")
-    p.add_argument("--out", default=None, help="write the JSON to this file instead of stdout")
+    p.add_argument("--out", type=_writable("--out"), default=None, help="write the JSON to this file (implies --json)")
     p.set_defaults(func=cmd_hand)
 
     p = sub.add_parser("capture-region", help="compute or load a capture region, write its figure")
     _add_region_args(p)
-    p.add_argument("--png", default=None, help="write a Fig. 3 style figure here")
-    p.add_argument("--json", default=None, help="write the region (push distances on an x-y grid) here")
+    p.add_argument("--png", type=_writable("--png"), default=None, help="write a Fig. 3 style figure here")
+    p.add_argument("--json", type=_writable("--json"), default=None, help="write the region (push distances on an x-y grid) here")
     p.set_defaults(func=cmd_capture_region)
 
     p = sub.add_parser("push-distance", help="minimum push distance for object poses in the hand frame")
     _add_region_args(p)
     p.add_argument("--poses", required=True, help="JSON file with a list of [x, y, theta] (or - for stdin)")
-    p.add_argument("--out", default=None)
+    p.add_argument("--out", type=_writable("--out"), default=None)
     p.set_defaults(func=cmd_push_distance)
 
     p = sub.add_parser("validate-capture", help="check the capture region against MuJoCo pushes")
     _add_region_args(p)
-    p.add_argument("--trials", type=int, default=100, help="pushes per (pressure, mu_c) combination")
+    p.add_argument("--trials", type=_int_in("--trials", 1, 100_000), default=100, help="pushes per (pressure, mu_c) combination")
     p.add_argument("--pressures", default="rim,uniform,centre", help="support pressure distributions under the object")
-    p.add_argument("--mu-values", default=None, help="finger-object friction values to simulate, comma separated (default: 0.1, 0.3 and the bound)")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--png", default=None, help="Fig. 5(a) style figure")
-    p.add_argument("--json", default=None, help="write the report here (default stdout)")
+    p.add_argument("--mu-values", type=_float_list("--mu-values"), default=None, help="finger-object friction values to simulate, comma separated (default: 0.1, 0.3 and the bound)")
+    p.add_argument("--seed", type=SEED, default=0)
+    p.add_argument("--png", type=_writable("--png"), default=None, help="Fig. 5(a) style figure")
+    p.add_argument("--json", type=_writable("--json"), default=None, help="write the report here (default stdout)")
     p.set_defaults(func=cmd_validate_capture)
 
     p = sub.add_parser("ik", help="inverse kinematics of the tool frame (world frame)")
     p.add_argument("--pose", nargs=7, type=_finite_float("--pose"), required=True, metavar=("X", "Y", "Z", "QX", "QY", "QZ", "QW"))
     p.add_argument("--seed-joints", nargs="+", type=_finite_float("--seed-joints"), default=None, help="7 arm joints to start from (default: home)")
     p.add_argument("--aperture", type=_finite_float("--aperture"), default=None, help="hand aperture (m); default fingers at 0")
-    p.add_argument("--restarts", type=int, default=20)
-    p.add_argument("--seed", type=int, default=0, help="seed of the random restarts")
-    p.add_argument("--robot-config", default=None, help="robot config YAML (default config/robot.yaml)")
-    p.add_argument("--out", default=None)
+    p.add_argument("--restarts", type=_int_in("--restarts", 1, 10_000), default=20)
+    p.add_argument("--seed", type=SEED, default=0, help="seed of the random restarts")
+    p.add_argument("--robot-config", type=_readable("--robot-config"), default=None, help="robot config YAML (default config/robot.yaml)")
+    p.add_argument("--out", type=_writable("--out"), default=None)
     p.set_defaults(func=cmd_ik)
 
     p = sub.add_parser("check", help="collisions of one configuration in a scene, by link")
     p.add_argument("--scene", required=True, help="scene YAML")
     p.add_argument("--joints", nargs="+", type=_finite_float("--joints"), required=True, help="7 arm joints")
     p.add_argument("--aperture", type=_finite_float("--aperture"), default=None)
-    p.add_argument("--robot-config", default=None)
-    p.add_argument("--out", default=None)
+    p.add_argument("--robot-config", type=_readable("--robot-config"), default=None)
+    p.add_argument("--out", type=_writable("--out"), default=None)
     p.set_defaults(func=cmd_check)
 
     p = sub.add_parser("plan", help="plan a push-grasp (or a static TSR grasp) in a scene file")
     p.add_argument("--scene", default=str(Path(__file__).resolve().parents[2] / "config" / "scenes" / "default.yaml"), help="scene YAML (default: the built-in default scene)")
     p.add_argument("--goal", default=None, help="goal object id (default: the scene's goal)")
     p.add_argument("--planner", choices=["pushgrasp", "tsr"], default="pushgrasp")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--json", default=None, help="write the full result here (default: stdout)")
-    p.add_argument("--png", default=None, help="top view of the plan")
-    p.add_argument("--planner-config", default=None, help="planner config YAML (default config/planner.yaml)")
-    p.add_argument("--robot-config", default=None)
-    p.add_argument("--cache-dir", default=None)
+    p.add_argument("--seed", type=SEED, default=0)
+    p.add_argument("--json", type=_writable("--json"), default=None, help="write the full result here (default: stdout)")
+    p.add_argument("--png", type=_writable("--png"), default=None, help="top view of the plan")
+    p.add_argument("--planner-config", type=_readable("--planner-config"), default=None, help="planner config YAML (default config/planner.yaml)")
+    p.add_argument("--robot-config", type=_readable("--robot-config"), default=None)
+    p.add_argument("--cache-dir", type=_writable("--cache-dir", directory=True), default=None)
     _add_catalog_args(p)
     p.set_defaults(func=cmd_plan)
 
@@ -652,33 +716,33 @@ def build_parser() -> argparse.ArgumentParser:
     csub = p.add_subparsers(dest="cache_cmd", required=True)
     q = csub.add_parser("warm", help="load or compute the capture regions of every catalog object (what the node does at start)")
     q.add_argument("--object", action="append", default=None, help="only this catalog entry (repeatable)")
-    q.add_argument("--planner-config", default=None, help="planner config YAML: its apertures (default config/planner.yaml)")
-    q.add_argument("--config", default=None, help="capture config YAML (default config/capture.yaml)")
-    q.add_argument("--cache-dir", default=None)
+    q.add_argument("--planner-config", type=_readable("--planner-config"), default=None, help="planner config YAML: its apertures (default config/planner.yaml)")
+    q.add_argument("--config", type=_readable("--config"), default=None, help="capture config YAML (default config/capture.yaml)")
+    q.add_argument("--cache-dir", type=_writable("--cache-dir", directory=True), default=None)
     q.add_argument("--catalog", default=None, help="object catalog YAML (default config/objects.yaml)")
-    q.add_argument("--json", default=None)
+    q.add_argument("--json", type=_writable("--json"), default=None)
     p.set_defaults(func=cmd_cache)
 
     p = sub.add_parser("validate-plan", help="execute a plan's push in MuJoCo on true poses drawn from the uncertainty")
     p.add_argument("--scene", required=True)
     p.add_argument("--goal", default=None)
-    p.add_argument("--trials", type=int, default=100)
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--json", default=None)
-    p.add_argument("--planner-config", default=None)
-    p.add_argument("--robot-config", default=None)
-    p.add_argument("--cache-dir", default=None)
+    p.add_argument("--trials", type=_int_in("--trials", 1, 100_000), default=100)
+    p.add_argument("--seed", type=SEED, default=0)
+    p.add_argument("--json", type=_writable("--json"), default=None)
+    p.add_argument("--planner-config", type=_readable("--planner-config"), default=None)
+    p.add_argument("--robot-config", type=_readable("--robot-config"), default=None)
+    p.add_argument("--cache-dir", type=_writable("--cache-dir", directory=True), default=None)
     _add_catalog_args(p)
     p.set_defaults(func=cmd_validate_plan)
 
     p = sub.add_parser("serve", help="run the ROS 2 node")
-    p.add_argument("--params", default=None, help="ROS parameter file (ros__parameters form; default config/pushgrasp.yaml)")
+    p.add_argument("--params", type=_readable("--params"), default=None, help="ROS parameter file (ros__parameters form; default config/pushgrasp.yaml)")
     p.set_defaults(func=cmd_serve)
 
     p = sub.add_parser("call", help="call the node's plan service and print the result")
     p.add_argument("--goal", required=True)
     p.add_argument("--planner", choices=["pushgrasp", "tsr"], default=None)
-    p.add_argument("--samples", type=int, default=0)
+    p.add_argument("--samples", type=_int_in("--samples", 0, 2**32 - 1), default=0, help="pose samples per object (0: the node's default)")
     p.add_argument("--time-budget", type=_finite_float("--time-budget"), default=0.0)
     p.add_argument("--service", default="plan_push_grasp")
     p.add_argument("--timeout", type=_finite_float("--timeout"), default=60.0)
@@ -695,13 +759,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("demo", help="full loop: start the node, publish the default scene, call, print, draw, stop")
     p.add_argument("--scene", default=str(DEFAULT_SCENE))
-    p.add_argument("--out", default="out")
+    p.add_argument("--out", type=_writable("--out", directory=True), default="out")
     p.set_defaults(func=cmd_demo)
 
     p = sub.add_parser("bag", help="record, play, make and plan bag files of detections")
     bsub = p.add_subparsers(dest="bag_cmd", required=True)
     q = bsub.add_parser("record", help="record detections and joint states from a live graph")
-    q.add_argument("out")
+    q.add_argument("out", type=_writable("OUT", directory=True))
     q.add_argument("--duration", type=_finite_float("--duration"), required=True, help="seconds")
     q.add_argument("--storage", choices=["mcap", "sqlite3"], default="mcap")
     q = bsub.add_parser("play", help="publish a bag's messages with their recorded timing")
@@ -711,20 +775,20 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--loop", action="store_true")
     q = bsub.add_parser("plan", help="plan offline for every detection set; write inputs, requests and results to a new bag")
     q.add_argument("bag")
-    q.add_argument("out")
+    q.add_argument("out", type=_writable("OUT", directory=True))
     q.add_argument("--goal", default=None, help="goal id (default: the first detected object)")
     q.add_argument("--storage", choices=["mcap", "sqlite3"], default="mcap")
-    q.add_argument("--seed", type=int, default=0)
+    q.add_argument("--seed", type=SEED, default=0)
     q = bsub.add_parser("example", help="write a small bag of the default scene's detections")
-    q.add_argument("out")
+    q.add_argument("out", type=_writable("OUT", directory=True))
     q.add_argument("--storage", choices=["mcap", "sqlite3"], default="mcap")
     p.set_defaults(func=cmd_bag)
 
     p = sub.add_parser("bench", help="benchmarks that print figures")
     p.add_argument("what", choices=["mechanics", "robot", "table1", "execution", "service"])
-    p.add_argument("--scenes-per-cell", type=int, default=10, help="table1, execution: scenes per clutter level")
-    p.add_argument("--out", default=None, help="table1, execution: directory for the Markdown table and the CSV of every run")
-    p.add_argument("--trials", type=int, default=40, help="execution: MuJoCo executions per plan (true poses drawn independently)")
+    p.add_argument("--scenes-per-cell", type=_int_in("--scenes-per-cell", 1, 100_000), default=10, help="table1, execution: scenes per clutter level")
+    p.add_argument("--out", type=_writable("--out", directory=True), default=None, help="table1, execution: directory for the Markdown table and the CSV of every run")
+    p.add_argument("--trials", type=_int_in("--trials", 1, 100_000), default=40, help="execution: MuJoCo executions per plan (true poses drawn independently)")
     p.add_argument(
         "--obstacles",
         choices=["exact", "uncertain", "both"],
@@ -734,17 +798,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--high-gap",
         nargs=2,
-        type=float,
+        type=_finite_float("--high-gap"),
         default=[0.01, 0.05],
         metavar=("LO", "HI"),
         help="table1: high clutter's gap range (m, bounding circles) of each obstacle to an object placed before it",
     )
-    p.add_argument("--repeats", type=int, default=5, help="mechanics: runs per figure (medians)")
-    p.add_argument("--boxes", type=int, default=4, help="mechanics: random boxes (aspect <= 3, sides 4-20 cm) beside the corner cases")
+    p.add_argument("--repeats", type=_int_in("--repeats", 1, 1000), default=5, help="mechanics: runs per figure (medians)")
+    p.add_argument("--boxes", type=_int_in("--boxes", 0, 1000), default=4, help="mechanics: random boxes (aspect <= 3, sides 4-20 cm) beside the corner cases")
     p.add_argument("--no-reference", action="store_true", help="mechanics: skip the scalar reference integrator (the speed-up)")
-    p.add_argument("--problems", type=int, default=100, help="robot: random problems")
-    p.add_argument("--requests", type=int, default=30, help="service: back-to-back requests")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--problems", type=_int_in("--problems", 1, 100_000), default=100, help="robot: random problems")
+    p.add_argument("--requests", type=_int_in("--requests", 1, 100_000), default=30, help="service: back-to-back requests")
+    p.add_argument("--seed", type=SEED, default=0)
     p.add_argument("--no-roboplan", action="store_true", help="robot: skip the roboplan comparison")
     p.set_defaults(func=cmd_bench)
     return ap
@@ -758,6 +822,10 @@ def main(argv: list[str] | None = None) -> int:
         return args.func(args)
     except UsageError as exc:
         print(f"pushgrasp {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # a path the user gave that cannot be read or written
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"pushgrasp {args.command}: error: {where}{exc.strerror or exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)

@@ -222,6 +222,8 @@ def record(out: str | Path, duration: float, *, storage: str = "mcap", detection
     """Record the detections and joint states of a live graph for ``duration`` seconds."""
     import rclpy
 
+    if Path(out).exists():
+        raise BagError(f"{out} exists: refusing to overwrite a bag")
     ts = typestore()
     rclpy.init()
     node = rclpy.create_node("pushgrasp_bag_record")
@@ -304,6 +306,11 @@ def plan_offline(path: str | Path, out: str | Path, *, goal: str | None = None, 
     dets = [m for m in msgs if m[1] == DETECTIONS]
     if not dets:
         raise BagError(f"bag {path} has no {DETECTIONS} messages")
+    if goal is not None and not any(o.id == goal for *_, m in dets for o in m.objects):
+        ids = sorted({o.id for *_, m in dets for o in m.objects})
+        raise BagError(f"goal {goal!r} is in none of the {len(dets)} detection sets of bag {path} (ids: {', '.join(ids) or 'none'})")
+    if Path(out).exists():
+        raise BagError(f"{out} exists: refusing to overwrite a bag")
     planner = planner or Planner()
     ts = typestore()
     R = PlanPushGrasp.Response

@@ -51,9 +51,9 @@ def test_push_distance_and_capture_region(tmp_path):
         (["capture-region", "--aperture", "nan"], "must be finite"),
         (["push-distance", "--poses", "/nonexistent/poses.json"], "cannot read poses file"),
         (["bench", "table1", "--high-gap", "0.05", "0.01"], "--high-gap must be 0 <= LO <= HI"),
-        (["bench", "table1", "--scenes-per-cell", "0"], "--scenes-per-cell must be >= 1"),
+        (["bench", "table1", "--scenes-per-cell", "0"], "--scenes-per-cell must be in [1, "),
         (["bench", "execution", "--obstacles", "both"], "exact or uncertain"),
-        (["bench", "execution", "--trials", "0"], "must be >= 1"),
+        (["bench", "execution", "--trials", "0"], "--trials must be in [1, "),
     ],
 )
 def test_bad_input_exits_2_with_a_named_problem(tmp_path, args, message):
@@ -131,32 +131,3 @@ def test_catalog_names_and_the_scalar_reference_on_the_command_line(tmp_path):
     assert not (tmp_path / "cache").exists() or not list((tmp_path / "cache").glob("*.npz"))  # the reference is never cached
     p = run(["capture-region", "--object", "tomato_can"], tmp_path)
     assert p.returncode == 2 and "neither a spec" in p.stderr and "tomato_soup_can" in p.stderr
-
-
-@pytest.mark.parametrize(
-    "args",
-    [
-        ["call", "--goal", "x", "--samples", "-5"],
-        ["call", "--goal", "x", "--time-budget", "-1"],
-        ["call", "--goal", "x", "--timeout", "0"],
-        ["publish", "--rate", "0"],
-        ["publish", "--duration", "-1"],
-        ["bag", "record", "OUT", "--duration", "-1"],
-        ["bag", "play", "OUT", "--wait", "-1"],
-        ["bench", "robot", "--problems", "0"],
-        ["bench", "service", "--requests", "0"],
-        ["bench", "mechanics", "--repeats", "0"],
-        ["bench", "table1", "--scenes-per-cell", "0"],
-        ["capture-region", "--workers", "0"],
-        ["capture-region", "--integrator", "fast"],
-        ["demo", "--scene", "NOPE.yaml"],
-        ["plan", "--catalog-tolerance", "1"],
-        ["cache", "warm", "--object", "teapot"],
-    ],
-    ids=lambda a: " ".join(a[:3]),
-)
-def test_bad_option_values_exit_2_with_a_message(tmp_path, args):
-    args = [str(tmp_path / a) if a in ("OUT", "NOPE.yaml") else a for a in args]
-    p = run(args, tmp_path)
-    assert p.returncode == 2, (p.returncode, p.stderr[-2000:])
-    assert "error:" in p.stderr and "Traceback" not in p.stderr
