@@ -6,27 +6,37 @@ Unknown keys, missing sections and bad values are errors that name the key.
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 import yaml
 
-from pushgrasp_ros.capture.region import GridOptions, ParameterBounds
+SOURCE_ROOT = Path(__file__).resolve().parent.parent
 
 
-def _config_dir() -> Path:
-    """``config/`` of the source tree, else the installed package share (colcon)."""
-    here = Path(__file__).resolve().parent.parent / "config"
-    if here.is_dir():
-        return here
+def share_dir(package: str, source: Path, marker: str) -> Path:
+    """A package's data: ``source`` in a source tree (editable install), else its installed share.
+
+    ``source`` counts when it holds ``marker``.  Installed: ``<prefix>/share/<package>``
+    of this interpreter (pip or colcon into a venv), else the ament index's
+    (a sourced ROS workspace).
+    """
+    if (source / marker).exists():
+        return source
+    installed = Path(sys.prefix) / "share" / package
+    if (installed / marker).exists():
+        return installed
     try:
         from ament_index_python.packages import get_package_share_directory
 
-        return Path(get_package_share_directory("pushgrasp_ros")) / "config"
-    except Exception:  # noqa: BLE001 - no ament index: fall back to the source layout
-        return here
+        return Path(get_package_share_directory(package))
+    except Exception:  # noqa: BLE001 - no ament index: report the source layout's path
+        return source
 
 
-CONFIG_DIR = _config_dir()
+CONFIG_DIR = share_dir("pushgrasp_ros", SOURCE_ROOT, "config/pushgrasp.yaml") / "config"
+DEFAULT_SCENE = CONFIG_DIR / "scenes" / "default.yaml"
+DEFAULT_PARAMS = CONFIG_DIR / "pushgrasp.yaml"
 DEFAULT_CAPTURE_CONFIG = CONFIG_DIR / "capture.yaml"
 
 
@@ -65,8 +75,10 @@ def _section(doc: dict, name: str, allowed: set[str], where: str) -> dict:
     return sec
 
 
-def load_capture_config(path: str | Path | None = None) -> tuple[ParameterBounds, GridOptions]:
-    """Read ``bounds`` and ``grid`` from a capture config file."""
+def load_capture_config(path: str | Path | None = None):
+    """Read ``bounds`` and ``grid`` from a capture config file: (ParameterBounds, GridOptions)."""
+    from pushgrasp_ros.capture.region import GridOptions, ParameterBounds  # here: the CLI starts without scipy
+
     path = Path(path) if path else DEFAULT_CAPTURE_CONFIG
     where = str(path)
     secs = check_sections(where, read_yaml_mapping(path), {"bounds": {"mu_max", "mu_levels", "c_fractions", "step"}, "grid": {"dmax", "dy", "dtheta_deg"}})

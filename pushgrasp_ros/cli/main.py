@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from pushgrasp_ros.config import DEFAULT_PARAMS, DEFAULT_SCENE
 from pushgrasp_ros.objects import DEFAULT_OBJECTS, parse_object_spec
 
 DEFAULT_APERTURE = 0.20
@@ -503,8 +504,6 @@ def cmd_validate_plan(args) -> int:
     return 0
 
 
-DEFAULT_PARAMS = Path(__file__).resolve().parents[2] / "config" / "pushgrasp.yaml"
-DEFAULT_SCENE = Path(__file__).resolve().parents[2] / "config" / "scenes" / "default.yaml"
 
 
 def cmd_serve(args) -> int:
@@ -700,7 +699,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_check)
 
     p = sub.add_parser("plan", help="plan a push-grasp (or a static TSR grasp) in a scene file")
-    p.add_argument("--scene", default=str(Path(__file__).resolve().parents[2] / "config" / "scenes" / "default.yaml"), help="scene YAML (default: the built-in default scene)")
+    p.add_argument("--scene", default=str(DEFAULT_SCENE), help="scene YAML (default: the built-in default scene)")
     p.add_argument("--goal", default=None, help="goal object id (default: the scene's goal)")
     p.add_argument("--planner", choices=["pushgrasp", "tsr"], default="pushgrasp")
     p.add_argument("--seed", type=SEED, default=0)

@@ -39,9 +39,9 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from sensor_msgs.msg import JointState
 
+from pushgrasp_ros.config import DEFAULT_SCENE, SOURCE_ROOT, share_dir
 from pushgrasp_ros.ros import mcap_check
 
-MSG_DIR = Path(__file__).resolve().parents[2] / "pushgrasp_msgs_py"
 DETECTIONS = "pushgrasp_msgs/msg/DetectedObjectArray"
 JOINT_STATE = "sensor_msgs/msg/JointState"
 REQUEST = "pushgrasp_msgs/msg/PlanPushGraspRequest"
@@ -75,11 +75,7 @@ def clean_cdr(raw: bytes | memoryview, msgtype: str, ts) -> memoryview:
 
 
 def _msg_dir() -> Path:
-    if MSG_DIR.is_dir():
-        return MSG_DIR
-    from ament_index_python.packages import get_package_share_directory
-
-    return Path(get_package_share_directory("pushgrasp_msgs"))
+    return share_dir("pushgrasp_msgs", SOURCE_ROOT / "pushgrasp_msgs_py", "srv/PlanPushGrasp.srv")
 
 
 def _storage(name: str) -> StoragePlugin:
@@ -199,7 +195,7 @@ def write_example(out: str | Path, *, storage: str = "mcap", seconds: float = 2.
     from pushgrasp_ros.ros.tools import scene_to_detections
     from pushgrasp_ros.scene import load_scene
 
-    scene = load_scene(Path(__file__).resolve().parents[2] / "config" / "scenes" / "default.yaml")
+    scene = load_scene(DEFAULT_SCENE)
     home = load_robot_config().home_joints
     ts = typestore()
     t0 = int(time.time() * 1e9)
