@@ -14,4 +14,6 @@ float64 ik
 float64 approach
 # Time parameterization of the trajectory.
 float64 timing
+# Collision estimates of the candidates' trajectories (fresh draws of the obstacles' poses).
+float64 risk
 float64 total

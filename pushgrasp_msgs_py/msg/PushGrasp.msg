@@ -13,3 +13,9 @@ geometry_msgs/PoseStamped hand_start
 # Fraction of fresh pose samples of the goal object this push captures
 # (an estimate of the success probability, 0..1).
 float64 capture_estimate
+# Fraction of fresh joint draws of the other objects' poses in which the robot,
+# anywhere along the trajectory (approach, push, close), touches one of them
+# (1 when it touches the table); the hand touching the goal does not count.
+float64 collision_estimate
+# Fraction of fresh goal poses that overlap the hand at its start pose.
+float64 start_overlap

@@ -156,6 +156,8 @@ def plot_plan(scene, result, path: str, hand: PlanarHand | None = None, goal: st
         title = f"{result.planner.value}: {result.outcome.value} ({result.planning_time:.2f} s)"
         if result.push is not None:
             title += f"\npush {result.push.distance:.3f} m, aperture {result.push.aperture:.2f} m, capture estimate {result.capture_estimate:.2f}"
+            if result.collision_estimate is not None:
+                title += f", collision estimate {result.collision_estimate:.3f}"
         else:
             title += "\n" + result.message[:110]
         ax.set_title(title, fontsize=9)

@@ -39,6 +39,7 @@ from pushgrasp_ros.capture.store import RegionsNotReady, RegionStore
 from pushgrasp_ros.deadline import Deadline
 from pushgrasp_ros.hand.barrett import PlanarHand
 from pushgrasp_ros.objects import ObjectSpec
+from pushgrasp_ros.planning.risk import CollisionRisk, start_overlap
 from pushgrasp_ros.robot.collision import CollisionScene, Obstacle, Stopped
 from pushgrasp_ros.robot.ik import IKOptions, cartesian_path_ik, solve_ik
 from pushgrasp_ros.robot.model import RobotModel, pose_from_se3, push_tool_pose
@@ -90,6 +91,11 @@ class PlannerOptions:
     ik_restarts: random IK restarts for a push start pose.
     fallback_time: time bound (s) of the approach planned against every
         sample, used when the quick route through the per-object hulls fails.
+    clearance: the smallest distance (m) between the hand at a static grasp
+        or a push start and any pose sample, goal or obstacle.
+    max_collision_risk: candidates whose collision estimate (see
+        :mod:`pushgrasp_ros.planning.risk`) is above it are rejected.
+    collision_draws: fresh joint draws of the objects' poses for that estimate.
     max_sample_poses: bound on the distinct pose samples of all objects
         together.  Each is a collision object of the 3-D checks, and
         pinocchio's geometry model grows with their square (its pair map):
@@ -108,6 +114,9 @@ class PlannerOptions:
     ik_restarts: int = 8
     fallback_time: float = 0.3
     max_sample_poses: int = 1000
+    clearance: float = 0.005
+    max_collision_risk: float = 0.05
+    collision_draws: int = 1000
     approach: ApproachOptions = field(default_factory=ApproachOptions)
     trajectory: TrajectoryOptions = field(default_factory=TrajectoryOptions)
 
@@ -124,6 +133,12 @@ class PlannerOptions:
             raise ValueError(f"time_budget must be positive, got {self.time_budget}")
         if not 1 <= self.max_sample_poses <= 20000:
             raise ValueError(f"max_sample_poses must be in [1, 20000], got {self.max_sample_poses}")
+        if not 0.0 <= self.clearance <= 0.05:
+            raise ValueError(f"clearance must be in [0, 0.05] m, got {self.clearance}")
+        if not 0.0 <= self.max_collision_risk <= 1.0:
+            raise ValueError(f"max_collision_risk must be in [0, 1], got {self.max_collision_risk}")
+        if not 1 <= self.collision_draws <= 100_000:
+            raise ValueError(f"collision_draws must be in [1, 100000], got {self.collision_draws}")
 
 
 @dataclass(frozen=True)
@@ -136,6 +151,9 @@ class PushGrasp:
     lateral_offset: float
     hand_start: list[float]  # x y z qx qy qz qw, world, tool frame
     hand_end: list[float]
+    #: How far (m) the approach's last straight line moves the hand along the push direction,
+    #: just above push height, before the push starts (0: it comes down from above).
+    lead_in: float = 0.0
 
 
 @dataclass
@@ -147,6 +165,10 @@ class PlanResult:
     push: PushGrasp | None = None
     trajectory: JointTrajectory | None = None
     capture_estimate: float | None = None
+    #: Fraction of fresh joint draws of the non-goal objects' poses that the trajectory touches (or 1: the table).
+    collision_estimate: float | None = None
+    #: Fraction of fresh goal poses that overlap the hand at its start pose.
+    start_overlap: float | None = None
     candidates: int = 0
     full_checks: int = 0
     samples: dict[str, np.ndarray] = field(default_factory=dict)
@@ -171,6 +193,8 @@ class PlanResult:
             "candidates": self.candidates,
             "full_checks": self.full_checks,
             "capture_estimate": self.capture_estimate,
+            "collision_estimate": self.collision_estimate,
+            "start_overlap": self.start_overlap,
             "push": None,
             "joint_names": None,
             "trajectory": None,
@@ -184,6 +208,7 @@ class PlanResult:
                 "lateral_offset": p.lateral_offset,
                 "hand_start": p.hand_start,
                 "hand_end": p.hand_end,
+                "lead_in": p.lead_in,
             }
         if self.trajectory is not None:
             tj = self.trajectory.to_json()
@@ -312,7 +337,7 @@ def object_spec(o: SceneObject) -> ObjectSpec:
 
 
 #: Stages of :attr:`PlanResult.timing`.
-STAGES = ("regions", "sampling", "search", "ik", "approach", "timing")
+STAGES = ("regions", "sampling", "search", "ik", "approach", "timing", "risk")
 
 
 class Planner:
@@ -520,7 +545,10 @@ class Planner:
         obstacles = [(o, samples[o.id]) for o in objects if o.id != goal_obj.id]
         discs = [covering_discs(o, s) for o, s in obstacles]
         obs_xy = np.concatenate([d[0] for d in discs]) if discs else np.zeros((0, 2))  # [m, 2]
-        obs_r = np.concatenate([d[1] for d in discs]) if discs else np.zeros(0)  # [m]
+        # Discs inflated by the clearance: a hand clear of them keeps that distance from every sample.
+        obs_r = (np.concatenate([d[1] for d in discs]) if discs else np.zeros(0)) + opts.clearance  # [m]
+        goal_xy, goal_r = covering_discs(goal_obj, g)
+        goal_r = goal_r + opts.clearance
         X_WB = robot.X_WB
         shoulder = X_WB.act(np.array([0.0, 0.0, 0.346]))
         z_push = robot.config.table.height + robot.config.push_height
@@ -528,7 +556,7 @@ class Planner:
         rejects = {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0}
         dirs = np.radians(np.arange(0.0, 360.0, opts.direction_step_deg))
         for a_idx, (a, region) in enumerate(regions):
-            clearance = ClearanceTable(clearance_points(region.planar_hand), obs_r)
+            clearance = ClearanceTable(clearance_points(region.planar_hand), np.concatenate([obs_r, goal_r]))
             offsets = np.arange(-a / 2, a / 2 + 1e-9, opts.offset_step)
             for v in dirs:
                 if deadline.passed():
@@ -550,6 +578,11 @@ class Planner:
                 if not cap_all.any():
                     continue
                 lo = np.max(x_ref - gx0[None, :], axis=1)  # smallest back-up clear of every goal sample
+                # ... and at least `clearance` from each (the goal's inflated discs ahead of the hand).
+                grel = goal_xy - mean
+                gdx0 = grel @ vh
+                gfront, _ = clearance(((grel @ ph)[None, :] - offsets[:, None]).ravel(), np.tile(goal_r, no))
+                lo = np.maximum(lo, np.max(gfront.reshape(no, -1) - gdx0[None, :], axis=1))
                 hi = np.min(b_line - gx0[None, :], axis=1)  # largest back-up with every sample in the hand
                 oy = oy0[None, :] - offsets[:, None]  # [no, nobs]
                 front, back = clearance(oy.ravel(), np.tile(obs_r, no))
@@ -594,8 +627,12 @@ class Planner:
         out.sort(key=lambda k: (not k.static, round(k.distance, 3), k.a_idx, abs(k.offset)))
         return out, rejects
 
-    def _approach(self, full, coarse, start, q_pre, X0, cand, goal_hull_r, hq, rng, deadline: Deadline):
+    def _approach(self, full, coarse, start, q_pre, X0, cand, goal_hull_r, hq, rng, deadline: Deadline) -> tuple[ApproachResult, float]:
         """RRTConnect to the push start: coarse scene to a retreat pose, then a checked straight line.
+
+        Returns the approach and its lead-in (m): how far its last straight line
+        moves the hand along the push direction (the retreat behind: ``back``;
+        above: 0).
 
         Two retreats are tried: behind the push start (and 3 cm up), then straight
         above it, higher than every object.  The hand's footprint at the push start
@@ -618,7 +655,7 @@ class Planner:
             X0.translation - back * np.array([c, s, 0.0]) + np.array([0.0, 0.0, 0.03]),
             np.array([X0.translation[0], X0.translation[1], max(top, X0.translation[2] + 0.05)]),
         ]
-        for p in retreats:
+        for p, lead_in in zip(retreats, (back, 0.0), strict=True):
             X_r = push_tool_pose(p[0], p[1], cand.v, p[2])
             # The straight retreat, solved backwards from the push start so that it ends exactly there.
             line = cartesian_path_ik(robot, X0, X_r, q_pre, hand_q=hq, resolution=0.01)
@@ -629,11 +666,17 @@ class Planner:
                 continue
             appr = plan_approach(coarse, start, line.path[-1], hq, bounded(opts.approach.time_limit), should_stop=deadline.passed)
             if appr.ok:
-                return replace(appr, path=np.concatenate([appr.path, line.path[::-1][1:]]))
+                return replace(appr, path=np.concatenate([appr.path, line.path[::-1][1:]])), lead_in
         # Fall back to planning against every sample, briefly: the next candidate may be easier.
         if deadline.passed():
-            return ApproachResult(ApproachStatus.NO_PATH, np.zeros((0, 7)), 0.0, 0.0, "time budget spent")
-        return plan_approach(full, start, q_pre, hq, bounded(min(opts.approach.time_limit, opts.fallback_time)), should_stop=deadline.passed)
+            return ApproachResult(ApproachStatus.NO_PATH, np.zeros((0, 7)), 0.0, 0.0, "time budget spent"), 0.0
+        return plan_approach(full, start, q_pre, hq, bounded(min(opts.approach.time_limit, opts.fallback_time)), should_stop=deadline.passed), 0.0
+
+    def _collision_risk(self, scene: Scene, goal_obj: SceneObject, seed: int) -> CollisionRisk:
+        """Fresh joint draws of the non-goal objects' poses, independent of the planning samples."""
+        rng = np.random.default_rng(seed + 2_000_003)
+        others = [o for o in scene.objects if o.id != goal_obj.id]
+        return CollisionRisk(self.robot, scene.table, [(o.obstacle(), o.sample_poses(self.options.collision_draws, rng)) for o in others])
 
     def _search(self, scene: Scene, goal_obj: SceneObject, samples, fresh, start, kind: PlannerKind, deadline: Deadline, seed: int, regions, timing) -> PlanResult:
         opts = self.options
@@ -686,6 +729,12 @@ class Planner:
         rng = np.random.default_rng(seed + 17)
         checked = 0
         reasons: dict[str, int] = {}
+        risk = None  # built when the first candidate gets that far
+        footprint = object_spec(goal_obj).footprint()
+
+        def reject(why: str) -> None:
+            reasons[why] = reasons.get(why, 0) + 1
+
         for cand in cands:
             if deadline.passed():
                 return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} after {checked} full checks of {len(cands)} candidates", kind, 0.0, candidates=len(cands), full_checks=checked)
@@ -720,8 +769,7 @@ class Planner:
             ik = solve_ik(robot, X0, start, hand_q=hq, rng=rng, accept=accept_start, options=IKOptions(restarts=opts.ik_restarts), seeds=seeds)
             timing["ik"] += time.perf_counter() - t_ik
             if not ik.reached:
-                key = "push path: no smooth collision-free IK" if "last" in paths else "start pose: no collision-free IK"
-                reasons[key] = reasons.get(key, 0) + 1
+                reject("push path: no smooth collision-free IK" if "last" in paths else "start pose: no collision-free IK")
                 continue
             path = paths["last"]
             if cand.distance > 0:
@@ -730,26 +778,44 @@ class Planner:
                 except Stopped:
                     return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} in the push sweep check of full check {checked} of {len(cands)} candidates", kind, 0.0, candidates=len(cands), full_checks=checked)
                 if hits:
-                    reasons["swept hand hits an obstacle sample or the table"] = reasons.get("swept hand hits an obstacle sample or the table", 0) + 1
+                    reject("swept hand hits an obstacle sample or the table")
                     continue
-            t_appr = time.perf_counter()
-            appr = self._approach(full, coarse, start, ik.arm_q, X0, cand, goal_hull_r, hq, rng, deadline)
-            timing["approach"] += time.perf_counter() - t_appr
-            if not appr.ok:
-                reasons[f"approach: {appr.status.value}"] = reasons.get(f"approach: {appr.status.value}", 0) + 1
-                continue
+            # Closing: the fingers sweep from the push aperture until they stop on the goal
+            # (commanded 1 cm into it); every configuration on the way clear of the table and
+            # every obstacle sample, the goal left out (it is what they close on).
             width = 2 * _bounding_radius(goal_obj) if goal_obj.shape == "cylinder" else min(goal_obj.dims["x"], goal_obj.dims["y"])
             close = robot.hand_q(max(robot.hand.min_aperture, min(a, width - 0.01)))
+            q_end = path.path[-1]
+            if push_scene.segment_in_collision(robot.full_q(q_end, hq), robot.full_q(q_end, close)):
+                reject("closing fingers hit an obstacle sample or the table")
+                continue
+            t_appr = time.perf_counter()
+            appr, lead_in = self._approach(full, coarse, start, ik.arm_q, X0, cand, goal_hull_r, hq, rng, deadline)
+            timing["approach"] += time.perf_counter() - t_appr
+            if not appr.ok:
+                reject(f"approach: {appr.status.value}")
+                continue
             if deadline.passed():
                 return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} before the time parameterisation of full check {checked} of {len(cands)} candidates", kind, 0.0, candidates=len(cands), full_checks=checked)
             t_traj = time.perf_counter()
             traj = build_trajectory(robot, robot.hand_q(None), appr.path, path.path, path.waypoints, a, close, opts.trajectory)
             timing["timing"] += time.perf_counter() - t_traj
+            if deadline.passed():
+                return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} before the collision estimate of full check {checked} of {len(cands)} candidates", kind, 0.0, candidates=len(cands), full_checks=checked)
+            t_risk = time.perf_counter()
+            if risk is None:
+                risk = self._collision_risk(scene, goal_obj, seed)
+            col = risk.estimate(np.array([robot.full_q(p[:7], p[7:]) for p in traj.positions]))
+            timing["risk"] += time.perf_counter() - t_risk
+            if col > opts.max_collision_risk:
+                reject(f"collision estimate above max_collision_risk {opts.max_collision_risk:g}")
+                continue
             # Capture estimate: fresh goal samples captured by this push (d_i <= d).
             rel = fresh[:, :2] - h0
             fposes = np.column_stack([rel @ vh, rel @ ph, fresh[:, 2] - cand.v])
             fd = region.min_push_distance(fposes)
             est = float(np.mean(np.isfinite(fd) & (fd <= cand.distance + 1e-9)))
+            overlap = start_overlap(region.planar_hand, footprint, fposes)
             push = PushGrasp(
                 direction=(c, s),
                 distance=cand.distance,
@@ -757,9 +823,13 @@ class Planner:
                 lateral_offset=cand.offset,
                 hand_start=pose_from_se3(X0),
                 hand_end=pose_from_se3(X1),
+                lead_in=float(lead_in),
             )
             kind_txt = "static grasp" if cand.distance == 0 else f"push of {cand.distance:.3f} m"
-            res = PlanResult(Outcome.SUCCESS, f"{kind_txt} at aperture {a:.2f} m after {checked} full checks of {len(cands)} candidates", kind, 0.0, push, traj, est, len(cands), checked)
+            res = PlanResult(
+                Outcome.SUCCESS, f"{kind_txt} at aperture {a:.2f} m after {checked} full checks of {len(cands)} candidates", kind, 0.0, push, traj, est,
+                collision_estimate=col, start_overlap=overlap, candidates=len(cands), full_checks=checked,
+            )  # fmt: skip
             res.region = region
             return res
         why = "; ".join(f"{k}: {v}" for k, v in sorted(reasons.items(), key=lambda kv: -kv[1]))

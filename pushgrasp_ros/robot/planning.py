@@ -360,4 +360,22 @@ def build_trajectory(
     t, hq, hv = hand_move(hand_open, np.asarray(close_hand_q, dtype=float))
     a1 = push_path[-1]
     add("close", t, np.repeat(a1[None], len(t), 0), np.zeros((len(t), 7)), hq, hv)
-    return JointTrajectory(names, np.concatenate(T), np.concatenate(P), np.concatenate(V), stages)
+    positions, velocities = clamp_to_limits(robot, np.concatenate(P), np.concatenate(V))
+    return JointTrajectory(names, np.concatenate(T), positions, velocities, stages)
+
+
+def clamp_to_limits(robot, positions: np.ndarray, velocities: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Positions [n, 11] within the URDF's position limits and velocities within its velocity limits, exactly.
+
+    The spline through the approach's waypoints can overshoot a limit the
+    path rides by a fraction of a milliradian (toppra interpolates, OMPL's
+    waypoints are inside); a clamped joint has no velocity out of its range.
+    """
+    m = robot.model
+    idx = np.concatenate([robot.arm_q_idx, robot.hand_q_idx])
+    lo, hi = m.lowerPositionLimit[idx], m.upperPositionLimit[idx]
+    vmax = m.velocityLimit[idx]
+    q = np.clip(positions, lo, hi)
+    v = np.clip(velocities, -vmax, vmax)
+    v = np.where(((q <= lo) & (v < 0)) | ((q >= hi) & (v > 0)), 0.0, v)
+    return q, v

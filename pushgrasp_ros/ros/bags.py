@@ -332,7 +332,7 @@ def plan_offline(path: str | Path, out: str | Path, *, goal: str | None = None, 
                 result = planner.plan(scene, gid, kind=PlannerKind.PUSHGRASP, seed=seed)
                 res.status, res.message, res.planning_time = STATUS[result.outcome], result.message, float(result.planning_time)
                 if result.ok:
-                    res.push_grasp = push_grasp_msg(result.push, result.capture_estimate, msg.header.frame_id, msg.header.stamp)
+                    res.push_grasp = push_grasp_msg(result, msg.header.frame_id, msg.header.stamp)
                     res.trajectory = trajectory_msg(result.trajectory, msg.header.frame_id, msg.header.stamp)
                     counts["success"] += 1
             except SceneError as exc:

@@ -91,14 +91,18 @@ def pose_msg(xyzquat) -> Pose:
     return p
 
 
-def push_grasp_msg(push, capture_estimate: float | None, frame_id: str, stamp) -> PushGrasp:
+def push_grasp_msg(result, frame_id: str, stamp) -> PushGrasp:
+    """The PushGrasp message of a successful :class:`PlanResult`."""
+    push = result.push
     return PushGrasp(
         direction=Vector3(x=float(push.direction[0]), y=float(push.direction[1]), z=0.0),
         distance=float(push.distance),
         aperture=float(push.aperture),
         lateral_offset=float(push.lateral_offset),
         hand_start=PoseStamped(header=Header(frame_id=frame_id, stamp=stamp), pose=pose_msg(push.hand_start)),
-        capture_estimate=float(capture_estimate or 0.0),
+        capture_estimate=float(result.capture_estimate or 0.0),
+        collision_estimate=float(result.collision_estimate or 0.0),
+        start_overlap=float(result.start_overlap or 0.0),
     )
 
 

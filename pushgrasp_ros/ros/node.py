@@ -330,7 +330,7 @@ class PushGraspNode(Node):
         frame = p("frame_id").value
         stamp = self.get_clock().now().to_msg()
         if result.ok:
-            res.push_grasp = push_grasp_msg(result.push, result.capture_estimate, frame, stamp)
+            res.push_grasp = push_grasp_msg(result, frame, stamp)
             res.trajectory = trajectory_msg(result.trajectory, frame, stamp)
             from pushgrasp_ros.hand.barrett import planar_hand
 

@@ -51,7 +51,7 @@ def response_to_json(res) -> dict:
         "status": STATUS_NAMES.get(res.status, str(res.status)),
         "message": res.message,
         "planning_time_s": res.planning_time,
-        "timing_s": {k: getattr(res.timing, k) for k in ("regions", "sampling", "search", "ik", "approach", "timing", "total")},
+        "timing_s": {k: getattr(res.timing, k) for k in ("regions", "sampling", "search", "ik", "approach", "timing", "risk", "total")},
         "push": None,
         "joint_names": list(res.trajectory.joint_names),
         "trajectory": [
@@ -70,6 +70,8 @@ def response_to_json(res) -> dict:
             "frame_id": g.hand_start.header.frame_id,
         }
         doc["capture_estimate"] = g.capture_estimate
+        doc["collision_estimate"] = g.collision_estimate
+        doc["start_overlap"] = g.start_overlap
     return doc
 
 
@@ -153,7 +155,10 @@ def run_demo(scene_path: str, out_dir: str, *, timeout: float = 120.0) -> int:
             v = np.array(p["direction"])
             he = [hs[0] + p["distance"] * v[0], hs[1] + p["distance"] * v[1], *hs[2:]]
             push = PushGrasp(tuple(p["direction"]), p["distance"], p["aperture"], p["lateral_offset"], hs, he)
-            result = PlanResult(Outcome.SUCCESS, doc["message"], PlannerKind.PUSHGRASP, doc["planning_time_s"], push=push, capture_estimate=doc.get("capture_estimate"))
+            result = PlanResult(
+                Outcome.SUCCESS, doc["message"], PlannerKind.PUSHGRASP, doc["planning_time_s"], push=push, capture_estimate=doc.get("capture_estimate"),
+                collision_estimate=doc.get("collision_estimate"), start_overlap=doc.get("start_overlap"),
+            )  # fmt: skip
             plot_plan(scene, result, str(out / "plan_service.png"), planar_hand(p["aperture"]), scene.goal)
             print(f"wrote {out / 'plan_service.png'} and {out / 'plan_service.json'}", file=sys.stderr)
         return 0 if doc["status"] == "success" else 1

@@ -391,6 +391,9 @@ def validate_plan(plan, goal, obj: ObjectSpec, hand_geometry, mu_max: float, tri
     seed (independent of the planner's samples); each trial draws a pressure
     distribution and a finger friction in [0.1, mu_max].  Only the goal and
     the hand are simulated: the question is whether the push captures it.
+    The hand starts where the approach's last straight line does (``lead_in``
+    behind the push start, along the push) and moves through it and the
+    whole push: a goal the approach already touches is pushed from there.
     """
     rng = np.random.default_rng(seed + 7_777_777)
     true = goal.sample_poses(trials, rng)
@@ -400,11 +403,12 @@ def validate_plan(plan, goal, obj: ObjectSpec, hand_geometry, mu_max: float, tri
     h0 = np.array(p.hand_start[:2])
     rel = true[:, :2] - h0
     yaw_v = math.atan2(v[1], v[0])
-    poses = np.column_stack([rel @ v, rel @ ph, true[:, 2] - yaw_v])
+    lead_in = float(getattr(p, "lead_in", 0.0))
+    poses = np.column_stack([rel @ v + lead_in, rel @ ph, true[:, 2] - yaw_v])
     pressures = rng.choice(PRESSURES, trials)
     mus = rng.uniform(0.1, mu_max, trials)
     opts = ValidationOptions(trials=max(2, trials))
-    items = [(poses[i].tolist(), p.distance, str(pressures[i]), float(mus[i])) for i in range(trials)]
+    items = [(poses[i].tolist(), p.distance + lead_in, str(pressures[i]), float(mus[i])) for i in range(trials)]
     workers = workers or 2
     chunks = [items[i::workers] for i in range(workers)]
     with ProcessPoolExecutor(max_workers=workers) as ex:
@@ -417,6 +421,6 @@ def validate_plan(plan, goal, obj: ObjectSpec, hand_geometry, mu_max: float, tri
         "captured": int(captured.sum()),
         "executed_capture_rate": float(captured.mean()),
         "capture_estimate": plan.capture_estimate,
-        "push": {"distance": p.distance, "aperture": p.aperture, "direction": list(p.direction)},
-        "failures_hand_frame": poses[~captured].round(4).tolist(),
+        "push": {"distance": p.distance, "lead_in": lead_in, "aperture": p.aperture, "direction": list(p.direction)},
+        "failures_hand_frame": (poses[~captured] - [lead_in, 0.0, 0.0]).round(4).tolist(),  # hand frame at the push start
     }

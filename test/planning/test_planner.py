@@ -52,7 +52,7 @@ def test_bottle_by_a_wall_with_uncertainty_needs_a_push(planner):
     assert pg.outcome is Outcome.SUCCESS, pg.message
     assert pg.push.distance > 0
     assert tsr.outcome is Outcome.NO_PLAN and "static hand pose" in tsr.message
-    assert 0.8 < pg.capture_estimate <= 1.0
+    assert 0.75 < pg.capture_estimate <= 1.0  # 30 samples at sigma 2 cm; 1000 fresh ones judge it
     # The swept hand misses every wall box (checked independently of the planner's samples).
     from pushgrasp_ros.robot.collision import CollisionScene
 

@@ -1,0 +1,134 @@
+"""How likely a planned trajectory is to hit something the planner could not see.
+
+The planner avoids its own pose samples (30-50 per object); the true poses are
+fresh draws from the same distributions.  :class:`CollisionRisk` estimates the
+fraction of fresh joint draws of every non-goal object's pose in which any
+robot link, at any point of the trajectory, touches one of them, or the
+robot touches the table.  The goal is left out: the hand pushes and grasps
+it, and how often the start pose already overlaps it is reported apart
+(:func:`start_overlap`).
+
+Every check is Coal's.  To keep it fast, pinocchio computes each link's
+distance to every object at its mean pose, once per configuration; a draw
+moves each point of its object by at most ``|d_xy| + rho |d_yaw|`` (``rho``
+the object's largest horizontal radius, 0 for a cylinder), so only draws
+that move further than that distance need a narrow-phase test.
+"""
+
+from __future__ import annotations
+
+import math
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from pushgrasp_ros.robot.collision import CollisionScene, Obstacle, _placement
+
+
+def densify(positions: np.ndarray, step: float) -> np.ndarray:
+    """Configurations [n, nq] with linear steps inserted so that no joint moves more than ``step`` rad between two."""
+    P = np.asarray(positions, dtype=float)
+    out = [P[:1]]
+    for a, b in zip(P[:-1], P[1:], strict=True):
+        n = max(1, int(math.ceil(float(np.max(np.abs(b - a))) / step)))
+        t = np.arange(1, n + 1)[:, None] / n
+        out.append(a[None] + t * (b - a)[None])
+    return np.concatenate(out)
+
+
+class CollisionRisk:
+    """The non-goal objects of one scene, at their mean poses, and fresh draws of their poses."""
+
+    def __init__(self, robot, table, obstacles: list[tuple[Obstacle, np.ndarray]], *, resolution: float = 0.01):
+        """``obstacles``: per non-goal object, its geometry at the mean pose and its draws [n, 3] (x, y, yaw).
+
+        Every object has the same number of draws; draw ``j`` of all objects together is one joint draw.
+        """
+        self.robot = robot
+        self.table = table
+        self.obstacles = obstacles
+        self.n = len(obstacles[0][1]) if obstacles else 0
+        if any(len(d) != self.n for _, d in obstacles):
+            raise ValueError("every object needs the same number of draws")
+        self.resolution = resolution
+        self.scene = CollisionScene(robot, table, [o for o, _ in obstacles])
+        self.table_scene = CollisionScene(robot, table, [])
+        gm = self.scene.gmodel
+        obj_of = {gid: k for k, gid in enumerate(self.scene.world_ids[1:])}  # world_ids[0] is the table
+        self._pairs = [(p.first, obj_of.get(p.second, -1)) for p in gm.collisionPairs]
+        self._geoms = [o.geometry() for o, _ in obstacles]
+        # How far each draw moves its object's points from the mean pose (an upper bound).
+        self._moved, self._draw_tf = [], []
+        X_BW = robot.X_BW
+        for o, draws in obstacles:
+            d = np.asarray(draws, dtype=float).reshape(-1, 3)
+            dxy = np.hypot(d[:, 0] - o.pose[0], d[:, 1] - o.pose[1])
+            dyaw = np.abs((d[:, 2] - o.pose[2] + np.pi) % (2 * np.pi) - np.pi)
+            rho = 0.0 if o.shape == "cylinder" else o.bounding_radius
+            self._moved.append(dxy + rho * dyaw)
+            z = table.height + o.height / 2
+            self._draw_tf.append([_tf(X_BW * _placement(x, y, z, yaw)) for x, y, yaw in d])
+        # Per pair: the farthest any draw moves its object (-inf: a table pair, never narrow-phased).
+        self._reach = np.array([self._moved[k].max() if k >= 0 else -np.inf for _, k in self._pairs])
+
+    def estimate(self, positions: np.ndarray) -> float:
+        """Fraction of the joint draws in which the robot along ``positions`` [k, nq] (full q) touches an object or the table."""
+        return float(self.hits(positions).mean()) if self.n else float(self._touches_table(positions))
+
+    def _touches_table(self, positions: np.ndarray) -> bool:
+        return bool(np.any(self.table_scene.in_collision_batch(densify(positions, self.resolution))))
+
+    def hits(self, positions: np.ndarray) -> np.ndarray:
+        """Per joint draw [n]: whether the robot along ``positions`` touches an object at that draw, or the table.
+
+        ``positions`` are densified to ``resolution`` rad per step first.
+        """
+        Q = densify(positions, self.resolution)
+        if np.any(self.table_scene.in_collision_batch(Q)):
+            return np.ones(self.n, dtype=bool)
+        hit = np.zeros(self.n, dtype=bool)
+        m, gm = self.robot.model, self.scene.gmodel
+        data, gdata = self.scene.data, self.scene.gdata
+        req, res = coal.CollisionRequest(), coal.CollisionResult()
+        n_pairs = len(self._pairs)
+        for q in Q:
+            pin.computeDistances(m, data, gm, gdata, q)
+            dist = np.fromiter((r.min_distance for r in gdata.distanceResults), float, n_pairs)
+            for k in np.flatnonzero(dist <= self._reach):
+                r, obj = self._pairs[k]
+                cand = np.flatnonzero(~hit & (self._moved[obj] >= dist[k]))
+                if cand.size == 0:
+                    continue
+                g_robot, tf_r = gm.geometryObjects[r].geometry, _tf(gdata.oMg[r])
+                g_obj, tfs = self._geoms[obj], self._draw_tf[obj]
+                for j in cand:
+                    res.clear()
+                    if coal.collide(g_robot, tf_r, g_obj, tfs[j], req, res):
+                        hit[j] = True
+            if hit.all():
+                break
+        return hit
+
+
+def _tf(X: pin.SE3) -> coal.Transform3s:
+    return coal.Transform3s(X.rotation, X.translation)
+
+
+def start_overlap(hand, footprint, poses_hand: np.ndarray) -> float:
+    """Fraction of object poses [n, 3] (hand frame, hand at its start pose) that overlap the planar hand."""
+    from pushgrasp_ros.mechanics.contacts import HandContactModel
+
+    poses_hand = np.asarray(poses_hand, dtype=float).reshape(-1, 3)
+    if len(poses_hand) == 0:
+        return 0.0
+    contact = HandContactModel(*hand.segments(), footprint)
+    if footprint.is_round:
+        # Vectorized: a disc overlaps when its centre is closer than r + capsule radius to a capsule's axis.
+        c = poses_hand[:, None, :2]
+        p0, p1 = contact.p0[None], contact.p1[None]
+        d = p1 - p0
+        t = np.clip(np.sum((c - p0) * d, axis=-1) / np.maximum(np.sum(d * d, axis=-1), 1e-18), 0.0, 1.0)
+        gap = np.linalg.norm(c - (p0 + t[..., None] * d), axis=-1) - footprint.radius - contact.radius[None]
+        return float(np.mean(gap.min(axis=1) < 0.0))
+    return float(np.mean([contact.min_gap(p) < 0.0 for p in poses_hand]))
