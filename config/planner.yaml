@@ -19,3 +19,7 @@ approach:
 trajectory:
   push_speed: 0.05             # m/s
   push_accel: 0.25             # m/s^2
+safety:
+  clearance: 0.005             # m between the hand at a static grasp or push start and every pose sample
+  max_collision_risk: 0.05     # reject candidates whose trajectory touches other objects in more of the fresh draws
+  collision_draws: 1000        # fresh joint draws of the objects' poses for that collision estimate

@@ -17,6 +17,8 @@ pushgrasp:
     time_budget: 5.0             # s, when a request says 0
     default_planner: pushgrasp   # pushgrasp | tsr
     seed: 0
+    max_collision_risk: 0.05     # reject plans that touch another object in more of 1000 fresh pose draws
+    clearance: 0.005             # m kept between the hand at a grasp or push start and every pose sample
     robot_config: ""             # empty: config/robot.yaml
     planner_config: ""
     capture_config: ""

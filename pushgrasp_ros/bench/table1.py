@@ -118,10 +118,12 @@ def run_table1(
     planner: Planner | None = None,
     obstacles: str = "both",
     high_gap: tuple[float, float] = HIGH_GAP,
+    on_result=None,
 ) -> dict:
     """Run the experiment on seeded scenes; ``obstacles``: ``exact`` (the goal's pose alone uncertain), ``uncertain`` or ``both``.
 
     ``high_gap``: the high-clutter gap range (m), see :func:`make_scene`.
+    ``on_result(scene, result)``: called with every plan (tests check its trajectory).
 
     Returns ``{"rows": [...], "table": markdown, "targets": {reading: [Target]}}``;
     both readings use the same layouts and the same goal samples.
@@ -144,6 +146,8 @@ def run_table1(
                     scene = parse_scene(with_sigma(layout, sigma, obstacle_uncertainty))
                     for kind in (PlannerKind.TSR, PlannerKind.PUSHGRASP):
                         res = planner.plan(scene, kind=kind, seed=seed * 1000 + i)
+                        if on_result is not None:
+                            on_result(scene, res)
                         rows.append(
                             {
                                 "clutter": clutter,
@@ -156,6 +160,8 @@ def run_table1(
                                 "push_distance": None if res.push is None else round(res.push.distance, 4),
                                 "aperture": None if res.push is None else res.push.aperture,
                                 "capture_estimate": res.capture_estimate,
+                                "collision_estimate": res.collision_estimate,
+                                "start_overlap": res.start_overlap,
                                 "message": res.message,
                             }
                         )

@@ -16,6 +16,7 @@ _SCHEMA = {
     "budget": {"time", "max_full_checks", "ik_restarts", "fallback_time", "max_sample_poses"},
     "approach": {"time_limit", "max_iterations"},
     "trajectory": {"push_speed", "push_accel"},
+    "safety": {"clearance", "max_collision_risk", "collision_draws"},
 }
 
 
@@ -37,6 +38,9 @@ def load_planner_config(path: str | Path | None = None) -> PlannerOptions:
             ik_restarts=int(g("budget", "ik_restarts", base.ik_restarts)),
             fallback_time=float(g("budget", "fallback_time", base.fallback_time)),
             max_sample_poses=int(g("budget", "max_sample_poses", base.max_sample_poses)),
+            clearance=float(g("safety", "clearance", base.clearance)),
+            max_collision_risk=float(g("safety", "max_collision_risk", base.max_collision_risk)),
+            collision_draws=int(g("safety", "collision_draws", base.collision_draws)),
             approach=replace(base.approach, time_limit=float(g("approach", "time_limit", base.approach.time_limit)), max_iterations=int(g("approach", "max_iterations", base.approach.max_iterations))),
             trajectory=replace(base.trajectory, push_speed=float(g("trajectory", "push_speed", base.trajectory.push_speed)), push_accel=float(g("trajectory", "push_accel", base.trajectory.push_accel))),
         )

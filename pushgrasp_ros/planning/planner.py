@@ -171,6 +171,8 @@ class PlanResult:
     start_overlap: float | None = None
     candidates: int = 0
     full_checks: int = 0
+    #: Candidates rejected in the full checks, by reason (IK, sweep, closing, approach, collision estimate).
+    rejects: dict[str, int] = field(default_factory=dict)
     samples: dict[str, np.ndarray] = field(default_factory=dict)
     #: Wall time (s) by stage: regions, sampling, search, ik, approach, timing (they add up to planning_time).
     timing: dict[str, float] = field(default_factory=dict)
@@ -192,6 +194,7 @@ class PlanResult:
             "timing_s": {k: round(v, 6) for k, v in self.timing.items()},
             "candidates": self.candidates,
             "full_checks": self.full_checks,
+            "rejects": dict(self.rejects),
             "capture_estimate": self.capture_estimate,
             "collision_estimate": self.collision_estimate,
             "start_overlap": self.start_overlap,
@@ -828,9 +831,12 @@ class Planner:
             kind_txt = "static grasp" if cand.distance == 0 else f"push of {cand.distance:.3f} m"
             res = PlanResult(
                 Outcome.SUCCESS, f"{kind_txt} at aperture {a:.2f} m after {checked} full checks of {len(cands)} candidates", kind, 0.0, push, traj, est,
-                collision_estimate=col, start_overlap=overlap, candidates=len(cands), full_checks=checked,
+                collision_estimate=col, start_overlap=overlap, candidates=len(cands), full_checks=checked, rejects=reasons,
             )  # fmt: skip
             res.region = region
             return res
         why = "; ".join(f"{k}: {v}" for k, v in sorted(reasons.items(), key=lambda kv: -kv[1]))
-        return PlanResult(Outcome.NO_PLAN, f"{len(cands)} candidates passed the capture and clearance checks, {checked} checked in full, none feasible ({why})", kind, 0.0, candidates=len(cands), full_checks=checked)
+        return PlanResult(
+            Outcome.NO_PLAN, f"{len(cands)} candidates passed the capture and clearance checks, {checked} checked in full, none feasible ({why})", kind, 0.0,
+            candidates=len(cands), full_checks=checked, rejects=reasons,
+        )  # fmt: skip

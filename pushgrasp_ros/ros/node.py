@@ -67,6 +67,8 @@ PARAMS = {
     "time_budget": (5.0, "planning time budget (s) when a request says 0", (0.1, 120.0)),
     "default_planner": ("pushgrasp", "planner when a request leaves it empty: pushgrasp or tsr", ("pushgrasp", "tsr")),
     "seed": (0, "seed of the pose samples and IK restarts", (0, 2**31 - 1)),
+    "max_collision_risk": (0.05, "reject plans whose trajectory touches another object in more of 1000 fresh pose draws", (0.0, 1.0)),
+    "clearance": (0.005, "distance (m) kept between the hand at a static grasp or push start and every pose sample", (0.0, 0.05)),
     "robot_config": ("", "robot config YAML (empty: config/robot.yaml)", None),
     "planner_config": ("", "planner config YAML (empty: config/planner.yaml)", None),
     "capture_config": ("", "capture-region config YAML (empty: config/capture.yaml)", None),
@@ -320,7 +322,10 @@ class PushGraspNode(Node):
         budget = req.time_budget or p("time_budget").value
         planner = self._planner
         self.get_logger().info(f"planning {kind_name} for {req.goal_id!r} among {len(scene.objects)} objects, {samples} samples (capture regions are computed on first use of an object, then cached)")
-        planner.options = replace(planner.options, time_budget=float(budget), max_sample_poses=int(p("max_sample_poses").value))
+        planner.options = replace(
+            planner.options, time_budget=float(budget), max_sample_poses=int(p("max_sample_poses").value),
+            max_collision_risk=float(p("max_collision_risk").value), clearance=float(p("clearance").value),
+        )  # fmt: skip
         result = planner.plan(scene, req.goal_id, kind=PlannerKind(kind_name), seed=int(p("seed").value), start_joints=start, started=started, cancel=self._cancel)
         res.status = STATUS[result.outcome]
         res.message = result.message
