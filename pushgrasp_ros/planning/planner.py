@@ -93,6 +93,9 @@ class PlannerOptions:
         sample, used when the quick route through the per-object hulls fails.
     clearance: the smallest distance (m) between the hand at a static grasp
         or a push start and any pose sample, goal or obstacle.
+    extend_step, extend_steps: where the closing fingers would hit an obstacle
+        sample, the push-grasp planner tries pushes longer by up to
+        ``extend_steps`` steps of ``extend_step`` (m), within D_max.
     max_collision_risk: candidates whose collision estimate (see
         :mod:`pushgrasp_ros.planning.risk`) is above it are rejected.
     collision_draws: fresh joint draws of the objects' poses for that estimate.
@@ -115,6 +118,8 @@ class PlannerOptions:
     fallback_time: float = 0.3
     max_sample_poses: int = 1000
     clearance: float = 0.005
+    extend_step: float = 0.03
+    extend_steps: int = 4
     max_collision_risk: float = 0.05
     collision_draws: int = 1000
     approach: ApproachOptions = field(default_factory=ApproachOptions)
@@ -774,24 +779,42 @@ class Planner:
             if not ik.reached:
                 reject("push path: no smooth collision-free IK" if "last" in paths else "start pose: no collision-free IK")
                 continue
-            path = paths["last"]
-            if cand.distance > 0:
-                try:
-                    hits = push_scene.push_sweep_hits(robot.full_q(ik.arm_q, hq), np.array([*(h1 - h0), 0.0]), obstacle_samples)
-                except Stopped:
-                    return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} in the push sweep check of full check {checked} of {len(cands)} candidates", kind, 0.0, candidates=len(cands), full_checks=checked)
-                if hits:
-                    reject("swept hand hits an obstacle sample or the table")
-                    continue
-            # Closing: the fingers sweep from the push aperture until they stop on the goal
-            # (commanded 1 cm into it); every configuration on the way clear of the table and
-            # every obstacle sample, the goal left out (it is what they close on).
+            # Push, then close: the fingers sweep from the push aperture until they stop on the
+            # goal (commanded 1 cm into it), every configuration on the way clear of the table and
+            # every obstacle sample, the goal left out (it is what they close on).  Where the
+            # closing fingers would hit something, the push-grasp planner pushes further, which
+            # carries the goal away from the clutter (a longer push captures what a shorter does).
             width = 2 * _bounding_radius(goal_obj) if goal_obj.shape == "cylinder" else min(goal_obj.dims["x"], goal_obj.dims["y"])
             close = robot.hand_q(max(robot.hand.min_aperture, min(a, width - 0.01)))
-            q_end = path.path[-1]
-            if push_scene.segment_in_collision(robot.full_q(q_end, hq), robot.full_q(q_end, close)):
-                reject("closing fingers hit an obstacle sample or the table")
+            dists = [cand.distance]
+            if kind is PlannerKind.PUSHGRASP:
+                dists += [cand.distance + k * opts.extend_step for k in range(1, opts.extend_steps + 1) if cand.distance + k * opts.extend_step <= region.dmax]
+            found, why = None, ""  # why: the first check that failed (closing, when the push was extended for it)
+            for dist in dists:
+                h1 = h0 + dist * vh
+                X1 = push_tool_pose(h1[0], h1[1], cand.v, z_push)
+                path = paths["last"] if dist == cand.distance else cartesian_path_ik(robot, X0, X1, ik.arm_q, hand_q=hq, accept=accept_push)
+                if not path.ok:
+                    why = why or "push path: no smooth collision-free IK"
+                    break  # longer pushes go further out of reach
+                if dist > 0:
+                    try:
+                        hits = push_scene.push_sweep_hits(robot.full_q(ik.arm_q, hq), np.array([*(h1 - h0), 0.0]), obstacle_samples)
+                    except Stopped:
+                        return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} in the push sweep check of full check {checked} of {len(cands)} candidates", kind, 0.0, candidates=len(cands), full_checks=checked)
+                    if hits:
+                        why = why or "swept hand hits an obstacle sample or the table"
+                        break  # a longer sweep covers this one
+                q_end = path.path[-1]
+                if push_scene.segment_in_collision(robot.full_q(q_end, hq), robot.full_q(q_end, close)):
+                    why = "closing fingers hit an obstacle sample or the table"
+                    continue
+                found = dist
+                break
+            if found is None:
+                reject(why)
                 continue
+            dist = found
             t_appr = time.perf_counter()
             appr, lead_in = self._approach(full, coarse, start, ik.arm_q, X0, cand, goal_hull_r, hq, rng, deadline)
             timing["approach"] += time.perf_counter() - t_appr
@@ -817,18 +840,20 @@ class Planner:
             rel = fresh[:, :2] - h0
             fposes = np.column_stack([rel @ vh, rel @ ph, fresh[:, 2] - cand.v])
             fd = region.min_push_distance(fposes)
-            est = float(np.mean(np.isfinite(fd) & (fd <= cand.distance + 1e-9)))
+            est = float(np.mean(np.isfinite(fd) & (fd <= dist + 1e-9)))
             overlap = start_overlap(region.planar_hand, footprint, fposes)
             push = PushGrasp(
                 direction=(c, s),
-                distance=cand.distance,
+                distance=dist,
                 aperture=a,
                 lateral_offset=cand.offset,
                 hand_start=pose_from_se3(X0),
                 hand_end=pose_from_se3(X1),
                 lead_in=float(lead_in),
             )
-            kind_txt = "static grasp" if cand.distance == 0 else f"push of {cand.distance:.3f} m"
+            kind_txt = "static grasp" if dist == 0 else f"push of {dist:.3f} m"
+            if dist > cand.distance:
+                kind_txt += f" ({dist - cand.distance:.2f} m longer than needed, so the fingers close clear of the obstacles)"
             res = PlanResult(
                 Outcome.SUCCESS, f"{kind_txt} at aperture {a:.2f} m after {checked} full checks of {len(cands)} candidates", kind, 0.0, push, traj, est,
                 collision_estimate=col, start_overlap=overlap, candidates=len(cands), full_checks=checked, rejects=reasons,

@@ -50,3 +50,19 @@ def test_execution_bench_runs_plans_in_mujoco(tmp_path):
     assert (tmp_path / "execution_runs.csv").read_text().count("\n") == 2
     with pytest.raises(ValueError, match="unknown uncertainty level"):
         run_execution_bench(sigmas=("sigma9",))
+
+
+@pytest.mark.parametrize("lead_in, captured", [(0.0, 0), (0.10, 4)])
+def test_execution_starts_at_the_approachs_lead_in(lead_in, captured):
+    """A goal that overlaps the hand at the push start is pushed from the lead-in, not counted lost."""
+    from pushgrasp_ros.hand.barrett import BarrettHandGeometry
+    from pushgrasp_ros.objects import parse_object_spec
+    from pushgrasp_ros.planning.planner import Outcome, PlannerKind, PlanResult, PushGrasp
+    from pushgrasp_ros.scene import parse_scene
+    from pushgrasp_ros.validation.mujoco_capture import validate_plan
+
+    scene = parse_scene({"objects": [{"id": "bottle", "shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}, "pose": [0.52, 0.0, 0.0]}]})
+    push = PushGrasp((1.0, 0.0), 0.05, 0.20, 0.0, [0.5, 0.0, 0.8, 0.0, 0.0, 0.0, 1.0], [0.55, 0.0, 0.8, 0.0, 0.0, 0.0, 1.0], lead_in=lead_in)
+    plan = PlanResult(Outcome.SUCCESS, "", PlannerKind.PUSHGRASP, 0.0, push=push, capture_estimate=1.0)
+    doc = validate_plan(plan, scene.object("bottle"), parse_object_spec("bottle"), BarrettHandGeometry(), 0.5, trials=4, workers=1)
+    assert doc["captured"] == captured and doc["push"]["lead_in"] == lead_in
