@@ -831,8 +831,12 @@ class Planner:
             t_risk = time.perf_counter()
             if risk is None:
                 risk = self._collision_risk(scene, goal_obj, seed)
-            col = risk.estimate(np.array([robot.full_q(p[:7], p[7:]) for p in traj.positions]))
-            timing["risk"] += time.perf_counter() - t_risk
+            try:
+                col = risk.estimate(np.array([robot.full_q(p[:7], p[7:]) for p in traj.positions]), should_stop=deadline.passed)
+            except Stopped:
+                return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} in the collision estimate of full check {checked} of {len(cands)} candidates", kind, 0.0, candidates=len(cands), full_checks=checked)
+            finally:
+                timing["risk"] += time.perf_counter() - t_risk
             if col > opts.max_collision_risk:
                 reject(f"collision estimate above max_collision_risk {opts.max_collision_risk:g}")
                 continue

@@ -23,7 +23,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from pushgrasp_ros.robot.collision import CollisionScene, Obstacle, _placement
+from pushgrasp_ros.robot.collision import CollisionScene, Obstacle, Stopped, _placement
 
 
 def densify(positions: np.ndarray, step: float) -> np.ndarray:
@@ -59,30 +59,37 @@ class CollisionRisk:
         self._pairs = [(p.first, obj_of.get(p.second, -1)) for p in gm.collisionPairs]
         self._geoms = [o.geometry() for o, _ in obstacles]
         # How far each draw moves its object's points from the mean pose (an upper bound).
-        self._moved, self._draw_tf = [], []
-        X_BW = robot.X_BW
+        self._moved = []
+        self._draw_tf: dict[int, list[coal.Transform3s]] = {}  # made when an object first comes near
         for o, draws in obstacles:
             d = np.asarray(draws, dtype=float).reshape(-1, 3)
             dxy = np.hypot(d[:, 0] - o.pose[0], d[:, 1] - o.pose[1])
             dyaw = np.abs((d[:, 2] - o.pose[2] + np.pi) % (2 * np.pi) - np.pi)
             rho = 0.0 if o.shape == "cylinder" else o.bounding_radius
             self._moved.append(dxy + rho * dyaw)
-            z = table.height + o.height / 2
-            self._draw_tf.append([_tf(X_BW * _placement(x, y, z, yaw)) for x, y, yaw in d])
         # Per pair: the farthest any draw moves its object (-inf: a table pair, never narrow-phased).
         self._reach = np.array([self._moved[k].max() if k >= 0 else -np.inf for _, k in self._pairs])
 
-    def estimate(self, positions: np.ndarray) -> float:
+    def estimate(self, positions: np.ndarray, should_stop=None) -> float:
         """Fraction of the joint draws in which the robot along ``positions`` [k, nq] (full q) touches an object or the table."""
-        return float(self.hits(positions).mean()) if self.n else float(self._touches_table(positions))
+        return float(self.hits(positions, should_stop).mean()) if self.n else float(self._touches_table(positions))
 
     def _touches_table(self, positions: np.ndarray) -> bool:
         return bool(np.any(self.table_scene.in_collision_batch(densify(positions, self.resolution))))
 
-    def hits(self, positions: np.ndarray) -> np.ndarray:
+    def _transforms(self, obj: int) -> list[coal.Transform3s]:
+        if obj not in self._draw_tf:
+            o, draws = self.obstacles[obj]
+            z = self.table.height + o.height / 2
+            X_BW = self.robot.X_BW
+            self._draw_tf[obj] = [_tf(X_BW * _placement(x, y, z, yaw)) for x, y, yaw in np.asarray(draws, dtype=float).reshape(-1, 3)]
+        return self._draw_tf[obj]
+
+    def hits(self, positions: np.ndarray, should_stop=None) -> np.ndarray:
         """Per joint draw [n]: whether the robot along ``positions`` touches an object at that draw, or the table.
 
         ``positions`` are densified to ``resolution`` rad per step first.
+        ``should_stop()`` is asked every 16 configurations; True raises :class:`Stopped`.
         """
         Q = densify(positions, self.resolution)
         if np.any(self.table_scene.in_collision_batch(Q)):
@@ -92,7 +99,9 @@ class CollisionRisk:
         data, gdata = self.scene.data, self.scene.gdata
         req, res = coal.CollisionRequest(), coal.CollisionResult()
         n_pairs = len(self._pairs)
-        for q in Q:
+        for i, q in enumerate(Q):
+            if should_stop is not None and i % 16 == 0 and should_stop():
+                raise Stopped(f"collision estimate stopped after {i} of {len(Q)} configurations")
             pin.computeDistances(m, data, gm, gdata, q)
             dist = np.fromiter((r.min_distance for r in gdata.distanceResults), float, n_pairs)
             for k in np.flatnonzero(dist <= self._reach):
@@ -101,7 +110,7 @@ class CollisionRisk:
                 if cand.size == 0:
                     continue
                 g_robot, tf_r = gm.geometryObjects[r].geometry, _tf(gdata.oMg[r])
-                g_obj, tfs = self._geoms[obj], self._draw_tf[obj]
+                g_obj, tfs = self._geoms[obj], self._transforms(obj)
                 for j in cand:
                     res.clear()
                     if coal.collide(g_robot, tf_r, g_obj, tfs[j], req, res):
