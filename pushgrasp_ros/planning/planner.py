@@ -553,8 +553,10 @@ class Planner:
         obstacles = [(o, samples[o.id]) for o in objects if o.id != goal_obj.id]
         discs = [covering_discs(o, s) for o, s in obstacles]
         obs_xy = np.concatenate([d[0] for d in discs]) if discs else np.zeros((0, 2))  # [m, 2]
-        # Discs inflated by the clearance: a hand clear of them keeps that distance from every sample.
-        obs_r = (np.concatenate([d[1] for d in discs]) if discs else np.zeros(0)) + opts.clearance  # [m]
+        # Discs inflated by the clearance: a hand clear of them at its start keeps that distance
+        # from every sample; the push's sweep is checked against the discs themselves.
+        obs_r0 = np.concatenate([d[1] for d in discs]) if discs else np.zeros(0)  # [m]
+        obs_r = obs_r0 + opts.clearance
         goal_xy, goal_r = covering_discs(goal_obj, g)
         goal_r = goal_r + opts.clearance
         X_WB = robot.X_WB
@@ -564,7 +566,7 @@ class Planner:
         rejects = {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0}
         dirs = np.radians(np.arange(0.0, 360.0, opts.direction_step_deg))
         for a_idx, (a, region) in enumerate(regions):
-            clearance = ClearanceTable(clearance_points(region.planar_hand), np.concatenate([obs_r, goal_r]))
+            clearance = ClearanceTable(clearance_points(region.planar_hand), np.concatenate([obs_r0, obs_r, goal_r]))
             offsets = np.arange(-a / 2, a / 2 + 1e-9, opts.offset_step)
             for v in dirs:
                 if deadline.passed():
@@ -595,6 +597,7 @@ class Planner:
                 oy = oy0[None, :] - offsets[:, None]  # [no, nobs]
                 front, back = clearance(oy.ravel(), np.tile(obs_r, no))
                 front, back = front.reshape(oy.shape), back.reshape(oy.shape)
+                front0 = clearance(oy.ravel(), np.tile(obs_r0, no))[0].reshape(oy.shape)  # sweep: no clearance
                 for k in np.flatnonzero(cap_all):
                     o = offsets[k]
                     cands = []
@@ -617,7 +620,7 @@ class Planner:
                         if np.any((ox < front[k]) & (ox > back[k])):
                             rejects["overlap"] += 1
                             continue  # the hand overlaps an obstacle sample
-                        if d > 0 and np.any((ox >= front[k]) & (ox - d < front[k])):
+                        if d > 0 and np.any((ox >= front0[k]) & (ox - d < front0[k])):
                             rejects["sweep"] += 1
                             continue  # the planar sweep reaches an obstacle sample
                         # Arm reach at the start and end of the push.
