@@ -61,11 +61,11 @@ def run_execution_bench(
                 for i, layout in enumerate(layouts[clutter]):
                     scene = parse_scene(with_sigma(layout, sigma, obstacles_uncertain))
                     res = planner.plan(scene, kind=PlannerKind.PUSHGRASP, seed=seed * 1000 + i)
-                    row = {"sigma": sigma, "clutter": clutter, "scene": i, "status": res.outcome.value, "trials": 0, "captured": 0, "capture_estimate": res.capture_estimate, "push_distance": None, "aperture": None}
+                    row = {"sigma": sigma, "clutter": clutter, "scene": i, "status": res.outcome.value, "trials": 0, "captured": 0, "capture_estimate": res.capture_estimate, "collision_estimate": res.collision_estimate, "push_distance": None, "lead_in": None, "aperture": None}
                     if res.ok:
                         goal = scene.object(scene.goal)
                         doc = validate_plan(res, goal, object_spec(goal), planner.robot.hand, planner.bounds.mu_max, trials, seed=seed * 1000 + i)
-                        row.update(trials=doc["trials"], captured=doc["captured"], push_distance=round(res.push.distance, 4), aperture=res.push.aperture)
+                        row.update(trials=doc["trials"], captured=doc["captured"], push_distance=round(res.push.distance, 4), lead_in=round(res.push.lead_in, 4), aperture=res.push.aperture)
                     rows.append(row)
                     bar.update(1)
     summary = {}
