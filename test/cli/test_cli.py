@@ -95,7 +95,7 @@ def test_plan_command(tmp_path):
     p = run(["plan", "--png", str(png), "--json", str(js)], tmp_path)
     assert p.returncode == 0, p.stderr
     doc = json.loads(js.read_text())
-    for key in ("status", "message", "planner", "planning_time_s", "push", "joint_names", "trajectory", "capture_estimate"):
+    for key in ("status", "message", "planner", "planning_time_s", "push", "joint_names", "trajectory", "capture_estimate", "collision_estimate", "start_overlap", "rejects"):
         assert key in doc
     assert doc["status"] == "success" and doc["planner"] == "pushgrasp"
     assert set(doc["push"]) >= {"direction", "distance", "aperture", "lateral_offset", "hand_start"}

@@ -68,6 +68,7 @@ def test_plan_over_ros(node_process):
     g = res.push_grasp
     assert math.hypot(g.direction.x, g.direction.y) == pytest.approx(1.0)
     assert g.hand_start.header.frame_id == "world" and 0 < g.capture_estimate <= 1
+    assert 0 <= g.collision_estimate <= 0.05 and 0 <= g.start_overlap <= 1  # the default max_collision_risk holds
     assert res.planning_time > 0
     # The TSR baseline cannot grasp this bottle statically under its uncertainty.
     res = call(node, client, goal_id="bottle", planner="tsr")
