@@ -45,6 +45,7 @@ bench: $(STAMP) $(MSGS)
 	$(BIN)/pushgrasp bench robot
 	$(BIN)/pushgrasp bench table1 --out $(OUT)/table1
 	$(BIN)/pushgrasp bench service
+	$(BIN)/pushgrasp bench startup
 
 clean:
 	rm -rf $(OUT) .cache .pytest_cache

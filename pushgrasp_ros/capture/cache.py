@@ -71,29 +71,20 @@ def region_key(
         "grid": {k: float(v) for k, v in asdict(grid).items()},
         "hand": hand.to_json(),
     }
-    text = json.dumps(meta, sort_keys=True)
-    return hashlib.sha256(text.encode()).hexdigest()[:16], meta
+    return cache_key(meta), meta
 
 
 def region_path(cache_dir: Path, obj: ObjectSpec, aperture: float, key: str) -> Path:
     return Path(cache_dir) / f"capture-{obj.shape}-a{aperture * 1000:.1f}-{key}.npz"
 
 
-def save_region(region: CaptureRegion, path: Path, meta: dict) -> None:
+def atomic_savez(path: Path, meta: dict, **arrays) -> None:
+    """``arrays`` and ``meta`` (as canonical JSON) into ``path``: a temporary file renamed over it."""
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as f:
-            np.savez(
-                f,
-                meta=np.array(json.dumps(meta, sort_keys=True)),
-                ys=region.ys,
-                thetas=region.thetas,
-                period=np.array(region.period),
-                x_ref=region.x_ref,
-                b=region.b,
-                valid=region.valid,
-            )
+            np.savez(f, meta=np.array(json.dumps(meta, sort_keys=True)), **arrays)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
@@ -101,17 +92,31 @@ def save_region(region: CaptureRegion, path: Path, meta: dict) -> None:
         raise
 
 
+def cache_key(meta: dict) -> str:
+    """First 16 hex digits of the SHA-256 of ``meta``'s canonical JSON."""
+    return hashlib.sha256(json.dumps(meta, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def load_matching(path: Path, meta: dict) -> dict[str, np.ndarray]:
+    """The arrays of a cache file whose stored meta equals ``meta``; ValueError otherwise."""
+    with np.load(path, allow_pickle=False) as z:
+        if json.loads(str(z["meta"])) != json.loads(json.dumps(meta, sort_keys=True)):
+            raise ValueError(f"{path} holds different contents")
+        return {k: z[k] for k in z.files if k != "meta"}
+
+
+def save_region(region: CaptureRegion, path: Path, meta: dict) -> None:
+    atomic_savez(path, meta, ys=region.ys, thetas=region.thetas, period=np.array(region.period), x_ref=region.x_ref, b=region.b, valid=region.valid)
+
+
 def load_region(
     path: Path, meta: dict, obj: ObjectSpec, bounds: ParameterBounds, grid: GridOptions, hand: BarrettHandGeometry
 ) -> CaptureRegion:
     """Load a cached region; raises ``ValueError`` if it is not the one asked for."""
-    with np.load(path, allow_pickle=False) as z:
-        stored = json.loads(str(z["meta"]))
-        if stored != json.loads(json.dumps(meta, sort_keys=True)):
-            raise ValueError(f"{path} holds a different region")
-        ys, thetas = z["ys"], z["thetas"]
-        x_ref, b, valid = z["x_ref"], z["b"], z["valid"].astype(bool)
-        period = float(z["period"])
+    z = load_matching(path, meta)
+    ys, thetas = z["ys"], z["thetas"]
+    x_ref, b, valid = z["x_ref"], z["b"], z["valid"].astype(bool)
+    period = float(z["period"])
     shape = (thetas.shape[0], ys.shape[0])
     if x_ref.shape != shape or b.shape != shape or valid.shape != shape:
         raise ValueError(f"{path} has arrays of inconsistent shapes")

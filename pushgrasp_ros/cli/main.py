@@ -627,6 +627,10 @@ def cmd_bench(args) -> int:
         from pushgrasp_ros.bench.service import run_service_bench
 
         return 0 if run_service_bench(requests=args.requests)["met"] else 1
+    if args.what == "startup":
+        from pushgrasp_ros.bench.startup import run_startup_bench
+
+        return 0 if run_startup_bench(runs=args.repeats)["met"] else 1
     if args.what == "table1":
         from pushgrasp_ros.bench.table1 import run_table1
 
@@ -784,7 +788,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_bag)
 
     p = sub.add_parser("bench", help="benchmarks that print figures")
-    p.add_argument("what", choices=["mechanics", "robot", "table1", "execution", "service"])
+    p.add_argument("what", choices=["mechanics", "robot", "table1", "execution", "service", "startup"])
     p.add_argument("--scenes-per-cell", type=_int_in("--scenes-per-cell", 1, 100_000), default=10, help="table1, execution: scenes per clutter level")
     p.add_argument("--out", type=_writable("--out", directory=True), default=None, help="table1, execution: directory for the Markdown table and the CSV of every run")
     p.add_argument("--trials", type=_int_in("--trials", 1, 100_000), default=40, help="execution: MuJoCo executions per plan (true poses drawn independently)")
@@ -802,7 +806,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar=("LO", "HI"),
         help="table1: high clutter's gap range (m, bounding circles) of each obstacle to an object placed before it",
     )
-    p.add_argument("--repeats", type=_int_in("--repeats", 1, 1000), default=5, help="mechanics: runs per figure (medians)")
+    p.add_argument("--repeats", type=_int_in("--repeats", 1, 1000), default=5, help="mechanics, startup: runs per figure (medians)")
     p.add_argument("--boxes", type=_int_in("--boxes", 0, 1000), default=4, help="mechanics: random boxes (aspect <= 3, sides 4-20 cm) beside the corner cases")
     p.add_argument("--no-reference", action="store_true", help="mechanics: skip the scalar reference integrator (the speed-up)")
     p.add_argument("--problems", type=_int_in("--problems", 1, 100_000), default=100, help="robot: random problems")

@@ -28,9 +28,12 @@ Both planners share everything but the hand poses they may use:
 from __future__ import annotations
 
 import enum
+import hashlib
+import logging
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
 
 import numpy as np
 
@@ -54,6 +57,9 @@ from pushgrasp_ros.robot.planning import (
 )
 from pushgrasp_ros.scene import Scene, SceneError, SceneObject
 
+log = logging.getLogger(__name__)
+#: Version of the IK seed library's contents (bump when its construction changes).
+SEED_LIBRARY_VERSION = 1
 #: Shoulder-to-wrist-centre reach of the WAM (m): upper arm 0.55, forearm 0.30, offsets 0.045.
 ARM_REACH = math.hypot(0.55, 0.045) + math.hypot(0.30, 0.045)
 #: Tool frame to wrist centre along the palm normal (m): palm 0.0795 + wrist 0.06.
@@ -398,28 +404,71 @@ class Planner:
     def seed_library(self) -> tuple[np.ndarray, np.ndarray]:
         """Collision-free (table only) IK solutions on a grid of push poses: (poses [k, 3], joints [k, 7]).
 
-        Built once per planner (about a second); IK for a push start tries the
-        nearest entries first, which avoids elbow-down solutions through the table.
+        IK for a push start tries the nearest entries first, which avoids
+        elbow-down solutions through the table.  About 2-15 s to build (160
+        seeded IK problems), so it is cached on disk beside the capture regions,
+        keyed by everything it depends on (URDF, mounting, table, push height,
+        home, hand aperture, grid, IK options); loaded in milliseconds.
         """
         if self._seeds is None:
-            robot = self.robot
-            table_only = CollisionScene(robot)
-            z = robot.config.table.height + robot.config.push_height
-            rng = np.random.default_rng(12345)
-            home = np.array(robot.config.home_joints)
-            hq = robot.hand_q(self.options.apertures[len(self.options.apertures) // 2])
-            accept = lambda q: not table_only.in_collision(robot.full_q(q, hq))  # noqa: E731
-            poses, joints = [], []
-            t = robot.config.table
-            for x in np.linspace(t.center[0] - t.size[0] / 2 + 0.4, t.center[0] + 0.15, 4):
-                for y in np.linspace(-0.3, 0.3, 5):
-                    for yaw in np.radians(np.arange(0, 360, 45)):
-                        res = solve_ik(robot, push_tool_pose(x, y, yaw, z), home, hand_q=hq, rng=rng, accept=accept, options=IKOptions(restarts=15))
-                        if res.reached:
-                            poses.append((x, y, yaw))
-                            joints.append(res.arm_q)
-            self._seeds = (np.array(poses).reshape(-1, 3), np.array(joints).reshape(-1, 7))
+            from pushgrasp_ros.capture.cache import atomic_savez, cache_key, default_cache_dir, load_matching
+
+            meta = self._seed_library_meta()
+            path = Path(self.cache_dir or default_cache_dir()) / f"ik-seeds-{cache_key(meta)}.npz"
+            try:
+                z = load_matching(path, meta)
+                self._seeds = (z["poses"].reshape(-1, 3), z["joints"].reshape(-1, 7))
+            except FileNotFoundError:
+                pass
+            except Exception as exc:  # noqa: BLE001 - an unreadable entry is rebuilt
+                log.warning("rebuilding the IK seed library: %s unusable (%s)", path, exc)
+            if self._seeds is None:
+                self._seeds = self._build_seed_library()
+                try:
+                    atomic_savez(path, meta, poses=self._seeds[0], joints=self._seeds[1])
+                except OSError as exc:
+                    log.warning("IK seed library not cached: %s", exc)
         return self._seeds
+
+    def _seed_grid(self):
+        t = self.robot.config.table
+        xs = np.linspace(t.center[0] - t.size[0] / 2 + 0.4, t.center[0] + 0.15, 4)
+        return xs, np.linspace(-0.3, 0.3, 5), np.radians(np.arange(0, 360, 45))
+
+    def _seed_library_meta(self) -> dict:
+        robot = self.robot
+        c = robot.config
+        xs, ys, yaws = self._seed_grid()
+        return {
+            "version": SEED_LIBRARY_VERSION,
+            "urdf_sha256": hashlib.sha256(Path(c.urdf).read_bytes()).hexdigest(),
+            "base": [float(v) for v in c.base],
+            "table": {"height": c.table.height, "size": list(c.table.size), "center": list(c.table.center), "thickness": c.table.thickness},
+            "push_height": c.push_height,
+            "home": [float(v) for v in c.home_joints],
+            "hand_q": [float(v) for v in robot.hand_q(self.options.apertures[len(self.options.apertures) // 2])],
+            "grid": [xs.tolist(), ys.tolist(), yaws.tolist()],
+            "ik": {**asdict(IKOptions(restarts=15)), "rng": 12345},
+        }
+
+    def _build_seed_library(self) -> tuple[np.ndarray, np.ndarray]:
+        robot = self.robot
+        table_only = CollisionScene(robot)
+        z = robot.config.table.height + robot.config.push_height
+        rng = np.random.default_rng(12345)
+        home = np.array(robot.config.home_joints)
+        hq = robot.hand_q(self.options.apertures[len(self.options.apertures) // 2])
+        accept = lambda q: not table_only.in_collision(robot.full_q(q, hq))  # noqa: E731
+        poses, joints = [], []
+        xs, ys, yaws = self._seed_grid()
+        for x in xs:
+            for y in ys:
+                for yaw in yaws:
+                    res = solve_ik(robot, push_tool_pose(x, y, yaw, z), home, hand_q=hq, rng=rng, accept=accept, options=IKOptions(restarts=15))
+                    if res.reached:
+                        poses.append((x, y, yaw))
+                        joints.append(res.arm_q)
+        return np.array(poses).reshape(-1, 3), np.array(joints).reshape(-1, 7)
 
     def _nearest_seeds(self, x: float, y: float, yaw: float, k: int = 4) -> list[np.ndarray]:
         poses, joints = self.seed_library()
