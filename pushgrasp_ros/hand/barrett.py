@@ -42,7 +42,6 @@ import math
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
-from scipy.optimize import brentq
 
 
 @dataclass(frozen=True)
@@ -156,6 +155,8 @@ class BarrettHandGeometry:
             )
         if aperture == hi:
             return 0.0
+        from scipy.optimize import brentq  # here: importing scipy.optimize costs every process ~0.3 s
+
         return float(
             brentq(lambda q: self.aperture_from_q2(q) - aperture, 0.0, self.q2_max_aperture, xtol=1e-12)
         )
