@@ -198,6 +198,9 @@ class PushGraspNode(Node):
             job = self._outbox.get()
             if job is None:
                 return
+            if job is _TRIM:
+                _malloc_trim()
+                continue
             try:
                 traj, marker_args = job
                 self._traj_pub.publish(traj)
@@ -261,6 +264,7 @@ class PushGraspNode(Node):
             res.planning_time = time.perf_counter() - started
             res.timing.total = res.planning_time
             self._lock.release()
+            self._outbox.put(_TRIM)  # after the answer has gone out
 
     def _plan(self, req, res, started: float):
         p = self.get_parameter
@@ -343,6 +347,22 @@ class PushGraspNode(Node):
             table_h = planner.robot.config.table.height
             self._outbox.put((res.trajectory, (result.scene or scene, result, req.goal_id, hand, result.region, frame, stamp, table_h)))
         return res
+
+
+_TRIM = object()  # outbox job: give freed heap memory back to the system
+
+
+def _malloc_trim() -> None:
+    """glibc's ``malloc_trim(0)``: a plan's collision scenes and draws are freed, but the
+    heap keeps the pages (the fuzz test's resident memory grew 70-130 MB over 1000
+    requests without it).  A no-op off glibc."""
+    import ctypes
+    import ctypes.util
+
+    try:
+        ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6").malloc_trim(0)
+    except (OSError, AttributeError):
+        pass
 
 
 def _limit_malloc_arenas(n: int = 2) -> None:
