@@ -27,7 +27,7 @@ import numpy as np
 from tqdm import tqdm
 
 from pushgrasp_ros.bench.report import write_report
-from pushgrasp_ros.planning.planner import Planner, PlannerKind, object_spec
+from pushgrasp_ros.planning.planner import STAGES, Planner, PlannerKind, object_spec
 from pushgrasp_ros.scene import parse_scene
 
 SIGMAS = {  # name: (translation std (m), rotation std (rad), samples)
@@ -162,6 +162,7 @@ def run_table1(
                                 "capture_estimate": res.capture_estimate,
                                 "collision_estimate": res.collision_estimate,
                                 "start_overlap": res.start_overlap,
+                                **{f"t_{k}": round(res.timing.get(k, 0.0), 4) for k in STAGES},
                                 "message": res.message,
                             }
                         )
@@ -172,7 +173,9 @@ def run_table1(
         sel = [r for r in rows if r["obstacles_uncertain"] == u]
         targets[name] = check_targets(sel, scenes_per_cell)
         title = "every object has the level's uncertainty" if u else "obstacle poses exact, the goal's pose has the level's uncertainty"
-        parts.append(f"## Obstacles {name}: {title}\n\n" + format_table(sel, scenes_per_cell) + "\n\n" + format_targets(targets[name]))
+        parts.append(
+            f"## Obstacles {name}: {title}\n\n" + format_table(sel, scenes_per_cell) + "\n\n" + format_stages(sel) + "\n\n" + format_targets(targets[name])
+        )
     table = "\n\n".join(parts)
     if tuple(high_gap) != HIGH_GAP:
         table += f"\n\nHigh clutter with gaps of {high_gap[0]:.3f}-{high_gap[1]:.3f} m (default {HIGH_GAP[0]}-{HIGH_GAP[1]})."
@@ -195,6 +198,19 @@ def format_table(rows: list[dict], n: int) -> str:
                 t = [r["time_s"] for r in sel]
                 cells.append(f"{ok} ({statistics.mean(t):.2f} / {statistics.median(t):.2f} / {max(t):.2f})" if t else "-")
         lines.append(f"| {sigma} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def format_stages(rows: list[dict]) -> str:
+    """Median seconds by planning stage in each cell, push-grasp planner (see :attr:`PlanResult.timing`)."""
+    head = "| PG, median s by stage | " + " | ".join(STAGES) + " | total |"
+    lines = ["Where push-grasp planning time goes (medians over the cell's plans; search = candidates, capture look-ups, sweeps and the rest)", "", head, "|---" * (len(STAGES) + 2) + "|"]
+    for sigma in SIGMAS:
+        for clutter in CLUTTER:
+            sel = _cell(rows, sigma, clutter, "PG")
+            if sel:
+                med = [statistics.median(r[f"t_{k}"] for r in sel) for k in STAGES]
+                lines.append(f"| {sigma} {clutter} | " + " | ".join(f"{v:.3f}" for v in med) + f" | {statistics.median(r['time_s'] for r in sel):.3f} |")
     return "\n".join(lines)
 
 

@@ -66,7 +66,10 @@ def test_one_scene_per_cell_runs_and_writes_the_table(tmp_path):
     tsr3 = [r for r in rows if r["planner"] == "TSR" and r["sigma"] in ("sigma3", "sigma4")]
     assert all(r["status"] == "no_plan" for r in tsr3)  # no static pose grasps every sample at 2 cm / 10 deg
     md = (tmp_path / "table1.md").read_text()
-    assert md.count("| sigma") == len(SIGMAS) and "none clutter PG" in md and "Targets" in md
+    assert md.count("| sigma") == len(SIGMAS) * (1 + len(CLUTTER)) and "none clutter PG" in md and "Targets" in md
+    # The stage breakdown: one row per cell, a column per stage of PlanResult.timing.
+    assert "Where push-grasp planning time goes" in md and "| regions | sampling | search | ik | approach | timing | risk | total |" in md
+    assert all(f"t_{k}" in rows[0] for k in ("search", "ik", "approach", "risk"))
     assert (tmp_path / "table1_runs.csv").read_text().count("\n") == len(rows) + 1
 
 
