@@ -317,6 +317,24 @@ class _Candidate:
     static: bool
 
 
+def _offset_checks(ox0, front, back, front0, b, d, hand0, vh, shoulder, z_push):
+    """Per row (one lateral offset each): (overlap, sweep, reach ok) of a hand backed up by ``b`` pushing ``d``.
+
+    ``ox0`` [nobs]: obstacle discs along the push with the hand at the goal's mean;
+    ``front``/``back`` [r, nobs]: where each disc clears the hand at its start
+    (clearance included); ``front0``: the same without the clearance, for the
+    sweep; ``hand0`` [r, 2]: the hand origin at the start of the push.
+    """
+    ox = ox0[None, :] + b[:, None]
+    overlap = np.any((ox < front) & (ox > back), axis=1)
+    sweep = (d > 0) & np.any((ox >= front0) & (ox - d[:, None] < front0), axis=1)
+    reach = np.ones(len(b), dtype=bool)
+    for p in (hand0, hand0 + d[:, None] * vh[None, :]):
+        wrist = np.column_stack([p[:, 0] - TOOL_TO_WRIST * vh[0], p[:, 1] - TOOL_TO_WRIST * vh[1], np.full(len(b), z_push)])
+        reach &= ~(np.linalg.norm(wrist - shoulder, axis=1) > ARM_REACH - 0.005)
+    return overlap, sweep, reach
+
+
 def _bounding_radius(o: SceneObject) -> float:
     d = o.dims
     return d["radius"] if o.shape == "cylinder" else 0.5 * math.hypot(d["x"], d["y"])
@@ -647,40 +665,38 @@ class Planner:
                 front, back = clearance(oy.ravel(), np.tile(obs_r, no))
                 front, back = front.reshape(oy.shape), back.reshape(oy.shape)
                 front0 = clearance(oy.ravel(), np.tile(obs_r0, no))[0].reshape(oy.shape)  # sweep: no clearance
-                for k in np.flatnonzero(cap_all):
-                    o = offsets[k]
+                # Every offset that captures, at once: static and push candidates' back-up b and
+                # push distance d, then the overlap, sweep and reach checks, as arrays over offsets.
+                rows = np.flatnonzero(cap_all)
+                F, Bk, F0 = front[rows], back[rows], front0[rows]  # [r, nobs]
+                lo_r, hi_r, off = lo[rows], hi[rows], offsets[rows]
+                side = mean[None, :] + off[:, None] * ph[None, :]  # hand origin before the back-up
+                static_ok = lo_r <= hi_r
+                b_s = (lo_r + hi_r) / 2
+                s_chk = _offset_checks(ox0, F, Bk, F0, b_s, np.zeros(len(rows)), side - b_s[:, None] * vh[None, :], vh, shoulder, z_push)
+                if kind is PlannerKind.PUSHGRASP:
+                    ahead = np.isfinite(F) & (ox0[None, :] + lo_r[:, None] > Bk)
+                    b_p = np.maximum(lo_r, np.max(np.where(ahead, F - ox0[None, :], -np.inf), axis=1, initial=-np.inf)) + opts.backoff_margin
+                    d_p = np.maximum(0.0, np.max(gx0[None, :] + b_p[:, None] - b_line[rows], axis=1))
+                    p_chk = _offset_checks(ox0, F, Bk, F0, b_p, d_p, side - b_p[:, None] * vh[None, :], vh, shoulder, z_push)
+                for i in range(len(rows)):
                     cands = []
-                    if lo[k] <= hi[k]:
-                        cands.append(((lo[k] + hi[k]) / 2, 0.0, True))
+                    if static_ok[i]:
+                        cands.append((b_s[i], 0.0, True, s_chk))
                     elif kind is PlannerKind.TSR:
                         rejects["capture"] += 1
                     if kind is PlannerKind.PUSHGRASP:
-                        fk, bk = front[k], back[k]
-                        ahead = np.isfinite(fk) & (ox0 + lo[k] > bk)
-                        b = max(lo[k], float(np.max(fk[ahead] - ox0[ahead]))) if ahead.any() else lo[k]
-                        b += opts.backoff_margin
-                        d = max(0.0, float(np.max(gx0 + b - b_line[k])))
-                        if d <= region.dmax and not (cands and d == 0.0):
-                            cands.append((b, d, d == 0.0))
-                        elif d > region.dmax:
+                        if d_p[i] <= region.dmax and not (static_ok[i] and d_p[i] == 0.0):
+                            cands.append((b_p[i], d_p[i], bool(d_p[i] == 0.0), p_chk))
+                        elif d_p[i] > region.dmax:
                             rejects["capture"] += 1
-                    for b, d, static in cands:
-                        ox = ox0 + b
-                        if np.any((ox < front[k]) & (ox > back[k])):
+                    for b, d, static, (overlap, sweep, reach) in cands:
+                        if overlap[i]:
                             rejects["overlap"] += 1
-                            continue  # the hand overlaps an obstacle sample
-                        if d > 0 and np.any((ox >= front0[k]) & (ox - d < front0[k])):
+                        elif sweep[i]:
                             rejects["sweep"] += 1
-                            continue  # the planar sweep reaches an obstacle sample
-                        # Arm reach at the start and end of the push.
-                        hx = mean + o * ph - b * vh
-                        ok = True
-                        for p in (hx, hx + d * vh):
-                            wrist = np.array([p[0] - TOOL_TO_WRIST * c, p[1] - TOOL_TO_WRIST * s, z_push])
-                            if np.linalg.norm(wrist - shoulder) > ARM_REACH - 0.005:
-                                ok = False
-                        if ok:
-                            out.append(_Candidate(float(v), a_idx, float(o), float(b), float(d), static))
+                        elif reach[i]:
+                            out.append(_Candidate(float(v), a_idx, float(off[i]), float(b), float(d), static))
                         else:
                             rejects["reach"] += 1
         # Static grasps first, then by push distance; widest aperture and centred offset break ties.
