@@ -62,6 +62,8 @@ log = logging.getLogger(__name__)
 SEED_LIBRARY_VERSION = 1
 #: Shoulder-to-wrist-centre reach of the WAM (m): upper arm 0.55, forearm 0.30, offsets 0.045.
 ARM_REACH = math.hypot(0.55, 0.045) + math.hypot(0.30, 0.045)
+#: Largest entry count of one array of the candidate search (a chunk of push directions).
+CHUNK_ELEMENTS = 200_000
 #: Tool frame to wrist centre along the palm normal (m): palm 0.0795 + wrist 0.06.
 TOOL_TO_WRIST = 0.0795 + 0.06
 
@@ -318,19 +320,20 @@ class _Candidate:
 
 
 def _offset_checks(ox0, front, back, front0, b, d, hand0, vh, shoulder, z_push):
-    """Per row (one lateral offset each): (overlap, sweep, reach ok) of a hand backed up by ``b`` pushing ``d``.
+    """Per row (one direction and lateral offset each): (overlap, sweep, reach ok) of a hand backed up by ``b`` pushing ``d``.
 
-    ``ox0`` [nobs]: obstacle discs along the push with the hand at the goal's mean;
-    ``front``/``back`` [r, nobs]: where each disc clears the hand at its start
-    (clearance included); ``front0``: the same without the clearance, for the
-    sweep; ``hand0`` [r, 2]: the hand origin at the start of the push.
+    ``ox0`` [r, nobs]: obstacle discs along the push with the hand at the goal's
+    mean; ``front``/``back`` [r, nobs]: where each disc clears the hand at its
+    start (clearance included); ``front0``: the same without the clearance, for
+    the sweep; ``hand0`` [r, 2]: the hand origin at the start of the push;
+    ``vh`` [r, 2]: the push direction.
     """
-    ox = ox0[None, :] + b[:, None]
+    ox = ox0 + b[:, None]
     overlap = np.any((ox < front) & (ox > back), axis=1)
     sweep = (d > 0) & np.any((ox >= front0) & (ox - d[:, None] < front0), axis=1)
     reach = np.ones(len(b), dtype=bool)
-    for p in (hand0, hand0 + d[:, None] * vh[None, :]):
-        wrist = np.column_stack([p[:, 0] - TOOL_TO_WRIST * vh[0], p[:, 1] - TOOL_TO_WRIST * vh[1], np.full(len(b), z_push)])
+    for p in (hand0, hand0 + d[:, None] * vh):
+        wrist = np.column_stack([p[:, 0] - TOOL_TO_WRIST * vh[:, 0], p[:, 1] - TOOL_TO_WRIST * vh[:, 1], np.full(len(b), z_push)])
         reach &= ~(np.linalg.norm(wrist - shoulder, axis=1) > ARM_REACH - 0.005)
     return overlap, sweep, reach
 
@@ -610,7 +613,7 @@ class Planner:
     ) -> tuple[list[_Candidate], dict[str, int]]:
         """Candidates that pass every cheap, vectorized check, best first, and the reject counts by check.
 
-        Raises :class:`_BudgetSpent` once ``deadline`` has passed (checked per push direction).
+        Raises :class:`_BudgetSpent` once ``deadline`` has passed (checked per chunk of push directions).
         """
         deadline = deadline or Deadline()
         opts = self.options
@@ -632,54 +635,60 @@ class Planner:
         out: list[_Candidate] = []
         rejects = {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0}
         dirs = np.radians(np.arange(0.0, 360.0, opts.direction_step_deg))
+        rel, orel, grel = g[:, :2] - mean, obs_xy - mean, goal_xy - mean  # [n, 2] relative to the goal's mean
+        ng, nobs = len(g), len(obs_xy)
         for a_idx, (a, region) in enumerate(regions):
             clearance = ClearanceTable(clearance_points(region.planar_hand), np.concatenate([obs_r0, obs_r, goal_r]))
             offsets = np.arange(-a / 2, a / 2 + 1e-9, opts.offset_step)
-            for v in dirs:
+            no = len(offsets)
+            # Directions in chunks, every offset and sample of a chunk at once; a chunk's arrays
+            # stay below CHUNK_ELEMENTS entries each, so a scene of many samples costs time, not memory.
+            chunk = max(1, CHUNK_ELEMENTS // (no * max(ng, nobs, len(goal_r), 1)))
+            for j0 in range(0, len(dirs), chunk):
                 if deadline.passed():
                     raise _BudgetSpent(f"{deadline.why(opts.time_budget)} in the candidate search (aperture {a:.2f} m of {len(regions)})")
-                c, s = math.cos(v), math.sin(v)
-                vh, ph = np.array([c, s]), np.array([-s, c])
-                rel = g[:, :2] - mean  # [n, 2]
-                gx0 = rel @ vh  # [n] x in the hand frame with the hand origin at the mean (b = 0, o = 0)
-                gy0 = rel @ ph
-                gth = g[:, 2] - v
-                orel = obs_xy - mean
-                ox0, oy0 = orel @ vh, orel @ ph  # [nobs]
-                no, ng = len(offsets), len(gx0)
-                # All offsets at once: goal samples [no, ng], obstacle samples [no, nobs].
-                poses0 = np.column_stack([np.tile(gx0, no), (gy0[None, :] - offsets[:, None]).ravel(), np.tile(gth, no)])
-                x_ref, b_line, cap = (arr.reshape(no, ng) for arr in region.line_bounds(poses0))
-                cap_all = cap.all(axis=1)
+                vs = dirs[j0 : j0 + chunk]
+                nd = len(vs)
+                VH = np.column_stack([np.cos(vs), np.sin(vs)])  # push directions [nd, 2]
+                PH = np.column_stack([-np.sin(vs), np.cos(vs)])  # their left normals
+                # Hand frame with its origin at the goal's mean (b = 0, o = 0): x along the push.
+                gx0, gy0 = rel @ VH.T, rel @ PH.T  # [ng, nd]
+                gx0, gy0 = gx0.T, gy0.T  # [nd, ng]
+                gth = g[None, :, 2] - vs[:, None]
+                ox0, oy0 = (orel @ VH.T).T, (orel @ PH.T).T  # [nd, nobs]
+                shape = (nd, no, ng)
+                poses0 = np.column_stack(
+                    [np.broadcast_to(gx0[:, None, :], shape).ravel(), (gy0[:, None, :] - offsets[None, :, None]).ravel(), np.broadcast_to(gth[:, None, :], shape).ravel()]
+                )
+                x_ref, b_line, cap = (arr.reshape(shape) for arr in region.line_bounds(poses0))
+                cap_all = cap.all(axis=2)  # [nd, no]
                 rejects["capture"] += int(np.sum(~cap_all))
                 if not cap_all.any():
                     continue
-                lo = np.max(x_ref - gx0[None, :], axis=1)  # smallest back-up clear of every goal sample
+                lo = np.max(x_ref - gx0[:, None, :], axis=2)  # smallest back-up clear of every goal sample
                 # ... and at least `clearance` from each (the goal's inflated discs ahead of the hand).
-                grel = goal_xy - mean
-                gdx0 = grel @ vh
-                gfront, _ = clearance(((grel @ ph)[None, :] - offsets[:, None]).ravel(), np.tile(goal_r, no))
-                lo = np.maximum(lo, np.max(gfront.reshape(no, -1) - gdx0[None, :], axis=1))
-                hi = np.min(b_line - gx0[None, :], axis=1)  # largest back-up with every sample in the hand
-                oy = oy0[None, :] - offsets[:, None]  # [no, nobs]
-                front, back = clearance(oy.ravel(), np.tile(obs_r, no))
-                front, back = front.reshape(oy.shape), back.reshape(oy.shape)
-                front0 = clearance(oy.ravel(), np.tile(obs_r0, no))[0].reshape(oy.shape)  # sweep: no clearance
-                # Every offset that captures, at once: static and push candidates' back-up b and
-                # push distance d, then the overlap, sweep and reach checks, as arrays over offsets.
-                rows = np.flatnonzero(cap_all)
-                F, Bk, F0 = front[rows], back[rows], front0[rows]  # [r, nobs]
-                lo_r, hi_r, off = lo[rows], hi[rows], offsets[rows]
-                side = mean[None, :] + off[:, None] * ph[None, :]  # hand origin before the back-up
+                gdx0, gdy0 = (grel @ VH.T).T, (grel @ PH.T).T
+                gfront, _ = clearance((gdy0[:, None, :] - offsets[None, :, None]).ravel(), np.tile(goal_r, nd * no))
+                lo = np.maximum(lo, np.max(gfront.reshape(nd, no, -1) - gdx0[:, None, :], axis=2))
+                hi = np.min(b_line - gx0[:, None, :], axis=2)  # largest back-up with every sample in the hand
+                oy = (oy0[:, None, :] - offsets[None, :, None]).ravel()  # [nd * no * nobs]
+                front, back = (f.reshape(nd, no, nobs) for f in clearance(oy, np.tile(obs_r, nd * no)))
+                front0 = clearance(oy, np.tile(obs_r0, nd * no))[0].reshape(nd, no, nobs)  # sweep: no clearance
+                # Every (direction, offset) that captures, in that order: static and push candidates'
+                # back-up b and push distance d, then the overlap, sweep and reach checks, as arrays.
+                J, K = np.nonzero(cap_all)
+                F, Bk, F0, OX0 = front[J, K], back[J, K], front0[J, K], ox0[J]  # [m, nobs]
+                lo_r, hi_r, off, vh_r = lo[J, K], hi[J, K], offsets[K], VH[J]
+                side = mean[None, :] + off[:, None] * PH[J]  # hand origin before the back-up
                 static_ok = lo_r <= hi_r
                 b_s = (lo_r + hi_r) / 2
-                s_chk = _offset_checks(ox0, F, Bk, F0, b_s, np.zeros(len(rows)), side - b_s[:, None] * vh[None, :], vh, shoulder, z_push)
+                s_chk = _offset_checks(OX0, F, Bk, F0, b_s, np.zeros(len(J)), side - b_s[:, None] * vh_r, vh_r, shoulder, z_push)
                 if kind is PlannerKind.PUSHGRASP:
-                    ahead = np.isfinite(F) & (ox0[None, :] + lo_r[:, None] > Bk)
-                    b_p = np.maximum(lo_r, np.max(np.where(ahead, F - ox0[None, :], -np.inf), axis=1, initial=-np.inf)) + opts.backoff_margin
-                    d_p = np.maximum(0.0, np.max(gx0[None, :] + b_p[:, None] - b_line[rows], axis=1))
-                    p_chk = _offset_checks(ox0, F, Bk, F0, b_p, d_p, side - b_p[:, None] * vh[None, :], vh, shoulder, z_push)
-                for i in range(len(rows)):
+                    ahead = np.isfinite(F) & (OX0 + lo_r[:, None] > Bk)
+                    b_p = np.maximum(lo_r, np.max(np.where(ahead, F - OX0, -np.inf), axis=1, initial=-np.inf)) + opts.backoff_margin
+                    d_p = np.maximum(0.0, np.max(gx0[J] + b_p[:, None] - b_line[J, K], axis=1))
+                    p_chk = _offset_checks(OX0, F, Bk, F0, b_p, d_p, side - b_p[:, None] * vh_r, vh_r, shoulder, z_push)
+                for i in range(len(J)):
                     cands = []
                     if static_ok[i]:
                         cands.append((b_s[i], 0.0, True, s_chk))
@@ -696,7 +705,7 @@ class Planner:
                         elif sweep[i]:
                             rejects["sweep"] += 1
                         elif reach[i]:
-                            out.append(_Candidate(float(v), a_idx, float(off[i]), float(b), float(d), static))
+                            out.append(_Candidate(float(vs[J[i]]), a_idx, float(off[i]), float(b), float(d), static))
                         else:
                             rejects["reach"] += 1
         # Static grasps first, then by push distance; widest aperture and centred offset break ties.
