@@ -69,6 +69,10 @@ class CollisionRisk:
             self._moved.append(dxy + rho * dyaw)
         # Per pair: the farthest any draw moves its object (-inf: a table pair, never narrow-phased).
         self._reach = np.array([self._moved[k].max() if k >= 0 else -np.inf for _, k in self._pairs])
+        # A configuration with no link within that reach of any object's mean pose is skipped
+        # after one broad check: each pair's security margin is its reach.
+        for k, reach in enumerate(self._reach):
+            self.scene.gdata.collisionRequests[k].security_margin = float(max(reach, 0.0))
 
     def estimate(self, positions: np.ndarray, should_stop=None) -> float:
         """Fraction of the joint draws in which the robot along ``positions`` [k, nq] (full q) touches an object or the table."""
@@ -102,6 +106,8 @@ class CollisionRisk:
         for i, q in enumerate(Q):
             if should_stop is not None and i % 16 == 0 and should_stop():
                 raise Stopped(f"collision estimate stopped after {i} of {len(Q)} configurations")
+            if not pin.computeCollisions(m, data, gm, gdata, q, True):
+                continue  # no link within any draw's reach of any object
             pin.computeDistances(m, data, gm, gdata, q)
             dist = np.fromiter((r.min_distance for r in gdata.distanceResults), float, n_pairs)
             for k in np.flatnonzero(dist <= self._reach):
