@@ -18,7 +18,7 @@ import time
 import rclpy
 from pushgrasp_msgs.srv import PlanPushGrasp
 
-from pushgrasp_ros.ros.tools import publish_detections, scene_to_detections
+from pushgrasp_ros.ros.tools import handshake, publish_detections, scene_to_detections
 from pushgrasp_ros.scene import parse_scene
 
 SCENE = {"objects": [{"id": "bottle", "shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}, "pose": [0.55, 0.0, 0.0]}], "goal": "bottle"}
@@ -40,8 +40,8 @@ def run_service_bench(requests: int = 30) -> dict:
         node = rclpy.create_node("pushgrasp_bench_service")
         try:
             client = node.create_client(PlanPushGrasp, "plan_push_grasp")
-            if not client.wait_for_service(timeout_sec=60.0):
-                raise RuntimeError("the node did not offer plan_push_grasp within 60 s")
+            if not client.wait_for_service(timeout_sec=60.0) or not handshake(node, client, timeout=60.0):
+                raise RuntimeError("the node did not answer on plan_push_grasp within 60 s")
             detections = scene_to_detections(parse_scene(SCENE))
             publish_detections(detections, duration=1.0, node=node)
             pub = node.create_publisher(DetectedObjectArray, "detections", 10)

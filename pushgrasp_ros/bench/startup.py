@@ -4,7 +4,7 @@
   fresh process each run, caches warm (one untimed run first fills them).
   Target: 2 s.
 - ``node``: wall time from starting ``pushgrasp serve`` until its service
-  answers a request (NO_DETECTIONS: no detections are published).  Target: 3 s.
+  answers a request (an empty goal, answered at once).  Target: 3 s.
 
 Medians over ``runs`` fresh processes each; the load is whatever the machine
 carries (say which when you quote them).
@@ -41,6 +41,8 @@ def time_node(params: Path, domain: str) -> float:
     import rclpy
     from pushgrasp_msgs.srv import PlanPushGrasp
 
+    from pushgrasp_ros.ros.tools import handshake
+
     env = dict(os.environ, ROS_DOMAIN_ID=domain)
     os.environ["ROS_DOMAIN_ID"] = domain
     rclpy.init()
@@ -54,9 +56,7 @@ def time_node(params: Path, domain: str) -> float:
             while not client.wait_for_service(timeout_sec=0.01):
                 if proc.poll() is not None or time.perf_counter() > deadline:
                     raise RuntimeError("the node never offered its service")
-            fut = client.call_async(PlanPushGrasp.Request(goal_id="bottle"))
-            rclpy.spin_until_future_complete(node, fut, timeout_sec=60)
-            if fut.result() is None:
+            if not handshake(node, client, timeout=60.0, retry=1.0):  # the first answer: ready
                 raise RuntimeError("the node never answered")
             return time.perf_counter() - t
         finally:

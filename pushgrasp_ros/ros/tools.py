@@ -75,6 +75,24 @@ def response_to_json(res) -> dict:
     return doc
 
 
+def handshake(node, client, timeout: float = 60.0, retry: float = 2.0) -> bool:
+    """Ask the plan service (an empty goal: answered at once, no plan is made) until one answer arrives.
+
+    DDS matches a service's request and response channels separately: a request
+    sent as soon as ``wait_for_service`` returns can be lost while the server's
+    response writer has not yet matched this client, and then nothing answers
+    it.  After one answer both are matched, so the real request is not lost.
+    """
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        fut = client.call_async(PlanPushGrasp.Request(goal_id=""))
+        rclpy.spin_until_future_complete(node, fut, timeout_sec=min(retry, max(0.0, end - time.monotonic())))
+        if fut.done():
+            return True
+        client.remove_pending_request(fut)
+    return False
+
+
 def call_service(goal: str, planner: str = "", *, service: str = "plan_push_grasp", timeout: float = 30.0, samples: int = 0, time_budget: float = 0.0, node=None):
     """Call the plan service once; returns the response or raises TimeoutError naming what timed out."""
     own = node is None
@@ -85,6 +103,8 @@ def call_service(goal: str, planner: str = "", *, service: str = "plan_push_gras
         client = node.create_client(PlanPushGrasp, service)
         if not client.wait_for_service(timeout_sec=min(timeout, 10.0)):
             raise TimeoutError(f"service {service} not available after {min(timeout, 10.0):.0f} s: is `pushgrasp serve` running?")
+        if not handshake(node, client, timeout=min(timeout, 10.0)):
+            raise TimeoutError(f"service {service} is offered but answered nothing within {min(timeout, 10.0):.0f} s")
         req = PlanPushGrasp.Request(goal_id=goal, planner=planner, samples=samples, time_budget=time_budget)
         fut = client.call_async(req)
         rclpy.spin_until_future_complete(node, fut, timeout_sec=timeout)

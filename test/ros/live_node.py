@@ -13,6 +13,8 @@ import rclpy
 from pushgrasp_msgs.msg import DetectedObjectArray
 from pushgrasp_msgs.srv import PlanPushGrasp
 
+from pushgrasp_ros.ros.tools import handshake
+
 
 @dataclass
 class LiveNode:
@@ -41,6 +43,9 @@ def serving(tmp: Path, params: str, domain: str, client_name: str, **env_extra):
         if not client.wait_for_service(timeout_sec=60.0):
             proc.kill()
             pytest.fail("node did not offer its service within 60 s: " + log_path.read_text()[-2000:])
+        if not handshake(node, client, timeout=60.0, retry=5.0):
+            proc.kill()
+            pytest.fail("node offered its service but answered no request within 60 s: " + log_path.read_text()[-2000:])
         yield LiveNode(node, client, pub, proc, log_path)
         node.destroy_node()
         rclpy.try_shutdown()
