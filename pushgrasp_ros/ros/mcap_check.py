@@ -48,7 +48,7 @@ def _records(buf, start: int, end: int, allowed: set[int], where: str):
         pos += 9 + n
 
 
-def _decompress(data: bytes, compression: str, size: int) -> bytes:
+def _decompress(data: bytes, compression: str) -> bytes:
     if compression == "":
         return bytes(data)
     if compression == "zstd":
@@ -152,7 +152,7 @@ def _chunk(buf, c0: int, c1: int, channels: set[int], path: Path, pos: int) -> i
     if d1 != c1:
         raise McapDamage(f"{path}: the chunk at byte {pos} has inconsistent lengths")
     try:
-        data = _decompress(buf[d0:d1], compression, size)
+        data = _decompress(buf[d0:d1], compression)
     except McapDamage:
         raise
     except Exception as exc:  # noqa: BLE001 - each codec raises its own error type
@@ -172,14 +172,14 @@ def _chunk(buf, c0: int, c1: int, channels: set[int], path: Path, pos: int) -> i
 
 
 def seal(path: str | Path) -> None:
-    """Fill in the chunk, data-section and summary CRCs of an (unsealed, uncompressed-or-not) MCAP file, in place."""
+    """Fill in the chunk, data-section and summary CRCs of an MCAP file (compressed chunks too), in place."""
     path = Path(path)
     with path.open("r+b") as fh, mmap.mmap(fh.fileno(), 0) as buf:
         f, summary_start, _ = _footer(buf, path)
         for op, pos, c0, _ in _records(buf, 8, summary_start, DATA_OPS | {DATA_END}, str(path)):
             if op == CHUNK:
-                _, _, size, crc_at, _, compression, (d0, d1) = _chunk_layout(buf, c0)
-                struct.pack_into("<I", buf, crc_at, zlib.crc32(_decompress(buf[d0:d1], compression, size)))
+                _, _, _, crc_at, _, compression, (d0, d1) = _chunk_layout(buf, c0)
+                struct.pack_into("<I", buf, crc_at, zlib.crc32(_decompress(buf[d0:d1], compression)))
             elif op == DATA_END:
                 struct.pack_into("<I", buf, c0, zlib.crc32(buf[:pos]))
         struct.pack_into("<I", buf, f + 9 + 16, zlib.crc32(buf[summary_start : f + 1 + 8 + 16]))
