@@ -4,7 +4,7 @@
   planar pose (x, y, yaw) in the world.
 - :class:`CollisionScene`: robot geometry (from the URDF) against the table and
   obstacles.  One configuration, a batch (Pinocchio's ``GeometryPool`` and
-  ``computeCollisionsInParallel``), and a straight joint-space segment checked
+  ``computeCollisionsInParallel`` for few pairs), and a straight joint-space segment checked
   at a resolution of ``segment_resolution`` rad of the largest joint motion
   between checks (default 0.02 rad; at the WAM's 1.2 m reach that is at most
   about 2.4 cm of motion at the hand).
@@ -105,8 +105,18 @@ def _geometry_points(geom: coal.CollisionGeometry, n: int = 16) -> np.ndarray:
     raise TypeError(f"no point set for {type(geom).__name__}")
 
 
-#: Above this many robot-object pairs, batches use the broad phase instead of the parallel pool.
-POOL_MAX_PAIRS = 2000
+#: Above this many robot-object pairs, batches use the broad phase one configuration at a
+#: time instead of every pair in the parallel pool.  Per configuration, measured with 23 robot
+#: shapes: the table alone (23 pairs) 2.8 us pool against 5.1 us loop; table and 8 objects
+#: (207 pairs) 15.9 us against 6.8 us.
+POOL_MAX_PAIRS = 80
+
+#: Up to this many world objects (table included) the yes/no check tests every AABB pair
+#: (coal's naive manager); above it, a dynamic AABB tree.  Measured per check on the WAM's 23
+#: collision shapes: 0 objects 4.9 us naive against 12.3 us tree, 9: 6.7 / 13.0, 40: 12.4 / 20.6,
+#: 80: 22.5 / 30.3, 160: 69.1 / 58.6 (the tree rebuilds itself on every update, the naive
+#: manager only recomputes boxes).
+NAIVE_MAX_OBJECTS = 100
 
 
 class Stopped(RuntimeError):
@@ -159,13 +169,14 @@ class CollisionScene:
         pairs[: self.n_robot, self.world_ids] = True
         self.gmodel.setCollisionPairs(pairs, True)
         self.data = m.createData()
-        # The geometry data behind an AABB-tree broad phase for the yes/no check.  The
+        # The geometry data behind the broad phase of the yes/no check.  The
         # per-pair data (collision and distance requests and results) take about 5 kB a
         # pair, so the copies for the per-pair report and the parallel batches are made
         # only when first used.
         self._bp_gdata = pin.GeometryData(self.gmodel)
         self._bp_data = m.createData()
-        self._broadphase = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(m, self.gmodel, self._bp_gdata)
+        manager = pin.BroadPhaseManager_NaiveCollisionManager if len(world_objects) <= NAIVE_MAX_OBJECTS else pin.BroadPhaseManager_DynamicAABBTreeCollisionManager
+        self._broadphase = manager(m, self.gmodel, self._bp_gdata)
         self._gdata = None
         self._pool = None
         self.pool_size = pool_size
@@ -187,7 +198,7 @@ class CollisionScene:
 
     # ------------------------------------------------------------------
     def in_collision(self, q: np.ndarray) -> bool:
-        """Whether the robot at full ``q`` touches the table or an obstacle (AABB-tree broad phase, then Coal)."""
+        """Whether the robot at full ``q`` touches the table or an obstacle (a broad phase, then Coal)."""
         return bool(pin.computeCollisions(self.robot.model, self._bp_data, self._broadphase, q, True))
 
     def collisions(self, q: np.ndarray) -> list[tuple[str, str]]:
@@ -209,8 +220,8 @@ class CollisionScene:
         if Q.shape[0] == 0:
             return np.zeros(0, dtype=bool)
         if len(self.gmodel.collisionPairs) > POOL_MAX_PAIRS:
-            # Many objects: the broad phase, one configuration at a time, is faster than
-            # testing every pair in parallel, and needs no per-thread copies of the pair data.
+            # More than a few objects: the broad phase, one configuration at a time, is faster
+            # than testing every pair in parallel, and needs no per-thread copies of the pair data.
             return np.array([self.in_collision(q) for q in Q], dtype=bool)
         res = pin.computeCollisionsInParallel(self.pool_size, self.pool, np.asfortranarray(Q.T), True, False)
         return np.asarray(res, dtype=bool)

@@ -62,6 +62,28 @@ def test_collision_hand_built_cases(robot):
     np.testing.assert_array_equal(through.in_collision_batch(Q), [through.in_collision(x) for x in Q])
 
 
+def test_every_broad_phase_and_batch_path_agrees(robot, monkeypatch):
+    # The yes/no check picks its broad phase by object count and the batch its method by pair
+    # count: each choice gives the same answer as the per-pair report, in collision or not.
+    from pushgrasp_ros.bench.robot import cluttered_obstacles
+    from pushgrasp_ros.robot import collision
+
+    rng = np.random.default_rng(5)
+    obstacles = cluttered_obstacles(rng, 12)
+    Q = np.array([robot.full_q(robot.random_arm_q(rng), A) for _ in range(300)])
+    answers = []
+    for naive_max, pool_max in ((100, 10**6), (0, 0)):
+        monkeypatch.setattr(collision, "NAIVE_MAX_OBJECTS", naive_max)
+        monkeypatch.setattr(collision, "POOL_MAX_PAIRS", pool_max)
+        scene = CollisionScene(robot, obstacles=obstacles)
+        single = np.array([scene.in_collision(q) for q in Q])
+        np.testing.assert_array_equal(single, [bool(scene.collisions(q)) for q in Q])
+        np.testing.assert_array_equal(scene.in_collision_batch(Q), single)
+        answers.append(single)
+    np.testing.assert_array_equal(*answers)
+    assert 0.05 < answers[0].mean() < 0.95  # both kinds of answer tested
+
+
 def test_sweep_hits_what_both_end_poses_miss(robot):
     obst = Obstacle("can", "cylinder", {"radius": 0.03, "height": 0.2}, (0.64, 0.12, 0.0))
     scene = CollisionScene(robot, obstacles=[obst])
