@@ -16,7 +16,7 @@ import time
 import numpy as np
 
 from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
-from pushgrasp_ros.robot.ik import IKOptions, cartesian_path_ik, solve_ik
+from pushgrasp_ros.robot.ik import IKOptions, cartesian_path_ik, solve_ik, solve_ik_batch
 from pushgrasp_ros.robot.model import RobotModel, push_tool_pose
 from pushgrasp_ros.robot.planning import ApproachOptions, plan_approach
 
@@ -49,16 +49,30 @@ def run_robot_bench(problems: int = 100, seed: int = 0, compare_roboplan: bool =
     hq = robot.hand_q(APERTURE)
     rows: dict[str, str] = {}
 
-    # IK on reachable targets: FK of random configurations.
+    # IK on reachable targets: FK of random configurations, the same targets for every solver.
+    targets = [robot.tool_pose(robot.full_q(robot.random_arm_q(rng), hq)) for _ in range(problems)]
     t_ik, ok = [], 0
-    for _ in range(problems):
-        target = robot.tool_pose(robot.full_q(robot.random_arm_q(rng), hq))
+    for target in targets:
         t = time.perf_counter()
         res = solve_ik(robot, target, home, hand_q=hq, rng=rng)
         t_ik.append(time.perf_counter() - t)
         ok += res.reached
-    rows["IK to reachable targets: median time"] = f"{_median_ms(t_ik):.3f} ms"
-    rows["IK success rate"] = f"{ok / problems:.1%}"
+    rows["IK (solve_ik, Python): median time per pose"] = f"{_median_ms(t_ik):.3f} ms ({ok / problems:.1%} reached)"
+    solve_ik_batch(robot, targets[:1], home)  # the compiled kernel loads (or compiles) once
+    t_batch_ik = []
+    for r in range(5):
+        t = time.perf_counter()
+        batch = solve_ik_batch(robot, targets, home, rng=np.random.default_rng(seed + r))
+        t_batch_ik.append((time.perf_counter() - t) / problems)
+    rows[f"IK (solve_ik_batch, {problems} targets a call): time per pose"] = f"{_median_ms(t_batch_ik):.3f} ms ({batch.reached.mean():.1%} reached)"
+    t_one, one_ok = [], 0
+    for k, target in enumerate(targets):
+        t = time.perf_counter()
+        one = solve_ik_batch(robot, [target], home, rng=np.random.default_rng(seed + k))
+        t_one.append(time.perf_counter() - t)
+        one_ok += bool(one.reached[0])
+    rows["IK (solve_ik_batch, one target a call): median time per pose"] = f"{_median_ms(t_one):.3f} ms ({one_ok / problems:.1%} reached)"
+    result = {"ik_batch_ms": _median_ms(t_batch_ik), "ik_batch_success": float(batch.reached.mean()), "ik_one_ms": _median_ms(t_one)}
 
     # Collision checks.
     Q = np.array([robot.full_q(robot.random_arm_q(rng), hq) for _ in range(1000)])
@@ -94,7 +108,7 @@ def run_robot_bench(problems: int = 100, seed: int = 0, compare_roboplan: bool =
         push_ok += p.ok
     rows["push-path IK (0.2 m, 1 cm waypoints): median time"] = f"{_median_ms(push_t):.2f} ms ({push_ok}/{len(push_t)} smooth)"
 
-    t_rrt, t_simp, t_total, n_ok = [], [], [], 0
+    t_rrt, t_simp, t_total, n_ok, lengths = [], [], [], 0, []
     for k, g in enumerate(goals):
         a = plan_approach(scene, home, g, hq, ApproachOptions(seed=seed + k))
         if a.ok:
@@ -102,34 +116,56 @@ def run_robot_bench(problems: int = 100, seed: int = 0, compare_roboplan: bool =
             t_rrt.append(a.solve_time)
             t_simp.append(a.simplify_time)
             t_total.append(a.solve_time + a.simplify_time)
+            lengths.append(_path_length(a.path))
     rows["approach problems (home -> pre-push)"] = f"{len(goals)}"
     rows["RRTConnect solve: median"] = f"{_median_ms(t_rrt):.2f} ms"
     rows["simplification: median"] = f"{_median_ms(t_simp):.2f} ms"
     rows["RRTConnect + simplification: median"] = f"{_median_ms(t_total):.2f} ms"
     rows["RRTConnect success rate"] = f"{n_ok / max(len(goals), 1):.1%}"
-    result = {"ours_total_ms": _median_ms(t_total), "ours_success": n_ok / max(len(goals), 1)}
+    rows["approach path length: median"] = f"{statistics.median(lengths):.3f} rad" if lengths else "-"
+    result.update(ours_total_ms=_median_ms(t_total), ours_success=n_ok / max(len(goals), 1))
 
     if compare_roboplan:
-        rp = _roboplan_runs(robot, obstacles, home, hq, goals, seed)
+        rp = _roboplan_runs(robot, obstacles, home, hq, goals, targets, seed)
         if rp is None:
             rows["roboplan"] = "not installed (pip install roboplan)"
         else:
-            rp_t, rp_ok = rp
+            rp_t, rp_ok, rp_len, rp_ik_t, rp_ik_ok = rp
+            rows["roboplan SimpleIk, same targets and tolerances: median time per pose"] = f"{_median_ms(rp_ik_t):.3f} ms ({rp_ik_ok / problems:.1%} reached)"
+            rows["ratio roboplan IK / ours (batch, per pose)"] = f"{_median_ms(rp_ik_t) / _median_ms(t_batch_ik):.2f}"
             rows["roboplan RRTConnect + shortcut: median"] = f"{_median_ms(rp_t):.2f} ms"
             rows["roboplan success rate"] = f"{rp_ok / max(len(goals), 1):.1%}"
+            rows["roboplan path length: median"] = f"{statistics.median(rp_len):.3f} rad" if rp_len else "-"
             ratio = _median_ms(rp_t) / _median_ms(t_total) if t_total and rp_t else float("nan")
-            rows["ratio roboplan / ours (median time)"] = f"{ratio:.2f}"
-            result["roboplan_total_ms"] = _median_ms(rp_t)
+            rows["ratio roboplan / ours (approach, median time)"] = f"{ratio:.2f}"
+            result.update(roboplan_total_ms=_median_ms(rp_t), roboplan_success=rp_ok / max(len(goals), 1), roboplan_ik_ms=_median_ms(rp_ik_t))
+            result.update(approach_ratio=ratio, ours_length=statistics.median(lengths) if lengths else float("nan"))
+            result["roboplan_length"] = statistics.median(rp_len) if rp_len else float("nan")
 
     width = max(map(len, rows))
     print(f"pushgrasp bench robot  ({problems} problems, seed {seed}, {len(obstacles)} obstacles)")
     for k, v in rows.items():
         print(f"  {k:<{width}}  {v}")
-    print(f"  {'targets':<{width}}  IK < 1 ms with >= 95 %; RRTConnect + simplification < 50 ms with >= 99 %")
+    checks = [
+        ("IK (batch) <= 0.2 ms per pose with >= 99 % reached", result["ik_batch_ms"] <= 0.2 and result["ik_batch_success"] >= 0.99),
+        ("RRTConnect + simplification < 50 ms with >= 99 % success", _median_ms(t_total) < 50 and result["ours_success"] >= 0.99),
+    ]
+    if "roboplan_total_ms" in result:
+        checks.append(("approach at least as fast as roboplan's (ratio >= 1.0)", result["approach_ratio"] >= 1.0))
+        checks.append(("approach success >= roboplan's", result["ours_success"] >= result["roboplan_success"]))
+        checks.append(("approach path no longer than roboplan's (medians)", result["ours_length"] <= result["roboplan_length"]))
+    print("targets:")
+    for text, ok in checks:
+        print(f"  {'met' if ok else 'MISSED'}: {text}")
     return result
 
 
-def _roboplan_runs(robot: RobotModel, obstacles, home, hq, goals, seed):
+def _path_length(path: np.ndarray) -> float:
+    """Joint-space length of a waypoint path (sum of Euclidean steps, rad)."""
+    return float(np.sum(np.linalg.norm(np.diff(np.asarray(path), axis=0), axis=1)))
+
+
+def _roboplan_runs(robot: RobotModel, obstacles, home, hq, goals, targets, seed):
     import pinocchio as pin
 
     try:
@@ -170,7 +206,7 @@ def _roboplan_runs(robot: RobotModel, obstacles, home, hq, goals, seed):
     shortcut = rc.PathShortcutter(sc, rc.PathShortcuttingOptions(group_name="arm", seed=seed))
     names = list(robot.joint_names[:7])
     sc.setJointPositions(robot.full_q(home, hq))
-    times, ok = [], 0
+    times, ok, lengths = [], 0, []
     for g in goals:
         t0 = time.perf_counter()
         try:
@@ -183,4 +219,27 @@ def _roboplan_runs(robot: RobotModel, obstacles, home, hq, goals, seed):
         if good:
             ok += 1
             times.append(dt)
-    return times, ok
+            lengths.append(_path_length(np.array(path.positions)))
+    # Its IK on the same targets: our tolerances and restarts, no collision checks (neither has any here).
+    import roboplan.simple_ik as rik
+
+    ik_opts = rik.SimpleIkOptions()
+    ik_opts.group_name = "arm"
+    ik_opts.check_collisions = False
+    ik_opts.max_linear_error_norm = IKOptions().pos_tol
+    ik_opts.max_angular_error_norm = IKOptions().rot_tol
+    ik_opts.max_restarts = IKOptions().restarts
+    ik_opts.max_time = 1.0
+    solver = rik.SimpleIk(sc, ik_opts)
+    solver.setRngSeed(seed)
+    tool = robot.model.frames[robot.tool_id].name
+    root = robot.model.frames[0].name
+    ik_times, ik_ok = [], 0
+    for X in targets:
+        goal = rc.CartesianConfiguration(root, tool, np.asfortranarray((X_BW * X).homogeneous))
+        sol = rc.JointConfiguration(names, home)
+        t0 = time.perf_counter()
+        reached = solver.solveIk(goal, rc.JointConfiguration(names, home), sol)
+        ik_times.append(time.perf_counter() - t0)
+        ik_ok += bool(reached)
+    return times, ok, lengths, ik_times, ik_ok

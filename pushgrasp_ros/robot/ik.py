@@ -1,7 +1,8 @@
 """Inverse kinematics of the tool frame: damped least squares with joint limits.
 
 :func:`solve_ik` reaches an SE(3) target from a seed, with bounded random
-restarts (seeded ``rng``).  :func:`cartesian_path_ik` follows a straight
+restarts (seeded ``rng``); :func:`solve_ik_batch` reaches many targets at
+once (compiled with numba).  :func:`cartesian_path_ik` follows a straight
 Cartesian line (the push) with consecutive configurations close together:
 the paper's "smooth inverse-kinematic solution".
 """
@@ -153,6 +154,67 @@ def solve_ik(
     if rejected:
         why = f"{rejected} solution(s) reached the target but were rejected (in collision); " + why
     return IKResult(IKStatus.NOT_REACHED, q, pe, re, total_it, n_attempts, f"target not reached after {n_attempts} attempts: {why}")
+
+
+@dataclass(frozen=True)
+class BatchIKResult:
+    """Per target: arm joints [n, 7], whether reached [n], position (m) and rotation (rad) errors [n], attempts [n]."""
+
+    arm_q: np.ndarray
+    reached: np.ndarray
+    position_error: np.ndarray
+    rotation_error: np.ndarray
+    attempts: np.ndarray
+
+
+def solve_ik_batch(
+    robot: RobotModel,
+    X_WT_targets,
+    seeds: np.ndarray,
+    *,
+    rng: np.random.Generator | None = None,
+    options: IKOptions | None = None,
+) -> BatchIKResult:
+    """Arm joints for many tool targets (world frame) at once, compiled.
+
+    ``X_WT_targets``: a sequence of ``pin.SE3`` (n of them); ``seeds``: one
+    arm configuration [7] for all, or one per target [n, 7].  Each target
+    runs damped least squares from its seed, then from up to
+    ``options.restarts`` random configurations drawn from ``rng``
+    (``default_rng(0)`` if omitted) until it is reached, in the numba kernel
+    of :mod:`pushgrasp_ros.robot.ik_kernel` (forward kinematics and the
+    Jacobian over the robot's serial chain, the world-aligned error with
+    ``Jlog3`` in its derivative).  The same tolerances, step cap and joint
+    limit clamping as :func:`solve_ik`, which it does not replace there: the
+    planner's solutions stay what they were.  The tool frame must hang on a
+    chain of revolute arm joints (the hand's joints do not move it).  Never
+    raises for an unreachable target: ``reached`` is False with the smallest
+    error found.
+    """
+    from pushgrasp_ros.robot.ik_kernel import dls_batch
+
+    opts = options or IKOptions()
+    rng = rng if rng is not None else np.random.default_rng(0)
+    chain = robot.tool_chain()
+    if chain is None:
+        raise ValueError("solve_ik_batch needs a chain of revolute arm joints from the root to the tool frame")
+    joints, tool = chain
+    X_BT = [robot.X_BW * X for X in X_WT_targets]
+    n = len(X_BT)
+    p_goal = np.array([X.translation for X in X_BT], dtype=float).reshape(n, 3)
+    R_goal = np.array([X.rotation for X in X_BT], dtype=float).reshape(n, 3, 3)
+    dof = len(robot.arm_q_idx)
+    seeds = np.ascontiguousarray(np.broadcast_to(np.asarray(seeds, dtype=float), (n, dof)))
+    lo, hi = robot.limits.lower, robot.limits.upper
+    restarts = rng.uniform(lo, hi, size=(n, opts.restarts, dof))
+    placements = np.array([j[0] for j in joints])
+    axes = np.array([j[1] for j in joints])
+    qidx = np.array([j[2] for j in joints], dtype=np.int64)
+    q, reached, pe, re, attempts = dls_batch(
+        p_goal, R_goal, seeds, restarts, placements, axes, qidx, np.ascontiguousarray(tool), lo, hi,
+        opts.pos_tol, opts.rot_tol, opts.max_iterations, opts.damping, opts.max_step,
+    )
+    return BatchIKResult(q, reached, pe, re, attempts)
 
 
 @dataclass(frozen=True)

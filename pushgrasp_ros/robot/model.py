@@ -119,5 +119,33 @@ class RobotModel:
         pin.framesForwardKinematics(self.model, self.data, q)
         return self.X_WB * self.data.oMf[self.model.getFrameId(frame)]
 
+    def tool_chain(self) -> tuple[list[tuple[np.ndarray, np.ndarray, int]], np.ndarray] | None:
+        """The joints from the root to the tool frame as (placement [4, 4], unit axis [3], arm
+        index) each, and the tool's placement on the last one [4, 4]; ``None`` unless every one
+        is a revolute arm joint (what :func:`~pushgrasp_ros.robot.ik.solve_ik_batch` handles)."""
+        if not hasattr(self, "_tool_chain"):
+            m = self.model
+            frame = m.frames[self.tool_id]
+            axes = {"JointModelRX": (1.0, 0.0, 0.0), "JointModelRY": (0.0, 1.0, 0.0), "JointModelRZ": (0.0, 0.0, 1.0)}
+            arm = {int(q): k for k, q in enumerate(self.arm_q_idx)}
+            chain, j, ok = [], frame.parentJoint, True
+            while j > 0:
+                jm = m.joints[j]
+                kind = jm.shortname()
+                if kind in axes:
+                    axis = np.array(axes[kind])
+                elif kind == "JointModelRevoluteUnaligned":
+                    axis = np.asarray(jm.axis, dtype=float)
+                else:
+                    ok = False
+                    break
+                if jm.idx_q not in arm:
+                    ok = False
+                    break
+                chain.append((m.jointPlacements[j].homogeneous, axis / np.linalg.norm(axis), arm[jm.idx_q]))
+                j = m.parents[j]
+            self._tool_chain = (chain[::-1], frame.placement.homogeneous) if ok else None
+        return self._tool_chain
+
     def random_arm_q(self, rng: np.random.Generator) -> np.ndarray:
         return rng.uniform(self.limits.lower, self.limits.upper)

@@ -1,0 +1,69 @@
+"""The compiled batch IK: its kinematics against Pinocchio's, reachability, limits, bad targets."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from pushgrasp_ros.robot.ik import IKOptions, solve_ik_batch
+from pushgrasp_ros.robot.ik_kernel import _fk_jacobian
+from pushgrasp_ros.robot.model import RobotModel
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return RobotModel()
+
+
+def test_kernel_kinematics_match_pinocchio(robot):
+    joints, tool = robot.tool_chain()
+    placements = np.array([j[0] for j in joints])
+    axes = np.array([j[1] for j in joints])
+    qidx = np.array([j[2] for j in joints], dtype=np.int64)
+    p, R, J = np.empty(3), np.empty((3, 3)), np.empty((6, 7))
+    scratch = np.empty((len(joints), 3)), np.empty((len(joints), 3))
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        q = robot.random_arm_q(rng)
+        _fk_jacobian(q, placements, axes, qidx, tool, p, R, J, *scratch)
+        qf = robot.full_q(q, rng.uniform(0.0, 2.0, 4))  # the hand's joints do not move the tool
+        J_ref = pin.computeFrameJacobian(robot.model, robot.data, qf, robot.tool_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:, robot.arm_q_idx]
+        M = robot.data.oMf[robot.tool_id]
+        np.testing.assert_allclose(p, M.translation, atol=1e-12)
+        np.testing.assert_allclose(R, M.rotation, atol=1e-12)
+        np.testing.assert_allclose(J, J_ref, atol=1e-12)
+
+
+def test_batch_reaches_reachable_targets_within_limits(robot):
+    rng = np.random.default_rng(11)
+    targets = [robot.tool_pose(robot.full_q(robot.random_arm_q(rng), 0.1)) for _ in range(200)]
+    home = np.array(robot.config.home_joints)
+    res = solve_ik_batch(robot, targets, home, rng=np.random.default_rng(0))
+    assert res.arm_q.shape == (200, 7) and res.reached.mean() >= 0.99
+    opts = IKOptions()
+    for X, q, ok in zip(targets, res.arm_q, res.reached, strict=True):
+        assert robot.within_limits(q)
+        if ok:
+            M = robot.tool_pose(robot.full_q(q, 0.1))
+            assert np.linalg.norm(M.translation - X.translation) < opts.pos_tol
+            assert np.linalg.norm(pin.log3(M.rotation.T @ X.rotation)) < opts.rot_tol
+    # Seeded: the same call gives the same answer; a seed per target is accepted.
+    again = solve_ik_batch(robot, targets, np.tile(home, (200, 1)), rng=np.random.default_rng(0))
+    np.testing.assert_array_equal(again.arm_q, res.arm_q)
+
+
+def test_seed_at_the_solution_needs_one_attempt(robot):
+    rng = np.random.default_rng(4)
+    Q = np.array([robot.random_arm_q(rng) for _ in range(10)])
+    targets = [robot.tool_pose(robot.full_q(q, 0.1)) for q in Q]
+    res = solve_ik_batch(robot, targets, Q, options=IKOptions(restarts=0))
+    assert res.reached.all() and (res.attempts == 1).all()
+    np.testing.assert_allclose(res.arm_q, Q, atol=1e-9)
+
+
+def test_unreachable_target_is_reported_not_raised(robot):
+    far = pin.SE3(np.eye(3), np.array([3.0, 0.0, 1.0]))
+    near = robot.tool_pose(robot.full_q(np.array(robot.config.home_joints), 0.1))
+    res = solve_ik_batch(robot, [far, near], np.array(robot.config.home_joints), options=IKOptions(restarts=3))
+    assert list(res.reached) == [False, True]
+    assert res.attempts[0] == 4 and res.position_error[0] > 1.0 and np.isfinite(res.arm_q).all()
+    assert robot.within_limits(res.arm_q[0])
