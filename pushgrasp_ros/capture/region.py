@@ -42,6 +42,7 @@ import math
 import os
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -173,6 +174,17 @@ class CaptureRegion:
         return planar_hand(self.aperture, self.hand)
 
     # ------------------------------------------------------------------
+    @cached_property
+    def _cell_bounds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Per grid cell [nt * (ny - 1)]: the worst of its four corners (max x_ref, min b, all valid)."""
+        nt = self.thetas.shape[0]
+        k1 = (np.arange(nt) + 1) % nt if nt > 1 else np.zeros(1, dtype=np.int64)
+        corners = lambda a: (a[:, :-1], a[:, 1:], a[k1, :-1], a[k1, 1:])  # noqa: E731
+        x_ref = np.maximum.reduce(corners(self.x_ref)).ravel()
+        b = np.minimum.reduce(corners(self.b)).ravel()
+        valid = np.logical_and.reduce(corners(self.valid)).ravel()
+        return x_ref, b, valid
+
     def line_bounds(self, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Conservative line parameters at object poses [n, 3]: (x_ref, b, capturable).
 
@@ -181,29 +193,30 @@ class CaptureRegion:
         ``capturable``: the line captures at all.  Worst of the cell's corners.
         """
         p = np.asarray(poses, dtype=float).reshape(-1, 3)
-        y, th = p[:, 1], p[:, 2]
+        return self.line_bounds_at(p[:, 1], p[:, 2], finite=np.isfinite(p[:, 0]))
+
+    def line_bounds_at(self, y: np.ndarray, theta: np.ndarray, finite: np.ndarray | bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`line_bounds` for lateral positions ``y`` and yaws ``theta`` of any one shape.
+
+        ``finite``: False where the pose's x is not finite (that pose is not capturable).
+        """
+        y = np.asarray(y, dtype=float)
+        th = np.asarray(theta, dtype=float)
         ny = self.ys.shape[0]
         fy = (y - self.ys[0]) / self.grid.dy
         j0 = np.floor(np.where(np.isfinite(fy), fy, -1.0)).astype(np.int64)
         in_grid = (j0 >= 0) & (j0 + 1 < ny)
-        j0 = np.clip(j0, 0, ny - 2)
-        j1 = j0 + 1
+        np.clip(j0, 0, ny - 2, out=j0)
         nt = self.thetas.shape[0]
         if nt == 1:
-            k0 = k1 = np.zeros_like(j0)
+            cell = j0
         else:
             dth = self.period / nt
             ft = np.mod(np.where(np.isfinite(th), th, 0.0), self.period) / dth
-            k0 = np.floor(ft).astype(np.int64) % nt
-            k1 = (k0 + 1) % nt
-        valid = in_grid & np.all(np.isfinite(p), axis=1)
-        x_ref = np.full(p.shape[0], -np.inf)
-        b = np.full(p.shape[0], np.inf)
-        for k, j in ((k0, j0), (k0, j1), (k1, j0), (k1, j1)):
-            valid &= self.valid[k, j]
-            x_ref = np.maximum(x_ref, self.x_ref[k, j])
-            b = np.minimum(b, self.b[k, j])
-        return x_ref, b, valid
+            cell = (np.floor(ft).astype(np.int64) % nt) * (ny - 1) + j0
+        x_ref, b, valid = self._cell_bounds
+        ok = in_grid & valid[cell] & np.isfinite(y) & np.isfinite(th) & finite
+        return x_ref[cell], b[cell], ok
 
     def min_push_distance(self, poses: np.ndarray) -> np.ndarray:
         """Minimum push distance for object poses in the hand frame.

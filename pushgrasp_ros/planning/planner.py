@@ -282,31 +282,55 @@ class ClearanceTable:
 
     The profile is evaluated every ``dy`` metres; a query takes the worse of
     its two neighbouring nodes and a further ``margin`` (conservative).
+    ``cache``: a dict shared between tables of the same ``points`` (one hand
+    aperture), so that a radius seen before is not tabulated again.
     """
 
-    def __init__(self, points: np.ndarray, radii: np.ndarray, dy: float = 0.0005, margin: float = 0.001):
+    def __init__(self, points: np.ndarray, radii: np.ndarray, dy: float = 0.0005, margin: float = 0.001, cache: dict | None = None):
         self.points = points
         self.dy = dy
         self.margin = margin
         self.reach = float(np.max(np.abs(points[:, 1]) + points[:, 2]))
-        self.tables: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
-        for r in np.unique(radii):
-            lim = self.reach + r + 2 * dy
-            ys = np.arange(-lim, lim + dy, dy)
-            f, b = planar_clearance(points, ys, np.full(ys.shape, r))
-            self.tables[float(r)] = (ys, f, b)
+        cache = {} if cache is None else cache
+        self.radii = np.unique(radii)
+        rows = []
+        for r in self.radii:
+            key = (float(r), dy)
+            if key not in cache:
+                lim = self.reach + r + 2 * dy
+                ys = np.arange(-lim, lim + dy, dy)
+                f, b = planar_clearance(points, ys, np.full(ys.shape, r))
+                cache[key] = (ys[0], f, b)
+            rows.append(cache[key])
+        # One row per radius, each with its own origin; padded to the longest (never read there).
+        width = max((len(f) for _, f, _ in rows), default=2)
+        self._y0 = np.array([y0 for y0, _, _ in rows])
+        self._n = np.array([len(f) for _, f, _ in rows], dtype=np.int64)
+        self._front = np.full((len(rows), width), -np.inf)
+        self._back = np.full((len(rows), width), np.inf)
+        for i, (_, f, b) in enumerate(rows):
+            self._front[i, : len(f)] = f
+            self._back[i, : len(b)] = b
 
     def __call__(self, y: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        front = np.full(y.shape, -np.inf)
-        back = np.full(y.shape, np.inf)
-        for r, (ys, f, b) in self.tables.items():
-            sel = np.flatnonzero(radius == r)
-            if sel.size == 0:
-                continue
-            i = np.clip(np.floor((y[sel] - ys[0]) / self.dy).astype(np.int64), 0, len(ys) - 2)
-            front[sel] = np.maximum(f[i], f[i + 1]) + self.margin
-            back[sel] = np.minimum(b[i], b[i + 1]) - self.margin
+        """(x_front, x_back) of discs at lateral ``y`` with ``radius`` (broadcast against ``y``,
+        e.g. one radius per column); every radius must be one the table was built for."""
+        y = np.asarray(y, dtype=float)
+        radius = np.asarray(radius, dtype=float)
+        k = np.searchsorted(self.radii, radius)
+        if np.any(k >= len(self.radii)) or np.any(self.radii[np.minimum(k, len(self.radii) - 1)] != radius):
+            raise ValueError("ClearanceTable queried with a radius it was not built for")
+        k = np.broadcast_to(k, y.shape)
+        i = np.floor((y - self._y0[k]) / self.dy).astype(np.int64)
+        np.clip(i, 0, self._n[k] - 2, out=i)
+        flat = k * self._front.shape[1] + i
+        front = np.maximum(self._front.ravel()[flat], self._front.ravel()[flat + 1]) + self.margin
+        back = np.minimum(self._back.ravel()[flat], self._back.ravel()[flat + 1]) - self.margin
         return front, back
+
+
+#: Tabulated disc radii kept per aperture between plans (about 16 kB each).
+CLEARANCE_CACHE_RADII = 64
 
 
 @dataclass(frozen=True)
@@ -405,7 +429,22 @@ class Planner:
         self.catalog = catalog
         self.store = store or RegionStore(self.bounds, self.grid, self.robot.hand, cache_dir, progress_factory=progress_factory)
         self._seeds: tuple[np.ndarray, np.ndarray] | None = None
+        self._clearance: dict[float, tuple[np.ndarray, dict]] = {}
         import toppra  # noqa: F401 - imported once here, not inside the first plan's time
+
+    def _clearance_cache(self, aperture: float, region: CaptureRegion) -> tuple[np.ndarray, dict]:
+        """The hand's clearance discs at ``aperture`` and the tabulated radii shared by every plan.
+
+        At most ``CLEARANCE_CACHE_RADII`` radii are kept per aperture (a node that sees objects
+        of ever new sizes starts that aperture's cache afresh).
+        """
+        key = round(float(aperture), 9)
+        if key not in self._clearance:
+            self._clearance[key] = (clearance_points(region.planar_hand), {})
+        points, cache = self._clearance[key]
+        if len(cache) > CLEARANCE_CACHE_RADII:
+            cache.clear()
+        return points, cache
 
     def apertures(self, obj: ObjectSpec) -> list[float]:
         """The search's apertures that can hold ``obj``."""
@@ -638,7 +677,8 @@ class Planner:
         rel, orel, grel = g[:, :2] - mean, obs_xy - mean, goal_xy - mean  # [n, 2] relative to the goal's mean
         ng, nobs = len(g), len(obs_xy)
         for a_idx, (a, region) in enumerate(regions):
-            clearance = ClearanceTable(clearance_points(region.planar_hand), np.concatenate([obs_r0, obs_r, goal_r]))
+            points, cache = self._clearance_cache(a, region)
+            clearance = ClearanceTable(points, np.concatenate([obs_r0, obs_r, goal_r]), cache=cache)
             offsets = np.arange(-a / 2, a / 2 + 1e-9, opts.offset_step)
             no = len(offsets)
             # Directions in chunks, every offset and sample of a chunk at once; a chunk's arrays
@@ -657,10 +697,9 @@ class Planner:
                 gth = g[None, :, 2] - vs[:, None]
                 ox0, oy0 = (orel @ VH.T).T, (orel @ PH.T).T  # [nd, nobs]
                 shape = (nd, no, ng)
-                poses0 = np.column_stack(
-                    [np.broadcast_to(gx0[:, None, :], shape).ravel(), (gy0[:, None, :] - offsets[None, :, None]).ravel(), np.broadcast_to(gth[:, None, :], shape).ravel()]
+                x_ref, b_line, cap = region.line_bounds_at(
+                    gy0[:, None, :] - offsets[None, :, None], np.broadcast_to(gth[:, None, :], shape), np.isfinite(gx0)[:, None, :]
                 )
-                x_ref, b_line, cap = (arr.reshape(shape) for arr in region.line_bounds(poses0))
                 cap_all = cap.all(axis=2)  # [nd, no]
                 rejects["capture"] += int(np.sum(~cap_all))
                 if not cap_all.any():
@@ -668,12 +707,12 @@ class Planner:
                 lo = np.max(x_ref - gx0[:, None, :], axis=2)  # smallest back-up clear of every goal sample
                 # ... and at least `clearance` from each (the goal's inflated discs ahead of the hand).
                 gdx0, gdy0 = (grel @ VH.T).T, (grel @ PH.T).T
-                gfront, _ = clearance((gdy0[:, None, :] - offsets[None, :, None]).ravel(), np.tile(goal_r, nd * no))
-                lo = np.maximum(lo, np.max(gfront.reshape(nd, no, -1) - gdx0[:, None, :], axis=2))
+                gfront, _ = clearance(gdy0[:, None, :] - offsets[None, :, None], goal_r)  # [nd, no, goal discs]
+                lo = np.maximum(lo, np.max(gfront - gdx0[:, None, :], axis=2))
                 hi = np.min(b_line - gx0[:, None, :], axis=2)  # largest back-up with every sample in the hand
-                oy = (oy0[:, None, :] - offsets[None, :, None]).ravel()  # [nd * no * nobs]
-                front, back = (f.reshape(nd, no, nobs) for f in clearance(oy, np.tile(obs_r, nd * no)))
-                front0 = clearance(oy, np.tile(obs_r0, nd * no))[0].reshape(nd, no, nobs)  # sweep: no clearance
+                oy = oy0[:, None, :] - offsets[None, :, None]  # [nd, no, nobs]
+                front, back = clearance(oy, obs_r)
+                front0 = clearance(oy, obs_r0)[0]  # sweep: no clearance
                 # Every (direction, offset) that captures, in that order: static and push candidates'
                 # back-up b and push distance d, then the overlap, sweep and reach checks, as arrays.
                 J, K = np.nonzero(cap_all)

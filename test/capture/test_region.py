@@ -77,3 +77,35 @@ def test_lookup_is_vectorized_over_any_shape(bottle_region):
     assert d.shape == (0,)
     with pytest.raises(ValueError):
         bottle_region.min_push_distance(np.zeros((4, 2)))
+
+
+def _corner_lookup(region, poses):
+    """The lookup written out: the worst of the four grid corners around each pose."""
+    out = []
+    nt, ny = region.thetas.shape[0], region.ys.shape[0]
+    for x, y, th in poses:
+        fy = (y - region.ys[0]) / region.grid.dy
+        if not (np.isfinite(x) and np.isfinite(fy) and np.isfinite(th)) or not (0 <= np.floor(fy) and np.floor(fy) + 1 < ny):
+            out.append((None, None, False))
+            continue
+        j = int(np.floor(fy))
+        k = int(np.floor(np.mod(th, region.period) / (region.period / nt))) % nt if nt > 1 else 0
+        cells = [(kk, jj) for kk in (k, (k + 1) % nt if nt > 1 else 0) for jj in (j, j + 1)]
+        out.append((max(region.x_ref[c] for c in cells), min(region.b[c] for c in cells), all(region.valid[c] for c in cells)))
+    return out
+
+
+def test_line_bounds_is_the_worst_of_the_cell_corners(bottle_region, coarse_box_region):
+    rng = np.random.default_rng(7)
+    for region in (bottle_region, coarse_box_region):
+        poses = np.column_stack([rng.uniform(-0.1, 0.3, 400), rng.uniform(-0.25, 0.25, 400), rng.uniform(-7, 7, 400)])
+        poses[:5] = [[0.0, np.nan, 0.0], [np.inf, 0.0, 0.0], [0.0, 0.0, np.nan], [0.0, 10.0, 0.0], [0.0, -10.0, 0.0]]
+        x_ref, b, ok = region.line_bounds(poses)
+        for i, (rx, rb, rok) in enumerate(_corner_lookup(region, poses)):
+            assert ok[i] == rok, i
+            if rok:
+                assert x_ref[i] == rx and b[i] == rb
+        # Any shape, the same numbers.
+        x2, b2, ok2 = region.line_bounds_at(poses[:, 1].reshape(20, 20), poses[:, 2].reshape(20, 20))
+        np.testing.assert_array_equal(ok2.ravel() & np.isfinite(poses[:, 0]), ok)
+        np.testing.assert_array_equal(np.where(ok, x2.ravel(), 0), np.where(ok, x_ref, 0))
