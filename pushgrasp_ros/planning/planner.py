@@ -302,15 +302,16 @@ class ClearanceTable:
                 f, b = planar_clearance(points, ys, np.full(ys.shape, r))
                 cache[key] = (ys[0], f, b)
             rows.append(cache[key])
-        # One row per radius, each with its own origin; padded to the longest (never read there).
-        width = max((len(f) for _, f, _ in rows), default=2)
+        # One row per radius, each with its own origin, padded to the longest (never read there);
+        # entry i holds the worse of nodes i and i + 1 with the margin: the answer for y in between.
+        width = max((len(f) - 1 for _, f, _ in rows), default=1)
         self._y0 = np.array([y0 for y0, _, _ in rows])
         self._n = np.array([len(f) for _, f, _ in rows], dtype=np.int64)
         self._front = np.full((len(rows), width), -np.inf)
         self._back = np.full((len(rows), width), np.inf)
         for i, (_, f, b) in enumerate(rows):
-            self._front[i, : len(f)] = f
-            self._back[i, : len(b)] = b
+            self._front[i, : len(f) - 1] = np.maximum(f[:-1], f[1:]) + margin
+            self._back[i, : len(b) - 1] = np.minimum(b[:-1], b[1:]) - margin
 
     def __call__(self, y: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(x_front, x_back) of discs at lateral ``y`` with ``radius`` (broadcast against ``y``,
@@ -323,10 +324,8 @@ class ClearanceTable:
         k = np.broadcast_to(k, y.shape)
         i = np.floor((y - self._y0[k]) / self.dy).astype(np.int64)
         np.clip(i, 0, self._n[k] - 2, out=i)
-        flat = k * self._front.shape[1] + i
-        front = np.maximum(self._front.ravel()[flat], self._front.ravel()[flat + 1]) + self.margin
-        back = np.minimum(self._back.ravel()[flat], self._back.ravel()[flat + 1]) - self.margin
-        return front, back
+        i += k * self._front.shape[1]
+        return self._front.ravel()[i], self._back.ravel()[i]
 
 
 #: Tabulated disc radii kept per aperture between plans (about 16 kB each).
@@ -681,6 +680,8 @@ class Planner:
             clearance = ClearanceTable(points, np.concatenate([obs_r0, obs_r, goal_r]), cache=cache)
             offsets = np.arange(-a / 2, a / 2 + 1e-9, opts.offset_step)
             no = len(offsets)
+            # Beyond this lateral distance from the goal's mean a disc clears the hand at every offset.
+            lateral_reach = clearance.reach + obs_r + np.max(np.abs(offsets)) + 3 * clearance.dy
             # Directions in chunks, every offset and sample of a chunk at once; a chunk's arrays
             # stay below CHUNK_ELEMENTS entries each, so a scene of many samples costs time, not memory.
             chunk = max(1, CHUNK_ELEMENTS // (no * max(ng, nobs, len(goal_r), 1)))
@@ -696,6 +697,10 @@ class Planner:
                 gx0, gy0 = gx0.T, gy0.T  # [nd, ng]
                 gth = g[None, :, 2] - vs[:, None]
                 ox0, oy0 = (orel @ VH.T).T, (orel @ PH.T).T  # [nd, nobs]
+                # Discs laterally clear of the hand at every offset of the chunk cannot overlap or
+                # be swept (their clearance is -inf/+inf): they are left out of this chunk.
+                near = np.any(np.abs(oy0) < lateral_reach[None, :], axis=0)
+                ox0, oy0, c_r, c_r0 = ox0[:, near], oy0[:, near], obs_r[near], obs_r0[near]
                 shape = (nd, no, ng)
                 x_ref, b_line, cap = region.line_bounds_at(
                     gy0[:, None, :] - offsets[None, :, None], np.broadcast_to(gth[:, None, :], shape), np.isfinite(gx0)[:, None, :]
@@ -710,9 +715,9 @@ class Planner:
                 gfront, _ = clearance(gdy0[:, None, :] - offsets[None, :, None], goal_r)  # [nd, no, goal discs]
                 lo = np.maximum(lo, np.max(gfront - gdx0[:, None, :], axis=2))
                 hi = np.min(b_line - gx0[:, None, :], axis=2)  # largest back-up with every sample in the hand
-                oy = oy0[:, None, :] - offsets[None, :, None]  # [nd, no, nobs]
-                front, back = clearance(oy, obs_r)
-                front0 = clearance(oy, obs_r0)[0]  # sweep: no clearance
+                oy = oy0[:, None, :] - offsets[None, :, None]  # [nd, no, near discs]
+                front, back = clearance(oy, c_r)
+                front0 = clearance(oy, c_r0)[0]  # sweep: no clearance
                 # Every (direction, offset) that captures, in that order: static and push candidates'
                 # back-up b and push distance d, then the overlap, sweep and reach checks, as arrays.
                 J, K = np.nonzero(cap_all)

@@ -1,8 +1,10 @@
 """Inverse kinematics of the tool frame: damped least squares with joint limits.
 
 :func:`solve_ik` reaches an SE(3) target from a seed, with bounded random
-restarts (seeded ``rng``); :func:`solve_ik_batch` reaches many targets at
-once (compiled with numba).  :func:`cartesian_path_ik` follows a straight
+restarts (seeded ``rng``); each attempt runs in a numba kernel
+(:mod:`pushgrasp_ros.robot.ik_kernel`) when the tool hangs on a chain of
+revolute joints, in Python with Pinocchio otherwise.  :func:`solve_ik_batch`
+reaches many targets in one compiled call.  :func:`cartesian_path_ik` follows a straight
 Cartesian line (the push) with consecutive configurations close together:
 the paper's "smooth inverse-kinematic solution".
 """
@@ -78,7 +80,41 @@ class IKResult:
         }
 
 
+def _chain_arrays(robot: RobotModel):
+    """The robot's tool chain as the compiled kernel takes it, or None (then IK runs in Python)."""
+    if not hasattr(robot, "_ik_chain_arrays"):
+        chain = robot.tool_chain()
+        if chain is None:
+            robot._ik_chain_arrays = None
+        else:
+            joints, tool = chain
+            robot._ik_chain_arrays = (
+                np.ascontiguousarray([j[0] for j in joints], dtype=float),
+                np.ascontiguousarray([j[1] for j in joints], dtype=float),
+                np.array([j[2] for j in joints], dtype=np.int64),
+                np.ascontiguousarray(tool, dtype=float),
+            )
+    return robot._ik_chain_arrays
+
+
 def _dls(robot: RobotModel, X_BT_target: pin.SE3, arm_q: np.ndarray, hand_q: np.ndarray, opts: IKOptions):
+    """One attempt from ``arm_q``: (arm q, last error [6], iterations, reached); compiled when the chain allows."""
+    chain = _chain_arrays(robot)
+    if chain is None:
+        return _dls_python(robot, X_BT_target, arm_q, hand_q, opts)
+    from pushgrasp_ros.robot.ik_kernel import dls_attempt
+
+    q = np.clip(np.array(arm_q, dtype=float), robot.limits.lower, robot.limits.upper)
+    err = np.empty(6)
+    it, ok = dls_attempt(
+        X_BT_target.translation, X_BT_target.rotation, q, *chain, robot.limits.lower, robot.limits.upper,
+        opts.pos_tol, opts.rot_tol, opts.max_iterations, opts.damping, opts.max_step, err,
+    )
+    return q, err, it, ok
+
+
+def _dls_python(robot: RobotModel, X_BT_target: pin.SE3, arm_q: np.ndarray, hand_q: np.ndarray, opts: IKOptions):
+    """The reference iteration with Pinocchio's kinematics (any joint types; hand joints held at ``hand_q``)."""
     model, data, fid = robot.model, robot.data, robot.tool_id
     lo, hi = robot.limits.lower, robot.limits.upper
     q = robot.full_q(arm_q, hand_q)
@@ -179,26 +215,21 @@ def solve_ik_batch(
 
     ``X_WT_targets``: a sequence of ``pin.SE3`` (n of them); ``seeds``: one
     arm configuration [7] for all, or one per target [n, 7].  Each target
-    runs damped least squares from its seed, then from up to
+    runs :func:`solve_ik`'s iteration from its seed, then from up to
     ``options.restarts`` random configurations drawn from ``rng``
-    (``default_rng(0)`` if omitted) until it is reached, in the numba kernel
-    of :mod:`pushgrasp_ros.robot.ik_kernel` (forward kinematics and the
-    Jacobian over the robot's serial chain, the world-aligned error with
-    ``Jlog3`` in its derivative).  The same tolerances, step cap and joint
-    limit clamping as :func:`solve_ik`, which it does not replace there: the
-    planner's solutions stay what they were.  The tool frame must hang on a
-    chain of revolute arm joints (the hand's joints do not move it).  Never
-    raises for an unreachable target: ``reached`` is False with the smallest
-    error found.
+    (``default_rng(0)`` if omitted) until it is reached, all inside the numba
+    kernel of :mod:`pushgrasp_ros.robot.ik_kernel` (one call, no Python per
+    iteration or attempt).  The tool frame must hang on a chain of revolute
+    arm joints (the hand's joints do not move it).  Never raises for an
+    unreachable target: ``reached`` is False with the smallest error found.
     """
     from pushgrasp_ros.robot.ik_kernel import dls_batch
 
     opts = options or IKOptions()
     rng = rng if rng is not None else np.random.default_rng(0)
-    chain = robot.tool_chain()
+    chain = _chain_arrays(robot)
     if chain is None:
         raise ValueError("solve_ik_batch needs a chain of revolute arm joints from the root to the tool frame")
-    joints, tool = chain
     X_BT = [robot.X_BW * X for X in X_WT_targets]
     n = len(X_BT)
     p_goal = np.array([X.translation for X in X_BT], dtype=float).reshape(n, 3)
@@ -207,12 +238,8 @@ def solve_ik_batch(
     seeds = np.ascontiguousarray(np.broadcast_to(np.asarray(seeds, dtype=float), (n, dof)))
     lo, hi = robot.limits.lower, robot.limits.upper
     restarts = rng.uniform(lo, hi, size=(n, opts.restarts, dof))
-    placements = np.array([j[0] for j in joints])
-    axes = np.array([j[1] for j in joints])
-    qidx = np.array([j[2] for j in joints], dtype=np.int64)
     q, reached, pe, re, attempts = dls_batch(
-        p_goal, R_goal, seeds, restarts, placements, axes, qidx, np.ascontiguousarray(tool), lo, hi,
-        opts.pos_tol, opts.rot_tol, opts.max_iterations, opts.damping, opts.max_step,
+        p_goal, R_goal, seeds, restarts, *chain, lo, hi, opts.pos_tol, opts.rot_tol, opts.max_iterations, opts.damping, opts.max_step,
     )
     return BatchIKResult(q, reached, pe, re, attempts)
 

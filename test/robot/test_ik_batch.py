@@ -67,3 +67,39 @@ def test_unreachable_target_is_reported_not_raised(robot):
     assert list(res.reached) == [False, True]
     assert res.attempts[0] == 4 and res.position_error[0] > 1.0 and np.isfinite(res.arm_q).all()
     assert robot.within_limits(res.arm_q[0])
+
+
+def test_compiled_attempt_is_the_python_iteration(robot):
+    # Same start, same target: the same outcome after the same number of iterations, the
+    # same configuration to rounding, reached or not (random starts fail often).
+    from pushgrasp_ros.robot.ik import _dls, _dls_python
+
+    rng = np.random.default_rng(8)
+    hq = robot.hand_q(0.2)
+    opts = IKOptions()
+    outcomes = []
+    for _ in range(60):
+        X = robot.X_BW * robot.tool_pose(robot.full_q(robot.random_arm_q(rng), hq))
+        start = robot.random_arm_q(rng)
+        qa, ea, ia, oka = _dls(robot, X, start, hq, opts)
+        qb, eb, ib, okb = _dls_python(robot, X, start, hq, opts)
+        assert (oka, ia) == (okb, ib)
+        if oka:
+            np.testing.assert_allclose(qa, qb, atol=1e-8)
+        outcomes.append(oka)
+    assert 0 < sum(outcomes) < len(outcomes)
+
+
+def test_kernel_log6_and_jlog6_match_pinocchio(robot):
+    from pushgrasp_ros.robot.ik_kernel import _jlog6, _log6
+
+    rng = np.random.default_rng(9)
+    for angle in (0.0, 1e-7, 1e-3, 0.0099, 0.0101, 0.3, 2.0, 3.1):
+        w = rng.normal(size=3)
+        M = pin.SE3(pin.exp3(angle * w / np.linalg.norm(w)), rng.normal(size=3))
+        out, J = np.empty(6), np.empty((6, 6))
+        _log6(M.rotation.copy(), M.translation.copy(), out)
+        _jlog6(M.rotation.copy(), M.translation.copy(), J)
+        np.testing.assert_allclose(out, pin.log6(M).vector, atol=1e-12)
+        # Pinocchio's closed forms lose digits between about 1e-4 and 1e-2 rad (ours: Taylor there).
+        np.testing.assert_allclose(J, pin.Jlog6(M), atol=1e-12 if not 1e-4 < angle < 1e-2 else 1e-6)
