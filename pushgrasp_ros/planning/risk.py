@@ -12,7 +12,8 @@ Every check is Coal's.  To keep it fast, pinocchio computes each link's
 distance to every object at its mean pose, once per configuration; a draw
 moves each point of its object by at most ``|d_xy| + rho |d_yaw|`` (``rho``
 the object's largest horizontal radius, 0 for a cylinder), so only draws
-that move further than that distance need a narrow-phase test.
+that move further than that distance need a narrow-phase test, and of those
+only the draws whose bounding sphere meets the robot shape's.
 """
 
 from __future__ import annotations
@@ -67,6 +68,20 @@ class CollisionRisk:
             dyaw = np.abs((d[:, 2] - o.pose[2] + np.pi) % (2 * np.pi) - np.pi)
             rho = 0.0 if o.shape == "cylinder" else o.bounding_radius
             self._moved.append(dxy + rho * dyaw)
+        # Bounding spheres for a cheap per-draw test before Coal's: each draw's centre in the
+        # robot's base frame and its object's radius; each robot shape's sphere in its own frame.
+        X_BW = robot.X_BW
+        self._centres = []
+        for o, draws in obstacles:
+            d = np.asarray(draws, dtype=float).reshape(-1, 3)
+            z = np.full(len(d), table.height + o.height / 2)
+            self._centres.append(np.column_stack([d[:, :2], z]) @ X_BW.rotation.T + X_BW.translation)
+        self._obj_radius = np.array([o.bounding_radius for o, _ in obstacles])
+        self._robot_spheres = []
+        for r in range(self.scene.n_robot):
+            g = gm.geometryObjects[r].geometry
+            g.computeLocalAABB()
+            self._robot_spheres.append((np.array(g.aabb_center, dtype=float), float(g.aabb_radius)))
         # Per pair: the farthest any draw moves its object (-inf: a table pair, never narrow-phased).
         self._reach = np.array([self._moved[k].max() if k >= 0 else -np.inf for _, k in self._pairs])
         # A configuration with no link within that reach of any object's mean pose is skipped
@@ -115,7 +130,14 @@ class CollisionRisk:
                 cand = np.flatnonzero(~hit & (self._moved[obj] >= dist[k]))
                 if cand.size == 0:
                     continue
-                g_robot, tf_r = gm.geometryObjects[r].geometry, _tf(gdata.oMg[r])
+                X_r = gdata.oMg[r]
+                centre, radius = self._robot_spheres[r]
+                c = X_r.act(centre)
+                gap = np.linalg.norm(self._centres[obj][cand] - c, axis=1) - radius - self._obj_radius[obj]
+                cand = cand[gap <= 0.0]  # separated bounding spheres cannot touch
+                if cand.size == 0:
+                    continue
+                g_robot, tf_r = gm.geometryObjects[r].geometry, _tf(X_r)
                 g_obj, tfs = self._geoms[obj], self._transforms(obj)
                 for j in cand:
                     res.clear()
