@@ -321,8 +321,9 @@ class ClearanceTable:
         k = np.searchsorted(self.radii, radius)
         if np.any(k >= len(self.radii)) or np.any(self.radii[np.minimum(k, len(self.radii) - 1)] != radius):
             raise ValueError("ClearanceTable queried with a radius it was not built for")
-        k = np.broadcast_to(k, y.shape)
-        i = np.floor((y - self._y0[k]) / self.dy).astype(np.int64)
+        # Per radius (broadcast, not gathered per element): its row's origin, last node and offset.
+        # Truncation then clipping at 0 gives the same index as floor for every y.
+        i = ((y - self._y0[k]) / self.dy).astype(np.int64)
         np.clip(i, 0, self._n[k] - 2, out=i)
         i += k * self._front.shape[1]
         return self._front.ravel()[i], self._back.ravel()[i]
@@ -825,26 +826,22 @@ class Planner:
                 f"{r['overlap']} overlap obstacle samples, {r['sweep']} sweep into them, {r['reach']} are out of the arm's reach"
             )
             return PlanResult(Outcome.NO_PLAN, f"no {what} clear of the obstacle samples within reach ({why})", kind, 0.0)
-        # Collision scenes: every distinct sample of every object (approach, start pose), and obstacles only (push).
-        def sample_obstacles(include_goal: bool) -> list[Obstacle]:
-            out = []
-            for o in scene.objects:
+        # Collision scenes: every distinct sample of every object (approach, start pose), and
+        # obstacles only (push); each object's samples grouped inside its hull (below).
+        def sample_obstacles(include_goal: bool) -> tuple[list[Obstacle], list[tuple[Obstacle, list[int]]]]:
+            out, groups = [], []
+            for o, hull in zip(scene.objects, hulls, strict=True):
                 if o.id == goal_obj.id and not include_goal:
                     continue
+                groups.append((hull, list(range(len(out), len(out) + len(distinct[o.id])))))
                 for k, p in enumerate(distinct[o.id]):
                     out.append(Obstacle(f"{o.id}#{k}", o.shape, dict(o.dims), tuple(map(float, p))))
-            return out
+            return out, groups
 
-        try:
-            full = CollisionScene(robot, scene.table, sample_obstacles(True), should_stop=deadline.passed)
-            push_scene = CollisionScene(robot, scene.table, sample_obstacles(False), should_stop=deadline.passed)
-        except Stopped:
-            return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} building the collision scenes of {len(cands)} candidates", kind, 0.0, candidates=len(cands))
-        if deadline.passed():
-            return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} building the collision scenes of {len(cands)} candidates", kind, 0.0, candidates=len(cands))
         # The approach plans against one cylinder per object that holds all its samples
         # (few shapes: fast checks), to a retreat pose behind the push start; the last
-        # straight stretch to the push start is checked against every sample.
+        # straight stretch to the push start is checked against every sample.  The same
+        # cylinders bound the sample scenes' groups: clear of one is clear of its samples.
         hulls = []
         for o in scene.objects:
             sp = samples[o.id]
@@ -852,6 +849,15 @@ class Planner:
             hulls.append(Obstacle(f"{o.id}_hull", "cylinder", {"radius": r, "height": o.dims.get("height", o.dims.get("z"))}, tuple(map(float, o.pose))))
         coarse = CollisionScene(robot, scene.table, hulls)
         goal_hull_r = hulls[[o.id for o in scene.objects].index(goal_obj.id)].dims["radius"]
+        try:
+            every, groups = sample_obstacles(True)
+            full = CollisionScene(robot, scene.table, every, should_stop=deadline.passed, groups=groups)
+            others, groups = sample_obstacles(False)
+            push_scene = CollisionScene(robot, scene.table, others, should_stop=deadline.passed, groups=groups)
+        except Stopped:
+            return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} building the collision scenes of {len(cands)} candidates", kind, 0.0, candidates=len(cands))
+        if deadline.passed():
+            return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} building the collision scenes of {len(cands)} candidates", kind, 0.0, candidates=len(cands))
         obstacle_samples = [(o.obstacle(), distinct[o.id]) for o in scene.objects if o.id != goal_obj.id]
         z_push = robot.config.table.height + robot.config.push_height
         mean = np.asarray(goal_obj.pose[:2], dtype=float)

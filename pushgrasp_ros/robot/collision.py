@@ -135,9 +135,19 @@ class CollisionScene:
         segment_resolution: float = 0.02,
         pool_size: int = 2,
         should_stop=None,
+        groups: list[tuple[Obstacle, list[int]]] | None = None,
+        include_table: bool = True,
     ):
         """``should_stop()``: asked every 64 obstacles while building and per obstacle in the
-        sweep checks; True raises :class:`Stopped`."""
+        sweep checks; True raises :class:`Stopped`.
+
+        ``groups``: (bounding obstacle, indices of the obstacles it contains) covering every
+        obstacle, e.g. one cylinder around all pose samples of an object.  The yes/no checks
+        then test the table, each group's bound, and only inside a bound that the robot
+        touches that group's obstacles: the same answers as testing every obstacle, several
+        times faster for scenes of many samples.  ``include_table``: False leaves the table
+        out (the groups' own scenes).
+        """
         self.robot = robot
         self.should_stop = should_stop
         self.table = table or robot.config.table
@@ -147,12 +157,15 @@ class CollisionScene:
             raise ValueError(f"obstacle names must be unique and not 'table': {names}")
         self.segment_resolution = segment_resolution
         m = robot.model
-        self.gmodel = pin.buildGeomFromUrdf(m, robot.urdf_path, pin.GeometryType.COLLISION)
+        # The URDF's collision shapes, parsed once per robot model and copied per scene.
+        if getattr(robot, "_collision_model", None) is None:
+            robot._collision_model = pin.buildGeomFromUrdf(m, robot.urdf_path, pin.GeometryType.COLLISION)
+        self.gmodel = robot._collision_model.copy()
         self.n_robot = len(self.gmodel.geometryObjects)
         X_BW = robot.X_BW
         t = self.table
         table_box = coal.Box(t.size[0], t.size[1], t.thickness)
-        world_objects = [("table", table_box, _placement(t.center[0], t.center[1], t.height - t.thickness / 2, 0.0))]
+        world_objects = [("table", table_box, _placement(t.center[0], t.center[1], t.height - t.thickness / 2, 0.0))] if include_table else []
         for o in self.obstacles:
             x, y, yaw = o.pose
             world_objects.append((o.name, o.geometry(), _placement(x, y, t.height + o.height / 2, yaw)))
@@ -172,17 +185,38 @@ class CollisionScene:
         # The geometry data behind the broad phase of the yes/no check.  The
         # per-pair data (collision and distance requests and results) take about 5 kB a
         # pair, so the copies for the per-pair report and the parallel batches are made
-        # only when first used.
-        self._bp_gdata = pin.GeometryData(self.gmodel)
-        self._bp_data = m.createData()
-        manager = pin.BroadPhaseManager_NaiveCollisionManager if len(world_objects) <= NAIVE_MAX_OBJECTS else pin.BroadPhaseManager_DynamicAABBTreeCollisionManager
-        self._broadphase = manager(m, self.gmodel, self._bp_gdata)
+        # only when first used, and a grouped scene makes its own only when asked for a report.
+        self._n_world = len(world_objects)
+        self._bp = None
+        self._groups = None
+        if groups is not None:
+            covered = sorted(i for _, idx in groups for i in idx)
+            if covered != list(range(len(self.obstacles))):
+                raise ValueError("groups must cover every obstacle exactly once")
+            self._table_only = CollisionScene(robot, self.table, [], segment_resolution=segment_resolution)
+            self._groups = [
+                (
+                    CollisionScene(robot, self.table, [bound], include_table=False),
+                    CollisionScene(robot, self.table, [self.obstacles[i] for i in idx], include_table=False, should_stop=should_stop),
+                )
+                for bound, idx in groups
+            ]
+        else:
+            self._broadphase_manager()
         self._gdata = None
         self._pool = None
         self.pool_size = pool_size
         self._robot_names = [self.gmodel.geometryObjects[i].name for i in range(self.n_robot)]
         self._parent_frame_names = [m.frames[self.gmodel.geometryObjects[i].parentFrame].name for i in range(self.n_robot)]
         self._hand_geoms = [i for i, f in enumerate(self._parent_frame_names) if f in HAND_LINKS]
+
+    def _broadphase_manager(self):
+        if self._bp is None:
+            gdata = pin.GeometryData(self.gmodel)
+            data = self.robot.model.createData()
+            manager = pin.BroadPhaseManager_NaiveCollisionManager if self._n_world <= NAIVE_MAX_OBJECTS else pin.BroadPhaseManager_DynamicAABBTreeCollisionManager
+            self._bp = (data, gdata, manager(self.robot.model, self.gmodel, gdata))
+        return self._bp
 
     @property
     def gdata(self):
@@ -199,7 +233,12 @@ class CollisionScene:
     # ------------------------------------------------------------------
     def in_collision(self, q: np.ndarray) -> bool:
         """Whether the robot at full ``q`` touches the table or an obstacle (a broad phase, then Coal)."""
-        return bool(pin.computeCollisions(self.robot.model, self._bp_data, self._broadphase, q, True))
+        if self._groups is not None:
+            if self._table_only.in_collision(q):
+                return True
+            return any(bound.in_collision(q) and inside.in_collision(q) for bound, inside in self._groups)
+        data, _, manager = self._broadphase_manager()
+        return bool(pin.computeCollisions(self.robot.model, data, manager, q, True))
 
     def collisions(self, q: np.ndarray) -> list[tuple[str, str]]:
         """All (robot link, object) pairs in contact at ``q``."""
@@ -219,7 +258,7 @@ class CollisionScene:
         Q = np.asarray(Q, dtype=float)
         if Q.shape[0] == 0:
             return np.zeros(0, dtype=bool)
-        if len(self.gmodel.collisionPairs) > POOL_MAX_PAIRS:
+        if len(self.gmodel.collisionPairs) > POOL_MAX_PAIRS or self._groups is not None:
             # More than a few objects: the broad phase, one configuration at a time, is faster
             # than testing every pair in parallel, and needs no per-thread copies of the pair data.
             return np.array([self.in_collision(q) for q in Q], dtype=bool)

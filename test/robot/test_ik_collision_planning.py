@@ -176,3 +176,30 @@ def test_should_stop_ends_the_rrt_search(robot, scene):
     res = plan_approach(scene, home, goal, A, ApproachOptions(seed=3, time_limit=600.0), should_stop=lambda: asked.append(1) or True)
     assert not res.ok and res.status.value == "no_path" and asked
     assert plan_approach(scene, home, goal, A, ApproachOptions(seed=3), should_stop=lambda: False).ok
+
+
+def test_grouped_scene_gives_the_same_answers(robot):
+    # Pose samples of two objects inside one bounding cylinder each: the grouped checks answer
+    # exactly as the scene of every sample does, near the samples and away from them.
+    rng = np.random.default_rng(6)
+    obstacles, groups = [], []
+    for k, (x, y) in enumerate(((0.55, 0.15), (0.6, -0.2))):
+        idx = []
+        for j in range(20):
+            p = (x + rng.normal(0, 0.02), y + rng.normal(0, 0.02), rng.uniform(-3, 3))
+            idx.append(len(obstacles))
+            obstacles.append(Obstacle(f"o{k}#{j}", "box", {"x": 0.06, "y": 0.1, "z": 0.25}, p))
+        r = max(np.hypot(o.pose[0] - x, o.pose[1] - y) for o in obstacles[idx[0] :]) + 0.5 * np.hypot(0.06, 0.1) + 0.005
+        groups.append((Obstacle(f"hull{k}", "cylinder", {"radius": r, "height": 0.25}, (x, y, 0.0)), idx))
+    plain = CollisionScene(robot, obstacles=obstacles)
+    grouped = CollisionScene(robot, obstacles=obstacles, groups=groups)
+    z = robot.config.table.height + robot.config.push_height
+    near = solve_ik(robot, push_tool_pose(0.45, 0.0, 0.0, z), np.array(robot.config.home_joints), hand_q=A).arm_q
+    Q = [robot.full_q(near + rng.normal(0, 0.25, 7), A) for _ in range(300)]
+    answers = np.array([plain.in_collision(q) for q in Q])
+    np.testing.assert_array_equal([grouped.in_collision(q) for q in Q], answers)
+    np.testing.assert_array_equal(grouped.in_collision_batch(np.array(Q)), answers)
+    assert 0.05 < answers.mean() < 0.95
+    assert [bool(grouped.collisions(q)) for q in Q[:50]] == list(answers[:50])
+    with pytest.raises(ValueError, match="cover every obstacle"):
+        CollisionScene(robot, obstacles=obstacles, groups=groups[:1])
