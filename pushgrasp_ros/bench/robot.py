@@ -57,7 +57,7 @@ def run_robot_bench(problems: int = 100, seed: int = 0, compare_roboplan: bool =
         res = solve_ik(robot, target, home, hand_q=hq, rng=rng)
         t_ik.append(time.perf_counter() - t)
         ok += res.reached
-    rows["IK (solve_ik, Python): median time per pose"] = f"{_median_ms(t_ik):.3f} ms ({ok / problems:.1%} reached)"
+    rows["IK (solve_ik: one target, compiled attempts): median time per pose"] = f"{_median_ms(t_ik):.3f} ms ({ok / problems:.1%} reached)"
     solve_ik_batch(robot, targets[:1], home)  # the compiled kernel loads (or compiles) once
     t_batch_ik = []
     for r in range(5):
