@@ -24,6 +24,9 @@
   <exec_depend>pinocchio</exec_depend>
   <exec_depend>coal</exec_depend>
   <exec_depend>ompl</exec_depend>
+  <!-- launch/pushgrasp.launch.xml (a full ROS install) -->
+  <exec_depend>ros2launch</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
   <!-- From PyPI (no rosdep keys): rosbags, mujoco, toppra, example-robot-data; see requirements.in -->
 
   <test_depend>python3-pytest</test_depend>

@@ -6,6 +6,7 @@ pushgrasp:
     joint_states_topic: joint_states
     trajectory_topic: planned_trajectory
     markers_topic: markers
+    robot_description_topic: robot_description   # the world-rooted URDF, latched
     service_name: plan_push_grasp
     frame_id: world
     detection_timeout: 10.0      # s; older detection sets are ignored

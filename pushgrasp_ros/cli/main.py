@@ -11,6 +11,7 @@ import json
 import logging
 import math
 import os
+import signal
 import sys
 import time
 from pathlib import Path
@@ -309,6 +310,21 @@ def cmd_ik(args) -> int:
     return 0 if res.reached else 1
 
 
+def cmd_urdf(args) -> int:
+    from pushgrasp_ros.robot.description import world_urdf
+
+    try:
+        text = world_urdf(_robot(args).config, args.frame_id)
+    except ValueError as exc:
+        raise UsageError(f"--frame-id: {exc}") from None
+    if args.out:
+        Path(args.out).write_text(text)
+        print(f"wrote {args.out}", file=sys.stderr)
+    else:
+        print(text)
+    return 0
+
+
 def cmd_check(args) -> int:
     from pushgrasp_ros.robot.collision import CollisionScene
     from pushgrasp_ros.robot.model import RobotModel
@@ -556,12 +572,16 @@ def cmd_call(args) -> int:
     return 0 if doc["status"] == "success" else 1
 
 
+def _raise_interrupt(*_) -> None:
+    raise KeyboardInterrupt
+
+
 def cmd_publish(args) -> int:
     from pushgrasp_ros.ros.tools import publish_detections, scene_to_detections
     from pushgrasp_ros.scene import SceneError, load_scene
 
     _at_least("--rate", args.rate, 0.0, strict=True)
-    _at_least("--duration", args.duration, 0.0, strict=True)
+    _at_least("--duration", args.duration, 0.0)
     _ros_name("--topic", args.topic, "topic")
     if not args.frame_id:
         raise UsageError("--frame-id must not be empty (the node checks detections against its frame)")
@@ -569,8 +589,15 @@ def cmd_publish(args) -> int:
         scene = load_scene(args.scene)
     except SceneError as exc:
         raise UsageError(str(exc)) from None
-    n = publish_detections(scene_to_detections(scene, args.frame_id), topic=args.topic, duration=args.duration, rate=args.rate)
-    print(f"published {n} detection sets of {len(scene.objects)} objects on {args.topic}", file=sys.stderr)
+    if args.duration == 0:  # until stopped: SIGTERM ends it as Ctrl-C does, with the count
+        signal.signal(signal.SIGTERM, _raise_interrupt)
+        print(f"publishing on {args.topic} at {args.rate:g} Hz until stopped (Ctrl-C)", file=sys.stderr)
+    counter = [0]
+    try:
+        publish_detections(scene_to_detections(scene, args.frame_id), topic=args.topic, duration=args.duration or math.inf, rate=args.rate, counter=counter)
+    except KeyboardInterrupt:
+        pass
+    print(f"published {counter[0]} detection sets of {len(scene.objects)} objects on {args.topic}", file=sys.stderr)
     return 0
 
 
@@ -694,6 +721,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=_writable("--out"), default=None)
     p.set_defaults(func=cmd_ik)
 
+    p = sub.add_parser("urdf", help="the robot description for RViz / robot_state_publisher: our URDF with a world link at the mounting")
+    p.add_argument("--frame-id", default="world", help="name of the world link (the node's frame_id; default: %(default)s)")
+    p.add_argument("--robot-config", type=_readable("--robot-config"), default=None, help="robot config YAML (default config/robot.yaml)")
+    p.add_argument("--out", type=_writable("--out"), default=None, help="write it here instead of stdout")
+    p.set_defaults(func=cmd_urdf)
+
     p = sub.add_parser("check", help="collisions of one configuration in a scene, by link")
     p.add_argument("--scene", required=True, help="scene YAML")
     p.add_argument("--joints", nargs="+", type=_finite_float("--joints"), required=True, help="7 arm joints")
@@ -756,8 +789,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scene", default=str(DEFAULT_SCENE))
     p.add_argument("--topic", default="detections")
     p.add_argument("--frame-id", default="world")
-    p.add_argument("--duration", type=_finite_float("--duration"), default=3.0)
-    p.add_argument("--rate", type=_finite_float("--rate"), default=5.0)
+    p.add_argument("--duration", type=_finite_float("--duration"), default=3.0, help="seconds to publish for; 0: until stopped (Ctrl-C or SIGTERM) (default: %(default)s)")
+    p.add_argument("--rate", type=_finite_float("--rate"), default=5.0, help="detection sets per second, each freshly stamped (default: %(default)s)")
     p.set_defaults(func=cmd_publish)
 
     p = sub.add_parser("demo", help="full loop: start the node, publish the default scene, call, print, draw, stop")
@@ -826,6 +859,9 @@ def main(argv: list[str] | None = None) -> int:
     except UsageError as exc:
         print(f"pushgrasp {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # stdout closed early (`pushgrasp urdf | head`): not an error of ours
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except OSError as exc:  # a path the user gave that cannot be read or written
         where = f"{exc.filename}: " if exc.filename else ""
         print(f"pushgrasp {args.command}: error: {where}{exc.strerror or exc}", file=sys.stderr)

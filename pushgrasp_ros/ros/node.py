@@ -33,12 +33,15 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
+from std_msgs.msg import String
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import MarkerArray
 
 from pushgrasp_ros.planning.planner import Outcome, Planner, PlannerKind
+from pushgrasp_ros.robot.description import world_urdf
 from pushgrasp_ros.ros.convert import detections_to_scene, plan_markers, push_grasp_msg, trajectory_msg
 from pushgrasp_ros.scene import SceneError
 
@@ -56,6 +59,7 @@ PARAMS = {
     "joint_states_topic": ("joint_states", "JointState input topic (start configuration)", None),
     "trajectory_topic": ("planned_trajectory", "JointTrajectory output topic", None),
     "markers_topic": ("markers", "MarkerArray output topic for RViz", None),
+    "robot_description_topic": ("robot_description", "std_msgs/String output topic (transient local): the URDF with a frame_id link at the robot's mounting", None),
     "service_name": ("plan_push_grasp", "PlanPushGrasp service name", None),
     "frame_id": ("world", "frame of detections and outputs (the table frame)", None),
     "detection_timeout": (10.0, "seconds after which a detection set is stale", (0.1, 3600.0)),
@@ -128,6 +132,10 @@ class PushGraspNode(Node):
         self.inputs.create_subscription(JointState, p("joint_states_topic").value, self._on_joint_state, 10, callback_group=topics)
         self._traj_pub = self.create_publisher(JointTrajectory, p("trajectory_topic").value, 10)
         self._marker_pub = self.create_publisher(MarkerArray, p("markers_topic").value, 10)
+        # The robot description, latched: RViz and robot_state_publisher started later get it too.
+        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
+        self._description_pub = self.create_publisher(String, p("robot_description_topic").value, latched)
+        self._description_pub.publish(String(data=world_urdf(self._planner.robot.config, p("frame_id").value)))
         # Trajectory and markers are published by a worker after the response has gone out.
         self._outbox: queue.Queue = queue.Queue()
         threading.Thread(target=self._publish_worker, name="pushgrasp_publish", daemon=True).start()

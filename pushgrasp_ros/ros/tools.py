@@ -117,8 +117,11 @@ def call_service(goal: str, planner: str = "", *, service: str = "plan_push_gras
             rclpy.try_shutdown()
 
 
-def publish_detections(msg: DetectedObjectArray, *, topic: str = "detections", duration: float = 2.0, rate: float = 5.0, node=None) -> int:
-    """Publish ``msg`` at ``rate`` Hz for ``duration`` s (after a subscriber appears, or the full time)."""
+def publish_detections(msg: DetectedObjectArray, *, topic: str = "detections", duration: float = 2.0, rate: float = 5.0, node=None, counter=None) -> int:
+    """Publish ``msg`` at ``rate`` Hz for ``duration`` s (``math.inf``: until interrupted); returns the count.
+
+    ``counter``: a one-element list kept at the count as it goes (read it after an interrupt).
+    """
     own = node is None
     if own:
         rclpy.init()
@@ -131,6 +134,8 @@ def publish_detections(msg: DetectedObjectArray, *, topic: str = "detections", d
             msg.header.stamp = node.get_clock().now().to_msg()
             pub.publish(msg)
             n += 1
+            if counter is not None:
+                counter[0] = n
             rclpy.spin_once(node, timeout_sec=1.0 / rate)
         return n
     finally:

@@ -38,6 +38,26 @@ def test_no_detections_yet(node_process):
     assert res.status == R.NO_DETECTIONS and "no detections" in res.message
 
 
+def test_robot_description_reaches_a_late_subscriber(node_process):
+    # Latched (transient local): a subscriber that joins after the node is ready still gets it,
+    # and it is the world-rooted URDF of the planner's robot.
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from std_msgs.msg import String
+
+    from pushgrasp_ros.robot.description import world_urdf
+
+    node, _, _ = node_process
+    got = []
+    qos = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
+    sub = node.create_subscription(String, "robot_description", lambda m: got.append(m.data), qos)
+    deadline = time.monotonic() + 30.0
+    while not got and time.monotonic() < deadline:
+        rclpy.spin_once(node, timeout_sec=0.2)
+    node.destroy_subscription(sub)
+    assert got, "no robot_description within 30 s"
+    assert got[0] == world_urdf(RobotModel().config, "world")
+
+
 def test_plan_over_ros(node_process):
     node, client, proc = node_process
     from trajectory_msgs.msg import JointTrajectory
