@@ -8,7 +8,7 @@ OUT ?= out
 # Capture regions: one cache for make targets and direct calls alike ($PUSHGRASP_CACHE_DIR,
 # else ~/.cache/pushgrasp), so `pushgrasp plan` after `make demo` reuses what the demo computed.
 
-.PHONY: demo test venv lint bench clean
+.PHONY: demo test venv lint bench clean browser
 
 MSGS := $(VENV)/.pushgrasp_msgs
 MSG_SRC := $(wildcard pushgrasp_msgs_py/msg/*.msg pushgrasp_msgs_py/srv/*.srv) pushgrasp_msgs_py/CMakeLists.txt pushgrasp_msgs_py/package.xml
@@ -33,10 +33,19 @@ $(MSGS): $(STAMP) $(MSG_SRC)
 
 venv: $(STAMP) $(MSGS)
 
+# A real browser for the 3-D view's test (test/cli/test_view.py): Debian's chromium, installed
+# when it is missing and we may (root); otherwise the test says how.
+browser:
+	@command -v chromium >/dev/null 2>&1 || command -v chromium-browser >/dev/null 2>&1 || \
+	  { if [ "$$(id -u)" = 0 ]; then echo "installing chromium (apt-get, about 30 s)"; \
+	      mkdir -p build; (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium) > build/apt-chromium.log 2>&1 \
+	      || { tail -20 build/apt-chromium.log; false; }; \
+	    else echo "chromium is missing: sudo apt-get install chromium (the 3-D view's test needs it)"; fi; }
+
 demo: $(STAMP) $(MSGS)
 	$(BIN)/pushgrasp demo --scene config/scenes/default.yaml --out $(OUT)
 
-test: $(STAMP) $(MSGS)
+test: $(STAMP) $(MSGS) browser
 	$(BIN)/ruff check pushgrasp_ros test
 	$(BIN)/python -m pytest -q test
 

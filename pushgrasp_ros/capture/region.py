@@ -218,6 +218,34 @@ class CaptureRegion:
         ok = in_grid & valid[cell] & np.isfinite(y) & np.isfinite(th) & finite
         return x_ref[cell], b[cell], ok
 
+    def outline(self, theta: float = 0.0, distance: float | None = None) -> np.ndarray:
+        """Boundary of the object positions at yaw ``theta`` that a push of ``distance`` (default
+        ``dmax``) captures, hand frame: a polygon [m, 2].
+
+        Per lateral grid cell (the same conservative look-up as :meth:`line_bounds`):
+        from ``x_ref`` (nearer, the object would overlap the hand) to ``b + distance``
+        (farther, the push ends before it is captured); the longest run of
+        capturable cells.  Empty [0, 2] when nothing is capturable.
+        """
+        distance = self.grid.dmax if distance is None else min(float(distance), self.grid.dmax)
+        y = self.ys[:-1] + self.grid.dy / 2
+        x_ref, b, ok = self.line_bounds_at(y, np.full(y.shape, float(theta)))
+        ok = ok & (b + distance >= x_ref)
+        best, start = (0, 0), None
+        for j, v in enumerate([*ok, False]):
+            if v and start is None:
+                start = j
+            elif not v and start is not None:
+                if j - start > best[1] - best[0]:
+                    best = (start, j)
+                start = None
+        if best[1] - best[0] < 2:
+            return np.zeros((0, 2))
+        sl = slice(*best)
+        near = np.column_stack([x_ref[sl], y[sl]])
+        far = np.column_stack([b[sl] + distance, y[sl]])[::-1]
+        return np.concatenate([near, far])
+
     def min_push_distance(self, poses: np.ndarray) -> np.ndarray:
         """Minimum push distance for object poses in the hand frame.
 

@@ -435,6 +435,31 @@ def cmd_plan(args) -> int:
     return 0 if result.ok else 1
 
 
+def cmd_view(args) -> int:
+    from pushgrasp_ros.cli.view import write_view
+    from pushgrasp_ros.scene import SceneError, load_scene
+
+    try:
+        scene = load_scene(args.scene)
+    except SceneError as exc:
+        raise UsageError(str(exc)) from None
+    plan = None
+    if args.plan:
+        try:
+            plan = json.loads(Path(args.plan).read_text())
+        except json.JSONDecodeError as exc:
+            raise UsageError(f"--plan {args.plan} is not valid JSON: {exc}") from None
+        if not isinstance(plan, dict) or "status" not in plan:
+            raise UsageError(f"--plan {args.plan} is not a plan (`pushgrasp plan --json` or `pushgrasp call --json` writes one)")
+        ids = {o.id for o in scene.objects}
+        if plan.get("goal") and plan["goal"] not in ids:
+            raise UsageError(f"--plan's goal {plan['goal']!r} is not an object of --scene ({', '.join(sorted(ids))}): plan and scene do not match")
+    info = write_view(scene, plan, args.html, _robot(args), samples=args.samples, seed=args.seed)
+    print(f"wrote {info['html']} ({info['bytes'] / 1e6:.1f} MB; {', '.join(info['drawn'])}; {info['frames']} frames at {info['fps']} fps)", file=sys.stderr)
+    _emit(info, None)
+    return 0
+
+
 def cmd_cache(args) -> int:
     """``cache warm``: every catalog entry's regions at the planner's apertures, loaded or computed."""
     from tqdm import tqdm
@@ -747,6 +772,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--cache-dir", type=_writable("--cache-dir", directory=True), default=None)
     _add_catalog_args(p)
     p.set_defaults(func=cmd_plan)
+
+    p = sub.add_parser("view", help="a scene and a plan in 3-D: one self-contained HTML file (meshcat) with the trajectory as an animation")
+    p.add_argument("--scene", default=str(DEFAULT_SCENE), help="scene YAML (default: the built-in default scene)")
+    p.add_argument("--plan", type=_readable("--plan"), default=None, help="plan JSON (`pushgrasp plan --json`, `pushgrasp call --json`); default: the scene alone, the arm at home")
+    p.add_argument("--html", type=_writable("--html"), default="out/plan.html", help="where to write the page (default: %(default)s)")
+    p.add_argument("--samples", type=_int_in("--samples", 0, 500), default=30, help="pose samples per object drawn for the view when the plan carries none (default: %(default)s)")
+    p.add_argument("--seed", type=SEED, default=0, help="seed of those samples (default: %(default)s)")
+    p.add_argument("--robot-config", type=_readable("--robot-config"), default=None, help="robot config YAML (default: config/robot.yaml)")
+    p.set_defaults(func=cmd_view)
 
     p = sub.add_parser("cache", help="the capture-region cache")
     csub = p.add_subparsers(dest="cache_cmd", required=True)

@@ -193,6 +193,8 @@ class PlanResult:
     region: CaptureRegion | None = None
     #: The scene as planned: catalog objects with their catalog dimensions.
     scene: Scene | None = None
+    #: The goal object's id.
+    goal: str | None = None
 
     @property
     def ok(self) -> bool:
@@ -201,6 +203,7 @@ class PlanResult:
     def to_json(self) -> dict:
         doc = {
             "status": self.outcome.value,
+            "goal": self.goal,
             "message": self.message,
             "planner": self.planner.value,
             "planning_time_s": self.planning_time,
@@ -226,6 +229,20 @@ class PlanResult:
                 "hand_end": p.hand_end,
                 "lead_in": p.lead_in,
             }
+        if self.samples:
+            # The planner's pose samples of every object (x, y, yaw, world): what it kept clear of.
+            doc["samples"] = {k: np.round(np.asarray(v, dtype=float), 5).tolist() for k, v in self.samples.items()}
+        if self.push is not None and self.region is not None and self.scene is not None:
+            # What this push captures (the capture region of its aperture and distance) at the goal's
+            # mean yaw relative to the push, in the world: goal samples inside it end in the hand.
+            p = self.push
+            v = np.array(p.direction, dtype=float)
+            goal = next((o for o in self.scene.objects if o.id == (self.goal or self.scene.goal)), None)
+            yaw = 0.0 if goal is None else float(goal.pose[2]) - math.atan2(v[1], v[0])
+            hand_xy = self.region.outline(yaw, p.distance)
+            ph = np.array([-v[1], v[0]])
+            world = np.asarray(p.hand_start[:2]) + hand_xy[:, :1] * v + hand_xy[:, 1:2] * ph
+            doc["capture_region"] = {"object_yaw_in_hand": yaw, "push_distance": p.distance, "outline_world": np.round(world, 5).tolist()}
         if self.trajectory is not None:
             tj = self.trajectory.to_json()
             doc["joint_names"] = tj["joint_names"]
@@ -465,14 +482,17 @@ class Planner:
         """Collision-free (table only) IK solutions on a grid of push poses: (poses [k, 3], joints [k, 7]).
 
         IK for a push start tries the nearest entries first, which avoids
-        elbow-down solutions through the table.  About 2-15 s to build (160
+        elbow-down solutions through the table.  The first call also loads the
+        compiled IK kernel (compiling it once per install, about 7 s).  About 2-15 s to build (160
         seeded IK problems), so it is cached on disk beside the capture regions,
         keyed by everything it depends on (URDF, mounting, table, push height,
         home, hand aperture, grid, IK options); loaded in milliseconds.
         """
         if self._seeds is None:
             from pushgrasp_ros.capture.cache import atomic_savez, cache_key, default_cache_dir, load_matching
+            from pushgrasp_ros.robot.ik import warm_up
 
+            warm_up(self.robot)  # the compiled IK: loaded (or compiled, once) now, not inside a plan's budget
             meta = self._seed_library_meta()
             path = Path(self.cache_dir or default_cache_dir()) / f"ik-seeds-{cache_key(meta)}.npz"
             try:
@@ -644,6 +664,7 @@ class Planner:
             result.message += "; " + "; ".join(notes)
         result.samples = samples
         result.scene = scene
+        result.goal = goal_obj.id
         return finish(result)
 
     # ------------------------------------------------------------------

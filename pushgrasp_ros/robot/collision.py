@@ -157,10 +157,7 @@ class CollisionScene:
             raise ValueError(f"obstacle names must be unique and not 'table': {names}")
         self.segment_resolution = segment_resolution
         m = robot.model
-        # The URDF's collision shapes, parsed once per robot model and copied per scene.
-        if getattr(robot, "_collision_model", None) is None:
-            robot._collision_model = pin.buildGeomFromUrdf(m, robot.urdf_path, pin.GeometryType.COLLISION)
-        self.gmodel = robot._collision_model.copy()
+        self.gmodel = robot.collision_model()  # the URDF's shapes, parsed once per robot model
         self.n_robot = len(self.gmodel.geometryObjects)
         X_BW = robot.X_BW
         t = self.table

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import enum
 import math
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -111,6 +112,16 @@ def _dls(robot: RobotModel, X_BT_target: pin.SE3, arm_q: np.ndarray, hand_q: np.
         opts.pos_tol, opts.rot_tol, opts.max_iterations, opts.damping, opts.max_step, err,
     )
     return q, err, it, ok
+
+
+def warm_up(robot: RobotModel) -> float:
+    """Load (or compile, the first time after an install) the kernel of :func:`solve_ik`: seconds it took."""
+    t = time.perf_counter()
+    if _chain_arrays(robot) is not None:
+        home = np.array(robot.config.home_joints)
+        X = robot.X_BW * robot.tool_pose(robot.full_q(home, None))
+        _dls(robot, X, home, robot.hand_q(None), IKOptions(max_iterations=2))
+    return time.perf_counter() - t
 
 
 def _dls_python(robot: RobotModel, X_BT_target: pin.SE3, arm_q: np.ndarray, hand_q: np.ndarray, opts: IKOptions):

@@ -119,6 +119,12 @@ class RobotModel:
         pin.framesForwardKinematics(self.model, self.data, q)
         return self.X_WB * self.data.oMf[self.model.getFrameId(frame)]
 
+    def collision_model(self) -> pin.GeometryModel:
+        """A fresh copy of the URDF's collision shapes (parsed once per robot model)."""
+        if getattr(self, "_collision_model", None) is None:
+            self._collision_model = pin.buildGeomFromUrdf(self.model, self.urdf_path, pin.GeometryType.COLLISION)
+        return self._collision_model.copy()
+
     def tool_chain(self) -> tuple[list[tuple[np.ndarray, np.ndarray, int]], np.ndarray] | None:
         """The joints from the root to the tool frame as (placement [4, 4], unit axis [3], arm
         index) each, and the tool's placement on the last one [4, 4]; ``None`` unless every one

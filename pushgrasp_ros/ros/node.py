@@ -73,6 +73,7 @@ PARAMS = {
     "seed": (0, "seed of the pose samples and IK restarts", (0, 2**31 - 1)),
     "max_collision_risk": (0.05, "reject plans whose trajectory touches another object in more of 1000 fresh pose draws", (0.0, 1.0)),
     "clearance": (0.005, "distance (m) kept between the hand at a static grasp or push start and every pose sample", (0.0, 0.05)),
+    "view_dir": ("", "write a 3-D view (self-contained HTML, pushgrasp view) of every successful plan into this directory; empty: off", None),
     "robot_config": ("", "robot config YAML (empty: config/robot.yaml)", None),
     "planner_config": ("", "planner config YAML (empty: config/planner.yaml)", None),
     "capture_config": ("", "capture-region config YAML (empty: config/capture.yaml)", None),
@@ -138,6 +139,7 @@ class PushGraspNode(Node):
         self._description_pub.publish(String(data=world_urdf(self._planner.robot.config, p("frame_id").value)))
         # Trajectory and markers are published by a worker after the response has gone out.
         self._outbox: queue.Queue = queue.Queue()
+        self._views = 0
         threading.Thread(target=self._publish_worker, name="pushgrasp_publish", daemon=True).start()
         self.create_service(PlanPushGrasp, p("service_name").value, self._on_plan, callback_group=ReentrantCallbackGroup())
         self.get_logger().info(f"ready: service {p('service_name').value}, detections on {p('detections_topic').value}")
@@ -215,6 +217,23 @@ class PushGraspNode(Node):
                 self._marker_pub.publish(plan_markers(*marker_args))
             except Exception as exc:  # noqa: BLE001 - a failed visualization must not stop the node
                 self.get_logger().warning(f"could not publish trajectory/markers: {exc!r}")
+            view_dir = self.get_parameter("view_dir").value
+            if view_dir:
+                self._write_view(view_dir, marker_args[0], marker_args[1])
+
+    def _write_view(self, view_dir: str, scene, result) -> None:
+        """The plan's 3-D view as ``<view_dir>/plan-<time>-<n>.html`` (off the response path)."""
+        from pathlib import Path
+
+        from pushgrasp_ros.cli.view import write_view
+
+        self._views += 1
+        path = Path(view_dir) / f"plan-{time.strftime('%Y%m%d-%H%M%S')}-{self._views:04d}.html"
+        try:
+            write_view(scene, result.to_json(), path, self._planner.robot)
+            self.get_logger().info(f"3-D view of the plan: {path}")
+        except Exception as exc:  # noqa: BLE001 - a failed view must not stop the node
+            self.get_logger().warning(f"could not write the 3-D view {path}: {exc!r}")
 
     def cancel_planning(self) -> None:
         """Stop a plan in progress at its next check point (TIMEOUT: the node is shutting down)."""

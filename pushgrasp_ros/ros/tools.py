@@ -186,6 +186,10 @@ def run_demo(scene_path: str, out_dir: str, *, timeout: float = 120.0) -> int:
             )  # fmt: skip
             plot_plan(scene, result, str(out / "plan_service.png"), planar_hand(p["aperture"]), scene.goal)
             print(f"wrote {out / 'plan_service.png'} and {out / 'plan_service.json'}", file=sys.stderr)
+        from pushgrasp_ros.cli.view import write_view
+
+        view = write_view(scene, doc, out / "plan.html")
+        print(f"3-D view (open in a browser): {Path(view['html']).resolve()}")
         return 0 if doc["status"] == "success" else 1
     finally:
         node.destroy_node()

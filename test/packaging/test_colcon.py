@@ -6,6 +6,7 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -77,7 +78,7 @@ def test_installed_node_starts_from_the_install_space_and_answers(workspace, tmp
     share = "$(python3 -c 'from ament_index_python.packages import get_package_share_directory as s; print(s(\"pushgrasp_ros\"))')"
     log = tmp_path / "node.log"
     node = subprocess.Popen(
-        ["bash", "-c", f"source install/setup.bash && exec {lib}/pushgrasp_node --ros-args --params-file {share}/config/pushgrasp.yaml -p warm_catalog:=false -p detection_timeout:=600.0"],
+        ["bash", "-c", f"source install/setup.bash && exec {lib}/pushgrasp_node --ros-args --params-file {share}/config/pushgrasp.yaml -p warm_catalog:=false -p detection_timeout:=600.0 -p time_budget:=60.0"],
         cwd=ws, env=dict(env, ROS_DOMAIN_ID=DOMAIN), stdout=open(log, "w"), stderr=subprocess.STDOUT,  # noqa: SIM115 - closed with the process
     )
     publisher = subprocess.Popen(
@@ -85,6 +86,12 @@ def test_installed_node_starts_from_the_install_space_and_answers(workspace, tmp
         cwd=ws, env=dict(env, ROS_DOMAIN_ID=DOMAIN), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
     )
     try:
+        # "ready" once it offers its service (a fresh install compiles its kernels first: up to minutes).
+        end = time.monotonic() + 600
+        while "ready: service" not in log.read_text():
+            assert node.poll() is None, "the installed node exited: " + log.read_text()[-3000:]
+            assert time.monotonic() < end, "the installed node was not ready within 600 s: " + log.read_text()[-3000:]
+            time.sleep(0.2)
         doc = None
         for _ in range(20):  # until the node has the detections (the first answer may come before them)
             called = _in_install_space(ws, env, f"{lib}/pushgrasp call --goal bottle --json --timeout 120", timeout=300)

@@ -20,12 +20,15 @@ from pushgrasp_ros.scene import load_scene
 
 R = PlanPushGrasp.Response
 DOMAIN = str(40 + os.getpid() % 150)  # keep test graphs apart
+VIEWS = {}  # the node's view_dir
 
 
 @pytest.fixture(scope="module")
 def node_process(tmp_path_factory):
-    params = "    detection_timeout: 30.0\n    default_samples: 20\n    time_budget: 5.0\n    warm_catalog: false\n"
-    with serving(tmp_path_factory.mktemp("node"), params, DOMAIN, "pushgrasp_test_client") as live:
+    tmp = tmp_path_factory.mktemp("node")
+    VIEWS["dir"] = tmp / "views"
+    params = f"    detection_timeout: 30.0\n    default_samples: 20\n    time_budget: 5.0\n    warm_catalog: false\n    view_dir: {tmp / 'views'}\n"
+    with serving(tmp, params, DOMAIN, "pushgrasp_test_client") as live:
         yield live.node, live.client, live.proc
 
 def publish(node, msg):
@@ -90,6 +93,15 @@ def test_plan_over_ros(node_process):
     assert g.hand_start.header.frame_id == "world" and 0 < g.capture_estimate <= 1
     assert 0 <= g.collision_estimate <= 0.05 and 0 <= g.start_overlap <= 1  # the default max_collision_risk holds
     assert res.planning_time > 0
+    # view_dir set: the node writes the plan's 3-D page after the answer (wait for the file, bounded).
+    end = time.monotonic() + 60
+    pages = []
+    while not pages and time.monotonic() < end:  # the page appears whole (written beside, then renamed)
+        pages = sorted(VIEWS["dir"].glob("plan-*.html"))
+        if not pages:
+            time.sleep(0.1)
+    assert pages, "no 3-D view written within 60 s of the answer"
+    assert "three" in pages[-1].read_text()[:2_000_000].lower()
     # The TSR baseline cannot grasp this bottle statically under its uncertainty.
     res = call(node, client, goal_id="bottle", planner="tsr")
     assert res.status == R.NO_PLAN and "static" in res.message
