@@ -28,9 +28,39 @@ def capsule_outline(p0, p1, radius: float, n: int = 24) -> np.ndarray:
 
 
 def _screen(xy: np.ndarray) -> np.ndarray:
-    """Hand frame (x push, y left) -> screen (push up, left on the left)."""
+    """Hand frame (x push, y left) -> plot coordinates (y, x); :func:`_hand_axes` inverts the
+    horizontal axis, so the push points up, left is on the left, and the ticks read y itself."""
     xy = np.atleast_2d(xy)
-    return np.stack([-xy[:, 1], xy[:, 0]], axis=1)
+    return np.stack([xy[:, 1], xy[:, 0]], axis=1)
+
+
+HAND_X_LABEL = "y, lateral position in the hand frame (m): + = left of the push (finger F3)"
+HAND_Y_LABEL = "x, position along the push (m): 0 = palm"
+
+
+def _hand_axes(ax) -> None:
+    ax.set_aspect("equal")
+    if not ax.xaxis_inverted():
+        ax.invert_xaxis()
+    ax.set_xlabel(HAND_X_LABEL, fontsize=8)
+    ax.set_ylabel(HAND_Y_LABEL, fontsize=8)
+
+
+def _hand_legend_handles():
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    return [
+        Patch(fc="0.25", ec="k", alpha=0.9, label="hand (palm, fingers) at this aperture"),
+        Line2D([], [], color="tab:green", ls="--", label="'captured' polygon (object centre inside: in the hand)"),
+    ]
+
+
+def worst_case_text(region: CaptureRegion) -> str:
+    b = region.bounds
+    mus = ", ".join(f"{m:g}" for m in b.mu_values)
+    cs = ", ".join(f"{f:g}" for f in b.c_fractions)
+    return f"worst case over finger friction mu_c in {{{mus}}} and pressure c/c_max in {{{cs}}}"
 
 
 def draw_hand(ax, hand: PlanarHand, *, color: str = "0.25", alpha: float = 0.9) -> None:
@@ -42,69 +72,95 @@ def draw_hand(ax, hand: PlanarHand, *, color: str = "0.25", alpha: float = 0.9) 
 
 def plot_capture_region(region: CaptureRegion, path: str, thetas_deg: tuple[float, ...] = (0.0, 30.0, 60.0)) -> None:
     """Capture region figure like the paper's Fig. 3(b)/(c): hand, boundary, contours of d."""
+    import textwrap
+
+    from matplotlib.lines import Line2D
+
     round_obj = region.thetas.size == 1
     thetas = [0.0] if round_obj else [math.radians(t) for t in thetas_deg]
     xs = np.arange(-0.06, region.dmax + 0.15, 0.0025)
-    fig, axes = plt.subplots(1, len(thetas), figsize=(4.2 * len(thetas), 6.4), squeeze=False)
+    fig, axes = plt.subplots(1, len(thetas), figsize=(4.2 * len(thetas) + 1.6, 8.6), squeeze=False)
+    fig.subplots_adjust(bottom=0.2, top=0.85, wspace=0.3)
     levels = np.linspace(0.0, region.dmax, 11)
     hand = region.planar_hand
     for ax, th in zip(axes[0], thetas, strict=True):
         d = region.dense(xs, th)  # [ny, nx]
         X, Y = np.meshgrid(xs, region.ys)
-        SX, SY = -Y, X
-        cf = ax.contourf(SX, SY, d, levels=levels, cmap="viridis_r", extend="neither")
-        ax.contour(SX, SY, d, levels=levels[1:-1], colors="w", linewidths=0.4)
-        ax.contour(SX, SY, np.isfinite(d).astype(float), levels=[0.5], colors="k", linewidths=1.6)
+        cf = ax.contourf(Y, X, d, levels=levels, cmap="viridis_r", extend="neither")
+        ax.contour(Y, X, d, levels=levels[1:-1], colors="w", linewidths=0.4)
+        ax.contour(Y, X, np.isfinite(d).astype(float), levels=[0.5], colors="k", linewidths=1.6)
         draw_hand(ax, hand)
-        ax.set_aspect("equal")
         ax.set_xlim(-0.25, 0.25)
         ax.set_ylim(-0.08, region.dmax + 0.12)
-        ax.set_xlabel("lateral position, left <- y -> right (m)")
-        ax.set_ylabel("position along the push x (m)")
-        title = f"{region.object.spec_string()}\naperture {region.aperture:.3f} m, mu_c {region.mu_c:g}, D_max {region.dmax:g} m"
-        if not round_obj:
-            title += f"\nobject yaw {math.degrees(th):.0f} deg"
-        ax.set_title(title, fontsize=9)
-    fig.colorbar(cf, ax=axes[0].tolist(), shrink=0.7, label="minimum push distance d (m)")
+        _hand_axes(ax)
+        ax.set_xlabel("y, lateral (m): + = left of the push (F3)", fontsize=8)
+        ax.set_title("round object: any yaw" if round_obj else f"object yaw {math.degrees(th):.0f} deg (hand frame)", fontsize=9)
+    handles = [*_hand_legend_handles(), Line2D([], [], color="k", lw=1.6, label="region boundary: captured by some push <= D_max"),
+               Line2D([], [], color="0.6", lw=1, label="contours of d, every D_max / 10 (white lines)")]  # fmt: skip
+    fig.legend(handles=handles, loc="lower center", fontsize=7, ncol=2 if len(thetas) > 1 else 1)
+    head = f"capture region of {region.object.spec_string()}, aperture {region.aperture:.3f} m, pushes up to D_max {region.dmax:g} m"
+    note = worst_case_text(region) + " (a pose counts only if every combination captures it)"
+    width = 55 + 45 * (len(thetas) - 1)
+    fig.suptitle(textwrap.fill(head, width) + "\n" + textwrap.fill(note, width), fontsize=8.5)
+    fig.colorbar(cf, ax=axes[0].tolist(), shrink=0.7, label="minimum push distance d (m) that captures an object centred there")
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
 def plot_validation(region: CaptureRegion, poses: np.ndarray, predicted: np.ndarray, captured: np.ndarray, path: str, title: str) -> None:
     """Fig. 5(a) style: region boundary, MuJoCo successes (o) and failures (x)."""
-    fig, ax = plt.subplots(figsize=(5.5, 6.5))
+    from matplotlib.lines import Line2D
+
+    fig, ax = plt.subplots(figsize=(6.0, 7.0))
     xs = np.arange(-0.06, poses[:, 0].max() + 0.1, 0.0025)
     d = region.dense(xs, 0.0)
     X, Y = np.meshgrid(xs, region.ys)
-    ax.contour(-Y, X, np.isfinite(d).astype(float), levels=[0.5], colors="k", linewidths=1.6)
+    ax.contour(Y, X, np.isfinite(d).astype(float), levels=[0.5], colors="k", linewidths=1.6)
     draw_hand(ax, region.planar_hand)
     s = _screen(poses[:, :2])
     ax.scatter(s[captured, 0], s[captured, 1], facecolors="none", edgecolors="tab:green", s=22, label="captured in MuJoCo")
     ax.scatter(s[~captured, 0], s[~captured, 1], c="tab:red", marker="x", s=22, label="not captured in MuJoCo")
-    ax.scatter(s[predicted, 0], s[predicted, 1], c="k", s=4, label="predicted capturable")
+    ax.scatter(s[predicted, 0], s[predicted, 1], c="k", s=4, label="predicted capturable (inside the region)")
     fp = predicted & ~captured
     if fp.any():
         ax.scatter(s[fp, 0], s[fp, 1], facecolors="none", edgecolors="m", s=90, lw=1.5, label="false positive")
-    ax.set_aspect("equal")
     ax.set_xlim(-0.3, 0.3)
     ax.set_ylim(-0.08, poses[:, 0].max() + 0.08)
-    ax.legend(loc="upper right", fontsize=7)
+    _hand_axes(ax)
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=[*handles, Line2D([], [], color="k", lw=1.6, label="region boundary (yaw 0)"), *_hand_legend_handles()], loc="upper right", fontsize=6)
     if region.thetas.size > 1:
         title += "\nboundary drawn at yaw 0; samples have random yaw"
-    ax.set_title(title, fontsize=8)
-    ax.set_xlabel("lateral position (m)")
-    ax.set_ylabel("position along the push (m)")
+    import textwrap
+
+    ax.set_title(title + "\n" + textwrap.fill(worst_case_text(region), 80), fontsize=7)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
-def plot_plan(scene, result, path: str, hand: PlanarHand | None = None, goal: str | None = None) -> None:
-    """Top view like the paper's Fig. 7: table, objects and samples, hand at start and end, swept area."""
-    from matplotlib.patches import Circle, Rectangle
+def plot_plan(scene, result, path: str, hand: PlanarHand | None = None, goal: str | None = None, base=None) -> None:
+    """Top view like the paper's Fig. 7: table, robot base, objects and their pose samples, hand at
+    the start and the end of the push, the swept area, and the plan's estimates.
 
-    fig, ax = plt.subplots(figsize=(7.5, 6))
+    ``base``: the robot's mounting (x, y, yaw) in the world, drawn when given.
+    """
+    import textwrap
+
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Circle, Patch, Rectangle
+    from scipy.spatial import ConvexHull
+
+    fig, ax = plt.subplots(figsize=(8.5, 7.2))
     t = scene.table
     ax.add_patch(Rectangle((t.center[0] - t.size[0] / 2, t.center[1] - t.size[1] / 2), t.size[0], t.size[1], fc="0.93", ec="0.6"))
+    handles = [Patch(fc="0.93", ec="0.6", label="table (top view)")]
+    if base is not None:
+        bx, by, byaw = base
+        c, s_ = math.cos(byaw), math.sin(byaw)
+        sq = np.array([[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]) @ np.array([[c, s_], [-s_, c]]) + [bx, by]
+        ax.add_patch(Polygon(sq, closed=True, fc="0.55", ec="k", lw=1.0))
+        ax.annotate("", xy=(bx + 0.14 * c, by + 0.14 * s_), xytext=(bx, by), arrowprops={"arrowstyle": "->", "color": "k"})
+        handles.append(Patch(fc="0.55", ec="k", label="robot base (arrow: its x axis)"))
 
     def footprint(o, pose):
         x, y, yaw = pose
@@ -115,16 +171,22 @@ def plot_plan(scene, result, path: str, hand: PlanarHand | None = None, goal: st
         corners = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]]) @ np.array([[c, s], [-s, c]]) + [x, y]
         return Polygon(corners, closed=True)
 
+    goal = goal or getattr(result, "goal", None) or scene.goal
+    samples = result.samples if result is not None else {}
     for o in scene.objects:
-        color = "tab:orange" if o.id == (goal or scene.goal) else "tab:blue"
-        for p in result.samples.get(o.id, [])[:60] if result is not None else []:
+        color = "tab:orange" if o.id == goal else "tab:blue"
+        for p in samples.get(o.id, []):
             patch = footprint(o, p)
-            patch.set(fc="none", ec=color, alpha=0.18, lw=0.6)
+            patch.set(fc="none", ec=color, alpha=0.15, lw=0.6)
             ax.add_patch(patch)
         patch = footprint(o, o.pose)
         patch.set(fc=color, ec="k", alpha=0.6, lw=1.0)
         ax.add_patch(patch)
         ax.annotate(o.id, o.pose[:2], textcoords="offset points", xytext=(6, 6), fontsize=8)
+    handles += [Patch(fc="tab:orange", ec="k", alpha=0.6, label=f"goal ({goal}) at its mean pose"), Patch(fc="tab:blue", ec="k", alpha=0.6, label="other objects at their mean poses")]
+    if any(len(v) for v in samples.values()):
+        n = max(len(v) for v in samples.values())
+        handles.append(Line2D([], [], color="tab:blue", alpha=0.4, lw=0.8, label=f"pose samples (outlines, {n} per object)"))
     if result is not None and result.push is not None and hand is not None:
         p = result.push
         v = np.array(p.direction)
@@ -140,26 +202,34 @@ def plot_plan(scene, result, path: str, hand: PlanarHand | None = None, goal: st
             o0 = capsule_outline(cap.p0, cap.p1, cap.radius)
             w0, w1 = to_world(o0, h0), to_world(o0, h1)
             hull = np.concatenate([w0, w1])
-            from scipy.spatial import ConvexHull
-
             hv = hull[ConvexHull(hull).vertices]
             ax.add_patch(Polygon(hv, closed=True, fc="tab:green", ec="none", alpha=0.15))
             ax.add_patch(Polygon(w0, closed=True, fc="0.3", ec="k", lw=0.5))
             ax.add_patch(Polygon(w1, closed=True, fc="none", ec="k", lw=0.8, ls="--"))
         ax.annotate("", xy=h1, xytext=h0, arrowprops={"arrowstyle": "->", "color": "tab:green"})
+        handles += [
+            Patch(fc="0.3", ec="k", label="hand at the push start"),
+            Patch(fc="none", ec="k", ls="--", label="hand at the push end"),
+            Patch(fc="tab:green", alpha=0.15, label="area the hand sweeps"),
+            Line2D([], [], color="tab:green", marker=">", label=f"push: {p.distance:.3f} m"),
+        ]
     ax.set_aspect("equal")
-    ax.set_xlim(t.center[0] - t.size[0] / 2 - 0.3, t.center[0] + t.size[0] / 2 + 0.05)
+    lo_x = min(t.center[0] - t.size[0] / 2, base[0] - 0.15 if base is not None else np.inf) - 0.05
+    ax.set_xlim(lo_x, t.center[0] + t.size[0] / 2 + 0.05)
     ax.set_ylim(t.center[1] - t.size[1] / 2 - 0.05, t.center[1] + t.size[1] / 2 + 0.05)
-    ax.set_xlabel("x (m, world)")
-    ax.set_ylabel("y (m, world)")
+    ax.set_xlabel("x, world (m)")
+    ax.set_ylabel("y, world (m): + = left, seen from the robot")
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7.5)
     if result is not None:
-        title = f"{result.planner.value}: {result.outcome.value} ({result.planning_time:.2f} s)"
+        title = f"{result.planner.value}: {result.outcome.value} in {result.planning_time:.2f} s"
         if result.push is not None:
-            title += f"\npush {result.push.distance:.3f} m, aperture {result.push.aperture:.2f} m, capture estimate {result.capture_estimate:.2f}"
+            title += f"\npush {result.push.distance:.3f} m at aperture {result.push.aperture:.2f} m"
+            if result.capture_estimate is not None:
+                title += f"\ncapture estimate {result.capture_estimate:.2f}: the fraction of 1000 fresh goal poses this push ends in the hand"
             if result.collision_estimate is not None:
-                title += f", collision estimate {result.collision_estimate:.3f}"
+                title += f"\ncollision estimate {result.collision_estimate:.3f}: the fraction of 1000 fresh draws of the other objects the trajectory touches"
         else:
-            title += "\n" + result.message[:110]
-        ax.set_title(title, fontsize=9)
+            title += "\n" + textwrap.fill(result.message[:300], 100)
+        ax.set_title(title, fontsize=8.5)
     fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)

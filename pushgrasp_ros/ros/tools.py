@@ -184,7 +184,13 @@ def run_demo(scene_path: str, out_dir: str, *, timeout: float = 120.0) -> int:
                 Outcome.SUCCESS, doc["message"], PlannerKind.PUSHGRASP, doc["planning_time_s"], push=push, capture_estimate=doc.get("capture_estimate"),
                 collision_estimate=doc.get("collision_estimate"), start_overlap=doc.get("start_overlap"),
             )  # fmt: skip
-            plot_plan(scene, result, str(out / "plan_service.png"), planar_hand(p["aperture"]), scene.goal)
+            from pushgrasp_ros.robot.config import load_robot_config
+
+            # The service answer carries no samples: the figure draws 30 per object from the scene's covariances.
+            rng = np.random.default_rng(0)
+            result.samples = {o.id: o.sample_poses(30, rng) for o in scene.objects if np.any(o.covariance)}
+            b = load_robot_config().base
+            plot_plan(scene, result, str(out / "plan_service.png"), planar_hand(p["aperture"]), scene.goal, base=(b[0], b[1], b[3]))
             print(f"wrote {out / 'plan_service.png'} and {out / 'plan_service.json'}", file=sys.stderr)
         from pushgrasp_ros.cli.view import write_view
 
