@@ -460,6 +460,53 @@ def cmd_view(args) -> int:
     return 0
 
 
+def cmd_simulate(args) -> int:
+    if args.filmstrip:  # MuJoCo picks its GL backend at import: headless EGL unless the user chose
+        os.environ.setdefault("MUJOCO_GL", "egl")
+        os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
+    from pushgrasp_ros.planning.planner import PlannerKind
+    from pushgrasp_ros.scene import SceneError, load_scene
+    from pushgrasp_ros.validation.mujoco_arm import filmstrip, simulate_plan
+
+    try:
+        scene = load_scene(args.scene)
+    except SceneError as exc:
+        raise UsageError(str(exc)) from None
+    if args.plan:
+        try:
+            plan = json.loads(Path(args.plan).read_text())
+        except json.JSONDecodeError as exc:
+            raise UsageError(f"--plan {args.plan} is not valid JSON: {exc}") from None
+        if not isinstance(plan, dict) or plan.get("status") != "success" or not plan.get("push"):
+            raise UsageError(f"--plan {args.plan} is not a successful plan (`pushgrasp plan --json` writes one)")
+        robot = _robot(args)
+    else:
+        planner = _planner(args)(scene)
+        try:
+            planner.prepare_scene(scene, args.goal)
+        except (ValueError, SceneError) as exc:
+            raise UsageError(str(exc)) from None
+        result = planner.plan(scene, args.goal, kind=PlannerKind(args.planner), seed=args.seed)
+        if not result.ok:
+            _emit({"status": result.outcome.value, "message": result.message}, args.json)
+            return 1 if result.outcome.value != "invalid_input" else 2
+        plan, robot = result.to_json(), planner.robot
+    goal = args.goal or plan.get("goal") or scene.goal
+    if goal not in {o.id for o in scene.objects}:
+        raise UsageError(f"goal {goal!r} is not an object of --scene: plan and scene do not match")
+    try:
+        doc = simulate_plan(robot, scene, plan, goal, args.trials, args.seed)
+    except ValueError as exc:
+        raise UsageError(f"--plan: {exc}") from None
+    lo, hi = doc["ci95"]
+    why = ", ".join(f"{k} {v}" for k, v in sorted(doc["reasons"].items()) if k != "success") or "none"
+    print(f"3-D execution: {doc['successes']}/{doc['trials']} succeeded ({doc['success_rate']:.1%}, 95 % CI {lo:.1%}-{hi:.1%}); failures: {why}", file=sys.stderr)
+    if args.filmstrip:
+        print(filmstrip(robot, scene, plan, goal, args.filmstrip, seed=args.seed), file=sys.stderr)
+    _emit(doc, args.json)
+    return 0
+
+
 def cmd_cache(args) -> int:
     """``cache warm``: every catalog entry's regions at the planner's apertures, loaded or computed."""
     from tqdm import tqdm
@@ -866,6 +913,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--cache-dir", type=_writable("--cache-dir", directory=True), default=None)
     _add_catalog_args(p)
     p.set_defaults(func=cmd_validate_plan)
+
+    p = sub.add_parser("simulate", help="execute a plan in 3-D in MuJoCo (arm, hand, objects): approach, push, close, lift; success rate over trials")
+    p.add_argument("--scene", default=str(DEFAULT_SCENE), help="scene YAML (default: the built-in default scene)")
+    p.add_argument("--plan", type=_readable("--plan"), default=None, help="plan JSON (`pushgrasp plan --json`); default: plan the scene now")
+    p.add_argument("--goal", default=None, help="goal object id (default: the plan's, else the scene's)")
+    p.add_argument("--planner", choices=["pushgrasp", "tsr"], default="pushgrasp", help="when planning now")
+    p.add_argument("--trials", type=_int_in("--trials", 1, 100_000), default=20, help="executions, each on true poses, masses and frictions drawn afresh")
+    p.add_argument("--seed", type=SEED, default=0, help="seed of the true poses, masses and frictions (and of the plan when planning now)")
+    p.add_argument("--json", type=_writable("--json"), default=None, help="write every trial here (default: stdout)")
+    p.add_argument("--filmstrip", type=_writable("--filmstrip"), default=None, help="PNG of the first trial at the end of each stage (needs MuJoCo offscreen rendering: EGL or OSMesa)")
+    p.add_argument("--planner-config", type=_readable("--planner-config"), default=None)
+    p.add_argument("--robot-config", type=_readable("--robot-config"), default=None)
+    p.add_argument("--cache-dir", type=_writable("--cache-dir", directory=True), default=None)
+    _add_catalog_args(p)
+    p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("serve", help="run the ROS 2 node")
     p.add_argument("--params", type=_readable("--params"), default=None, help="ROS parameter file (ros__parameters form; default config/pushgrasp.yaml)")

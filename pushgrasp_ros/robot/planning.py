@@ -364,6 +364,50 @@ def build_trajectory(
     return JointTrajectory(names, np.concatenate(T), positions, velocities, stages)
 
 
+class LiftError(RuntimeError):
+    """The lift after closing cannot be planned: no smooth IK, or it hits something."""
+
+
+def add_lift(robot, trajectory: JointTrajectory, scene: CollisionScene, height: float = 0.10, options: TrajectoryOptions | None = None, speed: float = 0.05) -> JointTrajectory:
+    """The trajectory with a ``lift`` stage: the closed hand straight up ``height`` metres.
+
+    Planned like the push: Cartesian IK every centimetre (one IK branch),
+    every configuration and the segments between them checked against
+    ``scene`` (the table and the obstacles: the goal is in the hand and moves
+    with it, so it is not in ``scene``), a trapezoidal speed profile at
+    ``speed`` (m/s).  Raises :class:`LiftError` naming the problem.
+    """
+    from pushgrasp_ros.robot.ik import cartesian_path_ik
+
+    opts = options or TrajectoryOptions()
+    last = trajectory.positions[-1]
+    arm, hand = last[:7], last[7:]
+    X0 = robot.tool_pose(robot.full_q(arm, hand))
+    X1 = X0.copy()
+    X1.translation = X0.translation + np.array([0.0, 0.0, height])
+    path = cartesian_path_ik(robot, X0, X1, arm, hand_q=hand, resolution=0.01)
+    if not path.ok:
+        raise LiftError(f"lift of {height} m: {path.message}")
+    Q = np.array([robot.full_q(q, hand) for q in path.path])
+    if any(scene.segment_in_collision(a, b) for a, b in zip(Q[:-1], Q[1:], strict=True)):
+        raise LiftError(f"lift of {height} m: the arm or hand would hit the table or an obstacle")
+    s_knots = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path.waypoints, axis=0), axis=1))])
+    t, sv, _ = _trapezoid(float(s_knots[-1]), speed, opts.push_accel, opts.dt)
+    q = _along_polyline(path.path, sv, s_knots)
+    qd = np.gradient(q, t, axis=0) if len(t) > 1 else np.zeros_like(q)
+    t0 = trajectory.duration
+    pos = np.column_stack([q[1:], np.repeat(hand[None], len(t) - 1, 0)])
+    vel = np.column_stack([qd[1:], np.zeros((len(t) - 1, len(hand)))])
+    pos, vel = clamp_to_limits(robot, pos, vel)
+    return JointTrajectory(
+        trajectory.joint_names,
+        np.concatenate([trajectory.times, t0 + t[1:]]),
+        np.concatenate([trajectory.positions, pos]),
+        np.concatenate([trajectory.velocities, vel]),
+        [*trajectory.stages, ("lift", t0, t0 + float(t[-1]))],
+    )
+
+
 def clamp_to_limits(robot, positions: np.ndarray, velocities: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Positions [n, 11] within the URDF's position limits and velocities within its velocity limits, exactly.
 

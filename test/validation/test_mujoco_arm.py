@@ -1,0 +1,120 @@
+"""The 3-D execution in MuJoCo: the model built from our URDF, a grasp that lifts, a plan that hits."""
+
+import dataclasses
+import json
+import subprocess
+import sys
+
+import mujoco
+import numpy as np
+import pytest
+
+from pushgrasp_ros.planning.planner import Planner, PlannerKind
+from pushgrasp_ros.robot.model import RobotModel
+from pushgrasp_ros.scene import load_scene, parse_scene
+from pushgrasp_ros.validation.mujoco_arm import (
+    build_world,
+    execute,
+    servo,
+    set_configuration,
+    simulate_plan,
+    tool_pose,
+    trajectory_from_json,
+    wilson_interval,
+)
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return RobotModel()
+
+
+@pytest.fixture(scope="module")
+def default_plan():
+    scene = load_scene("config/scenes/default.yaml")
+    planner = Planner()
+    planner.prepare_scene(scene, None)
+    res = planner.plan(scene, kind=PlannerKind.PUSHGRASP, seed=0)
+    assert res.ok, res.message
+    return scene, res.to_json()
+
+
+def test_model_kinematics_match_pinocchio(robot):
+    world = build_world(robot, load_scene("config/scenes/default.yaml"))
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        q = robot.full_q(robot.random_arm_q(rng), rng.uniform(0.0, 1.5, 4))
+        set_configuration(world, q, robot)
+        T = tool_pose(world)
+        X = robot.tool_pose(q).homogeneous
+        assert np.linalg.norm(T[:3, 3] - X[:3, 3]) < 1e-3
+        np.testing.assert_allclose(T[:3, :3], X[:3, :3], atol=1e-6)
+    # The URDF's mimic tags hold in the simulation: distal = proximal / 3, F2 spread = F1 spread.
+    m, d = world.model, world.data
+    home = np.array(robot.config.home_joints)
+    set_configuration(world, robot.full_q(home, 0.2), robot)
+    for _ in range(1500):
+        servo(world, home, np.zeros(7), np.array([0.3, 1.0, 0.8, 0.6]))
+        mujoco.mj_step(m, d)
+    for finger, prox in (("f1", 1.0), ("f2", 0.8), ("f3", 0.6)):
+        q_p = d.qpos[m.jnt_qposadr[m.joint(f"bh_{finger}_proximal").id]]
+        q_d = d.qpos[m.jnt_qposadr[m.joint(f"bh_{finger}_distal").id]]
+        assert q_p == pytest.approx(prox, abs=0.02) and q_d == pytest.approx(q_p / 3, abs=0.01)
+    assert d.qpos[m.jnt_qposadr[m.joint("bh_f2_spread").id]] == pytest.approx(d.qpos[m.jnt_qposadr[m.joint("bh_f1_spread").id]], abs=0.01)
+
+
+def test_a_lone_bottle_without_uncertainty_is_grasped_and_lifted(robot):
+    scene = parse_scene(
+        {"objects": [{"id": "bottle", "shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}, "pose": [0.6, 0.05, 0.0], "sigma": [0.0, 0.0, 0.0]}], "goal": "bottle"}
+    )
+    planner = Planner()
+    planner.prepare_scene(scene, None)
+    res = planner.plan(scene, kind=PlannerKind.TSR, seed=0)
+    assert res.ok and res.push.distance == 0.0, res.message  # a static grasp
+    doc = simulate_plan(robot, scene, res.to_json(), "bottle", trials=2, seed=0)
+    assert doc["successes"] == 2, doc["runs"]
+    assert all(r["goal_rise"] > 0.05 for r in doc["runs"])
+
+
+def test_plan_into_an_unseen_obstacle_is_reported(robot, default_plan):
+    # A tall box the planner never saw, standing where the hand starts its push.
+    scene, plan = default_plan
+    x, y = plan["push"]["hand_start"][:2]
+    doc = json.loads(json.dumps({"objects": [], "goal": scene.goal}))
+    for o in scene.objects:
+        doc["objects"].append({"id": o.id, "shape": o.shape, "dims": dict(o.dims), "pose": list(o.pose), "sigma": [0.0, 0.0, 0.0]})
+    doc["objects"].append({"id": "unseen", "shape": "box", "dims": {"x": 0.05, "y": 0.05, "z": 0.3}, "pose": [x, y, 0.0], "sigma": [0.0, 0.0, 0.0]})
+    world_scene = parse_scene(doc)
+    from pushgrasp_ros.robot.collision import CollisionScene
+    from pushgrasp_ros.robot.planning import add_lift
+
+    traj = add_lift(robot, trajectory_from_json(plan, robot), CollisionScene(robot, scene.table, []))
+    world = build_world(robot, world_scene, None, np.random.default_rng(0))
+    e = execute(world, robot, traj, scene.goal, plan["push"]["aperture"])
+    assert not e.success and e.reason in ("arm hit something", "obstacle moved"), e
+    assert any("unseen" in h for h in e.hits)
+
+
+def test_simulate_command_reports_rate_interval_and_trials(tmp_path):
+    out = subprocess.run(
+        [sys.executable, "-m", "pushgrasp_ros.cli.main", "simulate", "--trials", "3", "--seed", "1", "--json", str(tmp_path / "sim.json")],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    doc = json.loads((tmp_path / "sim.json").read_text())
+    assert doc["trials"] == 3 and len(doc["runs"]) == 3 and "95 % CI" in out.stderr
+    lo, hi = doc["ci95"]
+    assert lo <= doc["success_rate"] <= hi
+    for r in doc["runs"]:
+        assert r["reason"] in ("success", "not captured", "dropped on lift", "obstacle moved", "arm hit something", "tracking error")
+        assert 0.3 <= min(r["masses"].values()) and max(r["masses"].values()) <= 0.5
+        assert r["sim_time"] > r["wall_time"]  # faster than real time
+    bad = subprocess.run([sys.executable, "-m", "pushgrasp_ros.cli.main", "simulate", "--plan", "README.md"], capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "not valid JSON" in bad.stderr
+
+
+def test_wilson_interval():
+    assert wilson_interval(0, 0) == (0.0, 1.0)
+    lo, hi = wilson_interval(95, 100)
+    assert lo == pytest.approx(0.888, abs=0.002) and hi == pytest.approx(0.978, abs=0.002)
+    assert dataclasses.is_dataclass(__import__("pushgrasp_ros.validation.mujoco_arm", fromlist=["SimOptions"]).SimOptions)
