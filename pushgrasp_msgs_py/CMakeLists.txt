@@ -16,6 +16,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/PlanTiming.msg"
   "msg/PlanPushGraspRequest.msg"
   "msg/PlanPushGraspResponse.msg"
+  "msg/ExecutionOutcome.msg"
   "srv/PlanPushGrasp.srv"
   DEPENDENCIES builtin_interfaces std_msgs geometry_msgs sensor_msgs trajectory_msgs
 )

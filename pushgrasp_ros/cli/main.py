@@ -507,6 +507,26 @@ def cmd_simulate(args) -> int:
     return 0
 
 
+def cmd_sim(args) -> int:
+    from pushgrasp_ros.ros.sim_node import main as sim_main
+    from pushgrasp_ros.scene import SceneError, load_scene
+
+    try:
+        scene = load_scene(args.scene)
+    except SceneError as exc:
+        raise UsageError(str(exc)) from None
+    if args.goal is not None and args.goal not in {o.id for o in scene.objects}:
+        raise UsageError(f"--goal {args.goal!r} is not an object of {args.scene} ({', '.join(o.id for o in scene.objects)})")
+    if not args.frame_id or any(c.isspace() for c in args.frame_id):
+        raise UsageError(f"--frame-id must be a non-empty word, got {args.frame_id!r}")
+    ros_args = ["--ros-args", "-p", f"seed:={args.seed}", "-p", f"frame_id:={args.frame_id}"]
+    if args.goal:
+        ros_args += ["-p", f"goal:={args.goal}"]
+    if args.no_lift:
+        ros_args += ["-p", "lift:=false"]
+    return sim_main(args.scene, [sys.argv[0], *ros_args])
+
+
 def cmd_cache(args) -> int:
     """``cache warm``: every catalog entry's regions at the planner's apertures, loaded or computed."""
     from tqdm import tqdm
@@ -743,6 +763,16 @@ def cmd_bench(args) -> int:
 
         if args.obstacles == "both":
             raise UsageError("bench execution takes --obstacles exact or uncertain (default uncertain), not both")
+        if args.three_d:
+            os.environ.setdefault("MUJOCO_GL", "egl")  # the failure's filmstrip renders headless
+            os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
+            from pushgrasp_ros.bench.execution3d import run_execution_3d_bench
+
+            out = run_execution_3d_bench(
+                scenes_per_cell=args.scenes_per_cell, trials=max(1, args.trials // 4), planar_trials=args.trials, seed=args.seed,
+                obstacles_uncertain=args.obstacles != "exact", out=args.out,
+            )  # fmt: skip
+            return 0 if out["met"] else 1
         out = run_execution_bench(
             scenes_per_cell=args.scenes_per_cell, trials=args.trials, seed=args.seed, obstacles_uncertain=args.obstacles != "exact", out=args.out
         )
@@ -929,6 +959,14 @@ def build_parser() -> argparse.ArgumentParser:
     _add_catalog_args(p)
     p.set_defaults(func=cmd_simulate)
 
+    p = sub.add_parser("sim", help="a simulated robot for the ROS loop: MuJoCo world publishing joint_states and detections, executing planned_trajectory, publishing execution_outcome")
+    p.add_argument("--scene", default=str(DEFAULT_SCENE), help="scene YAML: the objects and their covariances (default: the built-in default scene)")
+    p.add_argument("--goal", default=None, help="the object a trajectory grasps, for judging (default: the scene's goal)")
+    p.add_argument("--seed", type=SEED, default=0, help="seed of the true poses, the detection noise, masses and frictions")
+    p.add_argument("--frame-id", default="world", help="frame of detections and outcomes (the planning node's frame_id)")
+    p.add_argument("--no-lift", action="store_true", help="execute the trajectory as received, without the lift stage")
+    p.set_defaults(func=cmd_sim)
+
     p = sub.add_parser("serve", help="run the ROS 2 node")
     p.add_argument("--params", type=_readable("--params"), default=None, help="ROS parameter file (ros__parameters form; default config/pushgrasp.yaml)")
     p.set_defaults(func=cmd_serve)
@@ -1004,6 +1042,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--requests", type=_int_in("--requests", 1, 100_000), default=30, help="service: back-to-back requests")
     p.add_argument("--seed", type=SEED, default=0)
     p.add_argument("--no-roboplan", action="store_true", help="robot: skip the roboplan comparison")
+    p.add_argument("--3d", dest="three_d", action="store_true", help="execution: execute in 3-D (arm, hand, lift) beside the planar check, push-grasp and TSR plans; 3-D trials per plan = --trials / 4")
     p.set_defaults(func=cmd_bench)
     _document(ap)
     return ap

@@ -153,18 +153,31 @@ def run_demo(scene_path: str, out_dir: str, *, timeout: float = 120.0) -> int:
     out.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ)
     node_log = open(out / "node.log", "w")  # noqa: SIM115 - closed below
+    sim_log = open(out / "sim.log", "w")  # noqa: SIM115 - closed below
     proc = subprocess.Popen([sys.executable, "-m", "pushgrasp_ros.cli.main", "serve"], stdout=node_log, stderr=subprocess.STDOUT, env=env)
+    # The simulated robot: joint states, detections (true poses plus noise), executes the plan.
+    sim = subprocess.Popen([sys.executable, "-m", "pushgrasp_ros.cli.main", "sim", "--scene", scene_path], stdout=sim_log, stderr=subprocess.STDOUT, env=env)
     rclpy.init()
     node = rclpy.create_node("pushgrasp_demo")
+    from pushgrasp_msgs.msg import ExecutionOutcome
+
+    outcomes, detections = [], []
+    node.create_subscription(ExecutionOutcome, "execution_outcome", outcomes.append, 10)
+    node.create_subscription(DetectedObjectArray, "detections", detections.append, 10)
     try:
         client = node.create_client(PlanPushGrasp, "plan_push_grasp")
-        deadline = time.monotonic() + 60.0
+        deadline = time.monotonic() + 120.0
         while not client.wait_for_service(timeout_sec=1.0):
             if proc.poll() is not None or time.monotonic() > deadline:
                 raise RuntimeError(f"the node did not come up (see {out / 'node.log'})")
-        print("node up; publishing detections", file=sys.stderr)
-        publish_detections(scene_to_detections(scene), duration=1.5, node=node)
+        while not detections:  # the simulator's first detection set
+            if sim.poll() is not None or time.monotonic() > deadline:
+                raise RuntimeError(f"the simulated robot published no detections (see {out / 'sim.log'})")
+            rclpy.spin_once(node, timeout_sec=0.2)
+        print("node up, simulated robot publishing detections; calling the service", file=sys.stderr)
         res = call_service(scene.goal, "", timeout=timeout, node=node)
+        if res.status == PlanPushGrasp.Response.NO_DETECTIONS:  # the set arrived at us before the node
+            res = call_service(scene.goal, "", timeout=timeout, node=node)
         doc = response_to_json(res)
         (out / "plan_service.json").write_text(json.dumps(doc, indent=2) + "\n")
         summary = {k: doc[k] for k in ("status", "message", "planning_time_s", "push")}
@@ -196,13 +209,27 @@ def run_demo(scene_path: str, out_dir: str, *, timeout: float = 120.0) -> int:
 
         view = write_view(scene, doc, out / "plan.html")
         print(f"3-D view (open in a browser): {Path(view['html']).resolve()}")
-        return 0 if doc["status"] == "success" else 1
+        line = f"closed loop: detections -> plan {doc['status']} ({doc['planning_time_s']:.2f} s)"
+        if doc["status"] == "success":
+            end = time.monotonic() + 180.0
+            while not outcomes and time.monotonic() < end and sim.poll() is None:
+                rclpy.spin_once(node, timeout_sec=0.2)
+            if outcomes:
+                o = outcomes[0]
+                line += f" -> executed in MuJoCo: {'success' if o.success else 'failure'} ({o.reason}; goal rose {o.goal_rise * 100:.1f} cm)"
+                (out / "outcome.json").write_text(json.dumps({"success": o.success, "reason": o.reason, "goal_rise": o.goal_rise, "obstacle_moved": o.obstacle_moved}, indent=2) + "\n")
+            else:
+                line += f" -> no execution outcome within 180 s (see {out / 'sim.log'})"
+        print(line)
+        return 0 if doc["status"] == "success" and outcomes and outcomes[0].success else 1
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
-        proc.terminate()
-        try:
-            proc.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+        for p in (proc, sim):
+            p.terminate()
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                p.kill()
         node_log.close()
+        sim_log.close()

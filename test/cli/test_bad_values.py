@@ -72,7 +72,7 @@ CASES = {
     ("check", "--out"): [["check", "--scene", "config/scenes/default.yaml", "--joints", *SEVEN, "--out", BADDIR]],
     **{
         (cmd, opt): [[cmd, *extra, opt, val]]
-        for cmd, extra in (("plan", []), ("validate-plan", ["--scene", "config/scenes/default.yaml"]))
+        for cmd, extra in (("plan", []), ("validate-plan", ["--scene", "config/scenes/default.yaml"]), ("simulate", []))
         for opt, val in (
             ("--goal", "nope"),
             ("--seed", "-1"),
@@ -84,6 +84,15 @@ CASES = {
             ("--catalog-tolerance", "1"),
         )
     },
+    ("simulate", "--scene"): [["simulate", "--scene", NOPE]],
+    ("simulate", "--plan"): [["simulate", "--plan", NOPE], ["simulate", "--plan", "README.md"], ["simulate", "--plan", "config/planner.yaml"]],
+    ("simulate", "--planner"): [["simulate", "--planner", "bogus"]],
+    ("simulate", "--trials"): [["simulate", "--trials", "0"]],
+    ("simulate", "--filmstrip"): [["simulate", "--filmstrip", BADDIR]],
+    ("sim", "--scene"): [["sim", "--scene", NOPE]],
+    ("sim", "--goal"): [["sim", "--goal", "nope"]],
+    ("sim", "--seed"): [["sim", "--seed", "-1"]],
+    ("sim", "--frame-id"): [["sim", "--frame-id", ""], ["sim", "--frame-id", "a b"]],
     ("plan", "--scene"): [["plan", "--scene", NOPE]],
     ("plan", "--planner"): [["plan", "--planner", "bogus"]],
     ("plan", "--png"): [["plan", "--png", BADDIR]],

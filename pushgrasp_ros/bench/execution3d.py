@@ -1,0 +1,101 @@
+"""``pushgrasp bench execution --3d``: Table I plans executed in 3-D in MuJoCo, beside the planar check.
+
+The Table I scenes at sigma2 and sigma3, no and medium clutter, planned by the
+push-grasp planner and by the TSR baseline.  Each successful plan is executed
+``trials`` times in 3-D (:func:`pushgrasp_ros.validation.mujoco_arm.simulate_plan`:
+arm, hand, objects; approach, push, close, lift; true poses, masses and
+frictions drawn afresh) and ``planar_trials`` times in the planar check
+(:func:`pushgrasp_ros.validation.mujoco_capture.validate_plan`), and the
+planner's own ``capture_estimate`` is printed beside both.  Target: push-grasp
+plans at least 95 % executed success in 3-D at sigma2 and sigma3.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from pushgrasp_ros.bench.report import write_report
+from pushgrasp_ros.bench.table1 import make_scene, with_sigma
+from pushgrasp_ros.planning.planner import Planner, PlannerKind, object_spec
+from pushgrasp_ros.scene import parse_scene
+
+TARGET_RATE = 0.95
+
+
+def run_execution_3d_bench(scenes_per_cell: int = 4, trials: int = 10, planar_trials: int = 40, seed: int = 0, obstacles_uncertain: bool = True, out: str | None = None) -> dict:
+    from pushgrasp_ros.validation.mujoco_arm import filmstrip, simulate_plan, wilson_interval
+    from pushgrasp_ros.validation.mujoco_capture import validate_plan
+
+    sigmas, clutters = ("sigma2", "sigma3"), ("none", "medium")
+    rng = np.random.default_rng(seed)
+    layouts = {c: [make_scene(c, rng) for _ in range(scenes_per_cell)] for c in ("none", "medium", "high")}
+    planner = Planner()
+    planner.seed_library()
+    rows, failure = [], None
+    total = len(sigmas) * len(clutters) * scenes_per_cell * 2
+    with tqdm(total=total, desc="execution 3-D", unit="plan", file=sys.stderr) as bar:
+        for sigma in sigmas:
+            for clutter in clutters:
+                for i, layout in enumerate(layouts[clutter]):
+                    scene = parse_scene(with_sigma(layout, sigma, obstacles_uncertain))
+                    for kind in (PlannerKind.PUSHGRASP, PlannerKind.TSR):
+                        res = planner.plan(scene, kind=kind, seed=seed * 1000 + i)
+                        row = {"planner": "PG" if kind is PlannerKind.PUSHGRASP else "TSR", "sigma": sigma, "clutter": clutter, "scene": i, "status": res.outcome.value,
+                               "capture_estimate": res.capture_estimate, "trials_3d": 0, "success_3d": 0, "trials_planar": 0, "captured_planar": 0, "reasons": {}}  # fmt: skip
+                        if res.ok:
+                            doc = res.to_json()
+                            sim = simulate_plan(planner.robot, scene, doc, scene.goal, trials, seed * 1000 + i)
+                            goal = scene.object(scene.goal)
+                            planar = validate_plan(res, goal, object_spec(goal), planner.robot.hand, planner.bounds.mu_max, planar_trials, seed=seed * 1000 + i)
+                            row.update(trials_3d=sim["trials"], success_3d=sim["successes"], reasons=sim["reasons"], trials_planar=planar["trials"], captured_planar=planar["captured"])
+                            if failure is None and sim["successes"] < sim["trials"] and out:
+                                failure = (scene, doc, f"{row['planner']} {sigma} {clutter} scene {i}")
+                        rows.append(row)
+                        bar.update(1)
+    lines = [
+        "3-D execution (MuJoCo: arm, hand, objects; approach, push, close, lift) beside the planar check and the planner's estimate, "
+        + ("every object uncertain" if obstacles_uncertain else "obstacle poses exact"),
+        "",
+        "| planner | level | clutter | plans | 3-D success | 95 % CI | planar capture | planner estimate | 3-D failures |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    met = True
+    for name in ("PG", "TSR"):
+        for sigma in sigmas:
+            for clutter in clutters:
+                sel = [r for r in rows if r["planner"] == name and r["sigma"] == sigma and r["clutter"] == clutter and r["trials_3d"]]
+                n3, s3 = sum(r["trials_3d"] for r in sel), sum(r["success_3d"] for r in sel)
+                npl, cpl = sum(r["trials_planar"] for r in sel), sum(r["captured_planar"] for r in sel)
+                reasons: dict[str, int] = {}
+                for r in sel:
+                    for k, v in r["reasons"].items():
+                        if k != "success":
+                            reasons[k] = reasons.get(k, 0) + v
+                if not sel:
+                    lines.append(f"| {name} | {sigma} | {clutter} | 0 | - | - | - | - | - |")
+                    continue
+                lo, hi = wilson_interval(s3, n3)
+                est = np.mean([r["capture_estimate"] for r in sel])
+                why = ", ".join(f"{k} {v}" for k, v in sorted(reasons.items())) or "none"
+                gap = " (3-D below planar)" if s3 / n3 < cpl / npl else ""
+                lines.append(f"| {name} | {sigma} | {clutter} | {len(sel)} | {s3 / n3:.3f}{gap} | {lo:.3f}-{hi:.3f} | {cpl / npl:.3f} | {est:.3f} | {why} |")
+        if name == "PG":
+            for sigma in sigmas:
+                sel = [r for r in rows if r["planner"] == "PG" and r["sigma"] == sigma and r["trials_3d"]]
+                n3, s3 = sum(r["trials_3d"] for r in sel), sum(r["success_3d"] for r in sel)
+                met &= bool(n3) and s3 / n3 >= TARGET_RATE
+    lines += ["", f"Target: push-grasp plans >= {TARGET_RATE:.0%} executed success in 3-D at sigma2 and sigma3: {'met' if met else 'MISSED'}"]
+    table = "\n".join(lines)
+    if failure is not None:
+        scene, doc, what = failure
+        png = Path(out) / "execution3d_failure.png"
+        png.parent.mkdir(parents=True, exist_ok=True)
+        table += f"\n\nA typical failure ({what}): " + filmstrip(planner.robot, scene, doc, scene.goal, png, seed=seed)
+    print(table)
+    if out:
+        write_report(out, "execution3d", table, [{k: v for k, v in r.items() if k != "reasons"} | {"reasons": ";".join(f"{k}={v}" for k, v in r["reasons"].items())} for r in rows])
+    return {"rows": rows, "table": table, "met": met}

@@ -1,0 +1,192 @@
+"""A simulated robot for the ROS loop (`pushgrasp sim`): a MuJoCo world of the WAM, the
+BarrettHand, the table and a scene's objects at true poses drawn from their covariances.
+
+- publishes ``joint_states`` (100 Hz) from the simulation;
+- publishes ``detections`` (2 Hz): each object's true pose plus fresh noise
+  drawn from its covariance, with that covariance in the message, as a
+  perception node would;
+- executes every ``planned_trajectory`` it receives (with a lift stage,
+  planned against the table and the other objects' detected poses), in a
+  worker thread, faster than real time;
+- publishes ``execution_outcome`` (``pushgrasp_msgs/ExecutionOutcome``):
+  success, the reason, every object's final pose; then draws new true poses
+  for the next round (parameter ``redraw``).
+
+The judging (what success means, the failure reasons) is
+:func:`pushgrasp_ros.validation.mujoco_arm.execute`'s.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import signal
+import threading
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import Pose
+from pushgrasp_msgs.msg import DetectedObjectArray, ExecutionOutcome
+from rclpy.executors import MultiThreadedExecutor
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory
+
+from pushgrasp_ros.ros.tools import scene_to_detections
+
+
+class SimNode(Node):
+    def __init__(self, scene_path: str, **kwargs):
+        super().__init__("pushgrasp_sim", **kwargs)
+        from pushgrasp_ros.robot.model import RobotModel
+        from pushgrasp_ros.scene import load_scene
+
+        for name, default in (("frame_id", "world"), ("goal", ""), ("seed", 0), ("detection_rate", 2.0), ("joint_state_rate", 100.0), ("lift", True), ("redraw", True)):
+            self.declare_parameter(name, default)
+        p = lambda n: self.get_parameter(n).value  # noqa: E731
+        self.scene = load_scene(scene_path)
+        self.goal = p("goal") or self.scene.goal
+        if self.goal not in {o.id for o in self.scene.objects}:
+            raise ValueError(f"goal {self.goal!r} is not an object of {scene_path}")
+        self.robot = RobotModel()
+        self.rng = np.random.default_rng([int(p("seed")), 2_718_281])
+        self._lock = threading.Lock()
+        self._busy = threading.Event()
+        self._new_world()
+        self._joint_pub = self.create_publisher(JointState, "joint_states", 10)
+        self._det_pub = self.create_publisher(DetectedObjectArray, "detections", 10)
+        self._out_pub = self.create_publisher(ExecutionOutcome, "execution_outcome", 10)
+        self.create_subscription(JointTrajectory, "planned_trajectory", self._on_trajectory, 10)
+        self.create_timer(1.0 / float(p("joint_state_rate")), self._publish_joints)
+        self.create_timer(1.0 / float(p("detection_rate")), self._publish_detections)
+        self.executed = 0
+        self.get_logger().info(f"sim ready: {len(self.scene.objects)} objects, goal {self.goal}; true poses drawn with seed {p('seed')}")
+
+    # ------------------------------------------------------------------
+    def _new_world(self) -> None:
+        from pushgrasp_ros.validation.mujoco_arm import build_world, set_configuration
+
+        with self._lock:
+            self.true_poses = {o.id: o.sample_poses(1, self.rng)[0] for o in self.scene.objects}
+            self.world = build_world(self.robot, self.scene, self.true_poses, self.rng)
+            set_configuration(self.world, self.robot.full_q(np.array(self.robot.config.home_joints), None), self.robot)
+            self._q = self._read_q()
+
+    def _read_q(self) -> np.ndarray:
+        d, w = self.world.data, self.world
+        return np.concatenate([d.qpos[w.arm_qpos], d.qpos[w.hand_qpos]]).copy()
+
+    def _publish_joints(self) -> None:
+        with self._lock:
+            q = self._q.copy()
+        msg = JointState(name=list(self.robot.joint_names), position=[float(v) for v in q])
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self._joint_pub.publish(msg)
+
+    def _publish_detections(self) -> None:
+        if self._busy.is_set():
+            return  # the scene is being manipulated: no detections of it
+        objects = []
+        for o in self.scene.objects:
+            noise = self.rng.multivariate_normal(np.zeros(3), o.covariance) if np.any(o.covariance) else np.zeros(3)
+            objects.append(dataclasses.replace(o, pose=tuple(float(v) for v in np.asarray(self.true_poses[o.id]) + noise)))
+        seen = dataclasses.replace(self.scene, objects=tuple(objects))
+        self._det_pub.publish(scene_to_detections(seen, self.get_parameter("frame_id").value, self.get_clock().now().to_msg()))
+
+    def _on_trajectory(self, msg: JointTrajectory) -> None:
+        if self._busy.is_set():
+            self._outcome(False, "rejected: a trajectory is already executing")
+            return
+        self._busy.set()
+        threading.Thread(target=self._execute, args=(msg,), name="pushgrasp_sim_execute", daemon=True).start()
+
+    def _execute(self, msg: JointTrajectory) -> None:
+        from pushgrasp_ros.robot.collision import CollisionScene
+        from pushgrasp_ros.robot.planning import JointTrajectory as Traj
+        from pushgrasp_ros.robot.planning import LiftError, add_lift
+        from pushgrasp_ros.validation.mujoco_arm import execute
+
+        try:
+            names = list(msg.joint_names)
+            if sorted(names) != sorted(self.robot.joint_names) or len(msg.points) < 2:
+                self._outcome(False, f"rejected: a trajectory of the joints {list(self.robot.joint_names)} with two or more points is needed")
+                return
+            order = [names.index(n) for n in self.robot.joint_names]
+            t = np.array([pt.time_from_start.sec + 1e-9 * pt.time_from_start.nanosec for pt in msg.points])
+            q = np.array([list(pt.positions) for pt in msg.points])[:, order]
+            if not (np.all(np.isfinite(q)) and np.all(np.diff(t) > 0)):
+                self._outcome(False, "rejected: non-finite positions or times that do not increase")
+                return
+            v = np.gradient(q, t, axis=0)
+            # The stages are not in the message: the close is the last stretch of hand motion.
+            moving = np.any(np.abs(np.diff(q[:, 7:], axis=0)) > 1e-6, axis=1)  # per interval
+            k = int(np.flatnonzero(moving)[-1]) if moving.any() else len(t) - 2
+            while k > 0 and moving[k - 1]:
+                k -= 1
+            start_of_close = float(t[k])
+            aperture = self.robot.hand.aperture_from_q2(float(q[k, 8]))  # the push's aperture, just before closing
+            traj = Traj(tuple(self.robot.joint_names), t, q, v, [("close", start_of_close, float(t[-1]))])
+            if self.get_parameter("lift").value:
+                others = [dataclasses.replace(o, pose=tuple(self.true_poses[o.id])).obstacle() for o in self.scene.objects if o.id != self.goal]
+                try:
+                    traj = add_lift(self.robot, traj, CollisionScene(self.robot, self.scene.table, others))
+                except LiftError as exc:
+                    self._outcome(False, f"rejected: {exc}")
+                    return
+            def frame(_t, world):  # every 10 ms of simulated time: what joint_states reports
+                with self._lock:
+                    self._q = self._read_q()
+
+            e = execute(self.world, self.robot, traj, self.goal, aperture, on_frame=frame, frame_times=list(np.arange(0.0, traj.duration, 0.01)))
+            self.executed += 1
+            self._outcome(e.success, e.reason, e)
+        except Exception as exc:  # noqa: BLE001 - a failed execution is an outcome, not a dead simulator
+            self.get_logger().error(f"execution failed: {exc!r}")
+            self._outcome(False, f"rejected: {exc}")
+        finally:
+            if self.get_parameter("redraw").value:
+                self._new_world()
+            self._busy.clear()
+
+    def _outcome(self, success: bool, reason: str, e=None) -> None:
+        out = ExecutionOutcome(success=success, reason=reason, goal_id=self.goal)
+        out.header.frame_id = self.get_parameter("frame_id").value
+        out.header.stamp = self.get_clock().now().to_msg()
+        if e is not None:
+            w = self.world
+            for oid, body in w.objects.items():
+                pose = Pose()
+                pose.position.x, pose.position.y, pose.position.z = (float(v) for v in w.data.xpos[body])
+                qw, qx, qy, qz = (float(v) for v in w.data.xquat[body])
+                pose.orientation.w, pose.orientation.x, pose.orientation.y, pose.orientation.z = qw, qx, qy, qz
+                out.object_ids.append(oid)
+                out.final_poses.append(pose)
+            out.goal_rise, out.obstacle_moved, out.max_tracking_error = float(e.goal_rise), float(e.obstacle_moved), float(e.max_tracking_error)
+        self.get_logger().info(f"execution outcome: {'success' if success else 'failure'} ({reason})")
+        self._out_pub.publish(out)
+
+
+def main(scene_path: str, args: list[str] | None = None) -> int:
+    """Run the simulated robot until SIGINT or SIGTERM."""
+    stop = threading.Event()
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        try:
+            node = SimNode(scene_path)
+        except Exception as exc:  # noqa: BLE001 - a bad scene or parameter ends the process with the reason
+            print(f"pushgrasp sim: error: {exc}", flush=True)
+            return 2
+        executor = MultiThreadedExecutor(num_threads=2)
+        executor.add_node(node)
+        try:
+            while not stop.is_set() and rclpy.ok():
+                executor.spin_once(timeout_sec=0.1)
+        finally:
+            executor.shutdown()
+            node.destroy_node()
+        return 0
+    finally:
+        rclpy.try_shutdown()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)

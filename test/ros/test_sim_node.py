@@ -1,0 +1,103 @@
+"""The simulated robot closes the ROS loop: joint states and detections out, a trajectory in, an outcome out."""
+
+import contextlib
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import rclpy
+from pushgrasp_msgs.msg import DetectedObjectArray, ExecutionOutcome
+from sensor_msgs.msg import JointState
+
+from pushgrasp_ros.robot.model import RobotModel
+from pushgrasp_ros.ros.tools import call_service
+from pushgrasp_ros.scene import load_scene
+
+DOMAIN = str(100 + os.getpid() % 90)
+CLI = [sys.executable, "-m", "pushgrasp_ros.cli.main"]
+
+
+def _spin_until(node, done, timeout: float, what: str):
+    end = time.monotonic() + timeout
+    while not done():
+        assert time.monotonic() < end, f"no {what} within {timeout} s"
+        rclpy.spin_once(node, timeout_sec=0.1)
+
+
+@pytest.fixture
+def loop(tmp_path):
+    env = dict(os.environ, ROS_DOMAIN_ID=DOMAIN)
+    (tmp_path / "params.yaml").write_text("pushgrasp:\n  ros__parameters:\n    warm_catalog: false\n    time_budget: 20.0\n")
+    logs = [open(tmp_path / n, "w") for n in ("sim.log", "node.log")]  # noqa: SIM115 - closed below
+    procs = [
+        subprocess.Popen([*CLI, "sim", "--seed", "3"], stdout=logs[0], stderr=subprocess.STDOUT, env=env),
+        subprocess.Popen([*CLI, "serve", "--params", str(tmp_path / "params.yaml")], stdout=logs[1], stderr=subprocess.STDOUT, env=env),
+    ]
+    os.environ["ROS_DOMAIN_ID"] = DOMAIN
+    rclpy.init()
+    node = rclpy.create_node("pushgrasp_sim_test")
+    try:
+        yield node, procs, tmp_path
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        for p in procs:
+            p.terminate()
+        for p in procs:
+            with contextlib.suppress(subprocess.TimeoutExpired):
+                p.wait(timeout=20)
+            if p.poll() is None:
+                p.kill()
+        for f in logs:
+            f.close()
+
+
+def test_sim_publishes_states_and_detections_and_executes_a_plan(loop):
+    node, procs, tmp = loop
+    states, detections, outcomes = [], [], []
+    node.create_subscription(JointState, "joint_states", states.append, 50)
+    node.create_subscription(DetectedObjectArray, "detections", detections.append, 10)
+    node.create_subscription(ExecutionOutcome, "execution_outcome", outcomes.append, 10)
+    _spin_until(node, lambda: len(states) >= 20 and len(detections) >= 2, 120, "joint states and detections from the simulator")
+    robot = RobotModel()
+    assert list(states[-1].name) == list(robot.joint_names)
+    np.testing.assert_allclose(states[-1].position[:7], robot.config.home_joints, atol=1e-3)
+    scene = load_scene("config/scenes/default.yaml")
+    # Detections: the true pose plus fresh noise each time, with the scene's covariance.
+    d0, d1 = detections[-2].objects, detections[-1].objects
+    assert [o.id for o in d0] == [o.id for o in scene.objects]
+    assert d0[0].pose.pose.position.x != d1[0].pose.pose.position.x
+    cov = np.array(d0[0].pose.covariance).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
+    np.testing.assert_allclose(cov, scene.objects[0].covariance, atol=1e-12)
+    # Plan through the node: it publishes the trajectory, the simulator executes it.
+    res = call_service("bottle", "", timeout=120, node=node)
+    assert res.status == res.SUCCESS, res.message
+    _spin_until(node, lambda: outcomes, 240, "execution outcome")
+    o = outcomes[0]
+    assert o.reason in ("success", "not captured", "dropped on lift", "obstacle moved", "arm hit something", "tracking error"), o.reason
+    assert o.success, f"the default scene's plan failed in the simulator: {o.reason}; " + (tmp / "sim.log").read_text()[-2000:]
+    assert list(o.object_ids) == [ob.id for ob in scene.objects] and len(o.final_poses) == len(scene.objects)
+    assert o.goal_rise > 0.05
+    # While it executed, joint_states followed the simulated arm (it moved away from home).
+    moved = max(np.max(np.abs(np.array(s.position[:7]) - robot.config.home_joints)) for s in states)
+    assert moved > 0.1
+    assert all(p.poll() is None for p in procs)
+
+
+def test_a_trajectory_of_other_joints_is_rejected_with_a_reason(loop):
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+    node, _, _ = loop
+    outcomes, states = [], []
+    node.create_subscription(ExecutionOutcome, "execution_outcome", outcomes.append, 10)
+    node.create_subscription(JointState, "joint_states", states.append, 10)
+    _spin_until(node, lambda: states, 120, "joint states from the simulator")
+    pub = node.create_publisher(JointTrajectory, "planned_trajectory", 10)
+    _spin_until(node, lambda: pub.get_subscription_count() > 0, 60, "the simulator's trajectory subscription")
+    bad = JointTrajectory(joint_names=["a", "b"], points=[JointTrajectoryPoint(positions=[0.0, 0.0]), JointTrajectoryPoint(positions=[1.0, 1.0])])
+    pub.publish(bad)
+    _spin_until(node, lambda: outcomes, 60, "an outcome for the bad trajectory")
+    assert not outcomes[0].success and outcomes[0].reason.startswith("rejected")
