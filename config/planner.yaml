@@ -4,6 +4,7 @@ search:
   apertures: [0.30, 0.26, 0.22, 0.18, 0.14, 0.12]   # m; capture regions are precomputed for each
   offset_step: 0.01            # lateral offset step (m), over +-aperture/2
   backoff_margin: 0.01         # extra back-up past the first clear hand pose (m)
+  min_push: 0.05               # m; push-grasps push at least this far where they can (0: static grasps first, as the paper)
 samples:
   default: 30                  # pose samples per object when the scene gives none
   fresh: 1000                  # independent goal samples for the capture estimate
@@ -21,5 +22,6 @@ trajectory:
   push_accel: 0.25             # m/s^2
 safety:
   clearance: 0.005             # m between the hand at a static grasp or push start and every pose sample
+  arm_table_clearance: 0.005   # m between the arm's links (not the hand's) and the table top, every stage
   max_collision_risk: 0.05     # reject candidates whose trajectory touches other objects in more of the fresh draws
   collision_draws: 1000        # fresh joint draws of the objects' poses for that collision estimate

@@ -26,14 +26,16 @@ from pushgrasp_ros.scene import parse_scene
 TARGET_RATE = 0.95
 
 
-def run_execution_3d_bench(scenes_per_cell: int = 4, trials: int = 10, planar_trials: int = 40, seed: int = 0, obstacles_uncertain: bool = True, out: str | None = None) -> dict:
+def run_execution_3d_bench(
+    scenes_per_cell: int = 4, trials: int = 10, planar_trials: int = 40, seed: int = 0, obstacles_uncertain: bool = True, out: str | None = None, planner: Planner | None = None
+) -> dict:
     from pushgrasp_ros.validation.mujoco_arm import filmstrip, simulate_plan, wilson_interval
     from pushgrasp_ros.validation.mujoco_capture import validate_plan
 
     sigmas, clutters = ("sigma2", "sigma3"), ("none", "medium")
     rng = np.random.default_rng(seed)
     layouts = {c: [make_scene(c, rng) for _ in range(scenes_per_cell)] for c in ("none", "medium", "high")}
-    planner = Planner()
+    planner = planner or Planner()
     planner.seed_library()
     rows, failure = [], None
     total = len(sigmas) * len(clutters) * scenes_per_cell * 2

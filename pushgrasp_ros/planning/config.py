@@ -11,12 +11,12 @@ from pushgrasp_ros.planning.planner import PlannerOptions
 DEFAULT_PLANNER_CONFIG = CONFIG_DIR / "planner.yaml"
 
 _SCHEMA = {
-    "search": {"direction_step_deg", "apertures", "offset_step", "backoff_margin"},
+    "search": {"direction_step_deg", "apertures", "offset_step", "backoff_margin", "min_push"},
     "samples": {"default", "fresh"},
     "budget": {"time", "max_full_checks", "ik_restarts", "fallback_time", "max_sample_poses"},
     "approach": {"time_limit", "max_iterations"},
     "trajectory": {"push_speed", "push_accel"},
-    "safety": {"clearance", "max_collision_risk", "collision_draws"},
+    "safety": {"clearance", "arm_table_clearance", "max_collision_risk", "collision_draws"},
 }
 
 
@@ -31,6 +31,7 @@ def load_planner_config(path: str | Path | None = None) -> PlannerOptions:
             apertures=tuple(float(a) for a in g("search", "apertures", base.apertures)),
             offset_step=float(g("search", "offset_step", base.offset_step)),
             backoff_margin=float(g("search", "backoff_margin", base.backoff_margin)),
+            min_push=float(g("search", "min_push", base.min_push)),
             samples=int(g("samples", "default", base.samples)),
             fresh_samples=int(g("samples", "fresh", base.fresh_samples)),
             time_budget=float(g("budget", "time", base.time_budget)),
@@ -39,6 +40,7 @@ def load_planner_config(path: str | Path | None = None) -> PlannerOptions:
             fallback_time=float(g("budget", "fallback_time", base.fallback_time)),
             max_sample_poses=int(g("budget", "max_sample_poses", base.max_sample_poses)),
             clearance=float(g("safety", "clearance", base.clearance)),
+            arm_table_clearance=float(g("safety", "arm_table_clearance", base.arm_table_clearance)),
             max_collision_risk=float(g("safety", "max_collision_risk", base.max_collision_risk)),
             collision_draws=int(g("safety", "collision_draws", base.collision_draws)),
             approach=replace(base.approach, time_limit=float(g("approach", "time_limit", base.approach.time_limit)), max_iterations=int(g("approach", "max_iterations", base.approach.max_iterations))),

@@ -104,6 +104,18 @@ class PlannerOptions:
     extend_step, extend_steps: where the closing fingers would hit an obstacle
         sample, the push-grasp planner tries pushes longer by up to
         ``extend_steps`` steps of ``extend_step`` (m), within D_max.
+    min_push: the push-grasp planner's preferred shortest push (m): a static
+        grasp or a shorter push is first tried as a push of this length (a
+        longer push captures what a shorter does), checked in full like any
+        push, and kept as it was where that fails.  0 (the paper's planner):
+        static grasps as they are.  In 3-D (`bench execution
+        --3d`) a push centres the object against the palm before the fingers
+        close, where a static grasp closes on it wherever it stands.
+    arm_table_clearance: the distance (m) the arm's links (not the hand's)
+        keep from the table top along the approach, the push and the close:
+        the executed approach (a spline through the checked waypoints, tracked
+        by servos) runs a few millimetres off the checked path, and a forearm
+        checked 1 mm above the table touched it in 3-D execution.
     max_collision_risk: candidates whose collision estimate (see
         :mod:`pushgrasp_ros.planning.risk`) is above it are rejected.
     collision_draws: fresh joint draws of the objects' poses for that estimate.
@@ -128,6 +140,8 @@ class PlannerOptions:
     clearance: float = 0.005
     extend_step: float = 0.03
     extend_steps: int = 4
+    min_push: float = 0.05
+    arm_table_clearance: float = 0.005
     max_collision_risk: float = 0.05
     collision_draws: int = 1000
     approach: ApproachOptions = field(default_factory=ApproachOptions)
@@ -152,6 +166,10 @@ class PlannerOptions:
             raise ValueError(f"max_collision_risk must be in [0, 1], got {self.max_collision_risk}")
         if not 1 <= self.collision_draws <= 100_000:
             raise ValueError(f"collision_draws must be in [1, 100000], got {self.collision_draws}")
+        if not (math.isfinite(self.arm_table_clearance) and 0.0 <= self.arm_table_clearance <= 0.05):
+            raise ValueError(f"arm_table_clearance must be in [0, 0.05] m, got {self.arm_table_clearance}")
+        if not (math.isfinite(self.min_push) and 0.0 <= self.min_push <= 0.5):
+            raise ValueError(f"min_push must be in [0, 0.5] m, got {self.min_push}")
 
 
 @dataclass(frozen=True)
@@ -868,13 +886,14 @@ class Planner:
             sp = samples[o.id]
             r = float(np.max(np.linalg.norm(sp[:, :2] - np.asarray(o.pose[:2]), axis=1))) + _bounding_radius(o) + 0.005
             hulls.append(Obstacle(f"{o.id}_hull", "cylinder", {"radius": r, "height": o.dims.get("height", o.dims.get("z"))}, tuple(map(float, o.pose))))
-        coarse = CollisionScene(robot, scene.table, hulls)
+        margin = opts.arm_table_clearance
+        coarse = CollisionScene(robot, scene.table, hulls, arm_table_clearance=margin)
         goal_hull_r = hulls[[o.id for o in scene.objects].index(goal_obj.id)].dims["radius"]
         try:
             every, groups = sample_obstacles(True)
-            full = CollisionScene(robot, scene.table, every, should_stop=deadline.passed, groups=groups)
+            full = CollisionScene(robot, scene.table, every, should_stop=deadline.passed, groups=groups, arm_table_clearance=margin)
             others, groups = sample_obstacles(False)
-            push_scene = CollisionScene(robot, scene.table, others, should_stop=deadline.passed, groups=groups)
+            push_scene = CollisionScene(robot, scene.table, others, should_stop=deadline.passed, groups=groups, arm_table_clearance=margin)
         except Stopped:
             return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} building the collision scenes of {len(cands)} candidates", kind, 0.0, candidates=len(cands))
         if deadline.passed():
@@ -934,31 +953,39 @@ class Planner:
             # carries the goal away from the clutter (a longer push captures what a shorter does).
             width = 2 * _bounding_radius(goal_obj) if goal_obj.shape == "cylinder" else min(goal_obj.dims["x"], goal_obj.dims["y"])
             close = robot.hand_q(max(robot.hand.min_aperture, min(a, width - 0.01)))
-            dists = [cand.distance]
-            if kind is PlannerKind.PUSHGRASP:
-                dists += [cand.distance + k * opts.extend_step for k in range(1, opts.extend_steps + 1) if cand.distance + k * opts.extend_step <= region.dmax]
+            # With min_push, the push of at least that length is tried first; the candidate's own
+            # (static or shorter) push is the fall-back, so no plan is lost to it.
+            starts = [cand.distance]
+            if kind is PlannerKind.PUSHGRASP and min(opts.min_push, region.dmax) > cand.distance:
+                starts.insert(0, min(opts.min_push, region.dmax))
             found, why = None, ""  # why: the first check that failed (closing, when the push was extended for it)
-            for dist in dists:
-                h1 = h0 + dist * vh
-                X1 = push_tool_pose(h1[0], h1[1], cand.v, z_push)
-                path = paths["last"] if dist == cand.distance else cartesian_path_ik(robot, X0, X1, ik.arm_q, hand_q=hq, accept=accept_push)
-                if not path.ok:
-                    why = why or "push path: no smooth collision-free IK"
-                    break  # longer pushes go further out of reach
-                if dist > 0:
-                    try:
-                        hits = push_scene.push_sweep_hits(robot.full_q(ik.arm_q, hq), np.array([*(h1 - h0), 0.0]), obstacle_samples)
-                    except Stopped:
-                        return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} in the push sweep check of full check {checked} of {len(cands)} candidates", kind, 0.0, candidates=len(cands), full_checks=checked)
-                    if hits:
-                        why = why or "swept hand hits an obstacle sample or the table"
-                        break  # a longer sweep covers this one
-                q_end = path.path[-1]
-                if push_scene.segment_in_collision(robot.full_q(q_end, hq), robot.full_q(q_end, close)):
-                    why = "closing fingers hit an obstacle sample or the table"
-                    continue
-                found = dist
-                break
+            for first in starts:
+                dists = [first]
+                if kind is PlannerKind.PUSHGRASP:
+                    dists += [first + k * opts.extend_step for k in range(1, opts.extend_steps + 1) if first + k * opts.extend_step <= region.dmax]
+                for dist in dists:
+                    h1 = h0 + dist * vh
+                    X1 = push_tool_pose(h1[0], h1[1], cand.v, z_push)
+                    path = paths["last"] if dist == cand.distance else cartesian_path_ik(robot, X0, X1, ik.arm_q, hand_q=hq, accept=accept_push)
+                    if not path.ok:
+                        why = why or "push path: no smooth collision-free IK"
+                        break  # longer pushes go further out of reach
+                    if dist > 0:
+                        try:
+                            hits = push_scene.push_sweep_hits(robot.full_q(ik.arm_q, hq), np.array([*(h1 - h0), 0.0]), obstacle_samples)
+                        except Stopped:
+                            return PlanResult(Outcome.TIMEOUT, f"{deadline.why(opts.time_budget)} in the push sweep check of full check {checked} of {len(cands)} candidates", kind, 0.0, candidates=len(cands), full_checks=checked)
+                        if hits:
+                            why = why or "swept hand hits an obstacle sample or the table"
+                            break  # a longer sweep covers this one
+                    q_end = path.path[-1]
+                    if push_scene.segment_in_collision(robot.full_q(q_end, hq), robot.full_q(q_end, close)):
+                        why = "closing fingers hit an obstacle sample or the table"
+                        continue
+                    found = dist
+                    break
+                if found is not None:
+                    break
             if found is None:
                 reject(why)
                 continue

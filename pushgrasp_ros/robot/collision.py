@@ -137,6 +137,7 @@ class CollisionScene:
         should_stop=None,
         groups: list[tuple[Obstacle, list[int]]] | None = None,
         include_table: bool = True,
+        arm_table_clearance: float = 0.0,
     ):
         """``should_stop()``: asked every 64 obstacles while building and per obstacle in the
         sweep checks; True raises :class:`Stopped`.
@@ -146,7 +147,9 @@ class CollisionScene:
         then test the table, each group's bound, and only inside a bound that the robot
         touches that group's obstacles: the same answers as testing every obstacle, several
         times faster for scenes of many samples.  ``include_table``: False leaves the table
-        out (the groups' own scenes).
+        out (the groups' own scenes).  ``arm_table_clearance`` (m): the arm's links (not the
+        hand's, which push just above the table) must keep this distance from the table top:
+        a slab of that thickness on the table, checked against the arm's shapes only.
         """
         self.robot = robot
         self.should_stop = should_stop
@@ -163,6 +166,9 @@ class CollisionScene:
         t = self.table
         table_box = coal.Box(t.size[0], t.size[1], t.thickness)
         world_objects = [("table", table_box, _placement(t.center[0], t.center[1], t.height - t.thickness / 2, 0.0))] if include_table else []
+        if include_table and arm_table_clearance > 0:
+            slab = coal.Box(t.size[0], t.size[1], arm_table_clearance)
+            world_objects.append(("table_clearance", slab, _placement(t.center[0], t.center[1], t.height + arm_table_clearance / 2, 0.0)))
         for o in self.obstacles:
             x, y, yaw = o.pose
             world_objects.append((o.name, o.geometry(), _placement(x, y, t.height + o.height / 2, yaw)))
@@ -177,6 +183,11 @@ class CollisionScene:
         n = self.gmodel.ngeoms
         pairs = np.zeros((n, n), dtype=bool)
         pairs[: self.n_robot, self.world_ids] = True
+        if include_table and arm_table_clearance > 0:
+            slab_id = self.world_ids[1]
+            for i in range(self.n_robot):
+                if m.frames[self.gmodel.geometryObjects[i].parentFrame].name in HAND_LINKS:
+                    pairs[i, slab_id] = False
         self.gmodel.setCollisionPairs(pairs, True)
         self.data = m.createData()
         # The geometry data behind the broad phase of the yes/no check.  The
@@ -190,7 +201,7 @@ class CollisionScene:
             covered = sorted(i for _, idx in groups for i in idx)
             if covered != list(range(len(self.obstacles))):
                 raise ValueError("groups must cover every obstacle exactly once")
-            self._table_only = CollisionScene(robot, self.table, [], segment_resolution=segment_resolution)
+            self._table_only = CollisionScene(robot, self.table, [], segment_resolution=segment_resolution, arm_table_clearance=arm_table_clearance)
             self._groups = [
                 (
                     CollisionScene(robot, self.table, [bound], include_table=False),

@@ -73,7 +73,8 @@ def test_every_point_of_every_table1_trajectory_is_within_the_urdf_limits(planne
 
 def test_static_grasp_keeps_its_clearance_from_every_sample(planner):
     s = parse_scene({"objects": [dict(BOTTLE, id="bottle", pose=[0.6, 0.0, 0.0], sigma=[0.005, 0.005, 0.0])], "goal": "bottle", "samples": 30})
-    res = planner.plan(s, seed=0)
+    static_first = Planner(options=replace(planner.options, min_push=0.0), store=planner.store)  # the paper's order
+    res = static_first.plan(s, seed=0)
     assert res.outcome is Outcome.SUCCESS and res.push.distance == 0.0, res.message
     p, clearance = res.push, planner.options.clearance
     v = np.array(p.direction)
@@ -110,3 +111,16 @@ def test_max_collision_risk_changes_the_chosen_plan(planner):
     assert safe.push.direction != risky.push.direction or safe.push.aperture != risky.push.aperture
     doc = safe.to_json()
     assert doc["collision_estimate"] == safe.collision_estimate and doc["rejects"][RISK] >= 1
+
+
+def test_min_push_turns_a_static_grasp_into_a_push(planner):
+    # The default planner pushes at least min_push where it can: the same candidate, its hand
+    # start and capture unchanged, the push long enough to centre the goal against the palm.
+    s = parse_scene({"objects": [dict(BOTTLE, id="bottle", pose=[0.6, 0.0, 0.0], sigma=[0.005, 0.005, 0.0])], "goal": "bottle", "samples": 30})
+    assert planner.options.min_push == 0.05
+    pushed = planner.plan(s, seed=0)
+    static = Planner(options=replace(planner.options, min_push=0.0), store=planner.store).plan(s, seed=0)
+    assert pushed.ok and static.ok
+    assert static.push.distance == 0.0 and pushed.push.distance == pytest.approx(0.05, abs=1e-9)
+    assert pushed.push.hand_start == static.push.hand_start and pushed.capture_estimate >= static.capture_estimate
+    assert pushed.trajectory.duration > static.trajectory.duration
