@@ -55,6 +55,7 @@ bench: $(STAMP) $(MSGS)
 	$(BIN)/pushgrasp bench table1 --out $(OUT)/table1
 	$(BIN)/pushgrasp bench service
 	$(BIN)/pushgrasp bench startup
+	$(BIN)/pushgrasp bench execution --3d --scenes-per-cell 4 --trials 40 --out $(OUT)/execution3d
 
 clean:
 	rm -rf $(OUT) .cache .pytest_cache
