@@ -114,17 +114,28 @@ def test_sigterm_mid_plan_stops_the_node_promptly(tmp_path):
     log_path = tmp_path / "node.log"
     with open(log_path, "w") as log:
         proc = subprocess.Popen(cli + ["serve", "--params", str(params)], stdout=log, stderr=subprocess.STDOUT, env=env)
-        caller = None
+        caller = publisher = None
         try:
             wait_for_log(log_path, "ready: service", timeout=120)
-            subprocess.run(cli + ["publish", "--scene", str(scene), "--duration", "3"], env=env, timeout=60, check=True, capture_output=True)
-            caller = subprocess.Popen(cli + ["call", "--goal", "slow", "--samples", "500", "--time-budget", "60", "--timeout", "90"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-            wait_for_log(log_path, "planning pushgrasp for 'slow'", timeout=60)
+            # Detections until the plan has started: a fixed few seconds were not always enough for
+            # DDS to match the publisher with both cores busy (the node then had none to plan with).
+            publisher = subprocess.Popen(cli + ["publish", "--scene", str(scene), "--duration", "0"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            call = cli + ["call", "--goal", "slow", "--samples", "500", "--time-budget", "60", "--timeout", "90"]
+            caller = subprocess.Popen(call, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            end, answers = time.monotonic() + 90, []
+            while "planning pushgrasp for 'slow'" not in log_path.read_text():
+                if caller.poll() is not None:  # answered before the detections arrived (NO_DETECTIONS): ask again
+                    answers.append(caller.stdout.read().strip())
+                    caller = subprocess.Popen(call, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                assert time.monotonic() < end, f"the plan did not start within 90 s; answers: {answers}; node log: {log_path.read_text()[-2000:]}"
+                time.sleep(0.1)
             t = time.monotonic()
             proc.send_signal(signal.SIGTERM)
             rc = proc.wait(timeout=30)
             stopped_in = time.monotonic() - t
         finally:
+            if publisher is not None:
+                publisher.kill()
             if caller is not None:
                 caller.kill()
             if proc.poll() is None:
