@@ -87,9 +87,10 @@ class SimNode(Node):
         if self._busy.is_set():
             return  # the scene is being manipulated: no detections of it
         objects = []
-        for o in self.scene.objects:
-            noise = self.rng.multivariate_normal(np.zeros(3), o.covariance) if np.any(o.covariance) else np.zeros(3)
-            objects.append(dataclasses.replace(o, pose=tuple(float(v) for v in np.asarray(self.true_poses[o.id]) + noise)))
+        with self._lock:  # the generator and the true poses are shared with the executing thread
+            for o in self.scene.objects:
+                noise = self.rng.multivariate_normal(np.zeros(3), o.covariance) if np.any(o.covariance) else np.zeros(3)
+                objects.append(dataclasses.replace(o, pose=tuple(float(v) for v in np.asarray(self.true_poses[o.id]) + noise)))
         seen = dataclasses.replace(self.scene, objects=tuple(objects))
         self._det_pub.publish(scene_to_detections(seen, self.get_parameter("frame_id").value, self.get_clock().now().to_msg()))
 
