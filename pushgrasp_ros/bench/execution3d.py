@@ -29,7 +29,8 @@ TARGET_RATE = 0.95
 def run_execution_3d_bench(
     scenes_per_cell: int = 4, trials: int = 10, planar_trials: int = 40, seed: int = 0, obstacles_uncertain: bool = True, out: str | None = None, planner: Planner | None = None
 ) -> dict:
-    from pushgrasp_ros.validation.mujoco_arm import filmstrip, simulate_plan, wilson_interval
+    from pushgrasp_ros.cli.plots import filmstrip
+    from pushgrasp_ros.validation.mujoco_arm import simulate_plan, wilson_interval
     from pushgrasp_ros.validation.mujoco_capture import validate_plan
 
     sigmas, clutters = ("sigma2", "sigma3"), ("none", "medium")

@@ -466,7 +466,7 @@ def cmd_simulate(args) -> int:
         os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
     from pushgrasp_ros.planning.planner import PlannerKind
     from pushgrasp_ros.scene import SceneError, load_scene
-    from pushgrasp_ros.validation.mujoco_arm import filmstrip, simulate_plan
+    from pushgrasp_ros.validation.mujoco_arm import simulate_plan
 
     try:
         scene = load_scene(args.scene)
@@ -502,6 +502,8 @@ def cmd_simulate(args) -> int:
     why = ", ".join(f"{k} {v}" for k, v in sorted(doc["reasons"].items()) if k != "success") or "none"
     print(f"3-D execution: {doc['successes']}/{doc['trials']} succeeded ({doc['success_rate']:.1%}, 95 % CI {lo:.1%}-{hi:.1%}); failures: {why}", file=sys.stderr)
     if args.filmstrip:
+        from pushgrasp_ros.cli.plots import filmstrip
+
         print(filmstrip(robot, scene, plan, goal, args.filmstrip, seed=args.seed), file=sys.stderr)
     _emit(doc, args.json)
     return 0

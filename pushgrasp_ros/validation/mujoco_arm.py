@@ -89,7 +89,6 @@ class World:
     masses: dict[str, float] = field(default_factory=dict)
     arm_kp: np.ndarray = field(default_factory=lambda: np.zeros(7))
     arm_kd: np.ndarray = field(default_factory=lambda: np.zeros(7))
-    arm_effort: np.ndarray = field(default_factory=lambda: np.zeros(7))
 
 
 def servo(world: World, arm_q: np.ndarray, arm_v: np.ndarray, hand_q: np.ndarray) -> None:
@@ -245,7 +244,6 @@ def build_world(robot, scene, poses: dict[str, np.ndarray] | None = None, rng: n
         masses=masses,
         arm_kp=kp,
         arm_kd=kd,
-        arm_effort=np.array([efforts.get(n, 10.0) for n in ARM_JOINTS]),
     )
 
 
@@ -351,6 +349,7 @@ def execute(world: World, robot, trajectory, goal_id: str, aperture: float, opti
     # until they stall on the object (their servos' force limit), not to the planned angle.
     closed = np.array([robot.model.upperPositionLimit[i] for i in robot.hand_q_idx[1:]])
     worst_err, hits, captured, first_hits = 0.0, set(), None, []
+    frames_at, next_frame = (sorted(frame_times) if on_frame is not None else []), 0
     for i in range(steps):
         t = i * opts.timestep
         target = np.array([np.interp(t, times, P[:, j]) for j in range(P.shape[1])])
@@ -370,10 +369,9 @@ def execute(world: World, robot, trajectory, goal_id: str, aperture: float, opti
                 hits.add(hit)
         if captured is None and t >= close_end:
             captured = _in_hand(world, goal_id, aperture)
-        if on_frame is not None:
-            for ft in frame_times:
-                if t <= ft < t + opts.timestep:
-                    on_frame(ft, world)
+        while next_frame < len(frames_at) and frames_at[next_frame] < t + opts.timestep:
+            on_frame(frames_at[next_frame], world)
+            next_frame += 1
     moved = max((float(np.linalg.norm(d.xpos[world.objects[k]][:2] - rest[k][:2])) for k in world.objects if k != goal_id), default=0.0)
     rise = float(d.xpos[goal_body][2] - rest[goal_id][2])
     held = _in_hand(world, goal_id, aperture)
@@ -421,6 +419,23 @@ def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, flo
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
+def _with_lift(robot, scene, plan: dict, goal: str, opts: SimOptions):
+    """The plan's trajectory with its lift, planned against the table and every non-goal object at
+    each of the plan's samples (their mean poses when the plan carries none); and its aperture."""
+    from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
+    from pushgrasp_ros.robot.planning import add_lift
+
+    samples = plan.get("samples") or {}
+    obstacles = []
+    for o in scene.objects:
+        if o.id == goal:
+            continue
+        for k, p in enumerate(samples.get(o.id) or [o.pose]):
+            obstacles.append(Obstacle(f"{o.id}#{k}", o.shape, dict(o.dims), tuple(map(float, p))))
+    traj = add_lift(robot, trajectory_from_json(plan, robot), CollisionScene(robot, scene.table, obstacles), opts.lift_height, speed=opts.lift_speed)
+    return traj, float(plan["push"]["aperture"])
+
+
 def simulate_plan(robot, scene, plan: dict, goal: str, trials: int, seed: int, options: SimOptions | None = None, on_trial=None) -> dict:
     """Execute ``plan`` (its JSON) ``trials`` times on true poses drawn from the scene's covariances.
 
@@ -430,20 +445,8 @@ def simulate_plan(robot, scene, plan: dict, goal: str, trials: int, seed: int, o
     frictions are drawn from ``seed`` alone, independently of the planner's
     samples.  ``on_trial(k, world, execution)`` is called after each trial.
     """
-    from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
-    from pushgrasp_ros.robot.planning import add_lift
-
     opts = options or SimOptions()
-    traj = trajectory_from_json(plan, robot)
-    aperture = float(plan["push"]["aperture"])
-    samples = plan.get("samples") or {}
-    obstacles = []
-    for o in scene.objects:
-        if o.id == goal:
-            continue
-        for k, p in enumerate(samples.get(o.id) or [o.pose]):
-            obstacles.append(Obstacle(f"{o.id}#{k}", o.shape, dict(o.dims), tuple(map(float, p))))
-    traj = add_lift(robot, traj, CollisionScene(robot, scene.table, obstacles), opts.lift_height, speed=opts.lift_speed)
+    traj, aperture = _with_lift(robot, scene, plan, goal, opts)
     rng = np.random.default_rng([seed, 3_141_592])
     runs = []
     for k in range(trials):
@@ -475,10 +478,16 @@ def simulate_plan(robot, scene, plan: dict, goal: str, trials: int, seed: int, o
     }
 
 
-def filmstrip(robot, scene, plan: dict, goal: str, path, seed: int = 0, options: SimOptions | None = None, size: tuple[int, int] = (240, 320)) -> str:
-    """A PNG of one trial at the end of each stage (offscreen rendering: EGL or OSMesa).
+class NoRenderer(RuntimeError):
+    """MuJoCo's offscreen renderer does not work in this process."""
 
-    Returns a sentence saying what was written, or why nothing was (no working renderer).
+
+def render_stages(robot, scene, plan: dict, goal: str, seed: int = 0, options: SimOptions | None = None, size: tuple[int, int] = (240, 320)):
+    """Images of trial 0 of :func:`simulate_plan` (same seed) at the start and the end of each stage.
+
+    Returns ([(stage, time, image [h, w, 3])], the trial's :class:`Execution`).
+    Raises :class:`NoRenderer` where no offscreen OpenGL works (EGL or OSMesa:
+    ``MUJOCO_GL`` must be set before MuJoCo is first imported).
     """
     import os
 
@@ -489,44 +498,27 @@ def filmstrip(robot, scene, plan: dict, goal: str, path, seed: int = 0, options:
 
         probe = mujoco.Renderer(mujoco.MjModel.from_xml_string("<mujoco><worldbody/></mujoco>"), 16, 16)
         probe.close()
-    except Exception as exc:  # noqa: BLE001 - no GL here: say so, skip
-        return f"no filmstrip: MuJoCo's offscreen renderer does not work here ({exc}); install libegl1 or libosmesa6 (MUJOCO_GL=osmesa)"
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    frames = []
-    renderer = {}
-
-    def grab(t, world):
-        if "r" not in renderer:
-            renderer["r"] = mujoco.Renderer(world.model, *size)
-        cam = mujoco.MjvCamera()
-        cam.lookat[:] = world.data.xpos[world.objects[goal]]
-        cam.distance, cam.azimuth, cam.elevation = 1.3, 150.0, -30.0
-        renderer["r"].update_scene(world.data, camera=cam)
-        frames.append((t, renderer["r"].render().copy()))
-
-    from pushgrasp_ros.robot.collision import CollisionScene
-    from pushgrasp_ros.robot.planning import add_lift
-
+    except Exception as exc:  # noqa: BLE001 - no GL here: the caller says so and skips
+        raise NoRenderer(f"MuJoCo's offscreen renderer does not work here ({exc}); install libegl1 or libosmesa6 (MUJOCO_GL=osmesa)") from None
     opts = options or SimOptions()
-    traj = add_lift(robot, trajectory_from_json(plan, robot), CollisionScene(robot, scene.table, [o.obstacle() for o in scene.objects if o.id != goal]), opts.lift_height, speed=opts.lift_speed)
+    traj, aperture = _with_lift(robot, scene, plan, goal, opts)
     rng = np.random.default_rng([seed, 3_141_592])
     poses = {o.id: o.sample_poses(1, rng)[0] for o in scene.objects}
     world = build_world(robot, scene, poses, rng, opts)
-    times = [0.0] + [b for _, _, b in traj.stages]
+    renderer = mujoco.Renderer(world.model, *size)
     names = ["start"] + [n for n, _, _ in traj.stages]
-    e = execute(world, robot, traj, goal, float(plan["push"]["aperture"]), opts, on_frame=grab, frame_times=[min(t, traj.duration - 1e-3) for t in times])
-    if "r" in renderer:
-        renderer["r"].close()
-    fig, axes = plt.subplots(1, len(frames), figsize=(2.6 * len(frames), 2.4))
-    for ax, (t, img), name in zip(np.atleast_1d(axes), frames, names, strict=False):
-        ax.imshow(img)
-        ax.set_title(f"{name}: t = {t:.1f} s", fontsize=8)
-        ax.axis("off")
-    fig.suptitle(f"one 3-D execution (seed {seed}): {e.reason}; goal rose {e.goal_rise * 100:.1f} cm", fontsize=9)
-    fig.savefig(path, dpi=100, bbox_inches="tight")
-    plt.close(fig)
-    return f"wrote {path} ({len(frames)} frames: {e.reason})"
+    times = [0.0] + [min(b, traj.duration - 1e-3) for _, _, b in traj.stages]
+    frames = []
+
+    def grab(t, world):
+        cam = mujoco.MjvCamera()
+        cam.lookat[:] = world.data.xpos[world.objects[goal]]
+        cam.distance, cam.azimuth, cam.elevation = 1.3, 150.0, -30.0
+        renderer.update_scene(world.data, camera=cam)
+        frames.append((names[len(frames)], t, renderer.render().copy()))
+
+    try:
+        e = execute(world, robot, traj, goal, aperture, opts, on_frame=grab, frame_times=times)
+    finally:
+        renderer.close()
+    return frames, e
