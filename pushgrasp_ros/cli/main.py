@@ -310,6 +310,27 @@ def cmd_ik(args) -> int:
     return 0 if res.reached else 1
 
 
+def _load_scene(path: str):
+    """The scene file at ``path``; a bad one is a usage error naming the problem."""
+    from pushgrasp_ros.scene import SceneError, load_scene
+
+    try:
+        return load_scene(path)
+    except SceneError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def _read_plan(path: str) -> dict:
+    """A plan's JSON (`pushgrasp plan --json`, `pushgrasp call --json`); anything else is a usage error."""
+    try:
+        plan = json.loads(Path(path).read_text())
+    except json.JSONDecodeError as exc:
+        raise UsageError(f"--plan {path} is not valid JSON: {exc}") from None
+    if not isinstance(plan, dict) or "status" not in plan:
+        raise UsageError(f"--plan {path} is not a plan (`pushgrasp plan --json` or `pushgrasp call --json` writes one)")
+    return plan
+
+
 def cmd_urdf(args) -> int:
     from pushgrasp_ros.robot.description import world_urdf
 
@@ -328,12 +349,8 @@ def cmd_urdf(args) -> int:
 def cmd_check(args) -> int:
     from pushgrasp_ros.robot.collision import CollisionScene
     from pushgrasp_ros.robot.model import RobotModel
-    from pushgrasp_ros.scene import SceneError, load_scene
 
-    try:
-        scene = load_scene(args.scene)
-    except SceneError as exc:
-        raise UsageError(str(exc)) from None
+    scene = _load_scene(args.scene)
     base = _robot(args)
     robot = RobotModel(scene.robot_config(base.config))
     q = _joints(args.joints, 7, "--joints")
@@ -397,12 +414,9 @@ def _add_catalog_args(p) -> None:
 
 def cmd_plan(args) -> int:
     from pushgrasp_ros.planning.planner import PlannerKind
-    from pushgrasp_ros.scene import SceneError, load_scene
+    from pushgrasp_ros.scene import SceneError
 
-    try:
-        scene = load_scene(args.scene)
-    except SceneError as exc:
-        raise UsageError(str(exc)) from None
+    scene = _load_scene(args.scene)
     planner = _planner(args)(scene)
     t = time.perf_counter()
     try:
@@ -437,20 +451,11 @@ def cmd_plan(args) -> int:
 
 def cmd_view(args) -> int:
     from pushgrasp_ros.cli.view import write_view
-    from pushgrasp_ros.scene import SceneError, load_scene
 
-    try:
-        scene = load_scene(args.scene)
-    except SceneError as exc:
-        raise UsageError(str(exc)) from None
+    scene = _load_scene(args.scene)
     plan = None
     if args.plan:
-        try:
-            plan = json.loads(Path(args.plan).read_text())
-        except json.JSONDecodeError as exc:
-            raise UsageError(f"--plan {args.plan} is not valid JSON: {exc}") from None
-        if not isinstance(plan, dict) or "status" not in plan:
-            raise UsageError(f"--plan {args.plan} is not a plan (`pushgrasp plan --json` or `pushgrasp call --json` writes one)")
+        plan = _read_plan(args.plan)
         ids = {o.id for o in scene.objects}
         if plan.get("goal") and plan["goal"] not in ids:
             raise UsageError(f"--plan's goal {plan['goal']!r} is not an object of --scene ({', '.join(sorted(ids))}): plan and scene do not match")
@@ -465,19 +470,13 @@ def cmd_simulate(args) -> int:
         os.environ.setdefault("MUJOCO_GL", "egl")
         os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
     from pushgrasp_ros.planning.planner import PlannerKind
-    from pushgrasp_ros.scene import SceneError, load_scene
+    from pushgrasp_ros.scene import SceneError
     from pushgrasp_ros.validation.mujoco_arm import simulate_plan
 
-    try:
-        scene = load_scene(args.scene)
-    except SceneError as exc:
-        raise UsageError(str(exc)) from None
+    scene = _load_scene(args.scene)
     if args.plan:
-        try:
-            plan = json.loads(Path(args.plan).read_text())
-        except json.JSONDecodeError as exc:
-            raise UsageError(f"--plan {args.plan} is not valid JSON: {exc}") from None
-        if not isinstance(plan, dict) or plan.get("status") != "success" or not plan.get("push"):
+        plan = _read_plan(args.plan)
+        if plan.get("status") != "success" or not plan.get("push"):
             raise UsageError(f"--plan {args.plan} is not a successful plan (`pushgrasp plan --json` writes one)")
         robot = _robot(args)
     else:
@@ -511,12 +510,8 @@ def cmd_simulate(args) -> int:
 
 def cmd_sim(args) -> int:
     from pushgrasp_ros.ros.sim_node import main as sim_main
-    from pushgrasp_ros.scene import SceneError, load_scene
 
-    try:
-        scene = load_scene(args.scene)
-    except SceneError as exc:
-        raise UsageError(str(exc)) from None
+    scene = _load_scene(args.scene)
     if args.goal is not None and args.goal not in {o.id for o in scene.objects}:
         raise UsageError(f"--goal {args.goal!r} is not an object of {args.scene} ({', '.join(o.id for o in scene.objects)})")
     if not args.frame_id or any(c.isspace() for c in args.frame_id):
@@ -585,15 +580,12 @@ def cmd_cache(args) -> int:
 
 def cmd_validate_plan(args) -> int:
     from pushgrasp_ros.planning.planner import PlannerKind, object_spec
-    from pushgrasp_ros.scene import SceneError, load_scene
+    from pushgrasp_ros.scene import SceneError
     from pushgrasp_ros.validation.mujoco_capture import validate_plan
 
     if args.trials < 1:
         raise UsageError("--trials must be at least 1")
-    try:
-        scene = load_scene(args.scene)
-    except SceneError as exc:
-        raise UsageError(str(exc)) from None
+    scene = _load_scene(args.scene)
     planner = _planner(args)(scene)
     try:
         planner.prepare_scene(scene, args.goal)
@@ -672,17 +664,13 @@ def _raise_interrupt(*_) -> None:
 
 def cmd_publish(args) -> int:
     from pushgrasp_ros.ros.tools import publish_detections, scene_to_detections
-    from pushgrasp_ros.scene import SceneError, load_scene
 
     _at_least("--rate", args.rate, 0.0, strict=True)
     _at_least("--duration", args.duration, 0.0)
     _ros_name("--topic", args.topic, "topic")
     if not args.frame_id:
         raise UsageError("--frame-id must not be empty (the node checks detections against its frame)")
-    try:
-        scene = load_scene(args.scene)
-    except SceneError as exc:
-        raise UsageError(str(exc)) from None
+    scene = _load_scene(args.scene)
     if args.duration == 0:  # until stopped: SIGTERM ends it as Ctrl-C does, with the count
         signal.signal(signal.SIGTERM, _raise_interrupt)
         print(f"publishing on {args.topic} at {args.rate:g} Hz until stopped (Ctrl-C)", file=sys.stderr)
@@ -697,12 +685,8 @@ def cmd_publish(args) -> int:
 
 def cmd_demo(args) -> int:
     from pushgrasp_ros.ros.tools import run_demo
-    from pushgrasp_ros.scene import SceneError, load_scene
 
-    try:
-        load_scene(args.scene)  # a bad scene is a usage error before any node starts
-    except SceneError as exc:
-        raise UsageError(str(exc)) from None
+    _load_scene(args.scene)  # a bad scene is a usage error before any node starts
     return run_demo(args.scene, args.out)
 
 
