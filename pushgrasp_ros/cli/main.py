@@ -521,6 +521,8 @@ def cmd_sim(args) -> int:
         ros_args += ["-p", f"goal:={args.goal}"]
     if args.no_lift:
         ros_args += ["-p", "lift:=false"]
+    if args.exact_detections:
+        ros_args += ["-p", "noise:=false"]
     return sim_main(args.scene, [sys.argv[0], *ros_args])
 
 
@@ -951,6 +953,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=SEED, default=0, help="seed of the true poses, the detection noise, masses and frictions")
     p.add_argument("--frame-id", default="world", help="frame of detections and outcomes (the planning node's frame_id)")
     p.add_argument("--no-lift", action="store_true", help="execute the trajectory as received, without the lift stage")
+    p.add_argument("--exact-detections", action="store_true", help="publish the true poses (with the covariances) instead of noisy ones: every detection set the same, the plan repeatable")
     p.set_defaults(func=cmd_sim)
 
     p = sub.add_parser("serve", help="run the ROS 2 node")

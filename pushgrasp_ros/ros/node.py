@@ -34,7 +34,6 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallb
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from trajectory_msgs.msg import JointTrajectory
@@ -43,6 +42,7 @@ from visualization_msgs.msg import MarkerArray
 from pushgrasp_ros.planning.planner import Outcome, Planner, PlannerKind
 from pushgrasp_ros.robot.description import world_urdf
 from pushgrasp_ros.ros.convert import detections_to_scene, plan_markers, push_grasp_msg, trajectory_msg
+from pushgrasp_ros.ros.tools import rclpy_until_signal
 from pushgrasp_ros.scene import SceneError
 
 Response = PlanPushGrasp.Response
@@ -424,10 +424,7 @@ def main(args: list[str] | None = None) -> int:
     """
     faulthandler.register(signal.SIGUSR1, all_threads=True)  # `kill -USR1 PID` prints every thread's stack
     _limit_malloc_arenas()
-    stop = threading.Event()
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
-    try:
+    with rclpy_until_signal(args) as stop:
         try:
             node = PushGraspNode()
         except Exception as exc:  # noqa: BLE001 - a bad configuration ends the process with the reason
@@ -451,10 +448,6 @@ def main(args: list[str] | None = None) -> int:
             input_thread.join(timeout=5.0)
             node.destroy_node()
         return 0
-    finally:
-        rclpy.try_shutdown()
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
 
 
 if __name__ == "__main__":

@@ -4,7 +4,8 @@ BarrettHand, the table and a scene's objects at true poses drawn from their cova
 - publishes ``joint_states`` (100 Hz) from the simulation;
 - publishes ``detections`` (2 Hz): each object's true pose plus fresh noise
   drawn from its covariance, with that covariance in the message, as a
-  perception node would;
+  perception node would (parameter ``noise`` false: the true poses, the
+  covariance still in the message);
 - executes every ``planned_trajectory`` it receives (with a lift stage,
   planned against the table and the other objects' detected poses), in a
   worker thread, faster than real time;
@@ -19,7 +20,6 @@ The judging (what success means, the failure reasons) is
 from __future__ import annotations
 
 import dataclasses
-import signal
 import threading
 
 import numpy as np
@@ -28,11 +28,10 @@ from geometry_msgs.msg import Pose
 from pushgrasp_msgs.msg import DetectedObjectArray, ExecutionOutcome
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
-from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
-from pushgrasp_ros.ros.tools import scene_to_detections
+from pushgrasp_ros.ros.tools import rclpy_until_signal, scene_to_detections
 
 
 class SimNode(Node):
@@ -41,7 +40,7 @@ class SimNode(Node):
         from pushgrasp_ros.robot.model import RobotModel
         from pushgrasp_ros.scene import load_scene
 
-        for name, default in (("frame_id", "world"), ("goal", ""), ("seed", 0), ("detection_rate", 2.0), ("joint_state_rate", 100.0), ("lift", True), ("redraw", True)):
+        for name, default in (("frame_id", "world"), ("goal", ""), ("seed", 0), ("detection_rate", 2.0), ("joint_state_rate", 100.0), ("lift", True), ("redraw", True), ("noise", True)):
             self.declare_parameter(name, default)
         p = lambda n: self.get_parameter(n).value  # noqa: E731
         self.scene = load_scene(scene_path)
@@ -88,8 +87,9 @@ class SimNode(Node):
             return  # the scene is being manipulated: no detections of it
         objects = []
         with self._lock:  # the generator and the true poses are shared with the executing thread
+            noisy = self.get_parameter("noise").value
             for o in self.scene.objects:
-                noise = self.rng.multivariate_normal(np.zeros(3), o.covariance) if np.any(o.covariance) else np.zeros(3)
+                noise = self.rng.multivariate_normal(np.zeros(3), o.covariance) if noisy and np.any(o.covariance) else np.zeros(3)
                 objects.append(dataclasses.replace(o, pose=tuple(float(v) for v in np.asarray(self.true_poses[o.id]) + noise)))
         seen = dataclasses.replace(self.scene, objects=tuple(objects))
         self._det_pub.publish(scene_to_detections(seen, self.get_parameter("frame_id").value, self.get_clock().now().to_msg()))
@@ -169,10 +169,7 @@ class SimNode(Node):
 
 def main(scene_path: str, args: list[str] | None = None) -> int:
     """Run the simulated robot until SIGINT or SIGTERM."""
-    stop = threading.Event()
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
-    try:
+    with rclpy_until_signal(args) as stop:
         try:
             node = SimNode(scene_path)
         except Exception as exc:  # noqa: BLE001 - a bad scene or parameter ends the process with the reason
@@ -187,7 +184,3 @@ def main(scene_path: str, args: list[str] | None = None) -> int:
             executor.shutdown()
             node.destroy_node()
         return 0
-    finally:
-        rclpy.try_shutdown()
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
+import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -18,6 +21,28 @@ from pushgrasp_msgs.srv import PlanPushGrasp
 from std_msgs.msg import Header
 
 STATUS_NAMES = {getattr(PlanPushGrasp.Response, n): n.lower() for n in ("SUCCESS", "NO_PLAN", "UNKNOWN_OBJECT", "NO_DETECTIONS", "INVALID_INPUT", "TIMEOUT", "BUSY", "INTERNAL_ERROR")}
+
+
+@contextlib.contextmanager
+def rclpy_until_signal(args: list[str] | None = None):
+    """rclpy initialised with our own SIGINT/SIGTERM handlers: yields an Event they set.
+
+    The processes' spin loops wait on it (``spin_once`` with a short timeout)
+    rather than on rclpy's handlers: with a MultiThreadedExecutor those
+    sometimes left ``spin()`` waiting after SIGTERM.  rclpy is shut down and
+    the previous handlers restored on the way out.
+    """
+    from rclpy.signals import SignalHandlerOptions
+
+    stop = threading.Event()
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield stop
+    finally:
+        rclpy.try_shutdown()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 def scene_to_detections(scene, frame_id: str = "world", stamp=None) -> DetectedObjectArray:
@@ -176,7 +201,11 @@ def run_demo(scene_path: str, out_dir: str, *, timeout: float = 120.0) -> int:
             rclpy.spin_once(node, timeout_sec=0.2)
         print("node up, simulated robot publishing detections; calling the service", file=sys.stderr)
         res = call_service(scene.goal, "", timeout=timeout, node=node)
-        if res.status == PlanPushGrasp.Response.NO_DETECTIONS:  # the set arrived at us before the node
+        while res.status == PlanPushGrasp.Response.NO_DETECTIONS and time.monotonic() < deadline:
+            # The sets reached us before the node's subscription matched: ask again after the next.
+            seen = len(detections)
+            while len(detections) == seen and time.monotonic() < deadline:
+                rclpy.spin_once(node, timeout_sec=0.2)
             res = call_service(scene.goal, "", timeout=timeout, node=node)
         doc = response_to_json(res)
         (out / "plan_service.json").write_text(json.dumps(doc, indent=2) + "\n")

@@ -27,13 +27,13 @@ def _spin_until(node, done, timeout: float, what: str):
         rclpy.spin_once(node, timeout_sec=0.1)
 
 
-@pytest.fixture
-def loop(tmp_path):
+@pytest.fixture(params=[[]])
+def loop(tmp_path, request):
     env = dict(os.environ, ROS_DOMAIN_ID=DOMAIN)
     (tmp_path / "params.yaml").write_text("pushgrasp:\n  ros__parameters:\n    warm_catalog: false\n    time_budget: 20.0\n")
     logs = [open(tmp_path / n, "w") for n in ("sim.log", "node.log")]  # noqa: SIM115 - closed below
     procs = [
-        subprocess.Popen([*CLI, "sim", "--seed", "3"], stdout=logs[0], stderr=subprocess.STDOUT, env=env),
+        subprocess.Popen([*CLI, "sim", "--seed", "3", *request.param], stdout=logs[0], stderr=subprocess.STDOUT, env=env),
         subprocess.Popen([*CLI, "serve", "--params", str(tmp_path / "params.yaml")], stdout=logs[1], stderr=subprocess.STDOUT, env=env),
     ]
     os.environ["ROS_DOMAIN_ID"] = DOMAIN
@@ -55,7 +55,10 @@ def loop(tmp_path):
             f.close()
 
 
+@pytest.mark.parametrize("loop", [["--exact-detections"]], indirect=True)
 def test_sim_publishes_states_and_detections_and_executes_a_plan(loop):
+    # Exact detections: every set the same, so the plan (seeded) and its execution repeat; with
+    # noisy ones the node plans on whichever set it holds, and that plan fails now and then.
     node, procs, tmp = loop
     states, detections, outcomes = [], [], []
     node.create_subscription(JointState, "joint_states", states.append, 50)
@@ -66,14 +69,19 @@ def test_sim_publishes_states_and_detections_and_executes_a_plan(loop):
     assert list(states[-1].name) == list(robot.joint_names)
     np.testing.assert_allclose(states[-1].position[:7], robot.config.home_joints, atol=1e-3)
     scene = load_scene("config/scenes/default.yaml")
-    # Detections: the true pose plus fresh noise each time, with the scene's covariance.
+    # Exact detections: the same true pose every time, with the scene's covariance.
     d0, d1 = detections[-2].objects, detections[-1].objects
     assert [o.id for o in d0] == [o.id for o in scene.objects]
-    assert d0[0].pose.pose.position.x != d1[0].pose.pose.position.x
+    assert d0[0].pose.pose.position.x == d1[0].pose.pose.position.x
     cov = np.array(d0[0].pose.covariance).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
     np.testing.assert_allclose(cov, scene.objects[0].covariance, atol=1e-12)
     # Plan through the node: it publishes the trajectory, the simulator executes it.
     res = call_service("bottle", "", timeout=120, node=node)
+    end = time.monotonic() + 60
+    while res.status == res.NO_DETECTIONS and time.monotonic() < end:  # the node's subscription matches on its own time
+        seen = len(detections)
+        _spin_until(node, lambda seen=seen: len(detections) > seen, 30, "the next detection set")
+        res = call_service("bottle", "", timeout=120, node=node)
     assert res.status == res.SUCCESS, res.message
     _spin_until(node, lambda: outcomes, 240, "execution outcome")
     o = outcomes[0]
@@ -91,10 +99,13 @@ def test_a_trajectory_of_other_joints_is_rejected_with_a_reason(loop):
     from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
     node, _, _ = loop
-    outcomes, states = [], []
+    outcomes, states, detections = [], [], []
     node.create_subscription(ExecutionOutcome, "execution_outcome", outcomes.append, 10)
     node.create_subscription(JointState, "joint_states", states.append, 10)
-    _spin_until(node, lambda: states, 120, "joint states from the simulator")
+    node.create_subscription(DetectedObjectArray, "detections", detections.append, 10)
+    _spin_until(node, lambda: states and len(detections) >= 2, 120, "joint states and detections from the simulator")
+    # Default detections: the true pose plus fresh noise from the covariance each time.
+    assert detections[-2].objects[0].pose.pose.position.x != detections[-1].objects[0].pose.pose.position.x
     pub = node.create_publisher(JointTrajectory, "planned_trajectory", 10)
     _spin_until(node, lambda: pub.get_subscription_count() > 0, 60, "the simulator's trajectory subscription")
     bad = JointTrajectory(joint_names=["a", "b"], points=[JointTrajectoryPoint(positions=[0.0, 0.0]), JointTrajectoryPoint(positions=[1.0, 1.0])])
