@@ -1,7 +1,7 @@
 # Push-grasp planner search and budgets (pushgrasp_ros/planning/planner.py: PlannerOptions).
 search:
   direction_step_deg: 10       # push directions over [0, 360)
-  apertures: [0.30, 0.26, 0.22, 0.18, 0.14, 0.12]   # m; capture regions are precomputed for each
+  # apertures: [0.30, 0.26]    # m; default: the robot's hand.apertures (config/robots/*.yaml)
   offset_step: 0.01            # lateral offset step (m), over +-aperture/2
   backoff_margin: 0.01         # extra back-up past the first clear hand pose (m)
   min_push: 0.05               # m; push-grasps push at least this far where they can (0: static grasps first, as the paper)

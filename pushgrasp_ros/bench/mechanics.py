@@ -63,9 +63,9 @@ def _mark(ok: bool) -> str:
 
 def run_mechanics_bench(repeats: int = 5, boxes: int = 4, seed: int = 0, reference: bool = True, apertures=None) -> dict:
     """Print the figures; returns them with ``"met"``: whether every target is met."""
-    from pushgrasp_ros.planning.planner import PlannerOptions
+    from pushgrasp_ros.robot.config import HandConfig
 
-    apertures = tuple(apertures or PlannerOptions().apertures)
+    apertures = tuple(apertures or HandConfig().apertures)
     workers = os.cpu_count() or 1
     load0 = os.getloadavg()
     compile_s = warm_up_kernel()

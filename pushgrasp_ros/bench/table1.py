@@ -168,15 +168,20 @@ def run_table1(
                         )
                         bar.update(1)
     parts, targets = [], {}
+    robot = planner.robot.config.name
+    wam = planner.robot.config.hand.kind == "barrett"
     for u in readings:
         name = "uncertain" if u else "exact"
         sel = [r for r in rows if r["obstacles_uncertain"] == u]
-        targets[name] = check_targets(sel, scenes_per_cell)
         title = "every object has the level's uncertainty" if u else "obstacle poses exact, the goal's pose has the level's uncertainty"
-        parts.append(
-            f"## Obstacles {name}: {title}\n\n" + format_table(sel, scenes_per_cell) + "\n\n" + format_stages(sel) + "\n\n" + format_targets(targets[name])
-        )
+        part = f"## Obstacles {name}: {title}\n\n" + format_table(sel, scenes_per_cell) + "\n\n" + format_stages(sel)
+        if wam:
+            targets[name] = check_targets(sel, scenes_per_cell)
+            part += "\n\n" + format_targets(targets[name])
+        parts.append(part)
     table = "\n\n".join(parts)
+    if not wam:
+        table = f"Robot: {robot} (the paper's targets are the WAM's and BarrettHand's: not checked).\n\n" + table
     if tuple(high_gap) != HIGH_GAP:
         table += f"\n\nHigh clutter with gaps of {high_gap[0]:.3f}-{high_gap[1]:.3f} m (default {HIGH_GAP[0]}-{HIGH_GAP[1]})."
     print(table)

@@ -57,7 +57,7 @@ def default_cache_dir() -> Path:
 
 
 def region_key(
-    obj: ObjectSpec, aperture: float, bounds: ParameterBounds, grid: GridOptions, hand: BarrettHandGeometry
+    obj: ObjectSpec, aperture: float, bounds: ParameterBounds, grid: GridOptions, hand
 ) -> tuple[str, dict]:
     """Cache key and the canonical description it hashes."""
     meta = {
@@ -110,7 +110,7 @@ def save_region(region: CaptureRegion, path: Path, meta: dict) -> None:
 
 
 def load_region(
-    path: Path, meta: dict, obj: ObjectSpec, bounds: ParameterBounds, grid: GridOptions, hand: BarrettHandGeometry
+    path: Path, meta: dict, obj: ObjectSpec, bounds: ParameterBounds, grid: GridOptions, hand
 ) -> CaptureRegion:
     """Load a cached region; raises ``ValueError`` if it is not the one asked for."""
     z = load_matching(path, meta)
@@ -160,7 +160,7 @@ def get_capture_region(
     bounds = bounds or ParameterBounds()
     grid = grid or GridOptions()
     hand = hand or BarrettHandGeometry()
-    hand.q2_from_aperture(aperture)  # validates the aperture with a clear error
+    hand.check_aperture(aperture)  # validates the aperture with a clear error
     key, meta = region_key(obj, aperture, bounds, grid, hand)
     path = region_path(Path(cache_dir) if cache_dir else default_cache_dir(), obj, aperture, key)
     if use_cache and path.exists():

@@ -22,6 +22,7 @@ from pushgrasp_ros.config import DEFAULT_PARAMS, DEFAULT_SCENE
 from pushgrasp_ros.objects import DEFAULT_OBJECTS, parse_object_spec
 
 DEFAULT_APERTURE = 0.20
+APERTURE_HELP = f"hand aperture between the fingertips' centre lines (m; default {DEFAULT_APERTURE} for the BarrettHand, another hand's widest search aperture)"
 
 
 class UsageError(Exception):
@@ -116,7 +117,8 @@ def _emit(doc: dict | list, out: str | None) -> None:
 
 def _add_region_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--object", default=DEFAULT_OBJECTS["bottle"], help="object SPEC: cylinder:radius=R,height=H | box:x=X,y=Y,z=Z | bottle | box (default: the bottle)")
-    p.add_argument("--aperture", type=_finite_float("--aperture"), default=DEFAULT_APERTURE, help="hand aperture, fingertip to fingertip (m)")
+    p.add_argument("--aperture", type=_finite_float("--aperture"), default=None, help=APERTURE_HELP)
+    _add_robot(p)
     p.add_argument("--dmax", type=_finite_float("--dmax"), default=None, help="push distance D_max of the precomputed region (m; default from the config, 1.0)")
     p.add_argument("--config", type=_readable("--config"), default=None, help="capture config YAML (default config/capture.yaml)")
     p.add_argument("--mu-c", type=_finite_float("--mu-c"), default=None, help="finger-object friction upper bound mu_c (default 0.5); the region holds for every value below it")
@@ -165,9 +167,10 @@ def _region_from_args(args, *, quiet: bool = False):
     def bar(total: int):
         return tqdm(total=total, desc="capture region", unit="line", file=sys.stderr, disable=quiet)
 
+    robot = _robot(args)
     try:
         region, cached = get_capture_region(
-            obj, args.aperture, bounds=bounds, grid=grid, cache_dir=args.cache_dir, use_cache=not args.no_cache and args.integrator == "compiled",
+            obj, _aperture(args, robot), bounds=bounds, hand=robot.hand, grid=grid, cache_dir=args.cache_dir, use_cache=not args.no_cache and args.integrator == "compiled",
             workers=args.workers, progress_factory=bar, integrator=args.integrator,
         )  # fmt: skip
     except ValueError as exc:
@@ -178,18 +181,25 @@ def _region_from_args(args, *, quiet: bool = False):
 
 
 # ---------------------------------------------------------------------------
-def cmd_hand(args) -> int:
-    from pushgrasp_ros.hand.barrett import BarrettHandGeometry, planar_hand
+def _aperture(args, robot) -> float:
+    """``--aperture``, else the robot's default one."""
+    if args.aperture is not None:
+        return float(args.aperture)
+    return DEFAULT_APERTURE if robot.config.hand.kind == "barrett" else float(robot.config.hand.apertures[0])
 
+
+def cmd_hand(args) -> int:
+    robot = _robot(args)
     try:
-        hand = planar_hand(args.aperture, BarrettHandGeometry())
+        hand = robot.hand.planar(_aperture(args, robot))
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     doc = hand.to_json()
     if args.json or args.out:
         _emit(doc, args.out)
     else:
-        print(f"aperture {hand.aperture:.4f} m; proximal {doc['finger_joints']['proximal']:.4f} rad")
+        joints = ", ".join(f"{k} {v:.4f}" for k, v in doc["finger_joints"].items())
+        print(f"robot {robot.config.name}; aperture {hand.aperture:.4f} m; {joints}")
         for part in doc["parts"]:
             print(f"  {part['name']:15s} p0={part['p0']} p1={part['p1']} r={part['radius']}")
     return 0
@@ -263,14 +273,32 @@ def cmd_validate_capture(args) -> int:
     return 0 if doc["false_positives"] == 0 else 1
 
 
-def _robot(args):
+def _add_robot(p) -> None:
+    from pushgrasp_ros.robot.config import DEFAULT_ROBOT, robot_names
+
+    p.add_argument("--robot", choices=robot_names(), default=None, help=f"robot of config/robots/ (default {DEFAULT_ROBOT})")
+    p.add_argument("--robot-config", type=_readable("--robot-config"), default=None, help="a robot file instead of --robot's")
+
+
+def _robot_config(args):
+    """The robot config of ``--robot`` / ``--robot-config``; UsageError naming the problem."""
     from pushgrasp_ros.config import ConfigError
     from pushgrasp_ros.robot.config import load_robot_config
+
+    if getattr(args, "robot", None) and getattr(args, "robot_config", None):
+        raise UsageError("give --robot or --robot-config, not both")
+    try:
+        return load_robot_config(getattr(args, "robot_config", None), getattr(args, "robot", None))
+    except ConfigError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def _robot(args):
     from pushgrasp_ros.robot.model import RobotModel
 
     try:
-        return RobotModel(load_robot_config(args.robot_config))
-    except ConfigError as exc:
+        return RobotModel(_robot_config(args))
+    except ValueError as exc:
         raise UsageError(str(exc)) from None
 
 
@@ -297,7 +325,7 @@ def cmd_ik(args) -> int:
     try:
         hand = None if args.aperture is None else float(args.aperture)
         if hand is not None:
-            robot.hand.q2_from_aperture(hand)
+            robot.hand.check_aperture(hand)
         opts = IKOptions(restarts=args.restarts)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
@@ -305,7 +333,7 @@ def cmd_ik(args) -> int:
     doc = res.to_json(robot.joint_names[:7])
     doc["target"] = list(map(float, args.pose))
     doc["reached_pose"] = pose_from_se3(robot.tool_pose(robot.full_q(res.arm_q, hand)))
-    doc["frame"] = "world (config/robot.yaml), tool frame bh_tool; pose x y z qx qy qz qw"
+    doc["frame"] = f"world (the robot file's mounting), tool frame {robot.config.tool_frame}; pose x y z qx qy qz qw"
     _emit(doc, args.out)
     return 0 if res.reached else 1
 
@@ -534,7 +562,6 @@ def cmd_cache(args) -> int:
     from pushgrasp_ros.capture.region import apertures_for, warm_up_kernel
     from pushgrasp_ros.catalog import load_catalog
     from pushgrasp_ros.config import ConfigError, load_capture_config
-    from pushgrasp_ros.hand.barrett import BarrettHandGeometry
     from pushgrasp_ros.planning.config import load_planner_config
 
     if args.catalog == "none":
@@ -554,9 +581,10 @@ def cmd_cache(args) -> int:
         entries = [e for e in entries if e.name in args.object]
     t0 = time.perf_counter()
     compile_s = warm_up_kernel()
-    hand = BarrettHandGeometry()
+    robot = _robot(args)
+    hand = robot.hand
     rows = []
-    jobs = [(e, a) for e in entries for a in apertures_for(e.spec, options.apertures, hand)]
+    jobs = [(e, a) for e in entries for a in apertures_for(e.spec, options.apertures or robot.config.hand.apertures, hand)]
     with tqdm(total=len(jobs), desc="capture regions", unit="region", file=sys.stderr) as bar:
         for e, a in jobs:
             t = time.perf_counter()
@@ -720,6 +748,8 @@ def cmd_bag(args) -> int:
 
 
 def cmd_bench(args) -> int:
+    if args.robot and args.what != "table1":
+        raise UsageError(f"--robot applies to bench table1 only, not {args.what}")
     if args.what == "mechanics":
         from pushgrasp_ros.bench.mechanics import run_mechanics_bench
 
@@ -744,7 +774,12 @@ def cmd_bench(args) -> int:
         lo, hi = args.high_gap
         if not 0.0 <= lo <= hi <= 0.5:
             raise UsageError(f"--high-gap must be 0 <= LO <= HI <= 0.5 (m), got {lo} {hi}")
-        run_table1(scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacles=args.obstacles or "both", high_gap=(lo, hi))
+        planner = None
+        if args.robot:
+            from pushgrasp_ros.planning.planner import Planner
+
+            planner = Planner(_robot(args))
+        run_table1(scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacles=args.obstacles or "both", high_gap=(lo, hi), planner=planner)
         return 0
     if args.what == "execution":
         from pushgrasp_ros.bench.execution import run_execution_bench
@@ -774,7 +809,7 @@ def cmd_bench(args) -> int:
 SHARED_HELP = {
     "aperture": "hand aperture, fingertip to fingertip (m)",
     "seed": "seed of the random draws (pose samples, IK restarts, trials)",
-    "robot_config": "robot config YAML (default: config/robot.yaml)",
+    "robot_config": "a robot file (config/robots/*.yaml format) instead of --robot's",
     "planner_config": "planner config YAML (default: config/planner.yaml)",
     "cache_dir": "capture-region cache directory (default: $PUSHGRASP_CACHE_DIR, else ~/.cache/pushgrasp)",
     "out": "write the JSON here instead of stdout",
@@ -831,12 +866,15 @@ def _document(parser: argparse.ArgumentParser, path: str = "") -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from pushgrasp_ros.robot.config import robot_names
+
     ap = argparse.ArgumentParser(prog="pushgrasp", description="Push-grasp planning for a Barrett WAM + BarrettHand (Dogar & Srinivasa 2010).")
     ap.add_argument("-v", "--verbose", action="store_true")
     sub = ap.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("hand", help="the planar hand cross-section for an aperture")
-    p.add_argument("--aperture", type=_finite_float("--aperture"), default=DEFAULT_APERTURE)
+    p.add_argument("--aperture", type=_finite_float("--aperture"), default=None, help=APERTURE_HELP)
+    _add_robot(p)
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--out", type=_writable("--out"), default=None, help="write the JSON to this file (implies --json)")
     p.set_defaults(func=cmd_hand)
@@ -869,13 +907,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--aperture", type=_finite_float("--aperture"), default=None, help="hand aperture (m); default fingers at 0")
     p.add_argument("--restarts", type=_int_in("--restarts", 1, 10_000), default=20)
     p.add_argument("--seed", type=SEED, default=0, help="seed of the random restarts")
-    p.add_argument("--robot-config", type=_readable("--robot-config"), default=None, help="robot config YAML (default config/robot.yaml)")
+    _add_robot(p)
     p.add_argument("--out", type=_writable("--out"), default=None)
     p.set_defaults(func=cmd_ik)
 
     p = sub.add_parser("urdf", help="the robot description for RViz / robot_state_publisher: our URDF with a world link at the mounting")
     p.add_argument("--frame-id", default="world", help="name of the world link (the node's frame_id; default: %(default)s)")
-    p.add_argument("--robot-config", type=_readable("--robot-config"), default=None, help="robot config YAML (default config/robot.yaml)")
+    _add_robot(p)
     p.add_argument("--out", type=_writable("--out"), default=None, help="write it here instead of stdout")
     p.set_defaults(func=cmd_urdf)
 
@@ -883,7 +921,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scene", required=True, help="scene YAML")
     p.add_argument("--joints", nargs="+", type=_finite_float("--joints"), required=True, help="7 arm joints")
     p.add_argument("--aperture", type=_finite_float("--aperture"), default=None)
-    p.add_argument("--robot-config", type=_readable("--robot-config"), default=None)
+    _add_robot(p)
     p.add_argument("--out", type=_writable("--out"), default=None)
     p.set_defaults(func=cmd_check)
 
@@ -895,7 +933,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", type=_writable("--json"), default=None, help="write the full result here (default: stdout)")
     p.add_argument("--png", type=_writable("--png"), default=None, help="top view of the plan")
     p.add_argument("--planner-config", type=_readable("--planner-config"), default=None, help="planner config YAML (default config/planner.yaml)")
-    p.add_argument("--robot-config", type=_readable("--robot-config"), default=None)
+    _add_robot(p)
     p.add_argument("--cache-dir", type=_writable("--cache-dir", directory=True), default=None)
     _add_catalog_args(p)
     p.set_defaults(func=cmd_plan)
@@ -906,14 +944,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--html", type=_writable("--html"), default="out/plan.html", help="where to write the page (default: %(default)s)")
     p.add_argument("--samples", type=_int_in("--samples", 0, 500), default=30, help="pose samples per object drawn for the view when the plan carries none (default: %(default)s)")
     p.add_argument("--seed", type=SEED, default=0, help="seed of those samples (default: %(default)s)")
-    p.add_argument("--robot-config", type=_readable("--robot-config"), default=None, help="robot config YAML (default: config/robot.yaml)")
+    _add_robot(p)
     p.set_defaults(func=cmd_view)
 
     p = sub.add_parser("cache", help="the capture-region cache")
     csub = p.add_subparsers(dest="cache_cmd", required=True)
     q = csub.add_parser("warm", help="load or compute the capture regions of every catalog object (what the node does at start)")
     q.add_argument("--object", action="append", default=None, help="only this catalog entry (repeatable)")
-    q.add_argument("--planner-config", type=_readable("--planner-config"), default=None, help="planner config YAML: its apertures (default config/planner.yaml)")
+    q.add_argument("--planner-config", type=_readable("--planner-config"), default=None, help="planner config YAML: its apertures if it sets any (default: the robot's)")
+    _add_robot(q)
     q.add_argument("--config", type=_readable("--config"), default=None, help="capture config YAML (default config/capture.yaml)")
     q.add_argument("--cache-dir", type=_writable("--cache-dir", directory=True), default=None)
     q.add_argument("--catalog", default=None, help="object catalog YAML (default config/objects.yaml)")
@@ -927,7 +966,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=SEED, default=0)
     p.add_argument("--json", type=_writable("--json"), default=None)
     p.add_argument("--planner-config", type=_readable("--planner-config"), default=None)
-    p.add_argument("--robot-config", type=_readable("--robot-config"), default=None)
+    _add_robot(p)
     p.add_argument("--cache-dir", type=_writable("--cache-dir", directory=True), default=None)
     _add_catalog_args(p)
     p.set_defaults(func=cmd_validate_plan)
@@ -942,7 +981,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", type=_writable("--json"), default=None, help="write every trial here (default: stdout)")
     p.add_argument("--filmstrip", type=_writable("--filmstrip"), default=None, help="PNG of the first trial at the end of each stage (needs MuJoCo offscreen rendering: EGL or OSMesa)")
     p.add_argument("--planner-config", type=_readable("--planner-config"), default=None)
-    p.add_argument("--robot-config", type=_readable("--robot-config"), default=None)
+    _add_robot(p)
     p.add_argument("--cache-dir", type=_writable("--cache-dir", directory=True), default=None)
     _add_catalog_args(p)
     p.set_defaults(func=cmd_simulate)
@@ -1031,6 +1070,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--requests", type=_int_in("--requests", 1, 100_000), default=30, help="service: back-to-back requests")
     p.add_argument("--seed", type=SEED, default=0)
     p.add_argument("--no-roboplan", action="store_true", help="robot: skip the roboplan comparison")
+    p.add_argument("--robot", choices=robot_names(), default=None, help="table1: the robot (default wam_barrett; the paper's targets are the WAM's)")
     p.add_argument("--3d", dest="three_d", action="store_true", help="execution: execute in 3-D (arm, hand, lift) beside the planar check, push-grasp and TSR plans; 3-D trials per plan = --trials / 4")
     p.set_defaults(func=cmd_bench)
     _document(ap)

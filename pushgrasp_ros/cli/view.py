@@ -96,7 +96,6 @@ def write_view(scene, plan: dict | None, html_path: str | Path, robot=None, *, s
     from scipy.spatial import ConvexHull
 
     from pushgrasp_ros.hand.barrett import planar_hand
-    from pushgrasp_ros.robot.collision import HAND_LINKS
     from pushgrasp_ros.robot.model import RobotModel
 
     robot = robot or RobotModel()
@@ -117,7 +116,7 @@ def write_view(scene, plan: dict | None, html_path: str | Path, robot=None, *, s
         gm = robot.collision_model()
         for go in gm.geometryObjects:
             frame = robot.model.frames[go.parentFrame].name
-            go.meshColor = np.array([*(HAND_COLOR if frame in HAND_LINKS else ARM_COLOR), 1.0])
+            go.meshColor = np.array([*(HAND_COLOR if frame in robot.hand_links else ARM_COLOR), 1.0])
         viz = MeshcatVisualizer(robot.model, gm, gm)
         viz.initViewer(viewer=vis)
         viz.loadViewerModel(rootNodeName="world/robot")

@@ -109,9 +109,35 @@ class BarrettHandGeometry:
     #: Upper end of the proximal angle used for push-grasp apertures: beyond
     #: it the fingertips cross the centre line.
     q2_max_aperture: float = field(default=math.radians(90.0))
+    #: The WAM's wrist behind the hand's mounting face (m), and the radius of the palm
+    #: body and wrist seen from above while pushing: the clearance-only capsule behind the palm.
+    wrist_length: float = 0.06
+    body_radius: float = 0.047
+
+    name = "barrett"
 
     def to_json(self) -> dict:
-        return {k: float(v) for k, v in asdict(self).items()}
+        return {k: float(v) for k, v in asdict(self).items() if k not in ("wrist_length", "body_radius")}
+
+    # --- the hand interface (see :class:`pushgrasp_ros.hand.parallel.ParallelGripper`) --------
+    def planar(self, aperture: float) -> PlanarHand:
+        """The planar hand at ``aperture`` (m)."""
+        return planar_hand(aperture, self)
+
+    def check_aperture(self, aperture: float) -> None:
+        """ValueError naming the hand's range unless ``aperture`` (m) is within it."""
+        self.q2_from_aperture(aperture)
+
+    def joint_positions(self, aperture: float | None) -> np.ndarray:
+        """Spread and the proximal angles of F1, F2, F3 [4] for an aperture (m); ``None``: all zero."""
+        if aperture is None:
+            return np.zeros(4)
+        q2 = self.q2_from_aperture(aperture)
+        return np.array([0.0, q2, q2, q2])
+
+    def aperture_from_joints(self, hand_q) -> float:
+        """The aperture (m) of a hand state [4] (spread 0: the first proximal angle)."""
+        return self.aperture_from_q2(float(hand_q[1]))
 
     # --- finger kinematics in the finger plane -------------------------
     def distal_angle(self, q2: float) -> float:
@@ -182,7 +208,10 @@ class PlanarHand:
     aperture: float
     capsules: tuple[Capsule, ...]
     captured_polygon: np.ndarray  # [n_vertices, 2], CCW
-    geometry: BarrettHandGeometry
+    geometry: object  # the hand it came from: BarrettHandGeometry or ParallelGripper
+    #: Parts behind the palm (the hand's body, the wrist) that no object reaches through the
+    #: palm: kept clear of every sample at a push start, not part of the pushing mechanics.
+    body: tuple[Capsule, ...] = ()
 
     @property
     def finger_sides(self) -> np.ndarray:
@@ -203,14 +232,17 @@ class PlanarHand:
             "aperture": float(self.aperture),
             "frame": "hand: x = pushing direction (palm normal), y = left (towards F3), metres",
             "parts": [c.to_json() for c in self.capsules],
+            "body": [c.to_json() for c in self.body],
             "captured_polygon": self.captured_polygon.tolist(),
             "finger_joints": self.geometry.finger_joints(self.aperture),
         }
 
 
-def planar_hand(aperture: float, geometry: BarrettHandGeometry | None = None) -> PlanarHand:
-    """Build the planar hand for an aperture (m) from the hand geometry."""
+def planar_hand(aperture: float, geometry=None) -> PlanarHand:
+    """The planar hand for an aperture (m) of a hand (default: the BarrettHand)."""
     g = geometry or BarrettHandGeometry()
+    if not isinstance(g, BarrettHandGeometry):
+        return g.planar(aperture)
     q2 = g.q2_from_aperture(aperture)
     base, knuckle, tip = g.finger_points(q2)
 
@@ -234,7 +266,8 @@ def planar_hand(aperture: float, geometry: BarrettHandGeometry | None = None) ->
             mirror(base, 1),
         ]
     )
-    return PlanarHand(aperture=float(aperture), capsules=tuple(capsules), captured_polygon=polygon, geometry=g)
+    body = (Capsule("body", (-(g.palm_height + g.wrist_length), 0.0), (-0.02, 0.0), g.body_radius),)
+    return PlanarHand(aperture=float(aperture), capsules=tuple(capsules), captured_polygon=polygon, geometry=g, body=body)
 
 
 def shrink_convex_polygon(polygon: np.ndarray, margin: float) -> np.ndarray:

@@ -28,7 +28,7 @@ def load_planner_config(path: str | Path | None = None) -> PlannerOptions:
     try:
         return PlannerOptions(
             direction_step_deg=float(g("search", "direction_step_deg", base.direction_step_deg)),
-            apertures=tuple(float(a) for a in g("search", "apertures", base.apertures)),
+            apertures=tuple(float(a) for a in doc["search"]["apertures"]) if "apertures" in doc["search"] else None,
             offset_step=float(g("search", "offset_step", base.offset_step)),
             backoff_margin=float(g("search", "backoff_margin", base.backoff_margin)),
             min_push=float(g("search", "min_push", base.min_push)),

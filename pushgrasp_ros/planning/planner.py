@@ -60,12 +60,8 @@ from pushgrasp_ros.scene import Scene, SceneError, SceneObject
 log = logging.getLogger(__name__)
 #: Version of the IK seed library's contents (bump when its construction changes).
 SEED_LIBRARY_VERSION = 1
-#: Shoulder-to-wrist-centre reach of the WAM (m): upper arm 0.55, forearm 0.30, offsets 0.045.
-ARM_REACH = math.hypot(0.55, 0.045) + math.hypot(0.30, 0.045)
 #: Largest entry count of one array of the candidate search (a chunk of push directions).
 CHUNK_ELEMENTS = 200_000
-#: Tool frame to wrist centre along the palm normal (m): palm 0.0795 + wrist 0.06.
-TOOL_TO_WRIST = 0.0795 + 0.06
 
 
 class Outcome(enum.Enum):
@@ -89,7 +85,8 @@ class PlannerOptions:
     """Search ranges and budgets.
 
     direction_step_deg: step of the push direction over [0, 360) (deg).
-    apertures: hand apertures to try (m), widest first.
+    apertures: hand apertures to try (m), widest first; ``None``: the robot's
+        (``hand.apertures`` of its ``config/robots/*.yaml``).
     offset_step: lateral offset step (m); offsets span +-aperture/2.
     backoff_margin: extra back-up beyond the first clear pose (m).
     samples: pose samples per object when the scene does not say.
@@ -127,7 +124,7 @@ class PlannerOptions:
     """
 
     direction_step_deg: float = 10.0
-    apertures: tuple[float, ...] = (0.30, 0.26, 0.22, 0.18, 0.14, 0.12)
+    apertures: tuple[float, ...] | None = None
     offset_step: float = 0.01
     backoff_margin: float = 0.01
     samples: int = 30
@@ -150,7 +147,7 @@ class PlannerOptions:
     def __post_init__(self) -> None:
         if not 1.0 <= self.direction_step_deg <= 90.0:
             raise ValueError(f"direction_step_deg must be in [1, 90], got {self.direction_step_deg}")
-        if not self.apertures or any(not (0 < a < 0.5) for a in self.apertures):
+        if self.apertures is not None and (not self.apertures or any(not (0 < a < 0.5) for a in self.apertures)):
             raise ValueError(f"apertures must be a non-empty list of widths in (0, 0.5) m, got {self.apertures}")
         if not 0.001 <= self.offset_step <= 0.1:
             raise ValueError(f"offset_step must be in [0.001, 0.1] m, got {self.offset_step}")
@@ -271,16 +268,14 @@ class PlanResult:
 
 # ---------------------------------------------------------------------------
 def clearance_points(hand: PlanarHand, spacing: float = 0.01) -> np.ndarray:
-    """Discs covering the planar hand and the palm body behind it: [m, 3] (x, y, r).
+    """Discs covering the planar hand and the body behind its palm: [m, 3] (x, y, r).
 
     Discs every ``spacing`` along each capsule with radius
     ``hypot(r, spacing / 2)``: the smallest for which the chain of discs
     covers the whole capsule of radius ``r``.
     """
     pts = []
-    segs = [(c.p0, c.p1, c.radius) for c in hand.capsules]
-    # Palm body and wrist behind the palm face (tool frame z from -0.14 to 0).
-    segs.append(((-TOOL_TO_WRIST, 0.0), (-0.02, 0.0), 0.047))
+    segs = [(c.p0, c.p1, c.radius) for c in hand.capsules + hand.body]
     for p0, p1, r in segs:
         p0, p1 = np.asarray(p0), np.asarray(p1)
         n = max(2, int(math.ceil(np.linalg.norm(p1 - p0) / spacing)) + 1)
@@ -378,23 +373,24 @@ class _Candidate:
     static: bool
 
 
-def _offset_checks(ox0, front, back, front0, b, d, hand0, vh, shoulder, z_push):
+def _offset_checks(ox0, front, back, front0, b, d, hand0, vh, shoulder, z_push, tool_to_wrist, reach):
     """Per row (one direction and lateral offset each): (overlap, sweep, reach ok) of a hand backed up by ``b`` pushing ``d``.
 
     ``ox0`` [r, nobs]: obstacle discs along the push with the hand at the goal's
     mean; ``front``/``back`` [r, nobs]: where each disc clears the hand at its
     start (clearance included); ``front0``: the same without the clearance, for
     the sweep; ``hand0`` [r, 2]: the hand origin at the start of the push;
-    ``vh`` [r, 2]: the push direction.
+    ``vh`` [r, 2]: the push direction; ``tool_to_wrist``, ``reach``: the robot's
+    (:class:`RobotModel`: the wrist lies that far behind the tool, at most ``reach`` from the shoulder).
     """
     ox = ox0 + b[:, None]
     overlap = np.any((ox < front) & (ox > back), axis=1)
     sweep = (d > 0) & np.any((ox >= front0) & (ox - d[:, None] < front0), axis=1)
-    reach = np.ones(len(b), dtype=bool)
+    ok = np.ones(len(b), dtype=bool)
     for p in (hand0, hand0 + d[:, None] * vh):
-        wrist = np.column_stack([p[:, 0] - TOOL_TO_WRIST * vh[:, 0], p[:, 1] - TOOL_TO_WRIST * vh[:, 1], np.full(len(b), z_push)])
-        reach &= ~(np.linalg.norm(wrist - shoulder, axis=1) > ARM_REACH - 0.005)
-    return overlap, sweep, reach
+        wrist = np.column_stack([p[:, 0] - tool_to_wrist * vh[:, 0], p[:, 1] - tool_to_wrist * vh[:, 1], np.full(len(b), z_push)])
+        ok &= ~(np.linalg.norm(wrist - shoulder, axis=1) > reach - 0.005)
+    return overlap, sweep, ok
 
 
 def _bounding_radius(o: SceneObject) -> float:
@@ -458,6 +454,8 @@ class Planner:
         self.robot = robot or RobotModel()
         self.progress_factory = progress_factory
         self.options = options or PlannerOptions()
+        if self.options.apertures is None:
+            self.options = replace(self.options, apertures=tuple(self.robot.config.hand.apertures))
         self.bounds = bounds or ParameterBounds()
         self.grid = grid or GridOptions()
         self.cache_dir = cache_dir
@@ -708,7 +706,8 @@ class Planner:
         goal_xy, goal_r = covering_discs(goal_obj, g)
         goal_r = goal_r + opts.clearance
         X_WB = robot.X_WB
-        shoulder = X_WB.act(np.array([0.0, 0.0, 0.346]))
+        shoulder = X_WB.act(self.robot.shoulder)
+        arm = (self.robot.tool_to_wrist, self.robot.arm_reach)
         z_push = robot.config.table.height + robot.config.push_height
         out: list[_Candidate] = []
         rejects = {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0}
@@ -766,12 +765,12 @@ class Planner:
                 side = mean[None, :] + off[:, None] * PH[J]  # hand origin before the back-up
                 static_ok = lo_r <= hi_r
                 b_s = (lo_r + hi_r) / 2
-                s_chk = _offset_checks(OX0, F, Bk, F0, b_s, np.zeros(len(J)), side - b_s[:, None] * vh_r, vh_r, shoulder, z_push)
+                s_chk = _offset_checks(OX0, F, Bk, F0, b_s, np.zeros(len(J)), side - b_s[:, None] * vh_r, vh_r, shoulder, z_push, *arm)
                 if kind is PlannerKind.PUSHGRASP:
                     ahead = np.isfinite(F) & (OX0 + lo_r[:, None] > Bk)
                     b_p = np.maximum(lo_r, np.max(np.where(ahead, F - OX0, -np.inf), axis=1, initial=-np.inf)) + opts.backoff_margin
                     d_p = np.maximum(0.0, np.max(gx0[J] + b_p[:, None] - b_line[J, K], axis=1))
-                    p_chk = _offset_checks(OX0, F, Bk, F0, b_p, d_p, side - b_p[:, None] * vh_r, vh_r, shoulder, z_push)
+                    p_chk = _offset_checks(OX0, F, Bk, F0, b_p, d_p, side - b_p[:, None] * vh_r, vh_r, shoulder, z_push, *arm)
                 for i in range(len(J)):
                     cands = []
                     if static_ok[i]:

@@ -28,16 +28,6 @@ import pinocchio as pin
 from pushgrasp_ros.robot.config import TableConfig
 from pushgrasp_ros.robot.model import RobotModel
 
-#: Hand links whose swept volume the push check builds.
-HAND_LINKS = (
-    "bh_base",
-    "bh_f1_proximal_link",
-    "bh_f1_distal_link",
-    "bh_f2_proximal_link",
-    "bh_f2_distal_link",
-    "bh_f3_proximal_link",
-    "bh_f3_distal_link",
-)
 
 
 @dataclass(frozen=True)
@@ -102,7 +92,9 @@ def _geometry_points(geom: coal.CollisionGeometry, n: int = 16) -> np.ndarray:
     if isinstance(geom, coal.Box):
         h = geom.halfSide
         return np.array([[sx * h[0], sy * h[1], sz * h[2]] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-    raise TypeError(f"no point set for {type(geom).__name__}")
+    from pushgrasp_ros.hand.parallel import geometry_vertices
+
+    return geometry_vertices(geom)  # meshes, capsules
 
 
 #: Above this many robot-object pairs, batches use the broad phase one configuration at a
@@ -186,8 +178,14 @@ class CollisionScene:
         if include_table and arm_table_clearance > 0:
             slab_id = self.world_ids[1]
             for i in range(self.n_robot):
-                if m.frames[self.gmodel.geometryObjects[i].parentFrame].name in HAND_LINKS:
+                if m.frames[self.gmodel.geometryObjects[i].parentFrame].name in robot.hand_links:
                     pairs[i, slab_id] = False
+        if include_table:
+            # Shapes fixed to the base (no joint moves them) stand where the robot is mounted, on
+            # the table for a table-mounted arm: never checked against it.
+            for i in range(self.n_robot):
+                if self.gmodel.geometryObjects[i].parentJoint == 0:
+                    pairs[i, self.world_ids[: 2 if arm_table_clearance > 0 else 1]] = False
         self.gmodel.setCollisionPairs(pairs, True)
         self.data = m.createData()
         # The geometry data behind the broad phase of the yes/no check.  The
@@ -216,7 +214,7 @@ class CollisionScene:
         self.pool_size = pool_size
         self._robot_names = [self.gmodel.geometryObjects[i].name for i in range(self.n_robot)]
         self._parent_frame_names = [m.frames[self.gmodel.geometryObjects[i].parentFrame].name for i in range(self.n_robot)]
-        self._hand_geoms = [i for i, f in enumerate(self._parent_frame_names) if f in HAND_LINKS]
+        self._hand_geoms = [i for i, f in enumerate(self._parent_frame_names) if f in robot.hand_links]
 
     def _broadphase_manager(self):
         if self._bp is None:

@@ -10,7 +10,13 @@ import numpy as np
 
 from pushgrasp_ros.config import CONFIG_DIR, ConfigError, check_sections, read_yaml_mapping
 
-DEFAULT_ROBOT_CONFIG = CONFIG_DIR / "robot.yaml"
+ROBOTS_DIR = CONFIG_DIR / "robots"
+DEFAULT_ROBOT = "wam_barrett"
+DEFAULT_ROBOT_CONFIG = ROBOTS_DIR / f"{DEFAULT_ROBOT}.yaml"
+
+WAM_ARM_JOINTS = ("wam_j1", "wam_j2", "wam_j3", "wam_j4", "wam_j5", "wam_j6", "wam_j7")
+BARRETT_JOINTS = ("bh_f1_spread", "bh_f1_proximal", "bh_f2_proximal", "bh_f3_proximal")
+BARRETT_LINKS = ("bh_base", "bh_f1_proximal_link", "bh_f1_distal_link", "bh_f2_proximal_link", "bh_f2_distal_link", "bh_f3_proximal_link", "bh_f3_distal_link")
 
 
 def _finite(name: str, values, n: int | None = None) -> tuple[float, ...]:
@@ -44,11 +50,47 @@ class TableConfig:
 
 
 @dataclass(frozen=True)
-class RobotConfig:
-    """Mounting and home of the arm, in the world frame (z up, metres, radians).
+class HandConfig:
+    """The hand: its kind, joints and links, and the apertures the planner searches.
 
-    base: (x, y, z, yaw) of the WAM's base bottom.
-    home_joints: the 7 arm joints of the home configuration.
+    kind: ``barrett`` (the BH8-280's finger kinematics map an aperture to
+    ``joints`` = spread, F1, F2, F3 proximal) or ``parallel`` (one finger joint,
+    the other finger a URDF mimic; the aperture map and the planar hand come
+    from the model's collision shapes, :mod:`pushgrasp_ros.hand.parallel`).
+    links: every hand link (swept in the push check, exempt from the arm's table
+    clearance: the hand pushes just above the table).  palm, fingers: a
+    parallel gripper's palm link and (left, right) finger links.
+    apertures: the planner's search apertures (m, fingertip centre lines), widest first.
+    """
+
+    kind: str = "barrett"
+    joints: tuple[str, ...] = BARRETT_JOINTS
+    links: tuple[str, ...] = BARRETT_LINKS
+    palm: str = ""
+    fingers: tuple[str, ...] = ()
+    apertures: tuple[float, ...] = (0.30, 0.26, 0.22, 0.18, 0.14, 0.12)
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("barrett", "parallel"):
+            raise ValueError(f"hand.kind must be barrett or parallel, got {self.kind!r}")
+        if self.kind == "parallel" and (not self.palm or len(self.fingers) != 2):
+            raise ValueError("a parallel hand needs hand.palm (a link) and hand.fingers: [left, right]")
+        aps = _finite("hand.apertures", self.apertures)
+        if not aps or any(not 0 < a < 0.5 for a in aps):
+            raise ValueError(f"hand.apertures must be a non-empty list of widths in (0, 0.5) m, got {self.apertures!r}")
+
+
+@dataclass(frozen=True)
+class RobotConfig:
+    """One robot and its set-up, in the world frame (z up, metres, radians): ``config/robots/NAME.yaml``.
+
+    name: the robot's name (``--robot NAME``).
+    urdf: the model (ours, or example-robot-data's for ``example_robot_data``, the loader's name).
+    arm_joints: the arm's joints, base to tool.
+    tool_frame: the tool frame (palm centre on the palm surface, z out of the palm, y towards
+    the left finger); with ``tool_parent`` it is made on that frame's z axis, on the palm's front.
+    base: (x, y, z, yaw) of the robot's base link.
+    home_joints: the arm joints of the home configuration.
     push_height: tool-frame height above the table top during a push (m).
     """
 
@@ -57,12 +99,31 @@ class RobotConfig:
     home_joints: tuple[float, ...] = (0.0, 0.3, 0.0, 2.6, 0.0, 0.5, 0.0)
     table: TableConfig = field(default_factory=TableConfig)
     push_height: float = 0.055
+    name: str = DEFAULT_ROBOT
+    example_robot_data: str = ""
+    arm_joints: tuple[str, ...] = WAM_ARM_JOINTS
+    tool_frame: str = "bh_tool"
+    tool_parent: str = ""
+    hand: HandConfig = field(default_factory=HandConfig)
 
     def __post_init__(self) -> None:
         _finite("robot.base", self.base, 4)
-        _finite("robot.home_joints", self.home_joints, 7)
+        _finite("robot.home_joints", self.home_joints, len(self.arm_joints))
         if not (0.0 < self.push_height < 0.3):
             raise ValueError(f"push.height must be in (0, 0.3) m, got {self.push_height!r}")
+        if not self.arm_joints or len(set(self.arm_joints)) != len(self.arm_joints):
+            raise ValueError(f"robot.arm_joints must name distinct joints, got {self.arm_joints!r}")
+
+    @property
+    def package_dirs(self) -> list[str]:
+        """Where the URDF's ``package://`` meshes resolve."""
+        if not self.example_robot_data:
+            return []
+        from example_robot_data.robots_loader import getModelPath
+
+        import os
+
+        return [os.path.normpath(os.path.join(getModelPath(f"{self.example_robot_data}_description"), "..", ".."))]
 
     @property
     def X_WB(self) -> np.ndarray:
@@ -75,11 +136,48 @@ class RobotConfig:
         return T
 
 
-def load_robot_config(path: str | Path | None = None) -> RobotConfig:
-    """Read ``config/robot.yaml`` (or ``path``) into a :class:`RobotConfig`."""
-    path = Path(path) if path else DEFAULT_ROBOT_CONFIG
-    secs = check_sections(str(path), read_yaml_mapping(path), {"robot": {"urdf", "base", "home_joints"}, "table": {"height", "size", "center", "thickness"}, "push": {"height"}})
-    r, t, p = secs["robot"], secs["table"], secs["push"]
+def robot_names() -> list[str]:
+    """The robots of ``config/robots/`` (``--robot NAME``)."""
+    return sorted(p.stem for p in ROBOTS_DIR.glob("*.yaml"))
+
+
+def robot_config_path(name: str) -> Path:
+    """``config/robots/NAME.yaml``; ConfigError naming the robots there if there is none."""
+    path = ROBOTS_DIR / f"{name}.yaml"
+    if not path.is_file():
+        raise ConfigError(f"unknown robot {name!r}; robots: {', '.join(robot_names())} (config/robots/*.yaml)")
+    return path
+
+
+def _example_robot_data_urdf(name: str) -> Path:
+    from example_robot_data.robots_loader import ROBOTS, getModelPath
+
+    if name not in ROBOTS:
+        raise ValueError(f"robot.example_robot_data: no loader {name!r}; loaders: {', '.join(sorted(ROBOTS))}")
+    loader = ROBOTS[name]
+    root = getModelPath(loader.path)
+    return Path(root) / loader.path / loader.urdf_subpath / loader.urdf_filename
+
+
+def _strings(name: str, values, n: int | None = None) -> tuple[str, ...]:
+    if isinstance(values, str) or not isinstance(values, (list, tuple)) or not all(isinstance(v, str) and v for v in values):
+        raise ValueError(f"{name} must be a list of names, got {values!r}")
+    if n is not None and len(values) != n:
+        raise ValueError(f"{name} must have {n} names, got {len(values)}")
+    return tuple(values)
+
+
+def load_robot_config(path: str | Path | None = None, robot: str | None = None) -> RobotConfig:
+    """Read a robot file (``path``, or ``config/robots/ROBOT.yaml``; default the WAM) into a :class:`RobotConfig`."""
+    path = Path(path) if path else robot_config_path(robot) if robot else DEFAULT_ROBOT_CONFIG
+    schema = {
+        "robot": {"name", "urdf", "example_robot_data", "base", "home_joints", "arm_joints", "tool_frame", "tool_parent"},
+        "hand": {"kind", "joints", "links", "palm", "fingers", "apertures"},
+        "table": {"height", "size", "center", "thickness"},
+        "push": {"height"},
+    }
+    secs = check_sections(str(path), read_yaml_mapping(path), schema)
+    r, h, t, p = secs["robot"], secs["hand"], secs["table"], secs["push"]
     try:
         table = TableConfig(
             height=float(t.get("height", TableConfig.height)),
@@ -88,12 +186,32 @@ def load_robot_config(path: str | Path | None = None) -> RobotConfig:
             thickness=float(t.get("thickness", TableConfig.thickness)),
         )
         kwargs = {}
+        if "urdf" in r and "example_robot_data" in r:
+            raise ValueError("robot: give urdf or example_robot_data, not both")
         if "urdf" in r:
             u = Path(r["urdf"])
             kwargs["urdf"] = u if u.is_absolute() else CONFIG_DIR.parent / u
+        if "example_robot_data" in r:
+            kwargs["example_robot_data"] = str(r["example_robot_data"])
+            kwargs["urdf"] = _example_robot_data_urdf(kwargs["example_robot_data"])
+        hd = HandConfig()
+        hand = HandConfig(
+            kind=str(h.get("kind", hd.kind)),
+            joints=_strings("hand.joints", h.get("joints", hd.joints)),
+            links=_strings("hand.links", h.get("links", hd.links)),
+            palm=str(h.get("palm", hd.palm)),
+            fingers=_strings("hand.fingers", h["fingers"], 2) if "fingers" in h else hd.fingers,
+            apertures=_finite("hand.apertures", h.get("apertures", hd.apertures)),
+        )
+        arm = _strings("robot.arm_joints", r.get("arm_joints", RobotConfig.arm_joints))
         return RobotConfig(
+            name=str(r.get("name", Path(path).stem)),
             base=_finite("robot.base", r.get("base", RobotConfig.base), 4),
-            home_joints=_finite("robot.home_joints", r.get("home_joints", RobotConfig.home_joints), 7),
+            home_joints=_finite("robot.home_joints", r.get("home_joints", RobotConfig.home_joints), len(arm)),
+            arm_joints=arm,
+            tool_frame=str(r.get("tool_frame", RobotConfig.tool_frame)),
+            tool_parent=str(r.get("tool_parent", "")),
+            hand=hand,
             table=table,
             push_height=float(p.get("height", RobotConfig.push_height)),
             **kwargs,

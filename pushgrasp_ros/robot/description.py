@@ -1,7 +1,7 @@
 """The robot description that RViz and robot_state_publisher read: our URDF, rooted in the world.
 
 The URDF in ``urdf/`` starts at the robot's base link; where the base stands on
-the table is configuration (``config/robot.yaml``: ``base``).  :func:`world_urdf`
+the table is configuration (``config/robots/wam_barrett.yaml``: ``base``).  :func:`world_urdf`
 adds a ``world`` link (the frame of detections, markers and plans; named by
 the node's ``frame_id``) and a fixed joint to the base at that mounting, so
 that ``robot_state_publisher`` with this description puts the arm where the

@@ -1,10 +1,12 @@
-"""The WAM + BarrettHand kinematic model (Pinocchio) and hand configurations.
+"""A robot's kinematic model (Pinocchio) and hand configurations, for any ``config/robots/*.yaml``.
 
 Frames: ``W`` world (table frame, z up), ``B`` robot base (Pinocchio's
-universe), ``T`` tool frame (palm centre, z out of the palm, y towards F3).
-Configuration ``q`` (Pinocchio, mimic joints folded): 7 arm joints, the
-spread (F1, F2 together), and the proximal joints of F1, F2, F3; each distal
-joint follows its proximal at 1/3 (URDF ``mimic``).
+universe), ``T`` tool frame (palm centre, z out of the palm, y towards the
+left finger: F3 on the BarrettHand).  Configuration ``q`` (Pinocchio, mimic
+joints folded): the arm joints, then the hand's.  The WAM + BarrettHand: 7 arm
+joints, the spread (F1, F2 together), and the proximal joints of F1, F2, F3;
+each distal joint follows its proximal at 1/3 (URDF ``mimic``).  The Panda: 7
+arm joints and one finger joint (the other finger its mimic).
 """
 
 from __future__ import annotations
@@ -16,11 +18,11 @@ import numpy as np
 import pinocchio as pin
 
 from pushgrasp_ros.hand.barrett import BarrettHandGeometry
-from pushgrasp_ros.robot.config import RobotConfig
+from pushgrasp_ros.robot.config import BARRETT_JOINTS, WAM_ARM_JOINTS, RobotConfig
 
-ARM_JOINTS = ("wam_j1", "wam_j2", "wam_j3", "wam_j4", "wam_j5", "wam_j6", "wam_j7")
-HAND_JOINTS = ("bh_f1_spread", "bh_f1_proximal", "bh_f2_proximal", "bh_f3_proximal")
-TOOL_FRAME = "bh_tool"
+#: The WAM's joints (the default robot); a model's own are ``RobotModel.arm_joints`` / ``hand_joints``.
+ARM_JOINTS = WAM_ARM_JOINTS
+HAND_JOINTS = BARRETT_JOINTS
 
 
 def se3_from_matrix(T: np.ndarray) -> pin.SE3:
@@ -63,17 +65,37 @@ class JointLimits:
 
 
 class RobotModel:
-    """Pinocchio model of the arm and hand, mounted as ``config`` says."""
+    """Pinocchio model of the arm and hand, mounted as ``config`` says.
+
+    ``hand``: the BarrettHand's geometry (a ``barrett`` hand; default its published
+    numbers).  A ``parallel`` hand is built from the model's collision shapes.
+    """
 
     def __init__(self, config: RobotConfig | None = None, hand: BarrettHandGeometry | None = None):
         self.config = config or RobotConfig()
-        self.hand = hand or BarrettHandGeometry()
-        self.urdf_path = str(self.config.urdf)
+        c = self.config
+        self.urdf_path = str(c.urdf)
+        self.arm_joints = tuple(c.arm_joints)
+        self.hand_joints = tuple(c.hand.joints)
+        self.hand_links = tuple(c.hand.links)
         self.model = pin.buildModelFromUrdf(self.urdf_path, mimic=True)
+        for n in self.arm_joints + self.hand_joints:
+            if not self.model.existJointName(n):
+                raise ValueError(f"robot {c.name!r}: no joint {n!r} in {self.urdf_path}")
+        self.arm_q_idx = np.array([self.model.joints[self.model.getJointId(n)].idx_q for n in self.arm_joints])
+        self.hand_q_idx = np.array([self.model.joints[self.model.getJointId(n)].idx_q for n in self.hand_joints])
+        if c.tool_parent:
+            self._add_tool_frame(c.tool_frame, c.tool_parent)
+        if not self.model.existFrame(c.tool_frame):
+            raise ValueError(f"robot {c.name!r}: no tool frame {c.tool_frame!r} in {self.urdf_path} (robot.tool_frame)")
+        self.tool_id = self.model.getFrameId(c.tool_frame)
         self.data = self.model.createData()
-        self.tool_id = self.model.getFrameId(TOOL_FRAME)
-        self.arm_q_idx = np.array([self.model.joints[self.model.getJointId(n)].idx_q for n in ARM_JOINTS])
-        self.hand_q_idx = np.array([self.model.joints[self.model.getJointId(n)].idx_q for n in HAND_JOINTS])
+        if c.hand.kind == "barrett":
+            self.hand = hand or BarrettHandGeometry()
+        else:
+            from pushgrasp_ros.hand.parallel import ParallelGripper
+
+            self.hand = ParallelGripper(self, c.hand.palm, tuple(c.hand.fingers))
         lo = self.model.lowerPositionLimit[self.arm_q_idx].copy()
         hi = self.model.upperPositionLimit[self.arm_q_idx].copy()
         vel = self.model.velocityLimit[self.arm_q_idx].copy()
@@ -81,6 +103,73 @@ class RobotModel:
         self.hand_velocity = self.model.velocityLimit[self.hand_q_idx].copy()
         self.X_WB = se3_from_matrix(self.config.X_WB)
         self.X_BW = self.X_WB.inverse()
+        self.shoulder, self.tool_to_wrist, self.arm_reach = self._arm_geometry()
+
+    def _add_tool_frame(self, name: str, parent: str) -> None:
+        """A tool frame on ``parent``'s z axis at the front of the parent link's collision shapes (the palm)."""
+        m = self.model
+        if not m.existFrame(parent):
+            raise ValueError(f"robot {self.config.name!r}: no frame {parent!r} (robot.tool_parent) in {self.urdf_path}")
+        from pushgrasp_ros.hand.parallel import geometry_vertices
+
+        pid = m.getFrameId(parent)
+        P = m.frames[pid].placement  # in the parent joint's frame
+        front = -np.inf
+        for go in self.collision_model().geometryObjects:
+            if go.parentFrame == pid:
+                v = geometry_vertices(go.geometry)
+                X = P.actInv(go.placement)
+                front = max(front, float(np.max(v @ X.rotation[2] + X.translation[2])))
+        if not np.isfinite(front):
+            raise ValueError(f"robot {self.config.name!r}: {parent!r} has no collision shapes to find the palm on")
+        X = P * pin.SE3(np.eye(3), np.array([0.0, 0.0, front]))
+        m.addFrame(pin.Frame(name, m.frames[pid].parentJoint, pid, X, pin.FrameType.OP_FRAME))
+        self._collision_model = None  # parsed again with the new frame in the model
+
+    def _arm_geometry(self) -> tuple[np.ndarray, float, float]:
+        """Shoulder (base frame [3]), tool-to-wrist distance and shoulder-to-wrist reach (m), from the chain.
+
+        Shoulder: the second arm joint's origin, which must not move with the joints (it lies on
+        the first joint's axis).  Wrist: the first of the last arm joints whose origins lie on the
+        tool's z axis (the WAM's wrist centre; the Panda's flange joint), ``tool_to_wrist`` behind
+        the tool.  Reach: an upper bound of the shoulder-to-wrist distance over every
+        configuration, the lengths of the chain's rigid pieces added up (a vector that lies along
+        the next joint's axis turns with nothing and stays one piece).
+        """
+        m, d = self.model, self.model.createData()
+        joints = [m.getJointId(n) for n in self.arm_joints]
+        rng = np.random.default_rng(0)
+        qs = [pin.neutral(m)] + [self.full_q(self.random_arm_q(rng)) for _ in range(2)]
+        origins = []
+        for q in qs:
+            pin.framesForwardKinematics(m, d, q)
+            X_T = d.oMf[self.tool_id]
+            origins.append(([d.oMi[j].translation.copy() for j in joints], [X_T.actInv(d.oMi[j].translation) for j in joints]))
+        shoulder = origins[0][0][1]
+        if any(np.linalg.norm(o[0][1] - shoulder) > 1e-9 for o in origins):
+            raise ValueError(f"robot {self.config.name!r}: the second arm joint's origin moves with the first; no fixed shoulder")
+        wrist = None
+        for k in range(len(joints) - 1, 1, -1):
+            if all(np.hypot(o[1][k][0], o[1][k][1]) < 1e-9 and abs(o[1][k][2] - origins[0][1][k][2]) < 1e-9 for o in origins):
+                wrist = k
+            else:
+                break
+        if wrist is None:
+            raise ValueError(f"robot {self.config.name!r}: no arm joint's origin lies on the tool's z axis (a wrist)")
+        tool_to_wrist = float(-origins[0][1][wrist][2])
+        reach, v = 0.0, np.zeros(3)  # v: the wrist in joint k's frame, while it is one rigid piece
+        for k in range(wrist, 1, -1):
+            jm = m.joints[joints[k]]
+            axis = {"JointModelRX": (1, 0, 0), "JointModelRY": (0, 1, 0), "JointModelRZ": (0, 0, 1)}.get(jm.shortname())
+            axis = np.array(axis, dtype=float) if axis is not None else np.asarray(getattr(jm, "axis", (0, 0, 0)), dtype=float)
+            n = float(np.linalg.norm(v))
+            if n > 1e-12 and np.linalg.norm(np.cross(v / n, axis)) > 1e-9:
+                reach += math.hypot(*v)
+                v = np.zeros(3)
+            M = m.jointPlacements[joints[k]]
+            v = M.translation + M.rotation @ v
+        reach += math.hypot(*v)
+        return shoulder, tool_to_wrist, reach
 
     @property
     def nq(self) -> int:
@@ -88,18 +177,15 @@ class RobotModel:
 
     @property
     def joint_names(self) -> tuple[str, ...]:
-        """Names of the configuration's entries, in ``q`` order."""
-        return ARM_JOINTS + HAND_JOINTS
+        """Names of the arm and hand joints (the trajectories' order)."""
+        return self.arm_joints + self.hand_joints
 
     def hand_q(self, aperture: float | None) -> np.ndarray:
-        """Spread and proximal angles [4] for a push aperture (m); ``None``: closed-fingers pose 0."""
-        if aperture is None:
-            return np.zeros(4)
-        q2 = self.hand.q2_from_aperture(aperture)
-        return np.array([0.0, q2, q2, q2])
+        """The hand joints for a push aperture (m); ``None``: the hand's zero pose (the WAM: all angles 0; the Panda: closed)."""
+        return self.hand.joint_positions(aperture)
 
     def full_q(self, arm_q: np.ndarray, hand_q: np.ndarray | float | None = None) -> np.ndarray:
-        """Pinocchio ``q`` from 7 arm joints and a hand state (4 angles or an aperture)."""
+        """Pinocchio ``q`` from the arm joints and a hand state (its joint values or an aperture)."""
         q = np.zeros(self.model.nq)
         q[self.arm_q_idx] = arm_q
         if hand_q is None or np.isscalar(hand_q):
@@ -122,7 +208,7 @@ class RobotModel:
     def collision_model(self) -> pin.GeometryModel:
         """A fresh copy of the URDF's collision shapes (parsed once per robot model)."""
         if getattr(self, "_collision_model", None) is None:
-            self._collision_model = pin.buildGeomFromUrdf(self.model, self.urdf_path, pin.GeometryType.COLLISION)
+            self._collision_model = pin.buildGeomFromUrdf(self.model, self.urdf_path, pin.GeometryType.COLLISION, package_dirs=self.config.package_dirs)
         return self._collision_model.copy()
 
     def tool_chain(self) -> tuple[list[tuple[np.ndarray, np.ndarray, int]], np.ndarray] | None:

@@ -347,7 +347,7 @@ def build_trajectory(
     t, hq, hv = hand_move(np.asarray(start_hand_q, dtype=float), hand_open)
     add("open", t, np.repeat(a0[None], len(t), 0), np.zeros((len(t), 7)), hq, hv)
     t, q, qd = parameterize_joint_path(approach_path, vlim, alim, dt)
-    add("approach", t, q, qd, np.repeat(hand_open[None], len(t), 0), np.zeros((len(t), 4)))
+    add("approach", t, q, qd, np.repeat(hand_open[None], len(t), 0), np.zeros((len(t), len(hand_open))))
     # Push: trapezoidal speed along the Cartesian arc length, slowed to respect joint limits.
     s_knots = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(push_points, axis=0), axis=1))])
     length = float(s_knots[-1])
@@ -356,7 +356,7 @@ def build_trajectory(
     t, s, v = _trapezoid(length, speed, opts.push_accel, dt)
     q = _along_polyline(push_path, s, s_knots) if length > 0 else np.repeat(push_path[:1], len(t), 0)
     qd = np.gradient(q, t, axis=0) if len(t) > 1 else np.zeros_like(q)
-    add("push", t, q, qd, np.repeat(hand_open[None], len(t), 0), np.zeros((len(t), 4)))
+    add("push", t, q, qd, np.repeat(hand_open[None], len(t), 0), np.zeros((len(t), len(hand_open))))
     t, hq, hv = hand_move(hand_open, np.asarray(close_hand_q, dtype=float))
     a1 = push_path[-1]
     add("close", t, np.repeat(a1[None], len(t), 0), np.zeros((len(t), 7)), hq, hv)

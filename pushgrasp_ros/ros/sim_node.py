@@ -125,7 +125,7 @@ class SimNode(Node):
             while k > 0 and moving[k - 1]:
                 k -= 1
             start_of_close = float(t[k])
-            aperture = self.robot.hand.aperture_from_q2(float(q[k, 8]))  # the push's aperture, just before closing
+            aperture = self.robot.hand.aperture_from_joints(q[k, len(self.robot.arm_joints):])  # the push's aperture, just before closing
             traj = Traj(tuple(self.robot.joint_names), t, q, v, [("close", start_of_close, float(t[-1]))])
             if self.get_parameter("lift").value:
                 others = [dataclasses.replace(o, pose=tuple(self.true_poses[o.id])).obstacle() for o in self.scene.objects if o.id != self.goal]

@@ -106,13 +106,19 @@ def _quat_yaw(yaw: float) -> list[float]:
     return [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
 
 
+def _root_link(robot) -> str:
+    """The URDF's root link (the base the mounting places)."""
+    m = robot.model
+    return m.frames[m.frames[m.getFrameId(m.names[1])].parentFrame].name
+
+
 def build_world(robot, scene, poses: dict[str, np.ndarray] | None = None, rng: np.random.Generator | None = None, options: SimOptions | None = None) -> World:
     """The robot, the table and the scene's objects (at ``poses``: id -> (x, y, yaw), default their means)."""
     import mujoco
 
-    from pushgrasp_ros.robot.collision import HAND_LINKS
-    from pushgrasp_ros.robot.model import ARM_JOINTS, HAND_JOINTS
-
+    ARM_JOINTS, HAND_JOINTS, HAND_LINKS = robot.arm_joints, robot.hand_joints, set(robot.hand_links)  # noqa: N806
+    if robot.config.example_robot_data:
+        raise ValueError(f"3-D execution models our own URDFs (their shapes are primitives); {robot.config.name!r} comes from example-robot-data")
     opts = options or SimOptions()
     rng = rng if rng is not None else np.random.default_rng(0)
     spec = mujoco.MjSpec.from_file(str(robot.urdf_path))
@@ -120,9 +126,9 @@ def build_world(robot, scene, poses: dict[str, np.ndarray] | None = None, rng: n
     spec.option.timestep = opts.timestep
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    # Mounting: the URDF's root body where config/robot.yaml puts the base.
+    # Mounting: the URDF's root body where config/robots/wam_barrett.yaml puts the base.
     x, y, z, yaw = robot.config.base
-    root = spec.body("wam_base")
+    root = spec.body(_root_link(robot))
     root.pos = [x, y, z]
     root.quat = _quat_yaw(yaw)
     finger_mu = float(rng.uniform(*opts.finger_friction))

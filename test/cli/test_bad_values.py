@@ -142,6 +142,19 @@ CASES = {
     ("bench", "--problems"): [["bench", "robot", "--problems", "0"]],
     ("bench", "--requests"): [["bench", "service", "--requests", "0"]],
     ("bench", "--seed"): [["bench", "robot", "--seed", "-1"], ["bench", "table1", "--seed", "x"]],
+    ("bench", "--robot"): [["bench", "table1", "--robot", "nope"], ["bench", "mechanics", "--robot", "panda"]],
+    # --robot: a name not in config/robots/, or given with --robot-config.
+    **{
+        (cmd, "--robot"): [[*cmd.split(), *extra, "--robot", "nope"], [*cmd.split(), *extra, "--robot", "panda", "--robot-config", "config/robots/panda.yaml"]]
+        for cmd, extra in (
+            ("hand", []), ("capture-region", []), ("push-distance", POSES), ("validate-capture", []),
+            ("ik", ["--pose", "0.5", "0", "0.8", "0", "0", "0", "1"]), ("urdf", []), ("view", []),
+            ("check", ["--scene", "config/scenes/default.yaml", "--joints", *SEVEN]), ("plan", []),
+            ("validate-plan", ["--scene", "config/scenes/default.yaml"]), ("simulate", []), ("cache warm", []),
+        )
+    },
+    **{(cmd, "--robot-config"): [[cmd, *extra, "--robot-config", NOPE]] for cmd, extra in (("hand", []), ("capture-region", []), ("push-distance", POSES), ("validate-capture", []))},
+    ("cache warm", "--robot-config"): [["cache", "warm", "--robot-config", "config/planner.yaml"]],
 }
 
 

@@ -64,7 +64,7 @@ def test_install_space_has_the_node_config_and_launch_file(workspace):
     prefix, share = map(Path, found.stdout.split())
     # Where `ros2 run pushgrasp_ros pushgrasp_node` looks: <prefix>/lib/<package>/<executable>.
     assert os.access(prefix / "lib" / "pushgrasp_ros" / "pushgrasp_node", os.X_OK)
-    for rel in ("config/pushgrasp.yaml", "config/planner.yaml", "config/robot.yaml", "config/scenes/default.yaml", "urdf/wam_barrett.urdf", "launch/pushgrasp.launch.xml"):
+    for rel in ("config/pushgrasp.yaml", "config/planner.yaml", "config/robots/wam_barrett.yaml", "config/robots/panda.yaml", "config/scenes/default.yaml", "urdf/wam_barrett.urdf", "launch/pushgrasp.launch.xml"):
         assert (share / rel).is_file(), rel
     # The installed package, not the source tree, is what Python imports there.
     where = _in_install_space(ws, env, f"{sys.executable} -c 'import pushgrasp_ros, pushgrasp_msgs; from pushgrasp_ros.config import CONFIG_DIR; print(pushgrasp_ros.__file__, pushgrasp_msgs.__file__, CONFIG_DIR)'")

@@ -9,7 +9,7 @@ import pytest
 
 from pushgrasp_ros.robot.config import RobotConfig
 from pushgrasp_ros.robot.description import world_urdf
-from pushgrasp_ros.robot.model import TOOL_FRAME, RobotModel
+from pushgrasp_ros.robot.model import RobotModel
 
 
 @pytest.mark.parametrize("base", [(-0.25, 0.0, 0.564, 0.0), (0.1, -0.3, 0.7, 2.5)])
@@ -30,7 +30,7 @@ def test_world_rooted_urdf_puts_the_tool_where_the_planner_has_it(base):
         for name in robot.joint_names:
             q_w[model.joints[model.getJointId(name)].idx_q] = q[robot.model.joints[robot.model.getJointId(name)].idx_q]
         pin.framesForwardKinematics(model, data, q_w)
-        np.testing.assert_allclose(data.oMf[model.getFrameId(TOOL_FRAME)].homogeneous, robot.tool_pose(q).homogeneous, atol=1e-9)
+        np.testing.assert_allclose(data.oMf[model.getFrameId(robot.config.tool_frame)].homogeneous, robot.tool_pose(q).homogeneous, atol=1e-9)
 
 
 def test_bad_world_frame_names_are_refused():

@@ -1,12 +1,24 @@
-# The robot's set-up in the world (table) frame: z up, metres, radians.
+# The Barrett WAM with the BarrettHand BH8-280 (`--robot wam_barrett`, the default), in the
+# world (table) frame: z up, metres, radians.
 robot:
+  name: wam_barrett
   urdf: urdf/wam_barrett.urdf      # relative to the repository / package share
+  arm_joints: [wam_j1, wam_j2, wam_j3, wam_j4, wam_j5, wam_j6, wam_j7]
+  tool_frame: bh_tool              # in the URDF: palm centre on the palm, z out of it, y towards F3
   # Base bottom of the WAM. HERB's shoulders are about 0.91 m above the floor and the
   # shoulder is 0.346 m above the base bottom (robot-facts.md): z = 0.564.  The base sits
   # 0.25 m behind the table's near edge (x = 0), facing the table (+x).
   base: [-0.25, 0.0, 0.564, 0.0]   # x, y, z, yaw
   # Home: elbow up, hand 0.27 m above the near edge of the table, fingers down.
   home_joints: [0.0, 0.3, 0.0, 2.6, 0.0, 0.5, 0.0]
+hand:
+  # barrett: an aperture maps to spread 0 and one proximal angle for F1, F2, F3 by the
+  # BH8-280's finger kinematics (pushgrasp_ros/hand/barrett.py, which the URDF is written from).
+  kind: barrett
+  joints: [bh_f1_spread, bh_f1_proximal, bh_f2_proximal, bh_f3_proximal]
+  links: [bh_base, bh_f1_proximal_link, bh_f1_distal_link, bh_f2_proximal_link, bh_f2_distal_link, bh_f3_proximal_link, bh_f3_distal_link]
+  # m between the fingertips' centre lines; capture regions are precomputed for each
+  apertures: [0.30, 0.26, 0.22, 0.18, 0.14, 0.12]
 table:
   height: 0.74                     # top surface above the floor
   size: [1.2, 0.8]                 # x, y extent of the top

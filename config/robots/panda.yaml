@@ -1,0 +1,35 @@
+# The Franka Emika Panda and its parallel gripper (`--robot panda`), from example-robot-data,
+# in the world (table) frame: z up, metres, radians.
+robot:
+  name: panda
+  example_robot_data: panda        # the loader's name: panda_description/urdf/panda.urdf (mesh links, box fingers)
+  arm_joints: [panda_joint1, panda_joint2, panda_joint3, panda_joint4, panda_joint5, panda_joint6, panda_joint7]
+  # The tool frame is made on panda_hand's z axis at the front of the hand's collision mesh
+  # (the palm, 0.066 m out of the flange): z out of the palm, y towards the left finger.
+  tool_frame: pushgrasp_tool
+  tool_parent: panda_hand
+  # Mounted on the table top, 5 cm in from its near edge (x = 0), facing the table (+x).
+  base: [0.05, 0.0, 0.74, 0.0]     # x, y, z, yaw of panda_link0
+  # Home: Franka's "ready" pose, the hand pointing down 0.59 m above the table.
+  home_joints: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
+hand:
+  # parallel: one finger joint (panda_finger_joint2 is its URDF mimic); the aperture map and the
+  # planar hand come from the fingers' collision boxes (pushgrasp_ros/hand/parallel.py).
+  kind: parallel
+  joints: [panda_finger_joint1]
+  palm: panda_hand
+  fingers: [panda_leftfinger, panda_rightfinger]
+  links: [panda_hand, panda_leftfinger, panda_rightfinger]
+  # m between the fingertips' centre lines: the rubber pads are 15.2 mm thick, so the jaws' gap
+  # is 0.0152 m less (0.08 m wide open at 0.0952).  Objects up to 7.98 cm wide fit at 0.095.
+  apertures: [0.095, 0.088, 0.080, 0.072]
+table:
+  height: 0.74
+  size: [1.2, 0.8]
+  center: [0.6, 0.0]
+  thickness: 0.04
+push:
+  # Tool frame (palm centre) height above the table top while pushing: the wrist flange
+  # (panda_link7, coaxial with the tool) reaches 0.044 m below it, the hand's body 0.032 m, and
+  # the arm keeps safety.arm_table_clearance (5 mm) from the table.
+  height: 0.055
