@@ -21,6 +21,7 @@ pushgrasp:
     max_collision_risk: 0.05     # reject plans that touch another object in more of 1000 fresh pose draws
     clearance: 0.005             # m kept between the hand at a grasp or push start and every pose sample
     view_dir: ""                 # a directory: a 3-D view (HTML) of every successful plan; empty: off
-    robot_config: ""             # empty: config/robot.yaml
+    robot: wam_barrett           # config/robots/<robot>.yaml: wam_barrett | panda
+    robot_config: ""             # a robot file instead (empty: the robot's)
     planner_config: ""
     capture_config: ""

@@ -37,7 +37,9 @@ class RegionsNotReady(RuntimeError):
         self.missing = missing
         self.ready = ready
         names = sorted({o.spec_string() for o, _ in missing})
-        aps = ", ".join(f"{a:.2f}" for _, a in missing)
+        from pushgrasp_ros.hand import metres
+
+        aps = ", ".join(metres(a) for _, a in missing)
         super().__init__(
             f"capture regions of {', '.join(names)} not ready within the time budget: "
             f"{len(missing)} of {len(missing) + ready} apertures missing ({aps} m); "

@@ -362,8 +362,9 @@ def _read_plan(path: str) -> dict:
 def cmd_urdf(args) -> int:
     from pushgrasp_ros.robot.description import world_urdf
 
+    config = _robot_config(args)
     try:
-        text = world_urdf(_robot(args).config, args.frame_id)
+        text = world_urdf(config, args.frame_id)
     except ValueError as exc:
         raise UsageError(f"--frame-id: {exc}") from None
     if args.out:
@@ -683,8 +684,10 @@ def cmd_call(args) -> int:
     else:
         print(f"{doc['status']}: {doc['message']} ({doc['planning_time_s']:.3f} s)")
         if doc["push"]:
+            from pushgrasp_ros.hand import metres
+
             p = doc["push"]
-            print(f"push {p['distance']:.3f} m along ({p['direction'][0]:.3f}, {p['direction'][1]:.3f}), aperture {p['aperture']:.2f} m; {len(doc['trajectory'])} trajectory points")
+            print(f"push {p['distance']:.3f} m along ({p['direction'][0]:.3f}, {p['direction'][1]:.3f}), aperture {metres(p['aperture'])} m; {len(doc['trajectory'])} trajectory points")
     return 0 if doc["status"] == "success" else 1
 
 

@@ -12,6 +12,7 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import Polygon  # noqa: E402
 
 from pushgrasp_ros.capture.region import CaptureRegion  # noqa: E402
+from pushgrasp_ros.hand import metres  # noqa: E402
 from pushgrasp_ros.hand.barrett import PlanarHand  # noqa: E402
 
 
@@ -223,7 +224,7 @@ def plot_plan(scene, result, path: str, hand: PlanarHand | None = None, goal: st
     if result is not None:
         title = f"{result.planner.value}: {result.outcome.value} in {result.planning_time:.2f} s"
         if result.push is not None:
-            title += f"\npush {result.push.distance:.3f} m at aperture {result.push.aperture:.2f} m"
+            title += f"\npush {result.push.distance:.3f} m at aperture {metres(result.push.aperture)} m"
             if result.capture_estimate is not None:
                 title += f"\ncapture estimate {result.capture_estimate:.2f}: the fraction of 1000 fresh goal poses this push ends in the hand"
             if result.collision_estimate is not None:

@@ -212,6 +212,9 @@ class PlanarHand:
     #: Parts behind the palm (the hand's body, the wrist) that no object reaches through the
     #: palm: kept clear of every sample at a push start, not part of the pushing mechanics.
     body: tuple[Capsule, ...] = ()
+    #: The parts' true sections (convex polygons [m, 2], CCW) where the capsules only trace
+    #: them (a parallel gripper's boxes and meshes); empty: the capsules are the parts.
+    outlines: tuple[np.ndarray, ...] = ()
 
     @property
     def finger_sides(self) -> np.ndarray:

@@ -67,6 +67,33 @@ def geometry_vertices(geom) -> np.ndarray:
     raise TypeError(f"no vertices for a {type(geom).__name__} collision shape")
 
 
+#: Radius of the capsules along a hand part's section edges (m).
+EDGE_RADIUS = 0.002
+
+
+def edge_capsules(ring: np.ndarray, radius: float) -> list[tuple[np.ndarray, np.ndarray, float]]:
+    """Capsules (p0, p1, radius) whose union is the convex section ``ring`` [m, 2] (CCW) with corners rounded by ``radius``.
+
+    The edges of the section moved inward by ``radius`` (:func:`shrink_convex_polygon`); a
+    section too thin for that is covered by one capsule (:func:`fit_capsule`).
+    """
+    from pushgrasp_ros.hand.barrett import shrink_convex_polygon
+
+    try:
+        inner = shrink_convex_polygon(ring, radius)
+    except (ValueError, np.linalg.LinAlgError):
+        return [fit_capsule(ring)]
+    return [(inner[i].copy(), inner[(i + 1) % len(inner)].copy(), radius) for i in range(len(inner))]
+
+
+def convex_outline(points: np.ndarray) -> np.ndarray:
+    """The convex hull of 2-D ``points`` [n, 2], CCW [m, 2]."""
+    from scipy.spatial import ConvexHull
+
+    pts = np.asarray(points, dtype=float)
+    return pts[ConvexHull(pts).vertices]
+
+
 def fit_capsule(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
     """The covering capsule (p0 [2], p1 [2], radius) of least area of 2-D ``points`` [n, 2].
 
@@ -150,10 +177,21 @@ class ParallelGripper:
         mid = 0.5 * (self._q_lo + self._q_hi)
         #: The fingers move linearly with the joint (prismatic jaws): the map inverts exactly.
         self._linear = abs(self._aperture_at(mid) - 0.5 * (a_lo + a_hi)) < 1e-12
-        self.finger_radius = float(min(c.radius for c in self._tips(self._capsules(self._q_hi))))
+        self.finger_radius = float(min(0.5 * np.ptp(t[:, 1]) for t in self._tip_sections(self._q_hi)))
+
+    def __reduce__(self):
+        # Pinocchio's data do not pickle: a worker process builds the gripper from the robot's config.
+        return (_gripper_of, (self._robot.config,))
 
     # --- geometry at a joint value ---------------------------------------------
-    def _capsules(self, q_finger: float) -> tuple[list[Capsule], list[Capsule]]:
+    def _capsules(self, q_finger: float, outlines: list | None = None) -> tuple[list[Capsule], list[Capsule]]:
+        """The hand's capsules and the body's at a finger joint value; ``outlines``: gets each hand part's section.
+
+        A hand part is its section's boundary: capsules of radius :data:`EDGE_RADIUS` along the
+        section's edges moved inward by that radius (flat faces stay flat, corners are rounded
+        by 2 mm only: a capsule around a whole box would round its face into a funnel that the
+        real box is not).  Parts thinner than that are one covering capsule.
+        """
         r = self._robot
         q = pin.neutral(r.model)
         q[self._q_index] = q_finger
@@ -169,31 +207,33 @@ class ParallelGripper:
         counts: dict[str, int] = {}
         parts = []
         for side, i, v in self._parts:
-            p0, p1, rad = fit_capsule(planar(i, v))
+            ring = convex_outline(planar(i, v))
             k = counts[side] = counts.get(side, -1) + 1
-            if p0[0] > p1[0]:
-                p0, p1 = p1, p0  # back to front
-            parts.append(Capsule(f"{side}_{k}" if side != "palm" else f"palm_{k}", tuple(map(float, p0)), tuple(map(float, p1)), rad))
+            if outlines is not None:
+                outlines.append((f"{side}_{k}", ring))
+            for e, (p0, p1, rad) in enumerate(edge_capsules(ring, EDGE_RADIUS)):
+                parts.append(Capsule(f"{side}_{k}_{e}", tuple(map(float, p0)), tuple(map(float, p1)), rad))
         body = []
         for k, (i, v) in enumerate(self._body):
             p0, p1, rad = fit_capsule(planar(i, v))
             body.append(Capsule(f"body_{k}", tuple(map(float, p0)), tuple(map(float, p1)), rad))
         return parts, body
 
-    @staticmethod
-    def _tips(caps: tuple[list[Capsule], list[Capsule]]) -> tuple[Capsule, Capsule]:
-        parts = caps[0]
-
-        def front(c: Capsule) -> float:
-            return max(c.p0[0], c.p1[0]) + c.radius
-
-        left = max((c for c in parts if c.name.startswith("left")), key=front)
-        right = max((c for c in parts if c.name.startswith("right")), key=front)
+    def _tip_sections(self, q_finger: float) -> tuple[np.ndarray, np.ndarray]:
+        """The front-most section of the left and of the right finger [m, 2] each."""
+        outlines: list = []
+        self._capsules(q_finger, outlines)
+        left = max((o for n, o in outlines if n.startswith("left")), key=lambda o: o[:, 0].max())
+        right = max((o for n, o in outlines if n.startswith("right")), key=lambda o: o[:, 0].max())
         return left, right
 
+    @staticmethod
+    def _mid(section: np.ndarray) -> float:
+        return 0.5 * float(section[:, 1].min() + section[:, 1].max())
+
     def _aperture_at(self, q_finger: float) -> float:
-        left, right = self._tips(self._capsules(q_finger))
-        return min(left.p0[1], left.p1[1]) - max(right.p0[1], right.p1[1])
+        left, right = self._tip_sections(q_finger)
+        return self._mid(left) - self._mid(right)
 
     # --- the hand interface ------------------------------------------------------
     def check_aperture(self, aperture: float) -> None:
@@ -230,18 +270,19 @@ class ParallelGripper:
 
     @functools.lru_cache(maxsize=64)  # noqa: B019 - one gripper per robot model, apertures from a short list
     def planar(self, aperture: float) -> PlanarHand:
-        parts, body = self._capsules(self.joint_value(aperture))
-        left, right = self._tips((parts, body))
-        palm_front = max(max(c.p0[0], c.p1[0]) + c.radius for c in parts if c.name.startswith("palm"))
-        corners = [np.array(p) for c in (left, right) for p in (c.p0, c.p1)]
-        for c in (left, right):
-            rear = min((c.p0, c.p1), key=lambda p: p[0])
-            corners.append(np.array([palm_front, rear[1]]))
-        from scipy.spatial import ConvexHull
-
-        pts = np.array(corners)
-        polygon = pts[ConvexHull(pts).vertices]  # CCW in 2-D
-        return PlanarHand(aperture=float(aperture), capsules=tuple(parts), captured_polygon=polygon, geometry=self, body=tuple(body))
+        outlines: list = []
+        parts, body = self._capsules(self.joint_value(aperture), outlines)
+        left = max((o for n, o in outlines if n.startswith("left")), key=lambda o: o[:, 0].max())
+        right = max((o for n, o in outlines if n.startswith("right")), key=lambda o: o[:, 0].max())
+        palm_front = max(float(o[:, 0].max()) for n, o in outlines if n.startswith("palm"))
+        corners = []
+        for o in (left, right):
+            y = self._mid(o)
+            corners += [(float(o[:, 0].max()), y), (float(o[:, 0].min()), y), (palm_front, y)]
+        polygon = convex_outline(np.array(corners))
+        return PlanarHand(
+            aperture=float(aperture), capsules=tuple(parts), captured_polygon=polygon, geometry=self, body=tuple(body), outlines=tuple(o for _, o in outlines)
+        )
 
     def to_json(self) -> dict:
         """What the capture regions depend on: the capsules at both ends of the range."""
@@ -257,3 +298,10 @@ class ParallelGripper:
             "capsules_closed": caps(self.min_aperture),
             "capsules_open": caps(self.max_aperture),
         }
+
+
+@functools.lru_cache(maxsize=4)
+def _gripper_of(config) -> ParallelGripper:
+    from pushgrasp_ros.robot.model import RobotModel
+
+    return RobotModel(config).hand

@@ -40,6 +40,7 @@ import numpy as np
 from pushgrasp_ros.capture.region import CaptureRegion, GridOptions, ParameterBounds, apertures_for
 from pushgrasp_ros.capture.store import RegionsNotReady, RegionStore
 from pushgrasp_ros.deadline import Deadline
+from pushgrasp_ros.hand import metres
 from pushgrasp_ros.hand.barrett import PlanarHand
 from pushgrasp_ros.objects import ObjectSpec
 from pushgrasp_ros.planning.risk import CollisionRisk, start_overlap
@@ -726,7 +727,7 @@ class Planner:
             chunk = max(1, CHUNK_ELEMENTS // (no * max(ng, nobs, len(goal_r), 1)))
             for j0 in range(0, len(dirs), chunk):
                 if deadline.passed():
-                    raise _BudgetSpent(f"{deadline.why(opts.time_budget)} in the candidate search (aperture {a:.2f} m of {len(regions)})")
+                    raise _BudgetSpent(f"{deadline.why(opts.time_budget)} in the candidate search (aperture {metres(a)} m of {len(regions)})")
                 vs = dirs[j0 : j0 + chunk]
                 nd = len(vs)
                 VH = np.column_stack([np.cos(vs), np.sin(vs)])  # push directions [nd, 2]
@@ -1033,7 +1034,7 @@ class Planner:
             if dist > cand.distance:
                 kind_txt += f" ({dist - cand.distance:.2f} m longer than needed, so the fingers close clear of the obstacles)"
             res = PlanResult(
-                Outcome.SUCCESS, f"{kind_txt} at aperture {a:.2f} m after {checked} full checks of {len(cands)} candidates", kind, 0.0, push, traj, est,
+                Outcome.SUCCESS, f"{kind_txt} at aperture {metres(a)} m after {checked} full checks of {len(cands)} candidates", kind, 0.0, push, traj, est,
                 collision_estimate=col, start_overlap=overlap, candidates=len(cands), full_checks=checked, rejects=reasons,
             )  # fmt: skip
             res.region = region

@@ -29,7 +29,6 @@ from pushgrasp_ros.robot.config import TableConfig
 from pushgrasp_ros.robot.model import RobotModel
 
 
-
 @dataclass(frozen=True)
 class Obstacle:
     """An upright object on the table top.

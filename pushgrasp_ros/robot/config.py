@@ -119,9 +119,9 @@ class RobotConfig:
         """Where the URDF's ``package://`` meshes resolve."""
         if not self.example_robot_data:
             return []
-        from example_robot_data.robots_loader import getModelPath
-
         import os
+
+        from example_robot_data.robots_loader import getModelPath
 
         return [os.path.normpath(os.path.join(getModelPath(f"{self.example_robot_data}_description"), "..", ".."))]
 

@@ -40,6 +40,7 @@ from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import MarkerArray
 
 from pushgrasp_ros.planning.planner import Outcome, Planner, PlannerKind
+from pushgrasp_ros.robot.config import robot_names
 from pushgrasp_ros.robot.description import world_urdf
 from pushgrasp_ros.ros.convert import detections_to_scene, plan_markers, push_grasp_msg, trajectory_msg
 from pushgrasp_ros.ros.tools import rclpy_until_signal
@@ -74,14 +75,15 @@ PARAMS = {
     "max_collision_risk": (0.05, "reject plans whose trajectory touches another object in more of 1000 fresh pose draws", (0.0, 1.0)),
     "clearance": (0.005, "distance (m) kept between the hand at a static grasp or push start and every pose sample", (0.0, 0.05)),
     "view_dir": ("", "write a 3-D view (self-contained HTML, pushgrasp view) of every successful plan into this directory; empty: off", None),
-    "robot_config": ("", "robot config YAML (empty: config/robot.yaml)", None),
+    "robot": ("wam_barrett", "the robot: a name of config/robots/ (wam_barrett, panda)", tuple(robot_names())),
+    "robot_config": ("", "a robot file (config/robots/*.yaml format) instead of robot's (empty: config/robots/<robot>.yaml)", None),
     "planner_config": ("", "planner config YAML (empty: config/planner.yaml)", None),
     "capture_config": ("", "capture-region config YAML (empty: config/capture.yaml)", None),
     "catalog": ("", "object catalog YAML (empty: config/objects.yaml; 'none': no catalog)", None),
     "catalog_tolerance": (0.005, "largest dimension difference (m) for a detection to match a catalog entry", (0.0, 0.05)),
     "warm_catalog": (True, "load or compute every catalog object's capture regions in the background at start", None),
 }
-STARTUP_ONLY = {"catalog", "catalog_tolerance", "warm_catalog", "service_name"}
+STARTUP_ONLY = {"robot", "catalog", "catalog_tolerance", "warm_catalog", "service_name"}
 
 
 def _descriptor(name: str, default, desc: str, rng) -> ParameterDescriptor:
@@ -170,7 +172,7 @@ class PushGraspNode(Node):
         from pushgrasp_ros.robot.model import RobotModel
 
         p = self.get_parameter
-        robot = RobotModel(load_robot_config(p("robot_config").value or None))
+        robot = RobotModel(load_robot_config(p("robot_config").value or None, p("robot").value))
         options = load_planner_config(p("planner_config").value or None)
         bounds, grid = load_capture_config(p("capture_config").value or None)
         path = p("catalog").value

@@ -15,7 +15,11 @@ The MuJoCo scene
 - a table plane with friction ``mu_s`` against the object's support;
 - the hand: each planar capsule becomes a horizontal 3-D capsule at the
   pushing height on one kinematic (mocap) body moved at a slow constant
-  speed, so the cross-section the object meets is the planar hand;
+  speed, so the cross-section the object meets is the planar hand; a hand
+  that knows its parts' true sections (:attr:`PlanarHand.outlines`: a
+  parallel gripper's boxes and meshes, which its capsules trace with rounded
+  corners) pushes with those instead, as 2 cm tall convex prisms, so the
+  check is against the real shape, not the model's;
 - the object: a free body whose side (cylinder or box) touches only the hand,
   standing on small support spheres ("feet") that carry all of its weight.
   Where the feet sit sets the pressure distribution: ``rim`` (on the
@@ -142,19 +146,26 @@ def build_mjcf(obj: ObjectSpec, hand: PlanarHand, pressure: str, mu_c: float, op
         f'<geom name="foot{i}" type="sphere" size="{foot_r}" pos="{p[0]} {p[1]} {foot_r}" contype="0" conaffinity="0" mass="0"/>' for i, p in enumerate(feet)
     )
     zc = opts.push_height
-    caps = []
-    for cap in hand.capsules:
+    caps, meshes, names = [], [], []
+    for k, ring in enumerate(hand.outlines):
+        verts = " ".join(f"{x} {y} {z}" for z in (zc - 0.01, zc + 0.01) for x, y in ring)
+        meshes.append(f'<mesh name="m_part{k}" vertex="{verts}"/>')
+        caps.append(f'<geom name="part{k}" type="mesh" mesh="m_part{k}" contype="0" conaffinity="0" rgba="0.3 0.3 0.3 1"/>')
+        names.append(f"part{k}")
+    for cap in () if hand.outlines else hand.capsules:
+        names.append(cap.name)
         (x0, y0), (x1, y1) = cap.p0, cap.p1
         if math.hypot(x1 - x0, y1 - y0) < 1e-6:
             x1 += 1e-4
         caps.append(f'<geom name="{cap.name}" type="capsule" fromto="{x0} {y0} {zc} {x1} {y1} {zc}" size="{cap.radius}" contype="0" conaffinity="0" rgba="0.3 0.3 0.3 1"/>')
-    pairs = [f'<pair geom1="{c.name}" geom2="side" friction="{mu_c} {mu_c} 0.001 0.0001 0.0001" condim="3"/>' for c in hand.capsules]
+    pairs = [f'<pair geom1="{n}" geom2="side" friction="{mu_c} {mu_c} 0.001 0.0001 0.0001" condim="3"/>' for n in names]
     pairs += [f'<pair geom1="foot{i}" geom2="table" friction="{opts.mu_s} {opts.mu_s} 0.001 0.0001 0.0001" condim="3"/>' for i in range(len(feet))]
     mass = 0.3
     r_in = obj.footprint().bounding_radius
     return f"""
 <mujoco model="pushgrasp_validation">
   <option timestep="0.002" cone="elliptic" impratio="10" integrator="implicitfast"/>
+  <asset>{"".join(meshes)}</asset>
   <worldbody>
     <geom name="table" type="plane" size="3 3 0.1" contype="0" conaffinity="0"/>
     <body name="hand" mocap="true" pos="0 0 0">

@@ -142,4 +142,4 @@ def test_launch_file_names_what_the_code_has():
     assert rsp and "pushgrasp urdf" in rsp[0].find("param").get("value")
     from pushgrasp_ros.cli.main import build_parser
 
-    build_parser().parse_args(["urdf", "--frame-id", "world"])
+    build_parser().parse_args(["urdf", "--frame-id", "world", "--robot", args["robot"]])

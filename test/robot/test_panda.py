@@ -1,0 +1,133 @@
+"""The Panda from example-robot-data: its description, its planar gripper against the URDF, a plan."""
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from pushgrasp_ros.config import ConfigError
+from pushgrasp_ros.robot.config import load_robot_config, robot_names
+from pushgrasp_ros.robot.model import RobotModel
+
+#: From panda.urdf: the rubber fingertip box of each finger (size y, z and its origin in the finger frame).
+TIP_SIZE_Y, TIP_SIZE_Z, TIP_Y, TIP_Z = 15.2e-3, 18.5e-3, 7.58e-3, 45.25e-3
+
+
+@pytest.fixture(scope="module")
+def panda():
+    return RobotModel(load_robot_config(robot="panda"))
+
+
+def test_the_robots_and_a_clear_error_for_a_typo():
+    assert {"wam_barrett", "panda"} <= set(robot_names())
+    with pytest.raises(ConfigError, match="unknown robot 'pandaa'; robots: .*panda"):
+        load_robot_config(robot="pandaa")
+
+
+def test_panda_model_comes_from_example_robot_data(panda):
+    assert "example-robot-data" in panda.urdf_path and panda.config.example_robot_data == "panda"
+    assert panda.joint_names == (*(f"panda_joint{i}" for i in range(1, 8)), "panda_finger_joint1")
+    assert panda.nq == 8  # the second finger is the first's mimic
+    # Computed from the chain: the shoulder on joint 1's axis 0.333 m up, the flange joint
+    # (joint 7) behind the palm: link 8's 0.107 m plus the hand's 0.066 m deep mesh.
+    np.testing.assert_allclose(panda.shoulder, [0.0, 0.0, 0.333], atol=1e-12)
+    assert panda.tool_to_wrist == pytest.approx(0.107 + 0.0660, abs=1e-3)
+    # Reach: 0.316 + 0.0825 + |(-0.0825, 0.384)| + 0.088, the chain's rigid pieces.
+    assert panda.arm_reach == pytest.approx(0.316 + 0.0825 + math.hypot(0.0825, 0.384) + 0.088, abs=1e-9)
+
+
+def test_wam_geometry_from_the_chain_is_the_published_one():
+    wam = RobotModel()
+    np.testing.assert_allclose(wam.shoulder, [0.0, 0.0, 0.346], atol=1e-12)
+    assert wam.tool_to_wrist == pytest.approx(0.0795 + 0.06, abs=1e-12)
+    assert wam.arm_reach == math.hypot(0.55, 0.045) + math.hypot(0.30, 0.045)
+
+
+def _urdf_tips(panda, q_finger):
+    """The fingertip boxes' centres (tool frame) from Pinocchio's own placement of the URDF's shapes."""
+    m = panda.model
+    gm = pin.buildGeomFromUrdf(m, panda.urdf_path, pin.GeometryType.COLLISION, package_dirs=panda.config.package_dirs)
+    d, gd = m.createData(), pin.GeometryData(gm)
+    q = pin.neutral(m)
+    q[panda.hand_q_idx[0]] = q_finger
+    pin.framesForwardKinematics(m, d, q)
+    pin.updateGeometryPlacements(m, d, gm, gd)
+    X_T = d.oMf[panda.tool_id]
+    tips = {}
+    for i, go in enumerate(gm.geometryObjects):
+        if go.name in ("panda_leftfinger_3", "panda_rightfinger_3"):
+            assert np.allclose(go.geometry.halfSide * 2, [17.5e-3, TIP_SIZE_Y, TIP_SIZE_Z])
+            tips[go.name.split("_")[1]] = X_T.actInv(gd.oMg[i]).translation
+    return tips
+
+
+@pytest.mark.parametrize("q_finger", [0.004, 0.02, 0.04])
+def test_planar_hand_matches_the_urdf_fingertips(panda, q_finger):
+    hand = panda.hand
+    aperture = 2 * (q_finger + TIP_Y)  # the tip boxes' centre lines
+    assert hand.joint_positions(aperture)[0] == pytest.approx(q_finger, abs=1e-12)
+    assert hand.aperture_from_joints([q_finger]) == pytest.approx(aperture, abs=1e-12)
+    tips = _urdf_tips(panda, q_finger)
+    left, right = tips["leftfinger"], tips["rightfinger"]
+    # Planar frame: x = tool z (the push), y = tool y (left).  The tips stand at +-(q + 7.58 mm).
+    assert left[1] == pytest.approx(q_finger + TIP_Y, abs=1e-9) and right[1] == pytest.approx(-(q_finger + TIP_Y), abs=1e-9)
+    ph = hand.planar(aperture)
+    poly = ph.captured_polygon
+    front = left[2] + TIP_SIZE_Z / 2
+    # The captured polygon: palm front (x = 0, the tool frame is on it) to the fingertips' front, between their centre lines.
+    assert poly[:, 0].max() == pytest.approx(front, abs=1e-9) and poly[:, 0].min() == pytest.approx(0.0, abs=1e-9)
+    assert poly[:, 1].max() == pytest.approx(left[1], abs=1e-9) and poly[:, 1].min() == pytest.approx(right[1], abs=1e-9)
+    # The capsules of each fingertip trace its box: every corner on the capsules' outer surface.
+    for side, c in (("left", left), ("right", right)):
+        caps = [k for k in ph.capsules if k.name.startswith(f"{side}_3_")]
+        assert len(caps) == 4
+        corners = [(c[2] + sz * TIP_SIZE_Z / 2, c[1] + sy * TIP_SIZE_Y / 2) for sz in (-1, 1) for sy in (-1, 1)]
+        for x, y in corners:
+            gaps = []
+            for k in caps:
+                p0, p1 = np.array(k.p0), np.array(k.p1)
+                t = np.clip(np.dot([x, y] - p0, p1 - p0) / np.dot(p1 - p0, p1 - p0), 0, 1)
+                gaps.append(np.hypot(*([x, y] - (p0 + t * (p1 - p0)))) - k.radius)
+            # A rounded corner: the capsules' surface passes within radius (sqrt 2 - 1) of it.
+            assert -1e-9 <= min(gaps) <= 0.002 * (math.sqrt(2) - 1) + 1e-9
+    # An object of the jaws' gap fits: apertures_for's rule.
+    assert hand.finger_radius == pytest.approx(TIP_SIZE_Y / 2, abs=1e-9)
+
+
+def test_aperture_range_is_the_urdf_stroke(panda):
+    assert panda.hand.min_aperture == pytest.approx(2 * TIP_Y, abs=1e-9)
+    assert panda.hand.max_aperture == pytest.approx(2 * (0.04 + TIP_Y), abs=1e-9)
+    with pytest.raises(ValueError, match="outside the gripper's range"):
+        panda.hand.check_aperture(0.12)
+
+
+def test_a_panda_plan_for_a_lone_soup_can(panda, tmp_path):
+    from pushgrasp_ros.planning.planner import Outcome, Planner, object_spec
+    from pushgrasp_ros.robot.collision import CollisionScene
+    from pushgrasp_ros.scene import parse_scene
+
+    planner = Planner(panda, cache_dir=tmp_path)
+    doc = {
+        "objects": [{"id": "soup", "shape": "cylinder", "dims": {"radius": 0.033, "height": 0.101}, "pose": [0.5, 0.1, 0.0], "sigma": [0.004, 0.004, 0.0]}],
+        "goal": "soup",
+        "samples": 20,
+    }
+    scene = parse_scene(doc)
+    planner.prepare(object_spec(scene.object("soup")))  # regions and IK seeds, outside the budget
+    res = planner.plan(scene, seed=0)
+    assert res.outcome is Outcome.SUCCESS, res.message
+    traj = res.trajectory
+    assert traj.joint_names == panda.joint_names
+    assert res.push.aperture in panda.config.hand.apertures
+    # IK: the push starts and ends where the plan says, palm at the push height, hand at the aperture.
+    push_end = {name: b for name, _, b in traj.stages}["push"]
+    q_end_push = traj.positions[np.searchsorted(traj.times, push_end - 1e-9)]
+    X = panda.tool_pose(panda.full_q(q_end_push[:7], q_end_push[7:]))
+    np.testing.assert_allclose(X.translation, res.push.hand_end[:3], atol=2e-3)
+    assert X.translation[2] == pytest.approx(panda.config.table.height + panda.config.push_height, abs=2e-3)
+    assert q_end_push[7] == pytest.approx(panda.hand.joint_positions(res.push.aperture)[0], abs=1e-9)
+    # Collisions: no configuration of the trajectory touches the table (the goal is pushed: left out).
+    table = CollisionScene(panda)
+    assert not any(table.in_collision(panda.full_q(p[:7], p[7:])) for p in traj.positions[::5])
+    assert res.capture_estimate > 0.8
