@@ -65,14 +65,25 @@ def _radius(o: dict) -> float:
 HIGH_GAP = (0.01, 0.05)
 
 
-def make_scene(clutter: str, rng: np.random.Generator, high_gap: tuple[float, float] = HIGH_GAP) -> dict:
+def goal_from_catalog(name: str) -> dict:
+    """A catalog entry as the experiment's goal: ``{"id", "shape", "dims"}``; ValueError naming the entries."""
+    from pushgrasp_ros.catalog import load_catalog
+
+    entries = {e.name: e for e in load_catalog().entries}
+    if name not in entries:
+        raise ValueError(f"goal {name!r} is not in the catalog; entries: {', '.join(sorted(entries))}")
+    spec = entries[name].spec
+    return {"id": name, "shape": spec.shape, "dims": dict(spec.dims)}
+
+
+def make_scene(clutter: str, rng: np.random.Generator, high_gap: tuple[float, float] = HIGH_GAP, goal: dict = GOAL) -> dict:
     """Object layout (means only) of one scene; ``high_gap``: (lo, hi) gap range of high clutter, ``lo`` also the least gap of any pair."""
     lo, hi = high_gap
     if not 0.0 <= lo <= hi:
         raise ValueError(f"high_gap must be 0 <= lo <= hi (m), got {high_gap}")
     for _ in range(1000):
         gx, gy = rng.uniform(0.5, 0.62), rng.uniform(-0.2, 0.2)
-        objs = [dict(GOAL, pose=[float(gx), float(gy), 0.0])]
+        objs = [dict(goal, pose=[float(gx), float(gy), 0.0])]
         n_obs = {"none": 0, "medium": int(rng.integers(1, 3)), "high": int(rng.integers(2, 4))}[clutter]
         ok = True
         for k in range(n_obs):
@@ -97,7 +108,7 @@ def make_scene(clutter: str, rng: np.random.Generator, high_gap: tuple[float, fl
                     break
             ok &= placed
         if ok:
-            return {"objects": objs, "goal": GOAL["id"]}
+            return {"objects": objs, "goal": goal["id"]}
     raise RuntimeError("could not place a scene")
 
 
@@ -119,11 +130,13 @@ def run_table1(
     obstacles: str = "both",
     high_gap: tuple[float, float] = HIGH_GAP,
     on_result=None,
+    goal: str = GOAL["id"],
 ) -> dict:
     """Run the experiment on seeded scenes; ``obstacles``: ``exact`` (the goal's pose alone uncertain), ``uncertain`` or ``both``.
 
     ``high_gap``: the high-clutter gap range (m), see :func:`make_scene`.
     ``on_result(scene, result)``: called with every plan (tests check its trajectory).
+    ``goal``: a catalog entry to grasp (default the paper's juice bottle).
 
     Returns ``{"rows": [...], "table": markdown, "targets": {reading: [Target]}}``;
     both readings use the same layouts and the same goal samples.
@@ -131,11 +144,12 @@ def run_table1(
     if obstacles not in READINGS:
         raise ValueError(f"obstacles must be one of {sorted(READINGS)}, got {obstacles!r}")
     readings = READINGS[obstacles]
+    goal_obj = GOAL if goal == GOAL["id"] else goal_from_catalog(goal)
     rng = np.random.default_rng(seed)
-    layouts = {c: [make_scene(c, rng, high_gap) for _ in range(scenes_per_cell)] for c in CLUTTER}
+    layouts = {c: [make_scene(c, rng, high_gap, goal_obj) for _ in range(scenes_per_cell)] for c in CLUTTER}
     planner = planner or Planner()
     first = parse_scene(with_sigma(layouts["none"][0], "sigma1"))
-    planner.prepare(object_spec(first.object(GOAL["id"])))  # regions and IK seeds: loaded or computed before timing
+    planner.prepare(object_spec(first.object(goal_obj["id"])))  # regions and IK seeds: loaded or computed before timing
     planner.seed_library()
     rows = []
     total = len(readings) * len(CLUTTER) * scenes_per_cell * len(SIGMAS) * 2
@@ -169,7 +183,7 @@ def run_table1(
                         bar.update(1)
     parts, targets = [], {}
     robot = planner.robot.config.name
-    wam = planner.robot.config.hand.kind == "barrett"
+    wam = planner.robot.config.hand.kind == "barrett" and goal == GOAL["id"]
     for u in readings:
         name = "uncertain" if u else "exact"
         sel = [r for r in rows if r["obstacles_uncertain"] == u]
@@ -181,7 +195,7 @@ def run_table1(
         parts.append(part)
     table = "\n\n".join(parts)
     if not wam:
-        table = f"Robot: {robot} (the paper's targets are the WAM's and BarrettHand's: not checked).\n\n" + table
+        table = f"Robot: {robot}, goal: {goal} (the paper's targets are for the WAM, its BarrettHand and the juice bottle: not checked).\n\n" + table
     if tuple(high_gap) != HIGH_GAP:
         table += f"\n\nHigh clutter with gaps of {high_gap[0]:.3f}-{high_gap[1]:.3f} m (default {HIGH_GAP[0]}-{HIGH_GAP[1]})."
     print(table)

@@ -230,6 +230,43 @@ def cmd_capture_region(args) -> int:
     return 0
 
 
+def cmd_compare_hands(args) -> int:
+    """One object's capture regions for every robot's hand, each at its widest search aperture that captures it."""
+    from pushgrasp_ros.capture.cache import get_capture_region
+    from pushgrasp_ros.capture.region import apertures_for
+    from pushgrasp_ros.cli.plots import plot_hand_comparison
+    from pushgrasp_ros.config import load_capture_config
+    from pushgrasp_ros.robot.config import load_robot_config, robot_names
+    from pushgrasp_ros.robot.model import RobotModel
+
+    try:
+        obj = _object_by_name(args.object)
+        bounds, grid = load_capture_config(args.config)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    panels, rows = [], []
+    for name in args.robots or robot_names():
+        robot = RobotModel(load_robot_config(robot=name))
+        aps = apertures_for(obj, robot.config.hand.apertures, robot.hand)
+        if not aps:
+            rows.append({"robot": name, "aperture": None, "note": "no search aperture holds it"})
+            continue
+        for a in aps:  # the widest that captures anything (a hand opened too wide holds nothing)
+            region, _ = get_capture_region(obj, a, bounds=bounds, grid=grid, hand=robot.hand, cache_dir=args.cache_dir)
+            if region.valid.any():
+                break
+        ok = np.isfinite(region.dense(np.arange(-0.06, region.dmax, 0.0025), 0.0))
+        ys = np.broadcast_to(region.ys[:, None], ok.shape)[ok]
+        rows.append({"robot": name, "aperture": region.aperture, "region_width_m": round(float(np.ptp(ys)), 4) if ys.size else 0.0})
+        panels.append((name, region))
+    if args.png and panels:
+        Path(args.png).parent.mkdir(parents=True, exist_ok=True)
+        plot_hand_comparison(panels, args.png)
+        print(f"wrote {args.png}", file=sys.stderr)
+    _emit({"object": obj.to_json(), "hands": rows}, None)
+    return 0
+
+
 def _read_poses(path: str) -> np.ndarray:
     try:
         text = sys.stdin.read() if path == "-" else Path(path).read_text()
@@ -751,8 +788,9 @@ def cmd_bag(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    if args.robot and args.what != "table1":
-        raise UsageError(f"--robot applies to bench table1 only, not {args.what}")
+    for opt in ("robot", "goal"):
+        if getattr(args, opt) and args.what != "table1":
+            raise UsageError(f"--{opt} applies to bench table1 only, not {args.what}")
     if args.what == "mechanics":
         from pushgrasp_ros.bench.mechanics import run_mechanics_bench
 
@@ -782,7 +820,17 @@ def cmd_bench(args) -> int:
             from pushgrasp_ros.planning.planner import Planner
 
             planner = Planner(_robot(args))
-        run_table1(scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacles=args.obstacles or "both", high_gap=(lo, hi), planner=planner)
+        from pushgrasp_ros.bench.table1 import goal_from_catalog
+
+        if args.goal:
+            try:
+                goal_from_catalog(args.goal)
+            except ValueError as exc:
+                raise UsageError(f"--goal: {exc}") from None
+        run_table1(
+            scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacles=args.obstacles or "both", high_gap=(lo, hi), planner=planner,
+            goal=args.goal or "juice_bottle",
+        )  # fmt: skip
         return 0
     if args.what == "execution":
         from pushgrasp_ros.bench.execution import run_execution_bench
@@ -887,6 +935,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--png", type=_writable("--png"), default=None, help="write a Fig. 3 style figure here")
     p.add_argument("--json", type=_writable("--json"), default=None, help="write the region (push distances on an x-y grid) here")
     p.set_defaults(func=cmd_capture_region)
+
+    p = sub.add_parser("compare-hands", help="one object's capture regions for each robot's hand, side by side")
+    p.add_argument("--object", default=DEFAULT_OBJECTS["bottle"], help="object SPEC or catalog-style name (bottle, box; default: the bottle)")
+    p.add_argument("--robots", nargs="+", choices=robot_names(), default=None, help="robots to compare (default: all of config/robots/)")
+    p.add_argument("--config", type=_readable("--config"), default=None, help="capture config YAML (default config/capture.yaml)")
+    p.add_argument("--cache-dir", type=_writable("--cache-dir", directory=True), default=None)
+    p.add_argument("--png", type=_writable("--png"), default=None, help="write the figure here")
+    p.set_defaults(func=cmd_compare_hands)
 
     p = sub.add_parser("push-distance", help="minimum push distance for object poses in the hand frame")
     _add_region_args(p)
@@ -1074,6 +1130,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=SEED, default=0)
     p.add_argument("--no-roboplan", action="store_true", help="robot: skip the roboplan comparison")
     p.add_argument("--robot", choices=robot_names(), default=None, help="table1: the robot (default wam_barrett; the paper's targets are the WAM's)")
+    p.add_argument("--goal", default=None, help="table1: the goal, a catalog entry (default juice_bottle, the paper's)")
     p.add_argument("--3d", dest="three_d", action="store_true", help="execution: execute in 3-D (arm, hand, lift) beside the planar check, push-grasp and TSR plans; 3-D trials per plan = --trials / 4")
     p.set_defaults(func=cmd_bench)
     _document(ap)

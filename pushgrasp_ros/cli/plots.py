@@ -35,7 +35,7 @@ def _screen(xy: np.ndarray) -> np.ndarray:
     return np.stack([xy[:, 1], xy[:, 0]], axis=1)
 
 
-HAND_X_LABEL = "y, lateral position in the hand frame (m): + = left of the push (finger F3)"
+HAND_X_LABEL = "y, lateral position in the hand frame (m): + = left of the push (left finger, F3)"
 HAND_Y_LABEL = "x, position along the push (m): 0 = palm"
 
 
@@ -65,8 +65,13 @@ def worst_case_text(region: CaptureRegion) -> str:
 
 
 def draw_hand(ax, hand: PlanarHand, *, color: str = "0.25", alpha: float = 0.9) -> None:
-    for cap in hand.capsules:
-        ax.add_patch(Polygon(_screen(capsule_outline(cap.p0, cap.p1, cap.radius)), closed=True, fc=color, ec="k", lw=0.5, alpha=alpha))
+    """The hand's parts: their true sections where the hand has them (a parallel gripper), else its capsules."""
+    if hand.outlines:
+        for ring in hand.outlines:
+            ax.add_patch(Polygon(_screen(ring), closed=True, fc=color, ec="k", lw=0.5, alpha=alpha))
+    else:
+        for cap in hand.capsules:
+            ax.add_patch(Polygon(_screen(capsule_outline(cap.p0, cap.p1, cap.radius)), closed=True, fc=color, ec="k", lw=0.5, alpha=alpha))
     poly = _screen(hand.captured_polygon)
     ax.add_patch(Polygon(poly, closed=True, fill=False, ec="tab:green", ls="--", lw=1.0))
 
@@ -94,7 +99,7 @@ def plot_capture_region(region: CaptureRegion, path: str, thetas_deg: tuple[floa
         ax.set_xlim(-0.25, 0.25)
         ax.set_ylim(-0.08, region.dmax + 0.12)
         _hand_axes(ax)
-        ax.set_xlabel("y, lateral (m): + = left of the push (F3)", fontsize=8)
+        ax.set_xlabel("y, lateral (m): + = left of the push (left finger, F3)", fontsize=8)
         ax.set_title("round object: any yaw" if round_obj else f"object yaw {math.degrees(th):.0f} deg (hand frame)", fontsize=9)
     handles = [*_hand_legend_handles(), Line2D([], [], color="k", lw=1.6, label="region boundary: captured by some push <= D_max"),
                Line2D([], [], color="0.6", lw=1, label="contours of d, every D_max / 10 (white lines)")]  # fmt: skip
@@ -104,6 +109,40 @@ def plot_capture_region(region: CaptureRegion, path: str, thetas_deg: tuple[floa
     width = 55 + 45 * (len(thetas) - 1)
     fig.suptitle(textwrap.fill(head, width) + "\n" + textwrap.fill(note, width), fontsize=8.5)
     fig.colorbar(cf, ax=axes[0].tolist(), shrink=0.7, label="minimum push distance d (m) that captures an object centred there")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_hand_comparison(panels: list[tuple[str, CaptureRegion]], path: str) -> None:
+    """One object's capture regions for several hands side by side, same scale: (label, region) per panel, yaw 0."""
+    import textwrap
+
+    from matplotlib.lines import Line2D
+
+    dmax = max(r.dmax for _, r in panels)
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.6 * len(panels) + 1.2, 7.6), squeeze=False, sharey=True)
+    fig.subplots_adjust(bottom=0.2, top=0.86, wspace=0.15)
+    levels = np.linspace(0.0, dmax, 11)
+    cf = None
+    for ax, (label, region) in zip(axes[0], panels, strict=True):
+        xs = np.arange(-0.06, region.dmax + 0.15, 0.0025)
+        d = region.dense(xs, 0.0)
+        X, Y = np.meshgrid(xs, region.ys)
+        cf = ax.contourf(Y, X, d, levels=levels, cmap="viridis_r")
+        ax.contour(Y, X, np.isfinite(d).astype(float), levels=[0.5], colors="k", linewidths=1.6)
+        draw_hand(ax, region.planar_hand)
+        ok = np.isfinite(d)
+        width = float(np.ptp(Y[ok])) if ok.any() else 0.0
+        ax.set_xlim(-0.25, 0.25)
+        ax.set_ylim(-0.1, dmax + 0.05)
+        _hand_axes(ax)
+        ax.set_xlabel("y, lateral (m): + = left of the push", fontsize=8)
+        ax.set_title(f"{label}\naperture {metres(region.aperture)} m; region {width * 100:.1f} cm wide", fontsize=9)
+    handles = [*_hand_legend_handles(), Line2D([], [], color="k", lw=1.6, label="region boundary: captured by some push <= D_max")]
+    fig.legend(handles=handles, loc="lower center", fontsize=7, ncol=1)
+    obj = panels[0][1].object.spec_string()
+    fig.suptitle(textwrap.fill(f"capture regions of {obj}, each hand at its widest search aperture that captures it, pushes up to D_max {dmax:g} m; " + worst_case_text(panels[0][1]), 110), fontsize=8.5)
+    fig.colorbar(cf, ax=axes[0].tolist(), shrink=0.7, label="minimum push distance d (m)")
     fig.savefig(path, dpi=110)
     plt.close(fig)
 

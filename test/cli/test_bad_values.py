@@ -40,6 +40,11 @@ CASES = {
         )
     },
     ("capture-region", "--png"): [["capture-region", "--png", BADDIR]],
+    ("compare-hands", "--object"): [["compare-hands", "--object", "cone:r=1"]],
+    ("compare-hands", "--robots"): [["compare-hands", "--robots", "nope"]],
+    ("compare-hands", "--config"): [["compare-hands", "--config", NOPE]],
+    ("compare-hands", "--cache-dir"): [["compare-hands", "--cache-dir", BADDIR]],
+    ("compare-hands", "--png"): [["compare-hands", "--png", BADDIR]],
     ("capture-region", "--json"): [["capture-region", "--json", BADDIR]],
     ("push-distance", "--poses"): [["push-distance", "--poses", NOPE]],
     ("push-distance", "--out"): [["push-distance", *POSES, "--out", BADDIR]],
@@ -142,6 +147,7 @@ CASES = {
     ("bench", "--problems"): [["bench", "robot", "--problems", "0"]],
     ("bench", "--requests"): [["bench", "service", "--requests", "0"]],
     ("bench", "--seed"): [["bench", "robot", "--seed", "-1"], ["bench", "table1", "--seed", "x"]],
+    ("bench", "--goal"): [["bench", "table1", "--goal", "nope"], ["bench", "robot", "--goal", "juice_box"]],
     ("bench", "--robot"): [["bench", "table1", "--robot", "nope"], ["bench", "mechanics", "--robot", "panda"]],
     # --robot: a name not in config/robots/, or given with --robot-config.
     **{

@@ -131,3 +131,15 @@ def test_a_panda_plan_for_a_lone_soup_can(panda, tmp_path):
     table = CollisionScene(panda)
     assert not any(table.in_collision(panda.full_q(p[:7], p[7:])) for p in traj.positions[::5])
     assert res.capture_estimate > 0.8
+
+
+def test_table1_for_the_panda(panda, tmp_path):
+    from pushgrasp_ros.bench.table1 import run_table1
+    from pushgrasp_ros.planning.planner import Planner
+
+    out = run_table1(scenes_per_cell=1, seed=0, planner=Planner(panda, cache_dir=tmp_path), obstacles="exact", goal="tomato_soup_can")
+    assert out["table"].startswith("Robot: panda, goal: tomato_soup_can") and out["targets"] == {}  # the paper's targets are the WAM's
+    rows = out["rows"]
+    assert len(rows) == 3 * 4 * 2 and {r["planner"] for r in rows} == {"TSR", "PG"}
+    assert all(r["aperture"] in panda.config.hand.apertures for r in rows if r["status"] == "success")
+    assert any(r["status"] == "success" for r in rows if r["planner"] == "PG")
