@@ -3,7 +3,7 @@
 <package format="3">
   <name>pushgrasp_ros</name>
   <version>0.1.0</version>
-  <description>Push-grasp planning for a 7-DoF Barrett WAM with a BarrettHand under object pose uncertainty (Dogar and Srinivasa, IROS 2010).</description>
+  <description>Push-grasp planning for a 7-DoF Barrett WAM with a BarrettHand, or a Franka Panda with its gripper, under object pose uncertainty (Dogar and Srinivasa, IROS 2010).</description>
   <maintainer email="pushgrasp@example.com">pushgrasp developers</maintainer>
   <license>BSD-3-Clause</license>
 

@@ -1,4 +1,4 @@
-"""pushgrasp: push-grasp planning for a Barrett WAM + BarrettHand (ament_python)."""
+"""pushgrasp: push-grasp planning for a Barrett WAM + BarrettHand or a Franka Panda (ament_python)."""
 
 from glob import glob
 

@@ -539,6 +539,8 @@ def cmd_simulate(args) -> int:
     from pushgrasp_ros.scene import SceneError
     from pushgrasp_ros.validation.mujoco_arm import simulate_plan
 
+    if _robot_config(args).example_robot_data:
+        raise UsageError("simulate builds its MuJoCo world from our own URDFs (wam_barrett); example-robot-data robots (panda) are not simulated in 3-D yet")
     scene = _load_scene(args.scene)
     if args.plan:
         plan = _read_plan(args.plan)
@@ -919,7 +921,7 @@ def _document(parser: argparse.ArgumentParser, path: str = "") -> None:
 def build_parser() -> argparse.ArgumentParser:
     from pushgrasp_ros.robot.config import robot_names
 
-    ap = argparse.ArgumentParser(prog="pushgrasp", description="Push-grasp planning for a Barrett WAM + BarrettHand (Dogar & Srinivasa 2010).")
+    ap = argparse.ArgumentParser(prog="pushgrasp", description="Push-grasp planning for a Barrett WAM + BarrettHand or a Franka Panda (Dogar & Srinivasa 2010).")
     ap.add_argument("-v", "--verbose", action="store_true")
     sub = ap.add_subparsers(dest="command", required=True)
 

@@ -67,8 +67,10 @@ def geometry_vertices(geom) -> np.ndarray:
     raise TypeError(f"no vertices for a {type(geom).__name__} collision shape")
 
 
-#: Radius of the capsules along a hand part's section edges (m).
-EDGE_RADIUS = 0.002
+#: Radius of the capsules along a hand part's section edges (m).  MuJoCo pushes against the
+#: true (sharp-cornered) boxes: 2 mm gave 5 false positives in 900 pushes of the juice box at
+#: aperture 0.08, 1 mm none (README, "Robots").
+EDGE_RADIUS = 0.001
 
 
 def edge_capsules(ring: np.ndarray, radius: float) -> list[tuple[np.ndarray, np.ndarray, float]]:
@@ -189,7 +191,7 @@ class ParallelGripper:
 
         A hand part is its section's boundary: capsules of radius :data:`EDGE_RADIUS` along the
         section's edges moved inward by that radius (flat faces stay flat, corners are rounded
-        by 2 mm only: a capsule around a whole box would round its face into a funnel that the
+        by 1 mm only: a capsule around a whole box would round its face into a funnel that the
         real box is not).  Parts thinner than that are one covering capsule.
         """
         r = self._robot

@@ -152,10 +152,16 @@ def plan_markers(scene: Scene, result, goal: str, hand, region, frame_id: str, s
 
     for ns, origin, col in (("hand_start", np.array(p.hand_start[:2]), _color(0.2, 0.2, 0.2)), ("hand_end", np.array(p.hand_end[:2]), _color(0.1, 0.7, 0.2))):
         m = new(ns, Marker.LINE_LIST)
-        m.scale.x = 0.02
         m.color = col
-        for c in hand.capsules:
-            m.points.extend(world([c.p0, c.p1], origin))
+        if hand.outlines:  # a parallel gripper: its parts' true sections, edge by edge
+            m.scale.x = 0.004
+            for ring in hand.outlines:
+                for k in range(len(ring)):
+                    m.points.extend(world([ring[k], ring[(k + 1) % len(ring)]], origin))
+        else:  # the BarrettHand: its capsules' segments, as thick as its fingers
+            m.scale.x = 0.02
+            for c in hand.capsules:
+                m.points.extend(world([c.p0, c.p1], origin))
         arr.markers.append(m)
     sw = new("swept_region", Marker.LINE_STRIP)
     sw.scale.x = 0.004

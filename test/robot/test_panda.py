@@ -7,6 +7,7 @@ import pinocchio as pin
 import pytest
 
 from pushgrasp_ros.config import ConfigError
+from pushgrasp_ros.hand.parallel import EDGE_RADIUS
 from pushgrasp_ros.robot.config import load_robot_config, robot_names
 from pushgrasp_ros.robot.model import RobotModel
 
@@ -90,7 +91,7 @@ def test_planar_hand_matches_the_urdf_fingertips(panda, q_finger):
                 t = np.clip(np.dot([x, y] - p0, p1 - p0) / np.dot(p1 - p0, p1 - p0), 0, 1)
                 gaps.append(np.hypot(*([x, y] - (p0 + t * (p1 - p0)))) - k.radius)
             # A rounded corner: the capsules' surface passes within radius (sqrt 2 - 1) of it.
-            assert -1e-9 <= min(gaps) <= 0.002 * (math.sqrt(2) - 1) + 1e-9
+            assert -1e-9 <= min(gaps) <= EDGE_RADIUS * (math.sqrt(2) - 1) + 1e-9
     # An object of the jaws' gap fits: apertures_for's rule.
     assert hand.finger_radius == pytest.approx(TIP_SIZE_Y / 2, abs=1e-9)
 
