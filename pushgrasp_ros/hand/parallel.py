@@ -11,21 +11,26 @@ that cross-section from the model at the aperture asked for, nothing typed in:
    every collision shape of the palm and finger links is put in the tool frame;
 2. each shape is projected along the tool's x axis (vertical while pushing:
    every height of the hand counts, which errs on the side of the hand being
-   larger) onto the table plane, and covered by the capsule of least area whose
-   segment runs along a side of the projection's smallest bounding rectangle
-   (exact for boxes seen face-on: the capsule's sides are the box's);
-3. the fingertip of each finger is its front-most capsule; the aperture is the
+   larger) onto the table plane: its section, a convex polygon
+   (:attr:`PlanarHand.outlines`);
+3. the mechanics see a section as capsules of :data:`EDGE_RADIUS` along its
+   edges, moved inward by that radius: flat faces stay flat and corners are
+   rounded by 1 mm only (one capsule around a whole fingertip box rounded its
+   face into a funnel the real box is not: false positives in MuJoCo);
+4. the fingertip of each finger is its front-most section; the aperture is the
    distance between the two fingertips' centre lines, as for the BarrettHand,
-   so an object of width ``w`` fits where ``aperture >= w + 2 * finger_radius``;
-4. the captured polygon (where an object's centre must end for a grasp) is the
-   convex hull of the two fingertip segments and their feet on the palm front:
+   so an object of width ``w`` fits where ``aperture >= w + 2 * finger_radius``
+   (the fingertip's half width);
+5. the captured polygon (where an object's centre must end for a grasp) runs
+   from the palm front to the fingertips' front between those centre lines:
    closing jaws move an object that ends there towards the palm, one beyond the
    fingertip line out of the hand.
 
 Shapes of links rigid with the tool that are not part of the hand (the wrist
 flange) become :attr:`PlanarHand.body`: kept clear of every sample, not pushed
-with.  The tool frame itself sits on the palm surface: see
-:meth:`pushgrasp_ros.robot.model.RobotModel` (``tool_frame.parent``).
+with (one covering capsule each, :func:`fit_capsule`).  The tool frame itself
+sits on the palm surface: ``robot.tool_parent`` in the robot's file
+(:meth:`pushgrasp_ros.robot.model.RobotModel._add_tool_frame`).
 """
 
 from __future__ import annotations

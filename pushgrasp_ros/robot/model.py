@@ -78,6 +78,8 @@ class RobotModel:
         self.arm_joints = tuple(c.arm_joints)
         self.hand_joints = tuple(c.hand.joints)
         self.hand_links = tuple(c.hand.links)
+        if len(self.arm_joints) != 7:
+            raise ValueError(f"robot {c.name!r}: {len(self.arm_joints)} arm joints; the planner's trajectories and IK seeds take 7-DoF arms")
         self.model = pin.buildModelFromUrdf(self.urdf_path, mimic=True)
         for n in self.arm_joints + self.hand_joints:
             if not self.model.existJointName(n):

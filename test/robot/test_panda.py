@@ -144,3 +144,18 @@ def test_table1_for_the_panda(panda, tmp_path):
     assert len(rows) == 3 * 4 * 2 and {r["planner"] for r in rows} == {"TSR", "PG"}
     assert all(r["aperture"] in panda.config.hand.apertures for r in rows if r["status"] == "success")
     assert any(r["status"] == "success" for r in rows if r["planner"] == "PG")
+
+
+def test_a_robot_file_with_a_typo_is_a_clear_usage_error(tmp_path):
+    import subprocess
+    import sys
+
+    from pushgrasp_ros.robot.config import ROBOTS_DIR
+
+    bad = tmp_path / "panda_typo.yaml"
+    bad.write_text((ROBOTS_DIR / "panda.yaml").read_text().replace("panda_joint7]", "panda_joint77]"))
+    p = subprocess.run([sys.executable, "-m", "pushgrasp_ros.cli.main", "hand", "--robot-config", str(bad)], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and "no joint 'panda_joint77'" in p.stderr, p.stderr
+    bad.write_text((ROBOTS_DIR / "panda.yaml").read_text().replace("kind: parallel", "kind: suction"))
+    p = subprocess.run([sys.executable, "-m", "pushgrasp_ros.cli.main", "hand", "--robot-config", str(bad)], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and "hand.kind must be barrett or parallel" in p.stderr, p.stderr
