@@ -473,6 +473,14 @@ def _catalog(args):
     return load_catalog(path, tol)
 
 
+def _add_planner_args(p) -> None:
+    """What builds a planner: planner config, robot, region cache, catalog (plan, validate-plan, simulate)."""
+    p.add_argument("--planner-config", type=_readable("--planner-config"), default=None)
+    _add_robot(p)
+    p.add_argument("--cache-dir", type=_writable("--cache-dir", directory=True), default=None)
+    _add_catalog_args(p)
+
+
 def _add_catalog_args(p) -> None:
     p.add_argument("--catalog", default=None, help="object catalog YAML (default config/objects.yaml; 'none': match nothing)")
     p.add_argument("--catalog-tolerance", type=_finite_float("--catalog-tolerance"), default=0.005, help="largest dimension difference (m) for a match")
@@ -993,10 +1001,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=SEED, default=0)
     p.add_argument("--json", type=_writable("--json"), default=None, help="write the full result here (default: stdout)")
     p.add_argument("--png", type=_writable("--png"), default=None, help="top view of the plan")
-    p.add_argument("--planner-config", type=_readable("--planner-config"), default=None, help="planner config YAML (default config/planner.yaml)")
-    _add_robot(p)
-    p.add_argument("--cache-dir", type=_writable("--cache-dir", directory=True), default=None)
-    _add_catalog_args(p)
+    _add_planner_args(p)
     p.set_defaults(func=cmd_plan)
 
     p = sub.add_parser("view", help="a scene and a plan in 3-D: one self-contained HTML file (meshcat) with the trajectory as an animation")
@@ -1026,10 +1031,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--trials", type=_int_in("--trials", 1, 100_000), default=100)
     p.add_argument("--seed", type=SEED, default=0)
     p.add_argument("--json", type=_writable("--json"), default=None)
-    p.add_argument("--planner-config", type=_readable("--planner-config"), default=None)
-    _add_robot(p)
-    p.add_argument("--cache-dir", type=_writable("--cache-dir", directory=True), default=None)
-    _add_catalog_args(p)
+    _add_planner_args(p)
     p.set_defaults(func=cmd_validate_plan)
 
     p = sub.add_parser("simulate", help="execute a plan in 3-D in MuJoCo (arm, hand, objects): approach, push, close, lift; success rate over trials")
@@ -1041,10 +1043,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=SEED, default=0, help="seed of the true poses, masses and frictions (and of the plan when planning now)")
     p.add_argument("--json", type=_writable("--json"), default=None, help="write every trial here (default: stdout)")
     p.add_argument("--filmstrip", type=_writable("--filmstrip"), default=None, help="PNG of the first trial at the end of each stage (needs MuJoCo offscreen rendering: EGL or OSMesa)")
-    p.add_argument("--planner-config", type=_readable("--planner-config"), default=None)
-    _add_robot(p)
-    p.add_argument("--cache-dir", type=_writable("--cache-dir", directory=True), default=None)
-    _add_catalog_args(p)
+    _add_planner_args(p)
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("sim", help="a simulated robot for the ROS loop: MuJoCo world publishing joint_states and detections, executing planned_trajectory, publishing execution_outcome")

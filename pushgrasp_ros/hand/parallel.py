@@ -42,35 +42,7 @@ import numpy as np
 import pinocchio as pin
 
 from pushgrasp_ros.hand.barrett import Capsule, PlanarHand
-
-
-def geometry_vertices(geom) -> np.ndarray:
-    """Points whose convex hull contains a Coal shape, in the shape's own frame [m, 3].
-
-    Boxes: their corners; meshes (BVH) and convex hulls: their vertices;
-    cylinders and capsules: a circumscribed 16-gon at each end (capsules with
-    their caps' extent along the axis); spheres: a circumscribed cube.
-    """
-    import coal
-
-    if isinstance(geom, coal.Box):
-        h = geom.halfSide
-        return np.array([[sx * h[0], sy * h[1], sz * h[2]] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-    if isinstance(geom, (coal.Cylinder, coal.Capsule)):
-        n = 16
-        r = geom.radius / math.cos(math.pi / n)
-        h = geom.halfLength + (geom.radius if isinstance(geom, coal.Capsule) else 0.0)
-        t = np.linspace(0, 2 * math.pi, n, endpoint=False)
-        ring = np.stack([r * np.cos(t), r * np.sin(t)], 1)
-        return np.concatenate([np.column_stack([ring, np.full(n, -h)]), np.column_stack([ring, np.full(n, h)])])
-    if isinstance(geom, coal.Sphere):
-        r = geom.radius
-        return np.array([[sx * r, sy * r, sz * r] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
-    vertices = getattr(geom, "vertices", None)
-    if callable(vertices):
-        return np.asarray(vertices(), dtype=float).reshape(-1, 3)
-    raise TypeError(f"no vertices for a {type(geom).__name__} collision shape")
-
+from pushgrasp_ros.robot.collision import geometry_points
 
 #: Radius of the capsules along a hand part's section edges (m).  MuJoCo pushes against the
 #: true (sharp-cornered) boxes: 2 mm gave 5 false positives in 900 pushes of the juice box at
@@ -168,9 +140,9 @@ class ParallelGripper:
             link = m.frames[go.parentFrame].name
             side = {palm: "palm", fingers[0]: "left", fingers[1]: "right"}.get(link)
             if side is not None:
-                self._parts.append((side, i, geometry_vertices(go.geometry)))
+                self._parts.append((side, i, geometry_points(go.geometry)))
             elif go.parentJoint == tool_joint:
-                self._body.append((i, geometry_vertices(go.geometry)))
+                self._body.append((i, geometry_points(go.geometry)))
         for side in ("palm", "left", "right"):
             if not any(s == side for s, _, _ in self._parts):
                 raise ValueError(f"the {side} hand link has no collision shapes in {robot.urdf_path}")
@@ -226,13 +198,17 @@ class ParallelGripper:
             body.append(Capsule(f"body_{k}", tuple(map(float, p0)), tuple(map(float, p1)), rad))
         return parts, body
 
-    def _tip_sections(self, q_finger: float) -> tuple[np.ndarray, np.ndarray]:
-        """The front-most section of the left and of the right finger [m, 2] each."""
-        outlines: list = []
-        self._capsules(q_finger, outlines)
+    @staticmethod
+    def _tips(outlines: list) -> tuple[np.ndarray, np.ndarray]:
+        """The front-most section of the left and of the right finger [m, 2] each, of (name, section) pairs."""
         left = max((o for n, o in outlines if n.startswith("left")), key=lambda o: o[:, 0].max())
         right = max((o for n, o in outlines if n.startswith("right")), key=lambda o: o[:, 0].max())
         return left, right
+
+    def _tip_sections(self, q_finger: float) -> tuple[np.ndarray, np.ndarray]:
+        outlines: list = []
+        self._capsules(q_finger, outlines)
+        return self._tips(outlines)
 
     @staticmethod
     def _mid(section: np.ndarray) -> float:
@@ -279,8 +255,7 @@ class ParallelGripper:
     def planar(self, aperture: float) -> PlanarHand:
         outlines: list = []
         parts, body = self._capsules(self.joint_value(aperture), outlines)
-        left = max((o for n, o in outlines if n.startswith("left")), key=lambda o: o[:, 0].max())
-        right = max((o for n, o in outlines if n.startswith("right")), key=lambda o: o[:, 0].max())
+        left, right = self._tips(outlines)
         palm_front = max(float(o[:, 0].max()) for n, o in outlines if n.startswith("palm"))
         corners = []
         for o in (left, right):

@@ -75,11 +75,11 @@ def _placement(x: float, y: float, z: float, yaw: float) -> pin.SE3:
     return pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, yaw), np.array([x, y, z]))
 
 
-def _geometry_points(geom: coal.CollisionGeometry, n: int = 16) -> np.ndarray:
+def geometry_points(geom: coal.CollisionGeometry, n: int = 16) -> np.ndarray:
     """Points whose convex hull contains the primitive, in its own frame [m, 3]."""
-    if isinstance(geom, coal.Cylinder):
+    if isinstance(geom, (coal.Cylinder, coal.Capsule)):
         r = geom.radius / math.cos(math.pi / n)  # circumscribed polygon
-        h = geom.halfLength
+        h = geom.halfLength + (geom.radius if isinstance(geom, coal.Capsule) else 0.0)  # a capsule's caps
         t = np.linspace(0, 2 * math.pi, n, endpoint=False)
         ring = np.stack([r * np.cos(t), r * np.sin(t)], 1)
         return np.concatenate([np.column_stack([ring, np.full(n, -h)]), np.column_stack([ring, np.full(n, h)])])
@@ -91,9 +91,10 @@ def _geometry_points(geom: coal.CollisionGeometry, n: int = 16) -> np.ndarray:
     if isinstance(geom, coal.Box):
         h = geom.halfSide
         return np.array([[sx * h[0], sy * h[1], sz * h[2]] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-    from pushgrasp_ros.hand.parallel import geometry_vertices
-
-    return geometry_vertices(geom)  # meshes, capsules
+    vertices = getattr(geom, "vertices", None)  # meshes (BVH) and convex hulls
+    if callable(vertices):
+        return np.asarray(vertices(), dtype=float).reshape(-1, 3)
+    raise TypeError(f"no point set for {type(geom).__name__}")
 
 
 #: Above this many robot-object pairs, batches use the broad phase one configuration at a
@@ -295,7 +296,7 @@ class CollisionScene:
         for i in self._hand_geoms:
             go = self.gmodel.geometryObjects[i]
             X = X_WB * self.gdata.oMg[i]
-            p = _geometry_points(go.geometry) @ X.rotation.T + X.translation
+            p = geometry_points(go.geometry) @ X.rotation.T + X.translation
             pts_by_link.setdefault(self._parent_frame_names[i], []).append(p)
         hulls = []
         d = np.asarray(push, dtype=float)

@@ -112,14 +112,14 @@ class RobotModel:
         m = self.model
         if not m.existFrame(parent):
             raise ValueError(f"robot {self.config.name!r}: no frame {parent!r} (robot.tool_parent) in {self.urdf_path}")
-        from pushgrasp_ros.hand.parallel import geometry_vertices
+        from pushgrasp_ros.robot.collision import geometry_points
 
         pid = m.getFrameId(parent)
         P = m.frames[pid].placement  # in the parent joint's frame
         front = -np.inf
         for go in self.collision_model().geometryObjects:
             if go.parentFrame == pid:
-                v = geometry_vertices(go.geometry)
+                v = geometry_points(go.geometry)
                 X = P.actInv(go.placement)
                 front = max(front, float(np.max(v @ X.rotation[2] + X.translation[2])))
         if not np.isfinite(front):

@@ -55,15 +55,21 @@ def loop(tmp_path, request):
             f.close()
 
 
+def _listen(node) -> tuple[list, list, list]:
+    """What the simulator publishes, collected: joint states, detection sets, execution outcomes."""
+    states, detections, outcomes = [], [], []
+    node.create_subscription(JointState, "joint_states", states.append, 50)
+    node.create_subscription(DetectedObjectArray, "detections", detections.append, 10)
+    node.create_subscription(ExecutionOutcome, "execution_outcome", outcomes.append, 10)
+    return states, detections, outcomes
+
+
 @pytest.mark.parametrize("loop", [["--exact-detections"]], indirect=True)
 def test_sim_publishes_states_and_detections_and_executes_a_plan(loop):
     # Exact detections: every set the same, so the plan (seeded) and its execution repeat; with
     # noisy ones the node plans on whichever set it holds, and that plan fails now and then.
     node, procs, tmp = loop
-    states, detections, outcomes = [], [], []
-    node.create_subscription(JointState, "joint_states", states.append, 50)
-    node.create_subscription(DetectedObjectArray, "detections", detections.append, 10)
-    node.create_subscription(ExecutionOutcome, "execution_outcome", outcomes.append, 10)
+    states, detections, outcomes = _listen(node)
     _spin_until(node, lambda: len(states) >= 20 and len(detections) >= 2, 120, "joint states and detections from the simulator")
     robot = RobotModel()
     assert list(states[-1].name) == list(robot.joint_names)
@@ -99,10 +105,7 @@ def test_a_trajectory_of_other_joints_is_rejected_with_a_reason(loop):
     from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
     node, _, _ = loop
-    outcomes, states, detections = [], [], []
-    node.create_subscription(ExecutionOutcome, "execution_outcome", outcomes.append, 10)
-    node.create_subscription(JointState, "joint_states", states.append, 10)
-    node.create_subscription(DetectedObjectArray, "detections", detections.append, 10)
+    states, detections, outcomes = _listen(node)
     _spin_until(node, lambda: states and len(detections) >= 2, 120, "joint states and detections from the simulator")
     # Default detections: the true pose plus fresh noise from the covariance each time.
     assert detections[-2].objects[0].pose.pose.position.x != detections[-1].objects[0].pose.pose.position.x
