@@ -1,4 +1,4 @@
-# Push-grasp planner search and budgets (pushgrasp_ros/planning/planner.py: PlannerOptions).
+# Push-grasp planner search and budgets (pushgrasp_ros/planning/options.py: PlannerOptions).
 search:
   direction_step_deg: 10       # push directions over [0, 360)
   # apertures: [0.30, 0.26]    # m; default: the robot's hand.apertures (config/robots/*.yaml)
@@ -14,6 +14,8 @@ budget:
   ik_restarts: 8
   fallback_time: 0.3           # s for the approach against every sample
   max_sample_poses: 1000       # distinct pose samples of all objects together (each one a collision object)
+grasp:
+  lift_height: 0.10            # m the closed hand rises with the goal after the close (checked, in every trajectory)
 approach:
   time_limit: 1.0              # s
   max_iterations: 20000

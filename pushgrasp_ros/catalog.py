@@ -26,7 +26,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from pushgrasp_ros.config import CONFIG_DIR, ConfigError, read_yaml_mapping
-from pushgrasp_ros.objects import _SHAPE_KEYS, ObjectSpec
+from pushgrasp_ros.objects import SHAPE_KEYS, ObjectSpec
 
 DEFAULT_CATALOG = CONFIG_DIR / "objects.yaml"
 DEFAULT_TOLERANCE = 0.005  # m
@@ -130,12 +130,12 @@ def load_catalog(path: str | Path | None = None, tolerance: float = DEFAULT_TOLE
             if key not in e:
                 raise ConfigError(f"{where}: missing '{key}'")
         shape, dims = e["shape"], e["dims"]
-        if shape not in _SHAPE_KEYS:
-            raise ConfigError(f"{where}: shape must be one of {', '.join(sorted(_SHAPE_KEYS))}, got {shape!r}")
+        if shape not in SHAPE_KEYS:
+            raise ConfigError(f"{where}: shape must be one of {', '.join(sorted(SHAPE_KEYS))}, got {shape!r}")
         if not isinstance(dims, dict):
             raise ConfigError(f"{where}: dims must be a mapping")
         try:
-            order = _SHAPE_KEYS[shape]
+            order = SHAPE_KEYS[shape]
             spec = ObjectSpec(shape, tuple(sorted(((str(k), float(v)) for k, v in dims.items()), key=lambda kv: order.index(kv[0]) if kv[0] in order else 9)))
         except (TypeError, ValueError) as exc:
             raise ConfigError(f"{where}: {exc}") from None
@@ -158,11 +158,9 @@ def snap_scene(scene, catalog: Catalog | None, goal: str | None = None, known=()
     """
     if catalog is None:
         return scene, []
-    from pushgrasp_ros.planning.planner import object_spec
-
     objects, notes = [], []
     for o in scene.objects:
-        spec = object_spec(o)
+        spec = o.spec
         m = catalog.match(o.id, spec)
         if m is None and o.id == goal:
             near = [(d, y, k) for k in known if k.shape == spec.shape for d, y in [_difference(k, spec)] if d <= catalog.tolerance + 1e-12]

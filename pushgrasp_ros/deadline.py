@@ -1,8 +1,9 @@
 """A request's deadline: a point on the ``time.perf_counter()`` clock, and an optional cancel flag.
 
-Every stage of a plan asks ``left()`` or ``passed()`` at its check points, so
-a request stops at its time budget, or at once (at the next check point) when
-whoever owns it sets the cancel event, e.g. a node that is shutting down.
+The one deadline type of the code base.  Every stage of a plan asks
+``check()``, ``left()`` or ``passed()`` at its check points, so a request
+stops at its time budget, or at once (at the next check point) when whoever
+owns it sets the cancel event, e.g. a node that is shutting down.
 """
 
 from __future__ import annotations
@@ -12,15 +13,22 @@ import threading
 import time
 
 
+class DeadlinePassed(RuntimeError):
+    """A :class:`Deadline` passed (or was cancelled) at a check point; the message says where."""
+
+
 class Deadline:
-    def __init__(self, at: float = math.inf, cancel: threading.Event | None = None):
+    def __init__(self, at: float = math.inf, cancel: threading.Event | None = None, budget: float | None = None):
+        """``at``: a ``time.perf_counter()`` time; ``budget``: the seconds it stands for (for messages)."""
         self.at = float(at)
         self.cancel = cancel
+        self.budget = budget
 
     @classmethod
-    def of(cls, value) -> Deadline:
-        """``value`` as a Deadline (a float is a ``perf_counter`` time)."""
-        return value if isinstance(value, Deadline) else cls(value)
+    def after(cls, seconds: float, cancel: threading.Event | None = None, start: float | None = None) -> Deadline:
+        """``seconds`` after ``start`` (``time.perf_counter()``; default now)."""
+        t0 = time.perf_counter() if start is None else start
+        return cls(t0 + seconds, cancel, budget=seconds)
 
     @property
     def cancelled(self) -> bool:
@@ -35,5 +43,12 @@ class Deadline:
     def passed(self) -> bool:
         return self.cancelled or time.perf_counter() > self.at
 
-    def why(self, budget: float) -> str:
-        return "planning stopped: the node is shutting down" if self.cancelled else f"time budget {budget} s spent"
+    def why(self) -> str:
+        if self.cancelled:
+            return "planning stopped: the node is shutting down"
+        return f"time budget {self.budget:g} s spent" if self.budget is not None else "deadline passed"
+
+    def check(self, where: str) -> None:
+        """Raise :class:`DeadlinePassed` ("<why> <where>") once the deadline has passed."""
+        if self.passed():
+            raise DeadlinePassed(f"{self.why()} {where}")

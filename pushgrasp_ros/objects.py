@@ -8,9 +8,12 @@ convex polygon footprint through :class:`Footprint`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
+
+from pushgrasp_ros.hand.barrett import points_in_convex_polygon
+from pushgrasp_ros.shapes import SHAPES, Shape, shape_of
 
 #: Default objects, from HERB's set (shared/notes/robot-facts.md).
 DEFAULT_OBJECTS = {
@@ -18,7 +21,7 @@ DEFAULT_OBJECTS = {
     "box": "box:x=0.093,y=0.097,z=0.141",
 }
 
-_SHAPE_KEYS = {"cylinder": ("radius", "height"), "box": ("x", "y", "z")}
+SHAPE_KEYS = {kind: tuple(f.name for f in fields(cls)) for kind, cls in SHAPES.items()}
 
 
 @dataclass(frozen=True)
@@ -87,8 +90,6 @@ class Footprint:
         """Mask of points [n, 2] (object frame) inside the footprint."""
         if self.is_round:
             return np.hypot(pts[:, 0], pts[:, 1]) <= self.radius + 1e-12
-        from pushgrasp_ros.hand.barrett import points_in_convex_polygon
-
         return points_in_convex_polygon(pts, self.vertex_array)
 
     def to_json(self) -> dict:
@@ -105,10 +106,10 @@ class ObjectSpec:
     dims: tuple[tuple[str, float], ...]
 
     def __post_init__(self) -> None:
-        if self.shape not in _SHAPE_KEYS:
-            raise ValueError(f"unknown object shape {self.shape!r}; expected one of {sorted(_SHAPE_KEYS)}")
+        if self.shape not in SHAPE_KEYS:
+            raise ValueError(f"unknown object shape {self.shape!r}; expected one of {sorted(SHAPE_KEYS)}")
         d = dict(self.dims)
-        need = _SHAPE_KEYS[self.shape]
+        need = SHAPE_KEYS[self.shape]
         missing = [k for k in need if k not in d]
         extra = [k for k in d if k not in need]
         if missing:
@@ -124,16 +125,20 @@ class ObjectSpec:
         return dict(self.dims)
 
     @property
+    def solid(self) -> Shape:
+        """The typed shape (:mod:`pushgrasp_ros.shapes`)."""
+        return shape_of(self.shape, self.dim)
+
+    @property
     def height(self) -> float:
-        d = self.dim
-        return d["height"] if self.shape == "cylinder" else d["z"]
+        return self.solid.height
 
     def footprint(self) -> Footprint:
-        d = self.dim
-        if self.shape == "cylinder":
-            return Footprint("disk", radius=d["radius"])
-        hx, hy = d["x"] / 2.0, d["y"] / 2.0
-        return Footprint("polygon", vertices=((-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)))
+        solid = self.solid
+        corners = solid.footprint_vertices()
+        if corners is None:
+            return Footprint("disk", radius=solid.planar_radius)
+        return Footprint("polygon", vertices=tuple(tuple(map(float, p)) for p in corners))
 
     def spec_string(self) -> str:
         return f"{self.shape}:" + ",".join(f"{k}={v:g}" for k, v in self.dims)
@@ -168,7 +173,7 @@ def parse_object_spec(text: str) -> ObjectSpec:
         if any(k == key.strip() for k, _ in dims):
             raise ValueError(f"object spec gives {key!r} twice")
         dims.append((key.strip(), val))
-    order = _SHAPE_KEYS.get(shape.strip())
+    order = SHAPE_KEYS.get(shape.strip())
     if order is not None:
         dims.sort(key=lambda kv: order.index(kv[0]) if kv[0] in order else len(order))
     return ObjectSpec(shape.strip(), tuple(dims))

@@ -21,14 +21,16 @@ not symmetric positive semi-definite are errors naming the field.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 import yaml
 
+from pushgrasp_ros.objects import SHAPE_KEYS, ObjectSpec
 from pushgrasp_ros.robot.collision import Obstacle
 from pushgrasp_ros.robot.config import RobotConfig, TableConfig
+from pushgrasp_ros.shapes import Shape, shape_of
 
 
 class SceneError(ValueError):
@@ -69,6 +71,16 @@ class SceneObject:
     def obstacle(self) -> Obstacle:
         return Obstacle(self.id, self.shape, dict(self.dims), self.pose)
 
+    @property
+    def solid(self) -> Shape:
+        """The typed shape (:mod:`pushgrasp_ros.shapes`)."""
+        return shape_of(self.shape, self.dims)
+
+    @property
+    def spec(self) -> ObjectSpec:
+        """The object's shape and size (what capture regions and the catalog are keyed by)."""
+        return ObjectSpec(self.shape, tuple(self.solid.dims.items()))
+
     def sample_poses(self, n: int, rng: np.random.Generator) -> np.ndarray:
         """``n`` pose samples [n, 3]; the mean pose alone when the covariance is zero."""
         if not np.any(self.covariance):
@@ -93,8 +105,6 @@ class Scene:
 
     def robot_config(self, base: RobotConfig | None = None) -> RobotConfig:
         """The robot config with this scene's table, base and start joints applied."""
-        from dataclasses import replace
-
         cfg = base or RobotConfig()
         kw: dict = {"table": self.table}
         if self.base is not None:
@@ -173,7 +183,7 @@ def parse_scene(doc, where: str = "scene", limits: Limits | None = None) -> Scen
             raise SceneError(f"{w}.id must be a non-empty string")
         w = f"{where}: object {oid!r}"
         shape = o["shape"]
-        need = {"cylinder": {"radius", "height"}, "box": {"x", "y", "z"}}.get(shape)
+        need = set(SHAPE_KEYS[shape]) if isinstance(shape, str) and shape in SHAPE_KEYS else None
         if need is None:
             raise SceneError(f"{w}: shape must be cylinder or box, got {shape!r}")
         dims = _keys(f"{w}.dims", o["dims"], need, need)
@@ -215,7 +225,7 @@ def parse_scene(doc, where: str = "scene", limits: Limits | None = None) -> Scen
 
 def _check_on_table(where: str, shape: str, dims: dict, pose, table: TableConfig) -> None:
     """The object's footprint must overlap the table top (an object entirely off it is not on the table)."""
-    r = dims["radius"] if shape == "cylinder" else math.hypot(dims["x"], dims["y"]) / 2
+    r = shape_of(shape, dims).planar_radius
     cx, cy = table.center
     hx, hy = table.size[0] / 2, table.size[1] / 2
     dx = max(abs(pose[0] - cx) - hx, 0.0)

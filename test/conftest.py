@@ -4,7 +4,8 @@ import math
 
 import pytest
 
-from pushgrasp_ros.capture.region import GridOptions, compute_capture_region
+from pushgrasp_ros.capture.compute import compute_capture_region
+from pushgrasp_ros.capture.region import GridOptions
 from pushgrasp_ros.objects import parse_object_spec
 
 

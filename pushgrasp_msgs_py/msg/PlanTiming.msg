@@ -8,7 +8,7 @@ float64 sampling
 # Everything else of the search: candidates, capture and clearance checks, sweeps,
 # the capture estimate, request checks and message conversion.
 float64 search
-# Inverse kinematics of push starts and push paths.
+# Inverse kinematics of push starts (the stage "ik"; the push paths it solves are in push_path).
 float64 ik
 # RRTConnect approach planning.
 float64 approach
@@ -16,4 +16,12 @@ float64 approach
 float64 timing
 # Collision estimates of the candidates' trajectories (fresh draws of the obstacles' poses).
 float64 risk
+# The push as a smooth path IK, every waypoint clear of the obstacle samples.
+float64 push_path
+# The hand's volume swept along the push against every obstacle sample and the table.
+float64 push_sweep
+# The fingers closing to their joint limit checked, and their contacts with the goal found.
+float64 close
+# The lift with the goal held: path IK, arm, hand and goal checked.
+float64 lift
 float64 total

@@ -18,7 +18,8 @@ from tqdm import tqdm
 
 from pushgrasp_ros.bench.report import write_report
 from pushgrasp_ros.bench.table1 import CLUTTER, SIGMAS, make_scene, with_sigma
-from pushgrasp_ros.planning.planner import Planner, PlannerKind, object_spec
+from pushgrasp_ros.planning.factory import build_planner
+from pushgrasp_ros.planning.planner import Planner, PlannerKind
 from pushgrasp_ros.scene import parse_scene
 
 #: Executed capture rate the issue asks for at sigma2-sigma3.
@@ -52,7 +53,7 @@ def run_execution_bench(
 
     rng = np.random.default_rng(seed)
     layouts = {c: [make_scene(c, rng) for _ in range(scenes_per_cell)] for c in CLUTTER}
-    planner = planner or Planner()
+    planner = planner or build_planner()
     planner.seed_library()
     rows = []
     with tqdm(total=len(sigmas) * len(clutters) * scenes_per_cell, desc="execution", unit="plan", file=sys.stderr) as bar:
@@ -64,7 +65,7 @@ def run_execution_bench(
                     row = {"sigma": sigma, "clutter": clutter, "scene": i, "status": res.outcome.value, "trials": 0, "captured": 0, "capture_estimate": res.capture_estimate, "collision_estimate": res.collision_estimate, "push_distance": None, "lead_in": None, "aperture": None}
                     if res.ok:
                         goal = scene.object(scene.goal)
-                        doc = validate_plan(res, goal, object_spec(goal), planner.robot.hand, planner.bounds.mu_max, trials, seed=seed * 1000 + i)
+                        doc = validate_plan(res, goal, goal.spec, planner.robot.hand, planner.bounds.mu_max, trials, seed=seed * 1000 + i)
                         row.update(trials=doc["trials"], captured=doc["captured"], push_distance=round(res.push.distance, 4), lead_in=round(res.push.lead_in, 4), aperture=res.push.aperture)
                     rows.append(row)
                     bar.update(1)

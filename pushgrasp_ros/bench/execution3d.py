@@ -20,7 +20,8 @@ from tqdm import tqdm
 
 from pushgrasp_ros.bench.report import write_report
 from pushgrasp_ros.bench.table1 import make_scene, with_sigma
-from pushgrasp_ros.planning.planner import Planner, PlannerKind, object_spec
+from pushgrasp_ros.planning.factory import build_planner
+from pushgrasp_ros.planning.planner import Planner, PlannerKind
 from pushgrasp_ros.scene import parse_scene
 
 TARGET_RATE = 0.95
@@ -29,14 +30,14 @@ TARGET_RATE = 0.95
 def run_execution_3d_bench(
     scenes_per_cell: int = 4, trials: int = 10, planar_trials: int = 40, seed: int = 0, obstacles_uncertain: bool = True, out: str | None = None, planner: Planner | None = None
 ) -> dict:
-    from pushgrasp_ros.cli.plots import filmstrip
+    from pushgrasp_ros.drawing.plots import filmstrip
     from pushgrasp_ros.validation.mujoco_arm import simulate_plan, wilson_interval
     from pushgrasp_ros.validation.mujoco_capture import validate_plan
 
     sigmas, clutters = ("sigma2", "sigma3"), ("none", "medium")
     rng = np.random.default_rng(seed)
     layouts = {c: [make_scene(c, rng) for _ in range(scenes_per_cell)] for c in ("none", "medium", "high")}
-    planner = planner or Planner()
+    planner = planner or build_planner()
     planner.seed_library()
     rows, failure = [], None
     total = len(sigmas) * len(clutters) * scenes_per_cell * 2
@@ -53,7 +54,7 @@ def run_execution_3d_bench(
                             doc = res.to_json()
                             sim = simulate_plan(planner.robot, scene, doc, scene.goal, trials, seed * 1000 + i)
                             goal = scene.object(scene.goal)
-                            planar = validate_plan(res, goal, object_spec(goal), planner.robot.hand, planner.bounds.mu_max, planar_trials, seed=seed * 1000 + i)
+                            planar = validate_plan(res, goal, goal.spec, planner.robot.hand, planner.bounds.mu_max, planar_trials, seed=seed * 1000 + i)
                             row.update(trials_3d=sim["trials"], success_3d=sim["successes"], reasons=sim["reasons"], trials_planar=planar["trials"], captured_planar=planar["captured"])
                             if failure is None and sim["successes"] < sim["trials"] and out:
                                 failure = (scene, doc, f"{row['planner']} {sigma} {clutter} scene {i}")

@@ -22,7 +22,8 @@ import time
 
 import numpy as np
 
-from pushgrasp_ros.capture.region import apertures_for, compute_capture_region, warm_up_kernel
+from pushgrasp_ros.capture.compute import compute_capture_region, warm_up_kernel
+from pushgrasp_ros.capture.region import apertures_for
 from pushgrasp_ros.mechanics.push import Pusher
 from pushgrasp_ros.mechanics.quasistatic import solve_contacts, solve_single_contact
 from pushgrasp_ros.objects import parse_object_spec

@@ -18,7 +18,8 @@ import numpy as np
 from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
 from pushgrasp_ros.robot.ik import IKOptions, cartesian_path_ik, solve_ik, solve_ik_batch
 from pushgrasp_ros.robot.model import RobotModel, push_tool_pose
-from pushgrasp_ros.robot.planning import ApproachOptions, plan_approach
+from pushgrasp_ros.robot.motion import ApproachOptions, plan_approach
+from pushgrasp_ros.shapes import Box
 
 APERTURE = 0.2
 
@@ -188,10 +189,11 @@ def _roboplan_runs(robot: RobotModel, obstacles, home, hq, goals, targets, seed)
     add("table", rc.Box(t.size[0], t.size[1], t.thickness), t.center[0], t.center[1], t.height - t.thickness / 2, 0.0, "box")
     for o in obstacles:
         z = t.height + o.height / 2
-        if o.shape == "box":
-            add(o.name, rc.Box(o.dims["x"], o.dims["y"], o.dims["z"]), *o.pose[:2], z, o.pose[2], "box")
+        s = o.solid
+        if isinstance(s, Box):
+            add(o.name, rc.Box(s.x, s.y, s.z), *o.pose[:2], z, o.pose[2], "box")
         else:
-            add(o.name, rc.Cylinder(o.dims["radius"], o.height), *o.pose[:2], z, 0.0, "cylinder")
+            add(o.name, rc.Cylinder(s.radius, s.height), *o.pose[:2], z, 0.0, "cylinder")
     # Environment bodies touch each other (objects stand on the table): not a robot collision.
     env = ["table"] + [o.name for o in obstacles]
     sc.setCollisions([(a, b) for i, a in enumerate(env) for b in env[i + 1 :]], False)

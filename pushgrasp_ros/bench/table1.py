@@ -27,8 +27,10 @@ import numpy as np
 from tqdm import tqdm
 
 from pushgrasp_ros.bench.report import write_report
-from pushgrasp_ros.planning.planner import STAGES, Planner, PlannerKind, object_spec
+from pushgrasp_ros.planning.factory import build_planner
+from pushgrasp_ros.planning.planner import STAGES, Planner, PlannerKind
 from pushgrasp_ros.scene import parse_scene
+from pushgrasp_ros.shapes import shape_of
 
 SIGMAS = {  # name: (translation std (m), rotation std (rad), samples)
     "sigma1": (0.0, 0.0, 1),
@@ -57,8 +59,7 @@ OBSTACLES = [
 
 
 def _radius(o: dict) -> float:
-    d = o["dims"]
-    return d["radius"] if o["shape"] == "cylinder" else 0.5 * math.hypot(d["x"], d["y"])
+    return shape_of(o["shape"], o["dims"]).planar_radius
 
 
 #: High clutter: surface-to-surface gap (bounding circles, m) of each obstacle to an object placed before it.
@@ -147,9 +148,9 @@ def run_table1(
     goal_obj = GOAL if goal == GOAL["id"] else goal_from_catalog(goal)
     rng = np.random.default_rng(seed)
     layouts = {c: [make_scene(c, rng, high_gap, goal_obj) for _ in range(scenes_per_cell)] for c in CLUTTER}
-    planner = planner or Planner()
+    planner = planner or build_planner()
     first = parse_scene(with_sigma(layouts["none"][0], "sigma1"))
-    planner.prepare(object_spec(first.object(goal_obj["id"])))  # regions and IK seeds: loaded or computed before timing
+    planner.prepare(first.object(goal_obj["id"]).spec)  # regions and IK seeds: loaded or computed before timing
     planner.seed_library()
     rows = []
     total = len(readings) * len(CLUTTER) * scenes_per_cell * len(SIGMAS) * 2

@@ -32,15 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
-from pushgrasp_ros.capture.region import (
-    CAPTURE_MARGIN,
-    MODEL_VERSION,
-    CaptureRegion,
-    GridOptions,
-    ParameterBounds,
-    compute_capture_region,
-    region_grid,
-)
+from pushgrasp_ros.capture.compute import compute_capture_region
+from pushgrasp_ros.capture.region import CAPTURE_MARGIN, MODEL_VERSION, CaptureRegion, GridOptions, ParameterBounds, region_grid
 from pushgrasp_ros.hand.barrett import BarrettHandGeometry, planar_hand
 from pushgrasp_ros.mechanics.push import conservative_limit_ratio
 from pushgrasp_ros.objects import ObjectSpec

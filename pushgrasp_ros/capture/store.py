@@ -21,6 +21,8 @@ from pathlib import Path
 
 from pushgrasp_ros.capture.cache import get_capture_region
 from pushgrasp_ros.capture.region import CaptureRegion, GridOptions, ParameterBounds
+from pushgrasp_ros.deadline import Deadline
+from pushgrasp_ros.hand import metres
 from pushgrasp_ros.hand.barrett import BarrettHandGeometry
 from pushgrasp_ros.objects import ObjectSpec
 
@@ -33,15 +35,14 @@ REQUEST, WARM = 0, 1
 class RegionsNotReady(RuntimeError):
     """Some regions were not ready by the deadline: ``missing`` lists ``(spec, aperture)``."""
 
-    def __init__(self, missing: list[tuple[ObjectSpec, float]], ready: int):
+    def __init__(self, missing: list[tuple[ObjectSpec, float]], ready: int, message: str | None = None):
         self.missing = missing
         self.ready = ready
         names = sorted({o.spec_string() for o, _ in missing})
-        from pushgrasp_ros.hand import metres
-
         aps = ", ".join(metres(a) for _, a in missing)
         super().__init__(
-            f"capture regions of {', '.join(names)} not ready within the time budget: "
+            message
+            or f"capture regions of {', '.join(names)} not ready within the time budget: "
             f"{len(missing)} of {len(missing) + ready} apertures missing ({aps} m); "
             "they are being computed in the background and cached for the next request"
         )
@@ -156,9 +157,8 @@ class RegionStore:
             self._cv.notify()
         return jobs
 
-    def regions(self, obj: ObjectSpec, apertures, deadline=None) -> dict[float, CaptureRegion]:
-        """The regions of ``obj`` at ``apertures``, waiting until ``deadline`` (``time.perf_counter()`` clock, or a
-        :class:`pushgrasp_ros.deadline.Deadline`).
+    def regions(self, obj: ObjectSpec, apertures, deadline: Deadline | None = None) -> dict[float, CaptureRegion]:
+        """The regions of ``obj`` at ``apertures``, waiting until ``deadline``.
 
         ``deadline=None`` computes in the calling thread what is missing (the
         command line, with no budget).  Raises :class:`RegionsNotReady`, or the
@@ -188,9 +188,7 @@ class RegionStore:
                     self._evict()
                 out[float(a)] = region
             return out
-        from pushgrasp_ros.deadline import Deadline
-
-        dl = Deadline.of(deadline)
+        dl = deadline
         jobs = self.submit(obj, apertures, REQUEST)
         for job in jobs:
             # Wait in short slices, so that a cancelled request stops waiting at once.

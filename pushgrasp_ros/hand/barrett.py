@@ -139,6 +139,17 @@ class BarrettHandGeometry:
         """The aperture (m) of a hand state [4] (spread 0: the first proximal angle)."""
         return self.aperture_from_q2(float(hand_q[1]))
 
+    #: Where in the hand state [4] the fingers' closing joints are: the proximal angles of F1, F2, F3.
+    finger_slots = (1, 2, 3)
+    #: How far past contact (rad, proximal) the planned close goes: the trajectory's squeeze.
+    squeeze = 0.1
+
+    def closed_positions(self, hand_q) -> np.ndarray:
+        """The hand state [4] with every finger closed to its joint limit, the spread as in ``hand_q``."""
+        q = np.array(hand_q, dtype=float)
+        q[list(self.finger_slots)] = self.proximal_max
+        return q
+
     # --- finger kinematics in the finger plane -------------------------
     def distal_angle(self, q2: float) -> float:
         """Coupled distal joint angle for a proximal angle ``q2`` (rad)."""

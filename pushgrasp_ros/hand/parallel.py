@@ -37,12 +37,13 @@ from __future__ import annotations
 
 import functools
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
-from pushgrasp_ros.hand.barrett import Capsule, PlanarHand
-from pushgrasp_ros.robot.collision import geometry_points
+from pushgrasp_ros.hand.barrett import Capsule, PlanarHand, shrink_convex_polygon
+from pushgrasp_ros.shapes import geometry_points
 
 #: Radius of the capsules along a hand part's section edges (m).  MuJoCo pushes against the
 #: true (sharp-cornered) boxes: 2 mm gave 5 false positives in 900 pushes of the juice box at
@@ -56,8 +57,6 @@ def edge_capsules(ring: np.ndarray, radius: float) -> list[tuple[np.ndarray, np.
     The edges of the section moved inward by ``radius`` (:func:`shrink_convex_polygon`); a
     section too thin for that is covered by one capsule (:func:`fit_capsule`).
     """
-    from pushgrasp_ros.hand.barrett import shrink_convex_polygon
-
     try:
         inner = shrink_convex_polygon(ring, radius)
     except (ValueError, np.linalg.LinAlgError):
@@ -109,31 +108,46 @@ def fit_capsule(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
     return best[1], best[2], float(best[3])
 
 
-class ParallelGripper:
-    """A parallel gripper's hand model for the planner, from a :class:`RobotModel`'s geometry.
+@dataclass(frozen=True)
+class GripperShapes:
+    """What a robot hands its parallel gripper: its kinematics and collision shapes, never the robot itself.
 
-    ``robot`` provides the Pinocchio model, its collision shapes, the tool frame
-    and the hand's joints (one actuated finger joint; a mimic finger follows).
+    ``q_index``: the finger joint's index in the model's q; ``rebuild``: (function, args) that
+    builds the same gripper again in another process (the model's data do not pickle).
+    """
+
+    model: pin.Model
+    collision_model: pin.GeometryModel
+    tool_id: int
+    q_index: int
+    joint_name: str
+    source: str  # the URDF, for messages
+    rebuild: tuple
+
+
+class ParallelGripper:
+    """A parallel gripper's hand model for the planner, from a robot's :class:`GripperShapes`.
+
+    ``shapes`` provides the Pinocchio model, its collision shapes, the tool frame
+    and the hand's one actuated finger joint (a mimic finger follows).
     ``palm``: the link whose front face the object is pushed against;
     ``fingers``: (left, right) finger links, left towards the tool's +y.
     """
 
     name = "parallel"
 
-    def __init__(self, robot, palm: str, fingers: tuple[str, str]):
-        m = robot.model
+    def __init__(self, shapes: GripperShapes, palm: str, fingers: tuple[str, str]):
+        m = shapes.model
         for link in (palm, *fingers):
             if not m.existFrame(link):
-                raise ValueError(f"hand link {link!r} is not in {robot.urdf_path}")
-        if len(robot.hand_q_idx) != 1:
-            raise ValueError(f"a parallel gripper has one actuated finger joint, got {len(robot.hand_q_idx)}")
-        self._robot = robot
+                raise ValueError(f"hand link {link!r} is not in {shapes.source}")
+        self._shapes = shapes
         self.palm, self.fingers = palm, tuple(fingers)
-        self._q_index = int(robot.hand_q_idx[0])
+        self._q_index = int(shapes.q_index)
         self._q_lo = float(m.lowerPositionLimit[self._q_index])
         self._q_hi = float(m.upperPositionLimit[self._q_index])
-        gm = robot.collision_model()
-        tool_joint = m.frames[robot.tool_id].parentJoint
+        gm = shapes.collision_model
+        tool_joint = m.frames[shapes.tool_id].parentJoint
         self._parts: list[tuple[str, int, np.ndarray]] = []  # (side, geometry index, vertices in its frame)
         self._body: list[tuple[int, np.ndarray]] = []
         for i, go in enumerate(gm.geometryObjects):
@@ -145,13 +159,13 @@ class ParallelGripper:
                 self._body.append((i, geometry_points(go.geometry)))
         for side in ("palm", "left", "right"):
             if not any(s == side for s, _, _ in self._parts):
-                raise ValueError(f"the {side} hand link has no collision shapes in {robot.urdf_path}")
+                raise ValueError(f"the {side} hand link has no collision shapes in {shapes.source}")
         self._gm = gm
         self._gd = pin.GeometryData(gm)
         self._data = m.createData()
         a_lo, a_hi = self._aperture_at(self._q_lo), self._aperture_at(self._q_hi)
         if not a_hi > a_lo:
-            raise ValueError(f"the fingers of {robot.urdf_path} do not open as {robot.hand_joints[0]} grows")
+            raise ValueError(f"the fingers of {shapes.source} do not open as {shapes.joint_name} grows")
         self.min_aperture, self.max_aperture = a_lo, a_hi
         mid = 0.5 * (self._q_lo + self._q_hi)
         #: The fingers move linearly with the joint (prismatic jaws): the map inverts exactly.
@@ -160,7 +174,7 @@ class ParallelGripper:
 
     def __reduce__(self):
         # Pinocchio's data do not pickle: a worker process builds the gripper from the robot's config.
-        return (_gripper_of, (self._robot.config,))
+        return self._shapes.rebuild
 
     # --- geometry at a joint value ---------------------------------------------
     def _capsules(self, q_finger: float, outlines: list | None = None) -> tuple[list[Capsule], list[Capsule]]:
@@ -171,12 +185,12 @@ class ParallelGripper:
         by 1 mm only: a capsule around a whole box would round its face into a funnel that the
         real box is not).  Parts thinner than that are one covering capsule.
         """
-        r = self._robot
-        q = pin.neutral(r.model)
+        m = self._shapes.model
+        q = pin.neutral(m)
         q[self._q_index] = q_finger
-        pin.framesForwardKinematics(r.model, self._data, q)
-        pin.updateGeometryPlacements(r.model, self._data, self._gm, self._gd)
-        X_T = self._data.oMf[r.tool_id]
+        pin.framesForwardKinematics(m, self._data, q)
+        pin.updateGeometryPlacements(m, self._data, self._gm, self._gd)
+        X_T = self._data.oMf[self._shapes.tool_id]
 
         def planar(i: int, v: np.ndarray) -> np.ndarray:
             X = X_T.actInv(self._gd.oMg[i])
@@ -249,7 +263,16 @@ class ParallelGripper:
         return self._aperture_at(q)
 
     def finger_joints(self, aperture: float) -> dict[str, float]:
-        return {self._robot.hand_joints[0]: self.joint_value(aperture)}
+        return {self._shapes.joint_name: self.joint_value(aperture)}
+
+    #: The one joint (the other finger mimics it) that closes the gripper.
+    finger_slots = (0,)
+    #: How far past contact (the joint's unit, m for a prismatic finger) the planned close goes.
+    squeeze = 0.005
+
+    def closed_positions(self, hand_q) -> np.ndarray:
+        """The hand state [1] closed to the joint's limit."""
+        return np.array([self._q_lo])
 
     @functools.lru_cache(maxsize=64)  # noqa: B019 - one gripper per robot model, apertures from a short list
     def planar(self, aperture: float) -> PlanarHand:
@@ -280,10 +303,3 @@ class ParallelGripper:
             "capsules_closed": caps(self.min_aperture),
             "capsules_open": caps(self.max_aperture),
         }
-
-
-@functools.lru_cache(maxsize=4)
-def _gripper_of(config) -> ParallelGripper:
-    from pushgrasp_ros.robot.model import RobotModel
-
-    return RobotModel(config).hand

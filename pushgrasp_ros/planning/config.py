@@ -6,7 +6,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from pushgrasp_ros.config import CONFIG_DIR, ConfigError, check_sections, read_yaml_mapping
-from pushgrasp_ros.planning.planner import PlannerOptions
+from pushgrasp_ros.planning.options import PlannerOptions
 
 DEFAULT_PLANNER_CONFIG = CONFIG_DIR / "planner.yaml"
 
@@ -14,6 +14,7 @@ _SCHEMA = {
     "search": {"direction_step_deg", "apertures", "offset_step", "backoff_margin", "min_push"},
     "samples": {"default", "fresh"},
     "budget": {"time", "max_full_checks", "ik_restarts", "fallback_time", "max_sample_poses"},
+    "grasp": {"lift_height"},
     "approach": {"time_limit", "max_iterations"},
     "trajectory": {"push_speed", "push_accel"},
     "safety": {"clearance", "arm_table_clearance", "max_collision_risk", "collision_draws"},
@@ -43,6 +44,7 @@ def load_planner_config(path: str | Path | None = None) -> PlannerOptions:
             arm_table_clearance=float(g("safety", "arm_table_clearance", base.arm_table_clearance)),
             max_collision_risk=float(g("safety", "max_collision_risk", base.max_collision_risk)),
             collision_draws=int(g("safety", "collision_draws", base.collision_draws)),
+            lift_height=float(g("grasp", "lift_height", base.lift_height)),
             approach=replace(base.approach, time_limit=float(g("approach", "time_limit", base.approach.time_limit)), max_iterations=int(g("approach", "max_iterations", base.approach.max_iterations))),
             trajectory=replace(base.trajectory, push_speed=float(g("trajectory", "push_speed", base.trajectory.push_speed)), push_accel=float(g("trajectory", "push_accel", base.trajectory.push_accel))),
         )

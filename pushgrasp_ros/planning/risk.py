@@ -24,7 +24,9 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from pushgrasp_ros.robot.collision import CollisionScene, Obstacle, Stopped, _placement
+from pushgrasp_ros.deadline import Deadline
+from pushgrasp_ros.mechanics.contacts import HandContactModel
+from pushgrasp_ros.robot.collision import CollisionScene, Obstacle, _placement
 
 
 def densify(positions: np.ndarray, step: float) -> np.ndarray:
@@ -66,7 +68,7 @@ class CollisionRisk:
             d = np.asarray(draws, dtype=float).reshape(-1, 3)
             dxy = np.hypot(d[:, 0] - o.pose[0], d[:, 1] - o.pose[1])
             dyaw = np.abs((d[:, 2] - o.pose[2] + np.pi) % (2 * np.pi) - np.pi)
-            rho = 0.0 if o.shape == "cylinder" else o.bounding_radius
+            rho = o.solid.turn_reach
             self._moved.append(dxy + rho * dyaw)
         # Bounding spheres for a cheap per-draw test before Coal's: each draw's centre in the
         # robot's base frame and its object's radius; each robot shape's sphere in its own frame.
@@ -89,9 +91,9 @@ class CollisionRisk:
         for k, reach in enumerate(self._reach):
             self.scene.gdata.collisionRequests[k].security_margin = float(max(reach, 0.0))
 
-    def estimate(self, positions: np.ndarray, should_stop=None) -> float:
+    def estimate(self, positions: np.ndarray, deadline: Deadline | None = None) -> float:
         """Fraction of the joint draws in which the robot along ``positions`` [k, nq] (full q) touches an object or the table."""
-        return float(self.hits(positions, should_stop).mean()) if self.n else float(self._touches_table(positions))
+        return float(self.hits(positions, deadline).mean()) if self.n else float(self._touches_table(positions))
 
     def _touches_table(self, positions: np.ndarray) -> bool:
         return bool(np.any(self.table_scene.in_collision_batch(densify(positions, self.resolution))))
@@ -104,11 +106,11 @@ class CollisionRisk:
             self._draw_tf[obj] = [_tf(X_BW * _placement(x, y, z, yaw)) for x, y, yaw in np.asarray(draws, dtype=float).reshape(-1, 3)]
         return self._draw_tf[obj]
 
-    def hits(self, positions: np.ndarray, should_stop=None) -> np.ndarray:
+    def hits(self, positions: np.ndarray, deadline: Deadline | None = None) -> np.ndarray:
         """Per joint draw [n]: whether the robot along ``positions`` touches an object at that draw, or the table.
 
         ``positions`` are densified to ``resolution`` rad per step first.
-        ``should_stop()`` is asked every 16 configurations; True raises :class:`Stopped`.
+        ``deadline`` is checked every 16 configurations (:class:`~pushgrasp_ros.deadline.DeadlinePassed`).
         """
         Q = densify(positions, self.resolution)
         if np.any(self.table_scene.in_collision_batch(Q)):
@@ -119,8 +121,8 @@ class CollisionRisk:
         req, res = coal.CollisionRequest(), coal.CollisionResult()
         n_pairs = len(self._pairs)
         for i, q in enumerate(Q):
-            if should_stop is not None and i % 16 == 0 and should_stop():
-                raise Stopped(f"collision estimate stopped after {i} of {len(Q)} configurations")
+            if deadline is not None and i % 16 == 0:
+                deadline.check(f"in the collision estimate ({i} of {len(Q)} configurations)")
             if not pin.computeCollisions(m, data, gm, gdata, q, True):
                 continue  # no link within any draw's reach of any object
             pin.computeDistances(m, data, gm, gdata, q)
@@ -154,8 +156,6 @@ def _tf(X: pin.SE3) -> coal.Transform3s:
 
 def start_overlap(hand, footprint, poses_hand: np.ndarray) -> float:
     """Fraction of object poses [n, 3] (hand frame, hand at its start pose) that overlap the planar hand."""
-    from pushgrasp_ros.mechanics.contacts import HandContactModel
-
     poses_hand = np.asarray(poses_hand, dtype=float).reshape(-1, 3)
     if len(poses_hand) == 0:
         return 0.0

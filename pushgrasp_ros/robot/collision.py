@@ -19,82 +19,55 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import coal
 import numpy as np
 import pinocchio as pin
 
+from pushgrasp_ros.deadline import Deadline
 from pushgrasp_ros.robot.config import TableConfig
 from pushgrasp_ros.robot.model import RobotModel
+from pushgrasp_ros.shapes import Shape, geometry_points, shape_of
 
 
 @dataclass(frozen=True)
 class Obstacle:
     """An upright object on the table top.
 
-    shape: ``"cylinder"`` (dims: radius, height) or ``"box"`` (dims: x, y, z).
-    pose: (x, y, yaw) of its centre on the table, world frame.
+    shape: ``"cylinder"`` (dims: radius, height) or ``"box"`` (dims: x, y, z): its
+    typed shape is :attr:`solid`.  pose: (x, y, yaw) of its centre on the table, world frame.
     """
 
     name: str
     shape: str
     dims: dict
     pose: tuple[float, float, float]
+    solid: Shape = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        need = {"cylinder": {"radius", "height"}, "box": {"x", "y", "z"}}.get(self.shape)
-        if need is None:
-            raise ValueError(f"obstacle {self.name!r}: unknown shape {self.shape!r} (cylinder | box)")
-        if set(self.dims) != need:
-            raise ValueError(f"obstacle {self.name!r}: {self.shape} needs dims {sorted(need)}, got {sorted(self.dims)}")
-        for k, v in self.dims.items():
-            if not (math.isfinite(v) and v > 0):
-                raise ValueError(f"obstacle {self.name!r}: dimension {k}={v!r} must be positive")
+        try:
+            object.__setattr__(self, "solid", shape_of(self.shape, self.dims))
+        except ValueError as exc:
+            raise ValueError(f"obstacle {self.name!r}: {exc}") from None
         if len(self.pose) != 3 or not all(math.isfinite(v) for v in self.pose):
             raise ValueError(f"obstacle {self.name!r}: pose must be three finite numbers (x, y, yaw), got {self.pose!r}")
 
     @property
     def height(self) -> float:
-        return self.dims["height"] if self.shape == "cylinder" else self.dims["z"]
+        return self.solid.height
 
     @property
     def bounding_radius(self) -> float:
         """Radius of a sphere around the centre that holds the whole object (m)."""
-        if self.shape == "cylinder":
-            return math.hypot(self.dims["radius"], self.height / 2)
-        return 0.5 * math.sqrt(self.dims["x"] ** 2 + self.dims["y"] ** 2 + self.dims["z"] ** 2)
+        return self.solid.sphere_radius
 
     def geometry(self) -> coal.CollisionGeometry:
-        if self.shape == "cylinder":
-            return coal.Cylinder(self.dims["radius"], self.height)
-        return coal.Box(self.dims["x"], self.dims["y"], self.dims["z"])
+        return self.solid.coal()
 
 
 def _placement(x: float, y: float, z: float, yaw: float) -> pin.SE3:
     return pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, yaw), np.array([x, y, z]))
-
-
-def geometry_points(geom: coal.CollisionGeometry, n: int = 16) -> np.ndarray:
-    """Points whose convex hull contains the primitive, in its own frame [m, 3]."""
-    if isinstance(geom, (coal.Cylinder, coal.Capsule)):
-        r = geom.radius / math.cos(math.pi / n)  # circumscribed polygon
-        h = geom.halfLength + (geom.radius if isinstance(geom, coal.Capsule) else 0.0)  # a capsule's caps
-        t = np.linspace(0, 2 * math.pi, n, endpoint=False)
-        ring = np.stack([r * np.cos(t), r * np.sin(t)], 1)
-        return np.concatenate([np.column_stack([ring, np.full(n, -h)]), np.column_stack([ring, np.full(n, h)])])
-    if isinstance(geom, coal.Sphere):
-        # Octahedron-and-cube points scaled to circumscribe the sphere.
-        r = geom.radius * math.sqrt(3.0)
-        cube = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float) / math.sqrt(3.0)
-        return r * cube
-    if isinstance(geom, coal.Box):
-        h = geom.halfSide
-        return np.array([[sx * h[0], sy * h[1], sz * h[2]] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-    vertices = getattr(geom, "vertices", None)  # meshes (BVH) and convex hulls
-    if callable(vertices):
-        return np.asarray(vertices(), dtype=float).reshape(-1, 3)
-    raise TypeError(f"no point set for {type(geom).__name__}")
 
 
 #: Above this many robot-object pairs, batches use the broad phase one configuration at a
@@ -111,10 +84,6 @@ POOL_MAX_PAIRS = 80
 NAIVE_MAX_OBJECTS = 100
 
 
-class Stopped(RuntimeError):
-    """``should_stop`` said so while a :class:`CollisionScene` was being built or a sweep checked."""
-
-
 class CollisionScene:
     """The robot against the table and a set of obstacles."""
 
@@ -126,13 +95,13 @@ class CollisionScene:
         *,
         segment_resolution: float = 0.02,
         pool_size: int = 2,
-        should_stop=None,
+        deadline: Deadline | None = None,
         groups: list[tuple[Obstacle, list[int]]] | None = None,
         include_table: bool = True,
         arm_table_clearance: float = 0.0,
     ):
-        """``should_stop()``: asked every 64 obstacles while building and per obstacle in the
-        sweep checks; True raises :class:`Stopped`.
+        """``deadline``: checked every 64 obstacles while building and per obstacle in the
+        sweep checks; once passed, :class:`~pushgrasp_ros.deadline.DeadlinePassed` is raised.
 
         ``groups``: (bounding obstacle, indices of the obstacles it contains) covering every
         obstacle, e.g. one cylinder around all pose samples of an object.  The yes/no checks
@@ -144,7 +113,7 @@ class CollisionScene:
         a slab of that thickness on the table, checked against the arm's shapes only.
         """
         self.robot = robot
-        self.should_stop = should_stop
+        self.deadline = deadline
         self.table = table or robot.config.table
         self.obstacles = tuple(obstacles)
         names = [o.name for o in self.obstacles]
@@ -166,8 +135,8 @@ class CollisionScene:
             world_objects.append((o.name, o.geometry(), _placement(x, y, t.height + o.height / 2, yaw)))
         self.world_ids = []
         for k, (name, geom, X_WO) in enumerate(world_objects):
-            if should_stop is not None and k % 64 == 63 and should_stop():
-                raise Stopped(f"stopped after {k} of {len(world_objects)} objects")
+            if deadline is not None and k % 64 == 63:
+                deadline.check(f"building a collision scene ({k} of {len(world_objects)} objects)")
             go = pin.GeometryObject(name, 0, X_BW * X_WO, geom)
             self.world_ids.append(self.gmodel.addGeometryObject(go))
         # Every robot geometry against every world object, set in one call: adding the pairs
@@ -203,7 +172,7 @@ class CollisionScene:
             self._groups = [
                 (
                     CollisionScene(robot, self.table, [bound], include_table=False),
-                    CollisionScene(robot, self.table, [self.obstacles[i] for i in idx], include_table=False, should_stop=should_stop),
+                    CollisionScene(robot, self.table, [self.obstacles[i] for i in idx], include_table=False, deadline=deadline),
                 )
                 for bound, idx in groups
             ]
@@ -259,6 +228,42 @@ class CollisionScene:
                     out.append((link, obj))
         return out
 
+    def first_hit(self, q: np.ndarray) -> str | None:
+        """The name of a world object (``"table"``, an obstacle) that the robot at full ``q`` touches, or ``None``.
+
+        The table's clearance slab counts as the table.  A grouped scene asks only the
+        groups whose bound the robot touches (their own scenes are small).
+        """
+        if self._groups is not None:
+            hit = self._table_only.first_hit(q)
+            if hit is not None:
+                return hit
+            for bound, inside in self._groups:
+                if bound.in_collision(q) and (hit := inside.first_hit(q)) is not None:
+                    return hit
+            return None
+        if not self.in_collision(q):
+            return None
+        pairs = self.collisions(q)
+        if not pairs:
+            return None
+        name = pairs[0][1]
+        return "table" if name == "table_clearance" else name
+
+    def segment_samples(self, q0: np.ndarray, q1: np.ndarray) -> np.ndarray:
+        """The configurations [k, nq] at which the segment q0 -> q1 is checked, both ends included."""
+        n = max(1, int(math.ceil(float(np.max(np.abs(q1 - q0))) / self.segment_resolution)))
+        t = np.linspace(0.0, 1.0, n + 1)[:, None]
+        return q0[None, :] + t * (q1 - q0)[None, :]
+
+    def segment_first_hit(self, q0: np.ndarray, q1: np.ndarray) -> str | None:
+        """What the straight segment q0 -> q1 first touches (see :meth:`first_hit`), or ``None`` when it is clear."""
+        Q = self.segment_samples(q0, q1)
+        bad = np.flatnonzero(self.in_collision_batch(Q))
+        if bad.size == 0:
+            return None
+        return self.first_hit(Q[bad[0]]) or "an obstacle"
+
     def in_collision_batch(self, Q: np.ndarray) -> np.ndarray:
         """Collision flags for a batch of full configurations [n, nq] -> [n] bool."""
         Q = np.asarray(Q, dtype=float)
@@ -277,9 +282,7 @@ class CollisionScene:
         Checked at configurations no more than ``segment_resolution`` rad apart
         in any joint, both ends included.
         """
-        n = max(1, int(math.ceil(float(np.max(np.abs(q1 - q0))) / self.segment_resolution)))
-        t = np.linspace(0.0, 1.0, n + 1)[:, None]
-        return bool(np.any(self.in_collision_batch(q0[None, :] + t * (q1 - q0)[None, :])))
+        return bool(np.any(self.in_collision_batch(self.segment_samples(q0, q1))))
 
     # ------------------------------------------------------------------
     def hand_sweep_hulls(self, q: np.ndarray, push: np.ndarray) -> list[tuple[str, coal.ConvexBase, np.ndarray, float]]:
@@ -344,8 +347,8 @@ class CollisionScene:
         centres = np.array([h[2] for h in hulls])  # [L, 3]
         radii = np.array([h[3] for h in hulls])  # [L]
         for k, (obst, poses) in enumerate(samples):
-            if self.should_stop is not None and self.should_stop():
-                raise Stopped(f"sweep check stopped after {k} of {len(samples)} obstacles")
+            if self.deadline is not None:
+                self.deadline.check(f"in the push sweep check ({k} of {len(samples)} obstacles)")
             poses = np.asarray(poses, dtype=float).reshape(-1, 3)
             z = t.height + obst.height / 2
             oc = np.column_stack([poses[:, :2], np.full(len(poses), z)])  # [n, 3]

@@ -11,6 +11,7 @@ arm joints and one finger joint (the other finger its mimic).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -18,7 +19,9 @@ import numpy as np
 import pinocchio as pin
 
 from pushgrasp_ros.hand.barrett import BarrettHandGeometry
+from pushgrasp_ros.hand.parallel import GripperShapes, ParallelGripper
 from pushgrasp_ros.robot.config import BARRETT_JOINTS, WAM_ARM_JOINTS, RobotConfig
+from pushgrasp_ros.shapes import geometry_points
 
 #: The WAM's joints (the default robot); a model's own are ``RobotModel.arm_joints`` / ``hand_joints``.
 ARM_JOINTS = WAM_ARM_JOINTS
@@ -95,9 +98,12 @@ class RobotModel:
         if c.hand.kind == "barrett":
             self.hand = hand or BarrettHandGeometry()
         else:
-            from pushgrasp_ros.hand.parallel import ParallelGripper
-
-            self.hand = ParallelGripper(self, c.hand.palm, tuple(c.hand.fingers))
+            if len(self.hand_q_idx) != 1:
+                raise ValueError(f"a parallel gripper has one actuated finger joint, got {len(self.hand_q_idx)}")
+            shapes = GripperShapes(
+                self.model, self.collision_model(), self.tool_id, int(self.hand_q_idx[0]), self.hand_joints[0], str(self.urdf_path), (_gripper_of, (c,)),
+            )  # fmt: skip
+            self.hand = ParallelGripper(shapes, c.hand.palm, tuple(c.hand.fingers))
         lo = self.model.lowerPositionLimit[self.arm_q_idx].copy()
         hi = self.model.upperPositionLimit[self.arm_q_idx].copy()
         vel = self.model.velocityLimit[self.arm_q_idx].copy()
@@ -112,8 +118,6 @@ class RobotModel:
         m = self.model
         if not m.existFrame(parent):
             raise ValueError(f"robot {self.config.name!r}: no frame {parent!r} (robot.tool_parent) in {self.urdf_path}")
-        from pushgrasp_ros.robot.collision import geometry_points
-
         pid = m.getFrameId(parent)
         P = m.frames[pid].placement  # in the parent joint's frame
         front = -np.inf
@@ -243,3 +247,9 @@ class RobotModel:
 
     def random_arm_q(self, rng: np.random.Generator) -> np.ndarray:
         return rng.uniform(self.limits.lower, self.limits.upper)
+
+
+@functools.lru_cache(maxsize=4)
+def _gripper_of(config: RobotConfig) -> ParallelGripper:
+    """The parallel gripper of a robot config (a worker process's copy of a pickled gripper)."""
+    return RobotModel(config).hand

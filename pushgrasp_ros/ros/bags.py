@@ -23,6 +23,7 @@ whole before it is used (:func:`check_bag`).
 
 from __future__ import annotations
 
+import importlib
 import os
 import re
 import shutil
@@ -32,10 +33,11 @@ import time
 from contextlib import contextmanager
 from pathlib import Path
 
+from builtin_interfaces.msg import Time
 from pushgrasp_msgs.msg import DetectedObjectArray, PlanPushGraspRequest, PlanPushGraspResponse
 from pushgrasp_msgs.srv import PlanPushGrasp
 from rclpy.serialization import deserialize_message, serialize_message
-from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from sensor_msgs.msg import JointState
 
@@ -152,10 +154,11 @@ def read_messages(path: str | Path):
 
     The bag is checked whole first (:func:`check_bag`); every message must
     decode and each topic hold as many messages as the bag's metadata says.
-    Raw CDR from rosbags' reader, decoded by rclpy (the types need no typestore).
+    Raw CDR from rosbags' reader, decoded by rclpy where the bag's message
+    definition is ours, else with the bag's own definition (a bag written
+    before a message gained fields) and carried over field by field
+    (:func:`_decoders`).
     """
-    from rosbags.rosbag2 import Reader
-
     path = Path(path)
     if not path.exists():
         raise BagError(f"bag {path} not found")
@@ -164,13 +167,14 @@ def read_messages(path: str | Path):
             check_bag(path)
             out = []
             counts = {c.id: 0 for c in reader.connections}
+            decoders = _decoders(reader.connections)
             for conn, stamp, raw in reader.messages():
                 counts[conn.id] += 1
-                cls = PY_TYPES.get(conn.msgtype)
-                if cls is None:
+                decode = decoders.get(conn.id)
+                if decode is None:
                     continue
                 try:
-                    msg = deserialize_message(bytes(raw), cls)
+                    msg = decode(raw)
                 except Exception as exc:  # noqa: BLE001 - rclpy raises RuntimeError, TypeError, ...
                     raise BagError(f"bag {path} is damaged: message {counts[conn.id]} on {conn.topic} ({conn.msgtype}) does not decode: {exc}") from None
                 out.append((conn.topic, conn.msgtype, stamp, msg))
@@ -185,18 +189,70 @@ def read_messages(path: str | Path):
     return out
 
 
+def _decoders(connections) -> dict:
+    """Per connection of a type we read: raw CDR -> our rclpy message.
+
+    Where the bag's definition of the type is the one we build
+    (:func:`typestore`), rclpy decodes it.  Otherwise (a bag written before,
+    say, ``PlanTiming`` gained its push_path, push_sweep, close and lift
+    fields) rosbags decodes it with the definition stored in the bag, and
+    every field both definitions have is carried over; the others keep their
+    defaults.
+    """
+    ours = typestore()
+    out = {}
+    for conn in connections:
+        cls = PY_TYPES.get(conn.msgtype)
+        if cls is None:
+            continue
+        data = getattr(conn.msgdef, "data", "") or ""
+        theirs = None
+        if data and conn.msgtype.startswith("pushgrasp_msgs/"):
+            try:
+                theirs = get_typestore(Stores.EMPTY)
+                theirs.register(get_types_from_msg(data, conn.msgtype))
+                if theirs.hash_rihs01(conn.msgtype) == ours.hash_rihs01(conn.msgtype):
+                    theirs = None
+            except Exception as exc:  # noqa: BLE001 - rosbags raises many types for a bad definition
+                raise BagError(f"the definition of {conn.msgtype} on {conn.topic} does not parse: {exc}") from None
+        if theirs is None:
+            out[conn.id] = lambda raw, cls=cls: deserialize_message(bytes(raw), cls)
+        else:
+            out[conn.id] = lambda raw, cls=cls, ts=theirs, t=conn.msgtype: _to_rclpy(ts.deserialize_cdr(bytes(raw), t), cls)
+    return out
+
+
+def _to_rclpy(obj, cls):
+    """A rosbags message as the rclpy message ``cls``: the fields both have, recursively."""
+    msg = cls()
+    for name, typ in cls.get_fields_and_field_types().items():
+        if not hasattr(obj, name):
+            continue
+        value = getattr(obj, name)
+        current = getattr(msg, name)
+        if hasattr(current, "get_fields_and_field_types"):
+            setattr(msg, name, _to_rclpy(value, type(current)))
+        elif "/" in typ:  # a sequence or array of messages
+            elem = re.sub(r"^sequence<(.*?)(, ?\d+)?>$|\[\d*\]$", r"\1", typ)
+            pkg, _, kind = elem.partition("/")
+            elem_cls = getattr(importlib.import_module(f"{pkg}.msg"), kind)
+            setattr(msg, name, [_to_rclpy(v, elem_cls) for v in value])
+        else:
+            setattr(msg, name, value.tolist() if hasattr(value, "tolist") else value)
+    return msg
+
+
 # ---------------------------------------------------------------------------
 def write_example(out: str | Path, *, storage: str = "mcap", seconds: float = 2.0, rate: float = 2.0) -> int:
     """The default scene's detections at ``rate`` Hz and the home joint state: a bag without a live graph."""
-    from builtin_interfaces.msg import Time
-
+    # The scene and the robot (pinocchio, coal) are imported by the commands that need them, not by `bag play`.
     from pushgrasp_ros.robot.config import load_robot_config
-    from pushgrasp_ros.robot.model import ARM_JOINTS
     from pushgrasp_ros.ros.tools import scene_to_detections
     from pushgrasp_ros.scene import load_scene
 
     scene = load_scene(DEFAULT_SCENE)
-    home = load_robot_config().home_joints
+    robot = load_robot_config()
+    home = robot.home_joints
     ts = typestore()
     t0 = int(time.time() * 1e9)
     n = 0
@@ -207,7 +263,7 @@ def write_example(out: str | Path, *, storage: str = "mcap", seconds: float = 2.
             stamp = Time(sec=t // 1_000_000_000, nanosec=t % 1_000_000_000)
             det = scene_to_detections(scene, stamp=stamp)
             w.write(conns["/detections"], t, clean_cdr(serialize_message(det), DETECTIONS, ts))
-            js = JointState(name=list(ARM_JOINTS), position=list(home))
+            js = JointState(name=list(robot.arm_joints), position=list(home))
             js.header.stamp = stamp
             w.write(conns["/joint_states"], t + 1000, clean_cdr(serialize_message(js), JOINT_STATE, ts))
             n += 2
@@ -291,10 +347,15 @@ def play(path: str | Path, *, rate: float = 1.0, loop: bool = False, max_loops: 
 
 
 def plan_offline(path: str | Path, out: str | Path, *, goal: str | None = None, storage: str = "mcap", planner=None, seed: int = 0, progress=None) -> dict:
-    """Plan for every detection set in ``path``; write inputs, requests and results to ``out``."""
-    from pushgrasp_ros.planning.planner import Planner, PlannerKind
+    """Plan for every detection set in ``path``; write inputs, requests and results to ``out``.
+
+    ``planner``: default the one the config files make (:func:`~pushgrasp_ros.planning.factory.build_planner`), as the node's.
+    """
+    # The planner (pinocchio, coal, OMPL, numba) and the node: imported by this command alone.
+    from pushgrasp_ros.planning.factory import build_planner
+    from pushgrasp_ros.planning.options import PlannerKind
     from pushgrasp_ros.ros.convert import detections_to_scene, push_grasp_msg, trajectory_msg
-    from pushgrasp_ros.ros.node import STATUS
+    from pushgrasp_ros.ros.params import STATUS
     from pushgrasp_ros.scene import SceneError
 
     # The inputs only: plans already in the bag (a planned bag planned again) are replaced.
@@ -307,7 +368,7 @@ def plan_offline(path: str | Path, out: str | Path, *, goal: str | None = None, 
         raise BagError(f"goal {goal!r} is in none of the {len(dets)} detection sets of bag {path} (ids: {', '.join(ids) or 'none'})")
     if Path(out).exists():
         raise BagError(f"{out} exists: refusing to overwrite a bag")
-    planner = planner or Planner()
+    planner = planner or build_planner()
     ts = typestore()
     R = PlanPushGrasp.Response
     counts = {"plans": 0, "success": 0}

@@ -110,8 +110,12 @@ def _color(r, g, b, a=1.0) -> ColorRGBA:
     return ColorRGBA(r=float(r), g=float(g), b=float(b), a=float(a))
 
 
+#: The marker of each shape kind.
+MARKER_TYPES = {"cylinder": Marker.CYLINDER, "box": Marker.CUBE}
+
+
 def plan_markers(scene: Scene, result, goal: str, hand, region, frame_id: str, stamp, table_height: float) -> MarkerArray:
-    """RViz markers: objects, pose samples, hand at start and end, swept region, capture region."""
+    """RViz markers: objects, pose samples, hand at start and end, swept region, the lift with the goal held, capture region."""
     arr = MarkerArray()
     arr.markers.append(Marker(header=Header(frame_id=frame_id, stamp=stamp), ns="pushgrasp", id=0, action=Marker.DELETEALL))
     mid = 1
@@ -123,15 +127,16 @@ def plan_markers(scene: Scene, result, goal: str, hand, region, frame_id: str, s
         mid += 1
         return m
 
+    def solid(ns: str, o, pose, z: float) -> Marker:
+        """The object ``o`` as a marker at ``pose`` (x, y, yaw), its centre ``z`` high."""
+        m = new(ns, MARKER_TYPES[o.solid.kind])
+        m.pose.position = Point(x=float(pose[0]), y=float(pose[1]), z=float(z))
+        m.pose.orientation.z, m.pose.orientation.w = math.sin(pose[2] / 2), math.cos(pose[2] / 2)
+        m.scale = Vector3(**dict(zip("xyz", map(float, o.solid.extents), strict=True)))
+        return m
+
     for o in scene.objects:
-        m = new("objects", Marker.CYLINDER if o.shape == "cylinder" else Marker.CUBE)
-        h = o.dims["height"] if o.shape == "cylinder" else o.dims["z"]
-        m.pose.position = Point(x=float(o.pose[0]), y=float(o.pose[1]), z=table_height + h / 2)
-        m.pose.orientation.z, m.pose.orientation.w = math.sin(o.pose[2] / 2), math.cos(o.pose[2] / 2)
-        if o.shape == "cylinder":
-            m.scale = Vector3(x=2 * o.dims["radius"], y=2 * o.dims["radius"], z=h)
-        else:
-            m.scale = Vector3(x=o.dims["x"], y=o.dims["y"], z=h)
+        m = solid("objects", o, o.pose, table_height + o.solid.height / 2)
         m.color = _color(1.0, 0.55, 0.1, 0.8) if o.id == goal else _color(0.2, 0.45, 0.9, 0.8)
         arr.markers.append(m)
         s = new("samples", Marker.SPHERE_LIST)
@@ -171,6 +176,19 @@ def plan_markers(scene: Scene, result, goal: str, hand, region, frame_id: str, s
     xmin, xmax = pts[:, 0].min() - 0.01, pts[:, 0].max() + 0.01 + p.distance
     sw.points = world([(xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax), (xmin, ymin)], np.array(p.hand_start[:2]))
     arr.markers.append(sw)
+    if p.lift_height > 0 and p.goal_end:
+        # The lift: the hand's rise after the close, and the goal held at the top of it.
+        end = p.hand_end
+        lift = new("lift", Marker.ARROW)
+        lift.scale = Vector3(x=0.008, y=0.016, z=0.02)  # shaft and head diameters, head length
+        lift.color = _color(0.55, 0.2, 0.8, 0.9)
+        lift.points = [Point(x=float(end[0]), y=float(end[1]), z=z), Point(x=float(end[0]), y=float(end[1]), z=z + float(p.lift_height))]
+        arr.markers.append(lift)
+        goal_obj = next((o for o in scene.objects if o.id == goal), None)
+        if goal_obj is not None:
+            held = solid("lifted_goal", goal_obj, p.goal_end, table_height + goal_obj.solid.height / 2 + float(p.lift_height))
+            held.color = _color(1.0, 0.55, 0.1, 0.35)
+            arr.markers.append(held)
     if region is not None:
         cr = new("capture_region", Marker.LINE_STRIP)
         cr.scale.x = 0.003

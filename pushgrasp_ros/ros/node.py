@@ -17,19 +17,22 @@ validity check, so the other executor threads keep running.
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
 import faulthandler
 import math
 import queue
 import signal
 import threading
 import time
-from dataclasses import replace
+import traceback
+from pathlib import Path
 
 import numpy as np
 import rclpy
 from pushgrasp_msgs.msg import DetectedObjectArray
 from pushgrasp_msgs.srv import PlanPushGrasp
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType, SetParametersResult
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.node import Node
@@ -39,82 +42,31 @@ from std_msgs.msg import String
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import MarkerArray
 
-from pushgrasp_ros.planning.planner import Outcome, Planner, PlannerKind
-from pushgrasp_ros.robot.config import robot_names
+from pushgrasp_ros.capture.compute import warm_up_kernel
+from pushgrasp_ros.capture.store import WARM
+from pushgrasp_ros.hand.barrett import planar_hand
+from pushgrasp_ros.planning.factory import build_planner
+from pushgrasp_ros.planning.options import PlannerKind
+from pushgrasp_ros.planning.planner import Planner
 from pushgrasp_ros.robot.description import world_urdf
 from pushgrasp_ros.ros.convert import detections_to_scene, plan_markers, push_grasp_msg, trajectory_msg
+from pushgrasp_ros.ros.params import PARAMS, STATUS, check_params, descriptor
 from pushgrasp_ros.ros.tools import rclpy_until_signal
-from pushgrasp_ros.scene import SceneError
+from pushgrasp_ros.scene import Limits, SceneError
 
 Response = PlanPushGrasp.Response
-STATUS = {
-    Outcome.SUCCESS: Response.SUCCESS,
-    Outcome.NO_PLAN: Response.NO_PLAN,
-    Outcome.INVALID_INPUT: Response.INVALID_INPUT,
-    Outcome.TIMEOUT: Response.TIMEOUT,
-}
-
-PARAMS = {
-    # name: (default, description, range or choices)
-    "detections_topic": ("detections", "DetectedObjectArray input topic", None),
-    "joint_states_topic": ("joint_states", "JointState input topic (start configuration)", None),
-    "trajectory_topic": ("planned_trajectory", "JointTrajectory output topic", None),
-    "markers_topic": ("markers", "MarkerArray output topic for RViz", None),
-    "robot_description_topic": ("robot_description", "std_msgs/String output topic (transient local): the URDF with a frame_id link at the robot's mounting", None),
-    "service_name": ("plan_push_grasp", "PlanPushGrasp service name", None),
-    "frame_id": ("world", "frame of detections and outputs (the table frame)", None),
-    "detection_timeout": (10.0, "seconds after which a detection set is stale", (0.1, 3600.0)),
-    "joint_state_timeout": (2.0, "seconds after which the last joint state is not used as start", (0.0, 3600.0)),
-    "default_samples": (30, "pose samples per object when a request says 0", (1, 500)),
-    "max_samples": (500, "most pose samples per object a request may ask for", (1, 5000)),
-    "max_objects": (64, "most objects in a detection set", (1, 1000)),
-    "max_sample_poses": (1000, "most distinct pose samples of all objects together (each a collision object)", (1, 20000)),
-    "time_budget": (5.0, "planning time budget (s) when a request says 0", (0.1, 120.0)),
-    "default_planner": ("pushgrasp", "planner when a request leaves it empty: pushgrasp or tsr", ("pushgrasp", "tsr")),
-    "seed": (0, "seed of the pose samples and IK restarts", (0, 2**31 - 1)),
-    "max_collision_risk": (0.05, "reject plans whose trajectory touches another object in more of 1000 fresh pose draws", (0.0, 1.0)),
-    "clearance": (0.005, "distance (m) kept between the hand at a static grasp or push start and every pose sample", (0.0, 0.05)),
-    "view_dir": ("", "write a 3-D view (self-contained HTML, pushgrasp view) of every successful plan into this directory; empty: off", None),
-    "robot": ("wam_barrett", "the robot: a name of config/robots/ (wam_barrett, panda)", tuple(robot_names())),
-    "robot_config": ("", "a robot file (config/robots/*.yaml format) instead of robot's (empty: config/robots/<robot>.yaml)", None),
-    "planner_config": ("", "planner config YAML (empty: config/planner.yaml)", None),
-    "capture_config": ("", "capture-region config YAML (empty: config/capture.yaml)", None),
-    "catalog": ("", "object catalog YAML (empty: config/objects.yaml; 'none': no catalog)", None),
-    "catalog_tolerance": (0.005, "largest dimension difference (m) for a detection to match a catalog entry", (0.0, 0.05)),
-    "warm_catalog": (True, "load or compute every catalog object's capture regions in the background at start", None),
-}
-STARTUP_ONLY = {"robot", "catalog", "catalog_tolerance", "warm_catalog", "service_name"}
-
-
-def _descriptor(name: str, default, desc: str, rng) -> ParameterDescriptor:
-    d = ParameterDescriptor(name=name, description=desc, read_only=name.endswith("_config") or name.endswith("_topic") or name in STARTUP_ONLY)
-    if isinstance(default, bool):
-        d.type = ParameterType.PARAMETER_BOOL
-    elif isinstance(default, float) and rng:
-        d.type = ParameterType.PARAMETER_DOUBLE
-        d.floating_point_range = [FloatingPointRange(from_value=float(rng[0]), to_value=float(rng[1]), step=0.0)]
-    elif isinstance(default, int) and rng:
-        d.type = ParameterType.PARAMETER_INTEGER
-        d.integer_range = [IntegerRange(from_value=int(rng[0]), to_value=int(rng[1]), step=1)]
-    else:
-        d.type = ParameterType.PARAMETER_STRING
-        if rng:
-            d.additional_constraints = "one of: " + ", ".join(rng)
-    return d
 
 
 class PushGraspNode(Node):
     def __init__(self, **kwargs):
         super().__init__("pushgrasp", **kwargs)
         for name, (default, desc, rng) in PARAMS.items():
-            self.declare_parameter(name, default, _descriptor(name, default, desc, rng))
+            self.declare_parameter(name, default, descriptor(name, default, desc, rng))
         self.add_on_set_parameters_callback(self._check_params)
         problem = self._check_params(self.get_parameters(list(PARAMS)))
         if not problem.successful:
             raise ValueError(f"invalid parameter: {problem.reason}")
         self._planner = self._build_planner()
-        from pushgrasp_ros.capture.region import warm_up_kernel
-
         t = time.perf_counter()
         kernel_s = warm_up_kernel()  # numba: compiled once, then loaded from its on-disk cache
         self._planner.seed_library()  # warm-up (a few seconds) before the first request, not during it
@@ -148,42 +100,18 @@ class PushGraspNode(Node):
 
     # ------------------------------------------------------------------
     def _check_params(self, params) -> SetParametersResult:
-        for prm in params:
-            spec = PARAMS.get(prm.name)
-            if spec is None:
-                continue
-            default, _, rng = spec
-            v = prm.value
-            if isinstance(default, float) and rng and not (isinstance(v, float | int) and math.isfinite(v) and rng[0] <= v <= rng[1]):
-                return SetParametersResult(successful=False, reason=f"{prm.name} must be a number in [{rng[0]}, {rng[1]}], got {v!r}")
-            if isinstance(default, int) and not isinstance(default, bool) and rng and not isinstance(default, float):
-                if not (isinstance(v, int) and rng[0] <= v <= rng[1]):
-                    return SetParametersResult(successful=False, reason=f"{prm.name} must be an integer in [{rng[0]}, {rng[1]}], got {v!r}")
-            if isinstance(default, str) and rng and v not in rng:
-                return SetParametersResult(successful=False, reason=f"{prm.name} must be one of {', '.join(rng)}, got {v!r}")
-        return SetParametersResult(successful=True)
+        return check_params(params)
 
     def _build_planner(self) -> Planner:
-        from pushgrasp_ros.capture.store import RegionStore
-        from pushgrasp_ros.catalog import load_catalog
-        from pushgrasp_ros.config import load_capture_config
-        from pushgrasp_ros.planning.config import load_planner_config
-        from pushgrasp_ros.robot.config import load_robot_config
-        from pushgrasp_ros.robot.model import RobotModel
-
         p = self.get_parameter
-        robot = RobotModel(load_robot_config(p("robot_config").value or None, p("robot").value))
-        options = load_planner_config(p("planner_config").value or None)
-        bounds, grid = load_capture_config(p("capture_config").value or None)
-        path = p("catalog").value
-        catalog = None if path == "none" else load_catalog(path or None, float(p("catalog_tolerance").value))
-        store = RegionStore(bounds, grid, robot.hand, on_done=self._region_done)
-        return Planner(robot, options, bounds=bounds, grid=grid, catalog=catalog, store=store)
+        return build_planner(
+            robot=p("robot").value, robot_config=p("robot_config").value or None, planner_config=p("planner_config").value or None,
+            capture_config=p("capture_config").value or None, catalog=p("catalog").value or None,
+            catalog_tolerance=float(p("catalog_tolerance").value), on_region_done=self._region_done,
+        )  # fmt: skip
 
     def _warm_catalog(self) -> None:
         """Queue every catalog entry's regions (lowest priority: a request's own regions go first)."""
-        from pushgrasp_ros.capture.store import WARM
-
         catalog = self._planner.catalog
         if catalog is None or not self.get_parameter("warm_catalog").value:
             return
@@ -225,9 +153,7 @@ class PushGraspNode(Node):
 
     def _write_view(self, view_dir: str, scene, result) -> None:
         """The plan's 3-D view as ``<view_dir>/plan-<time>-<n>.html`` (off the response path)."""
-        from pathlib import Path
-
-        from pushgrasp_ros.cli.view import write_view
+        from pushgrasp_ros.drawing.view import write_view  # meshcat: slow to import, used only with view_dir
 
         self._views += 1
         path = Path(view_dir) / f"plan-{time.strftime('%Y%m%d-%H%M%S')}-{self._views:04d}.html"
@@ -283,8 +209,6 @@ class PushGraspNode(Node):
         try:
             return self._plan(req, res, started)
         except Exception as exc:  # noqa: BLE001 - the node must answer and keep running
-            import traceback
-
             self.get_logger().error(f"internal error while planning: {exc!r}\n{traceback.format_exc()}")
             res.status = Response.INTERNAL_ERROR
             res.message = f"internal error while planning (not a problem with the request; see the node's log): {exc!r}"
@@ -338,8 +262,6 @@ class PushGraspNode(Node):
             res.status, res.message = Response.INVALID_INPUT, f"samples = {req.samples} is more than the limit of {max_samples} per object (parameter max_samples)"
             return res
         samples = int(req.samples) or min(int(p("default_samples").value), max_samples)
-        from pushgrasp_ros.scene import Limits
-
         limits = Limits(max_objects=int(p("max_objects").value), max_samples=max_samples)
         try:
             scene = detections_to_scene(list(msg.objects), req.goal_id, self._planner.robot.config.table, samples, limits)
@@ -355,11 +277,14 @@ class PushGraspNode(Node):
         budget = req.time_budget or p("time_budget").value
         planner = self._planner
         self.get_logger().info(f"planning {kind_name} for {req.goal_id!r} among {len(scene.objects)} objects, {samples} samples (capture regions are computed on first use of an object, then cached)")
-        planner.options = replace(
-            planner.options, time_budget=float(budget), max_sample_poses=int(p("max_sample_poses").value),
-            max_collision_risk=float(p("max_collision_risk").value), clearance=float(p("clearance").value),
+        # This request's options: the planner's own are shared by every request and never written.
+        overrides = {
+            "time_budget": float(budget), "max_sample_poses": int(p("max_sample_poses").value),
+            "max_collision_risk": float(p("max_collision_risk").value), "clearance": float(p("clearance").value),
+        }  # fmt: skip
+        result = planner.plan(
+            scene, req.goal_id, kind=PlannerKind(kind_name), seed=int(p("seed").value), start_joints=start, started=started, cancel=self._cancel, overrides=overrides,
         )  # fmt: skip
-        result = planner.plan(scene, req.goal_id, kind=PlannerKind(kind_name), seed=int(p("seed").value), start_joints=start, started=started, cancel=self._cancel)
         res.status = STATUS[result.outcome]
         res.message = result.message
         self.get_logger().info(f"{result.outcome.value} in {result.planning_time:.3f} s: {result.message}")
@@ -370,8 +295,6 @@ class PushGraspNode(Node):
         if result.ok:
             res.push_grasp = push_grasp_msg(result, frame, stamp)
             res.trajectory = trajectory_msg(result.trajectory, frame, stamp)
-            from pushgrasp_ros.hand.barrett import planar_hand
-
             hand = planar_hand(result.push.aperture, planner.robot.hand)
             table_h = planner.robot.config.table.height
             self._outbox.put((res.trajectory, (result.scene or scene, result, req.goal_id, hand, result.region, frame, stamp, table_h)))
@@ -385,9 +308,6 @@ def _malloc_trim() -> None:
     """glibc's ``malloc_trim(0)``: a plan's collision scenes and draws are freed, but the
     heap keeps the pages (the fuzz test's resident memory grew 70-130 MB over 1000
     requests without it).  A no-op off glibc."""
-    import ctypes
-    import ctypes.util
-
     try:
         ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6").malloc_trim(0)
     except (OSError, AttributeError):
@@ -398,9 +318,6 @@ def _limit_malloc_arenas(n: int = 2) -> None:
     """At most ``n`` glibc malloc arenas: every executor thread otherwise gets its own, and the
     collision scenes of successive plans, built in different threads, fragment them (the fuzz
     test's resident memory grew 80-107 MB over 1000 requests).  A no-op off glibc."""
-    import ctypes
-    import ctypes.util
-
     try:
         libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
         libc.mallopt(-8, n)  # M_ARENA_MAX

@@ -6,9 +6,10 @@ BarrettHand, the table and a scene's objects at true poses drawn from their cova
   drawn from its covariance, with that covariance in the message, as a
   perception node would (parameter ``noise`` false: the true poses, the
   covariance still in the message);
-- executes every ``planned_trajectory`` it receives (with a lift stage,
-  planned against the table and the other objects' detected poses), in a
-  worker thread, faster than real time;
+- executes every ``planned_trajectory`` it receives as it is, its close and
+  lift included (the planner plans and checks both), in a worker thread,
+  faster than real time; the fingers close until they stall, as the
+  BarrettHand's do;
 - publishes ``execution_outcome`` (``pushgrasp_msgs/ExecutionOutcome``):
   success, the reason, every object's final pose; then draws new true poses
   for the next round (parameter ``redraw``).
@@ -31,16 +32,17 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
+from pushgrasp_ros.robot.model import RobotModel
+from pushgrasp_ros.robot.trajectory import JointTrajectory as Traj
 from pushgrasp_ros.ros.tools import rclpy_until_signal, scene_to_detections
+from pushgrasp_ros.scene import load_scene
+from pushgrasp_ros.validation.mujoco_arm import build_world, execute, set_configuration
 
 
 class SimNode(Node):
     def __init__(self, scene_path: str, **kwargs):
         super().__init__("pushgrasp_sim", **kwargs)
-        from pushgrasp_ros.robot.model import RobotModel
-        from pushgrasp_ros.scene import load_scene
-
-        for name, default in (("frame_id", "world"), ("goal", ""), ("seed", 0), ("detection_rate", 2.0), ("joint_state_rate", 100.0), ("lift", True), ("redraw", True), ("noise", True)):
+        for name, default in (("frame_id", "world"), ("goal", ""), ("seed", 0), ("detection_rate", 2.0), ("joint_state_rate", 100.0), ("redraw", True), ("noise", True)):
             self.declare_parameter(name, default)
         p = lambda n: self.get_parameter(n).value  # noqa: E731
         self.scene = load_scene(scene_path)
@@ -63,8 +65,6 @@ class SimNode(Node):
 
     # ------------------------------------------------------------------
     def _new_world(self) -> None:
-        from pushgrasp_ros.validation.mujoco_arm import build_world, set_configuration
-
         with self._lock:
             self.true_poses = {o.id: o.sample_poses(1, self.rng)[0] for o in self.scene.objects}
             self.world = build_world(self.robot, self.scene, self.true_poses, self.rng)
@@ -102,11 +102,6 @@ class SimNode(Node):
         threading.Thread(target=self._execute, args=(msg,), name="pushgrasp_sim_execute", daemon=True).start()
 
     def _execute(self, msg: JointTrajectory) -> None:
-        from pushgrasp_ros.robot.collision import CollisionScene
-        from pushgrasp_ros.robot.planning import JointTrajectory as Traj
-        from pushgrasp_ros.robot.planning import LiftError, add_lift
-        from pushgrasp_ros.validation.mujoco_arm import execute
-
         try:
             names = list(msg.joint_names)
             if sorted(names) != sorted(self.robot.joint_names) or len(msg.points) < 2:
@@ -119,21 +114,20 @@ class SimNode(Node):
                 self._outcome(False, "rejected: non-finite positions or times that do not increase")
                 return
             v = np.gradient(q, t, axis=0)
-            # The stages are not in the message: the close is the last stretch of hand motion.
-            moving = np.any(np.abs(np.diff(q[:, 7:], axis=0)) > 1e-6, axis=1)  # per interval
-            k = int(np.flatnonzero(moving)[-1]) if moving.any() else len(t) - 2
+            # The stages are not in the message: the close is the last stretch of hand motion, the
+            # lift (the hand held, the arm rising) what follows it.
+            n_arm = len(self.robot.arm_joints)
+            moving = np.any(np.abs(np.diff(q[:, n_arm:], axis=0)) > 1e-6, axis=1)  # per interval
+            end = int(np.flatnonzero(moving)[-1]) + 1 if moving.any() else len(t) - 1
+            k = end - 1
             while k > 0 and moving[k - 1]:
                 k -= 1
-            start_of_close = float(t[k])
-            aperture = self.robot.hand.aperture_from_joints(q[k, len(self.robot.arm_joints):])  # the push's aperture, just before closing
-            traj = Traj(tuple(self.robot.joint_names), t, q, v, [("close", start_of_close, float(t[-1]))])
-            if self.get_parameter("lift").value:
-                others = [dataclasses.replace(o, pose=tuple(self.true_poses[o.id])).obstacle() for o in self.scene.objects if o.id != self.goal]
-                try:
-                    traj = add_lift(self.robot, traj, CollisionScene(self.robot, self.scene.table, others))
-                except LiftError as exc:
-                    self._outcome(False, f"rejected: {exc}")
-                    return
+            aperture = self.robot.hand.aperture_from_joints(q[k, n_arm:])  # the push's aperture, just before closing
+            stages = [("close", float(t[k]), float(t[end]))]
+            if end < len(t) - 1:
+                stages.append(("lift", float(t[end]), float(t[-1])))
+            traj = Traj(tuple(self.robot.joint_names), t, q, v, stages)
+
             def frame(_t, world):  # every 10 ms of simulated time: what joint_states reports
                 with self._lock:
                     self._q = self._read_q()

@@ -16,8 +16,9 @@ from pathlib import Path
 import numpy as np
 import rclpy
 from geometry_msgs.msg import PoseWithCovariance
-from pushgrasp_msgs.msg import DetectedObject, DetectedObjectArray
+from pushgrasp_msgs.msg import DetectedObject, DetectedObjectArray, ExecutionOutcome
 from pushgrasp_msgs.srv import PlanPushGrasp
+from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Header
 
 STATUS_NAMES = {getattr(PlanPushGrasp.Response, n): n.lower() for n in ("SUCCESS", "NO_PLAN", "UNKNOWN_OBJECT", "NO_DETECTIONS", "INVALID_INPUT", "TIMEOUT", "BUSY", "INTERNAL_ERROR")}
@@ -32,8 +33,6 @@ def rclpy_until_signal(args: list[str] | None = None):
     sometimes left ``spin()`` waiting after SIGTERM.  rclpy is shut down and
     the previous handlers restored on the way out.
     """
-    from rclpy.signals import SignalHandlerOptions
-
     stop = threading.Event()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
@@ -45,19 +44,19 @@ def rclpy_until_signal(args: list[str] | None = None):
             signal.signal(sig, handler)
 
 
+#: ``DetectedObject.shape`` of each shape kind (its dimensions in the shape's own order).
+SHAPE_CODES = {"cylinder": DetectedObject.SHAPE_CYLINDER, "box": DetectedObject.SHAPE_BOX}
+
+
 def scene_to_detections(scene, frame_id: str = "world", stamp=None) -> DetectedObjectArray:
     """A DetectedObjectArray for a scene's objects (means and covariances)."""
     msg = DetectedObjectArray(header=Header(frame_id=frame_id))
     if stamp is not None:
         msg.header.stamp = stamp
     for o in scene.objects:
-        d = DetectedObject(id=o.id)
-        if o.shape == "cylinder":
-            d.shape, d.dimensions = DetectedObject.SHAPE_CYLINDER, [o.dims["radius"], o.dims["height"]]
-            h = o.dims["height"]
-        else:
-            d.shape, d.dimensions = DetectedObject.SHAPE_BOX, [o.dims["x"], o.dims["y"], o.dims["z"]]
-            h = o.dims["z"]
+        solid = o.solid
+        d = DetectedObject(id=o.id, shape=SHAPE_CODES[solid.kind], dimensions=[float(v) for v in solid.dims.values()])
+        h = solid.height
         pc = PoseWithCovariance()
         pc.pose.position.x, pc.pose.position.y = float(o.pose[0]), float(o.pose[1])
         pc.pose.position.z = scene.table.height + h / 2
@@ -76,7 +75,7 @@ def response_to_json(res) -> dict:
         "status": STATUS_NAMES.get(res.status, str(res.status)),
         "message": res.message,
         "planning_time_s": res.planning_time,
-        "timing_s": {k: getattr(res.timing, k) for k in ("regions", "sampling", "search", "ik", "approach", "timing", "risk", "total")},
+        "timing_s": {k: getattr(res.timing, k) for k in res.timing.get_fields_and_field_types()},
         "push": None,
         "joint_names": list(res.trajectory.joint_names),
         "trajectory": [
@@ -184,8 +183,6 @@ def run_demo(scene_path: str, out_dir: str, *, timeout: float = 120.0) -> int:
     sim = subprocess.Popen([sys.executable, "-m", "pushgrasp_ros.cli.main", "sim", "--scene", scene_path], stdout=sim_log, stderr=subprocess.STDOUT, env=env)
     rclpy.init()
     node = rclpy.create_node("pushgrasp_demo")
-    from pushgrasp_msgs.msg import ExecutionOutcome
-
     outcomes, detections = [], []
     node.create_subscription(ExecutionOutcome, "execution_outcome", outcomes.append, 10)
     node.create_subscription(DetectedObjectArray, "detections", detections.append, 10)
@@ -213,9 +210,10 @@ def run_demo(scene_path: str, out_dir: str, *, timeout: float = 120.0) -> int:
         summary["trajectory_points"] = len(doc["trajectory"])
         print(json.dumps(summary, indent=2))
         if doc["status"] == "success":
-            from pushgrasp_ros.cli.plots import plot_plan
+            from pushgrasp_ros.drawing.plots import plot_plan
             from pushgrasp_ros.hand.barrett import planar_hand
-            from pushgrasp_ros.planning.planner import Outcome, PlannerKind, PlanResult, PushGrasp
+            from pushgrasp_ros.planning.options import Outcome, PlannerKind
+            from pushgrasp_ros.planning.result import PlanResult, PushGrasp
 
             p = doc["push"]
             hs = p["hand_start"]
@@ -234,7 +232,7 @@ def run_demo(scene_path: str, out_dir: str, *, timeout: float = 120.0) -> int:
             b = load_robot_config().base
             plot_plan(scene, result, str(out / "plan_service.png"), planar_hand(p["aperture"]), scene.goal, base=(b[0], b[1], b[3]))
             print(f"wrote {out / 'plan_service.png'} and {out / 'plan_service.json'}", file=sys.stderr)
-        from pushgrasp_ros.cli.view import write_view
+        from pushgrasp_ros.drawing.view import write_view
 
         view = write_view(scene, doc, out / "plan.html")
         print(f"3-D view (open in a browser): {Path(view['html']).resolve()}")

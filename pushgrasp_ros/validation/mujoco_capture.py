@@ -43,6 +43,7 @@ from pushgrasp_ros.capture.region import CaptureRegion
 from pushgrasp_ros.hand.barrett import PlanarHand, points_in_convex_polygon
 from pushgrasp_ros.mechanics.contacts import HandContactModel
 from pushgrasp_ros.objects import ObjectSpec
+from pushgrasp_ros.shapes import Cylinder
 
 PRESSURES = ("rim", "uniform", "centre")
 
@@ -136,11 +137,11 @@ def build_mjcf(obj: ObjectSpec, hand: PlanarHand, pressure: str, mu_c: float, op
     lift = 0.002  # the side geom floats this far above the table: only feet touch it
     h = obj.height
     z0 = foot_r * 2 + lift
-    if obj.shape == "cylinder":
-        side = f'<geom name="side" type="cylinder" size="{obj.dim["radius"]} {h / 2}" pos="0 0 {z0 + h / 2}" contype="0" conaffinity="0" rgba="0.9 0.5 0.1 1"/>'
+    solid = obj.solid
+    if isinstance(solid, Cylinder):
+        side = f'<geom name="side" type="cylinder" size="{solid.radius} {h / 2}" pos="0 0 {z0 + h / 2}" contype="0" conaffinity="0" rgba="0.9 0.5 0.1 1"/>'
     else:
-        d = obj.dim
-        side = f'<geom name="side" type="box" size="{d["x"] / 2} {d["y"] / 2} {h / 2}" pos="0 0 {z0 + h / 2}" contype="0" conaffinity="0" rgba="0.2 0.5 0.9 1"/>'
+        side = f'<geom name="side" type="box" size="{solid.x / 2} {solid.y / 2} {h / 2}" pos="0 0 {z0 + h / 2}" contype="0" conaffinity="0" rgba="0.2 0.5 0.9 1"/>'
     feet = _feet(obj, pressure)
     foot_geoms = "\n".join(
         f'<geom name="foot{i}" type="sphere" size="{foot_r}" pos="{p[0]} {p[1]} {foot_r}" contype="0" conaffinity="0" mass="0"/>' for i, p in enumerate(feet)
@@ -338,42 +339,6 @@ def validate(region: CaptureRegion, opts: ValidationOptions) -> dict:
         "poses": poses.tolist(),
         "predicted_distance": [None if not np.isfinite(v) else float(v) for v in pred_d],
     }
-
-
-def run_validation_cli(region: CaptureRegion, opts: ValidationOptions, png: str | None = None) -> dict:
-    """Validate, print a summary table to stderr, optionally draw Fig. 5(a)."""
-    import sys
-
-    doc = validate(region, opts)
-    print(f"{'pressure':9s} {'mu_c':>5s} {'pred':>5s} {'mujoco':>6s} {'FP':>3s} {'tipped':>6s} {'coverage':>8s}", file=sys.stderr)
-    for c in doc["combinations"]:
-        cov = "-" if c["coverage"] is None else f"{c['coverage']:.3f}"
-        print(
-            f"{c['pressure']:9s} {c['mu_c']:5.2f} {c['predicted_captured']:5d} {c['mujoco_captured']:6d} {c['false_positives']:3d} {c['tipped']:6d} {cov:>8s}",
-            file=sys.stderr,
-        )
-    for c in doc["combinations"]:
-        if c["tipped"]:
-            why = (
-                f"support half-width {c['support_half_width'] * 1000:.1f} mm < mu_s x push height {opts.mu_s * opts.push_height * 1000:.1f} mm"
-                if c["tips_statically"]
-                else "tipped while turning"
-            )
-            print(f"warning: {c['pressure']} pressure, mu_c {c['mu_c']:g}: the object fell over in {c['tipped']} pushes ({why}); the planar model assumes it slides", file=sys.stderr)
-    if png:
-        from pushgrasp_ros.cli.plots import plot_validation
-
-        poses = np.array(doc["poses"])
-        pred = np.array([v is not None for v in doc["predicted_distance"]])
-        # Draw the combination with the highest friction (the bound) and rim pressure.
-        combo = max(doc["combinations"], key=lambda c: (c["mu_c"], c["pressure"] == "rim"))
-        cap = np.array(combo["captured"])
-        title = f"{region.object.spec_string()} a={region.aperture:.3f} m; MuJoCo {combo['pressure']} pressure, mu_c={combo['mu_c']:g}; FP={combo['false_positives']}"
-        plot_validation(region, poses, pred, cap, png, title)
-        doc["png"] = png
-    for c in doc["combinations"]:
-        del c["captured"]
-    return doc
 
 
 def _plan_trials(args) -> list[bool]:

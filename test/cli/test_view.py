@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from matplotlib.image import imread
 
-from pushgrasp_ros.cli.view import camera_projection
+from pushgrasp_ros.drawing.view import camera_projection
 from pushgrasp_ros.robot.model import RobotModel
 
 CLI = [sys.executable, "-m", "pushgrasp_ros.cli.main"]

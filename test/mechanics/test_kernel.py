@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from pushgrasp_ros.capture.region import GridOptions, compute_capture_region
+from pushgrasp_ros.capture.compute import compute_capture_region
+from pushgrasp_ros.capture.region import GridOptions
 from pushgrasp_ros.objects import parse_object_spec
 
 # The bottle on the default grid; the box on a coarser grid (the scalar reference needs

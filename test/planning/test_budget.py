@@ -8,7 +8,7 @@ import pytest
 
 from pushgrasp_ros.capture.store import RegionStore
 from pushgrasp_ros.catalog import load_catalog
-from pushgrasp_ros.planning.planner import STAGES, Outcome, Planner, PlannerOptions, object_spec
+from pushgrasp_ros.planning.planner import STAGES, Outcome, Planner, PlannerOptions
 from pushgrasp_ros.scene import parse_scene
 
 
@@ -45,7 +45,7 @@ def test_a_never_seen_box_is_answered_within_its_budget(planner, tmp_path):
     assert sum(res.timing.values()) == pytest.approx(res.planning_time, abs=1e-6)
     if res.outcome is not Outcome.TIMEOUT:
         assert res.timing["regions"] > 0
-        assert object_spec(s.object("goal")) in store.known_specs()
+        assert s.object("goal").spec in store.known_specs()
 
 
 def test_a_budget_too_small_for_the_regions_answers_timeout_naming_them(planner, tmp_path):
@@ -65,7 +65,7 @@ def test_a_budget_too_small_for_the_regions_answers_timeout_naming_them(planner,
     # The computation goes on in the background; the next request finds the regions ready.
     assert store.wait_idle(timeout=120)
     assert not any(tmp_path.glob("*.tmp")), "no half-written cache file is left"
-    assert len(list(tmp_path.glob("capture-box-*.npz"))) == len(planner.apertures(object_spec(s.object("goal"))))
+    assert len(list(tmp_path.glob("capture-box-*.npz"))) == len(planner.apertures(s.object("goal").spec))
     res = planner.plan(s, seed=0)
     assert "not ready" not in res.message
     assert res.timing["regions"] < 0.5

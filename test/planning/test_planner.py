@@ -38,9 +38,14 @@ def test_lone_bottle_without_uncertainty_gets_a_plan(planner):
     assert traj.joint_names[:7] == tuple(f"wam_j{i}" for i in range(1, 8))
     assert np.all(np.diff(traj.times) > 0)
     assert res.capture_estimate == 1.0  # no uncertainty: every fresh sample is the mean
-    # The tool ends where the push ends.
-    X = planner.robot.tool_pose(planner.robot.full_q(traj.positions[-1, :7], traj.positions[-1, 7:]))
+    # The tool closes where the push ends, then rises lift_height with the goal held.
+    assert [n for n, _, _ in traj.stages] == ["open", "approach", "push", "close", "lift"]
+    t_close = next(b for n, _, b in traj.stages if n == "close")
+    k = int(np.argmin(np.abs(traj.times - t_close)))
+    X = planner.robot.tool_pose(planner.robot.full_q(traj.positions[k, :7], traj.positions[k, 7:]))
     np.testing.assert_allclose(X.translation, p.hand_end[:3], atol=1e-3)
+    X = planner.robot.tool_pose(planner.robot.full_q(traj.positions[-1, :7], traj.positions[-1, 7:]))
+    np.testing.assert_allclose(X.translation, np.add(p.hand_end[:3], [0.0, 0.0, planner.options.lift_height]), atol=1e-3)
     # TSR finds a static grasp here too.
     assert planner.plan(s, kind=PlannerKind.TSR, seed=0).outcome is Outcome.SUCCESS
 

@@ -4,7 +4,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from pushgrasp_ros.planning import planner as planner_module
+from pushgrasp_ros.planning import seeds as seeds_module
 from pushgrasp_ros.planning.planner import Planner
 from pushgrasp_ros.robot.config import load_robot_config
 from pushgrasp_ros.robot.model import RobotModel
@@ -21,7 +21,7 @@ def test_seed_library_is_cached_and_rebuilt_when_damaged(tmp_path, monkeypatch):
         raise AssertionError("the seed library was rebuilt")
 
     with monkeypatch.context() as m:
-        m.setattr(planner_module, "solve_ik", no_ik)
+        m.setattr(seeds_module, "solve_ik", no_ik)
         loaded = Planner(robot, cache_dir=tmp_path).seed_library()
     np.testing.assert_array_equal(loaded[0], built[0])
     np.testing.assert_array_equal(loaded[1], built[1])
@@ -34,7 +34,7 @@ def test_seed_library_is_cached_and_rebuilt_when_damaged(tmp_path, monkeypatch):
 
 
 def test_another_mounting_gets_its_own_seed_library(tmp_path):
-    a = Planner(RobotModel(), cache_dir=tmp_path)._seed_library_meta()
+    a = Planner(RobotModel(), cache_dir=tmp_path).seeds._meta()
     moved = RobotModel(replace(load_robot_config(), base=(-0.30, 0.0, 0.564, 0.0)))
-    b = Planner(moved, cache_dir=tmp_path)._seed_library_meta()
+    b = Planner(moved, cache_dir=tmp_path).seeds._meta()
     assert a != b and a["base"] != b["base"]

@@ -15,7 +15,7 @@ from pushgrasp_ros.scene import parse_scene
 BOTTLE = {"shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}}
 CAN = {"shape": "cylinder", "dims": {"radius": 0.033, "height": 0.12}}
 CLOSING = "closing fingers hit an obstacle sample or the table"
-RISK = "collision estimate above max_collision_risk 0.05"
+RISK = "collision estimate above max_collision_risk"
 
 
 @pytest.fixture(scope="module")

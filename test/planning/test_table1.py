@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from pushgrasp_ros.bench.table1 import CLUTTER, GOAL, PAPER, SIGMAS, _radius, check_targets, make_scene, run_table1, with_sigma
-from pushgrasp_ros.planning.planner import Planner, PlannerOptions
+from pushgrasp_ros.planning.planner import STAGES, Planner, PlannerOptions
 from pushgrasp_ros.scene import parse_scene
 
 
@@ -68,7 +68,7 @@ def test_one_scene_per_cell_runs_and_writes_the_table(tmp_path):
     md = (tmp_path / "table1.md").read_text()
     assert md.count("| sigma") == len(SIGMAS) * (1 + len(CLUTTER)) and "none clutter PG" in md and "Targets" in md
     # The stage breakdown: one row per cell, a column per stage of PlanResult.timing.
-    assert "Where push-grasp planning time goes" in md and "| regions | sampling | search | ik | approach | timing | risk | total |" in md
+    assert "Where push-grasp planning time goes" in md and "| " + " | ".join(STAGES) + " | total |" in md
     assert all(f"t_{k}" in rows[0] for k in ("search", "ik", "approach", "risk"))
     assert (tmp_path / "table1_runs.csv").read_text().count("\n") == len(rows) + 1
 

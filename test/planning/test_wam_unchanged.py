@@ -1,56 +1,40 @@
-"""The WAM's results, bit for bit, as they were before robots became configuration (commit e003935).
+"""The WAM's plans, field by field, as recorded: a change of behaviour shows as the fields it changed.
 
-Each hash is the SHA-256 (first 16 hex digits) of the float64 bytes of the named
-numbers, recorded by running these same lines on the code of e003935, when the
-WAM's joints, hand links, reach, wrist distance and shoulder height were
-constants in the code.  Moving them into ``config/robots/wam_barrett.yaml``
-(or computing them from the chain) must leave every bit of a region and a plan
-as it was.  The Table I CSVs of ``bench table1 --seed 0`` were compared the
-same way (480 rows, every field but the times: identical).
+``data/wam_plans.json`` holds two plans made from a fresh process (OMPL seeds
+its generator once per process, README "The robot in one page"): the default
+scene's push-grasp (seed 0) and a static grasp (TSR, seed 3).  Each field is
+compared with a tolerance of 1e-9 on numbers and exactly elsewhere, and a
+failure lists every field that differs.
+
+Recorded values change only for a reason a commit names.  Last: the close to
+stall and the lift in every plan (the planner as stages).  The trajectory up
+to the close is bit for bit the one recorded before (commit 68f449a: 300 and
+227 points, largest difference 0.0); the close now ends at each finger's
+contact with the goal plus a squeeze instead of at 1.33 rad, and a lift stage
+follows.  The pushes, estimates, candidate counts and messages are as before.
+Regenerate with ``python test/planning/test_wam_unchanged.py --record``.
 """
 
-import hashlib
 import json
+import math
 import subprocess
 import sys
+from pathlib import Path
 
-import numpy as np
+RECORDED = Path(__file__).parent / "data" / "wam_plans.json"
+TOLERANCE = 1e-9
 
-
-def _h(*arrays) -> str:
-    m = hashlib.sha256()
-    for a in arrays:
-        m.update(np.ascontiguousarray(np.asarray(a, dtype=float)).tobytes())
-    return m.hexdigest()[:16]
-
-
-#: One fresh process plans both scenes, in this order: OMPL seeds its generator once per process
-#: (README, "The robot in one page"), so an approach is repeatable from a fresh process, not after
-#: whatever other tests planned before in this one.
 PLANS = """
-import hashlib, json, sys
-import numpy as np
+import json, sys
 from pushgrasp_ros.config import DEFAULT_SCENE
 from pushgrasp_ros.planning.planner import Planner, PlannerKind
 from pushgrasp_ros.scene import load_scene, parse_scene
 
-def h(*arrays):
-    m = hashlib.sha256()
-    for a in arrays:
-        m.update(np.ascontiguousarray(np.asarray(a, dtype=float)).tobytes())
-    return m.hexdigest()[:16]
-
-def push(res):
-    p = res.push
-    return h([p.distance, p.aperture, p.lateral_offset, *p.hand_start, *p.direction])
-
+FIELDS = ("status", "message", "push", "capture_estimate", "collision_estimate", "start_overlap", "candidates", "full_checks", "rejects", "joint_names", "stages", "trajectory")
 planner = Planner(cache_dir=sys.argv[1])
 pg = planner.plan(load_scene(DEFAULT_SCENE), kind=PlannerKind.PUSHGRASP, seed=0)
 tsr = planner.plan(parse_scene(json.loads(sys.argv[2])), kind=PlannerKind.TSR, seed=3)
-print(json.dumps({
-    "pg": [pg.outcome.value, push(pg), h(pg.trajectory.positions), pg.capture_estimate, pg.collision_estimate],
-    "tsr": [tsr.outcome.value, tsr.message, push(tsr), h(tsr.trajectory.positions)],
-}))
+print(json.dumps({name: {k: v for k, v in r.to_json().items() if k in FIELDS} for name, r in (("pg", pg), ("tsr", tsr))}))
 """
 STATIC_SCENE = {
     "objects": [
@@ -62,15 +46,65 @@ STATIC_SCENE = {
 }
 
 
+def differences(want, got, path: str = "") -> list[str]:
+    """Every field where ``got`` differs from ``want``: numbers beyond TOLERANCE, anything else not equal."""
+    if isinstance(want, dict) and isinstance(got, dict):
+        out = [f"{path}.{k}: missing" for k in want if k not in got] + [f"{path}.{k}: unexpected" for k in got if k not in want]
+        for k in want:
+            if k in got:
+                out += differences(want[k], got[k], f"{path}.{k}")
+        return out
+    if isinstance(want, list) and isinstance(got, list):
+        if len(want) != len(got):
+            return [f"{path}: {len(got)} items, recorded {len(want)}"]
+        return [d for i, (a, b) in enumerate(zip(want, got, strict=True)) for d in differences(a, b, f"{path}[{i}]")]
+    numbers = (int, float)
+    if isinstance(want, numbers) and isinstance(got, numbers) and not isinstance(want, bool) and not isinstance(got, bool):
+        if math.isclose(want, got, rel_tol=0.0, abs_tol=TOLERANCE):
+            return []
+        return [f"{path}: {got!r}, recorded {want!r} (differs by {abs(got - want):.3g})"]
+    return [] if want == got else [f"{path}: {got!r}, recorded {want!r}"]
+
+
+def plan_in_fresh_process(cache_dir) -> dict:
+    out = subprocess.run([sys.executable, "-c", PLANS, str(cache_dir), json.dumps(STATIC_SCENE)], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr[-3000:]
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
 def test_capture_region_unchanged(bottle_region):
-    assert _h(bottle_region.x_ref, bottle_region.b, bottle_region.valid) == "a6ad66bfc9d0ed2f"
+    import hashlib
+
+    import numpy as np
+
+    m = hashlib.sha256()
+    for a in (bottle_region.x_ref, bottle_region.b, bottle_region.valid):
+        m.update(np.ascontiguousarray(np.asarray(a, dtype=float)).tobytes())
+    assert m.hexdigest()[:16] == "a6ad66bfc9d0ed2f"  # the region of every commit since the compiled kernel
+
+
+def test_the_comparison_names_what_differs():
+    want = {"push": {"distance": 0.1, "direction": [1.0, 0.0]}, "status": "success"}
+    assert differences(want, {"push": {"distance": 0.1 + 1e-12, "direction": [1.0, 0.0]}, "status": "success"}) == []
+    got = {"push": {"distance": 0.1 + 1e-6, "direction": [1.0]}, "status": "no_plan"}
+    assert differences(want, got) == [
+        ".push.distance: 0.100001, recorded 0.1 (differs by 1e-06)",
+        ".push.direction: 1 items, recorded 2",
+        ".status: 'no_plan', recorded 'success'",
+    ]
 
 
 def test_push_grasp_and_static_grasp_unchanged(tmp_path):
     # A cache of its own: the IK seed library (the IK's starting points) is built by this code, not
     # read from whatever an older version left in ~/.cache.
-    out = subprocess.run([sys.executable, "-c", PLANS, str(tmp_path), json.dumps(STATIC_SCENE)], capture_output=True, text=True, timeout=600)
-    assert out.returncode == 0, out.stderr[-3000:]
-    got = json.loads(out.stdout.strip().splitlines()[-1])
-    assert got["pg"] == ["success", "1c057102f040ff4d", "5f1bd11c2086104f", 0.969, 0.0]
-    assert got["tsr"] == ["success", "static grasp at aperture 0.18 m after 1 full checks of 3 candidates", "65636f750b0372a3", "468c2328471071b8"]
+    got = plan_in_fresh_process(tmp_path)
+    diff = differences(json.loads(RECORDED.read_text()), got)
+    assert not diff, f"{len(diff)} fields differ from {RECORDED.name}:\n" + "\n".join(diff[:40])
+
+
+if __name__ == "__main__" and sys.argv[1:] == ["--record"]:
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        RECORDED.write_text(json.dumps(plan_in_fresh_process(d), indent=1) + "\n")
+    print(f"wrote {RECORDED}")

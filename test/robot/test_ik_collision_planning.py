@@ -1,11 +1,17 @@
+import math
+import threading
+import time
+
 import numpy as np
 import pinocchio as pin
 import pytest
 
-from pushgrasp_ros.robot.collision import CollisionScene, Obstacle, Stopped
+from pushgrasp_ros.deadline import Deadline, DeadlinePassed
+from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
 from pushgrasp_ros.robot.ik import IKOptions, cartesian_path_ik, solve_ik
 from pushgrasp_ros.robot.model import RobotModel, push_tool_pose
-from pushgrasp_ros.robot.planning import ApproachOptions, build_trajectory, plan_approach
+from pushgrasp_ros.robot.motion import ApproachOptions, plan_approach
+from pushgrasp_ros.robot.trajectory import build_trajectory
 
 A = 0.2
 
@@ -104,10 +110,10 @@ def test_sweep_hits_what_both_end_poses_miss(robot):
     # A shorter push that stops before the can is clear, and so is the table.
     assert scene.push_sweep_hits(q0, push * 0.1, [(obst, np.array([obst.pose]))]) == []
     # A scene told to stop (the request's deadline passed) stops its sweep checks.
-    scene.should_stop = lambda: True
-    with pytest.raises(Stopped, match="sweep check stopped"):
+    scene.deadline = Deadline(0.0, budget=1.0)
+    with pytest.raises(DeadlinePassed, match="time budget 1 s spent in the push sweep check"):
         scene.push_sweep_hits(q0, push, [(obst, np.array([obst.pose]))])
-    scene.should_stop = None
+    scene.deadline = None
 
 
 def test_push_path_ik_is_smooth_and_straight(robot, scene):
@@ -166,16 +172,18 @@ def test_invalid_goal_is_reported_as_such(robot, scene):
     assert res.status.value == "goal_invalid" and "table" in res.message
 
 
-def test_should_stop_ends_the_rrt_search(robot, scene):
-    """OMPL's termination condition asks should_stop (a request's deadline, a node shutting down)."""
+def test_a_cancelled_deadline_ends_the_rrt_search(robot, scene):
+    """OMPL's termination condition asks the request's deadline (a node shutting down cancels it)."""
     home = np.array(robot.config.home_joints)
     z = robot.config.table.height + robot.config.push_height
     accept = lambda q: not scene.in_collision(robot.full_q(q, A))  # noqa: E731
     goal = solve_ik(robot, push_tool_pose(0.5, 0.0, 0.3, z), home, hand_q=A, accept=accept).arm_q
-    asked = []
-    res = plan_approach(scene, home, goal, A, ApproachOptions(seed=3, time_limit=600.0), should_stop=lambda: asked.append(1) or True)
-    assert not res.ok and res.status.value == "no_path" and asked
-    assert plan_approach(scene, home, goal, A, ApproachOptions(seed=3), should_stop=lambda: False).ok
+    cancel = threading.Event()
+    cancel.set()
+    t = time.perf_counter()
+    res = plan_approach(scene, home, goal, A, ApproachOptions(seed=3, time_limit=600.0), deadline=Deadline(math.inf, cancel))
+    assert not res.ok and res.status.value == "no_path" and time.perf_counter() - t < 60
+    assert plan_approach(scene, home, goal, A, ApproachOptions(seed=3), deadline=Deadline(math.inf, threading.Event())).ok
 
 
 def test_grouped_scene_gives_the_same_answers(robot):

@@ -104,7 +104,7 @@ def test_aperture_range_is_the_urdf_stroke(panda):
 
 
 def test_a_panda_plan_for_a_lone_soup_can(panda, tmp_path):
-    from pushgrasp_ros.planning.planner import Outcome, Planner, object_spec
+    from pushgrasp_ros.planning.planner import Outcome, Planner
     from pushgrasp_ros.robot.collision import CollisionScene
     from pushgrasp_ros.scene import parse_scene
 
@@ -115,7 +115,7 @@ def test_a_panda_plan_for_a_lone_soup_can(panda, tmp_path):
         "samples": 20,
     }
     scene = parse_scene(doc)
-    planner.prepare(object_spec(scene.object("soup")))  # regions and IK seeds, outside the budget
+    planner.prepare(scene.object("soup").spec)  # regions and IK seeds, outside the budget
     res = planner.plan(scene, seed=0)
     assert res.outcome is Outcome.SUCCESS, res.message
     traj = res.trajectory

@@ -8,7 +8,7 @@ SCRIPT = """
 import json, numpy as np
 from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
 from pushgrasp_ros.robot.model import RobotModel
-from pushgrasp_ros.robot.planning import ApproachOptions, plan_approach
+from pushgrasp_ros.robot.motion import ApproachOptions, plan_approach
 r = RobotModel()
 s = CollisionScene(r, obstacles=[Obstacle("wall", "box", {"x": 0.05, "y": 0.6, "z": 0.5}, (0.45, 0.0, 0.0))])
 goal = np.array([0.9, 1.1, 0.0, 1.6, 0.0, -1.0, 0.0])

@@ -221,3 +221,42 @@ def test_a_killed_recording_leaves_no_output_and_the_next_run_cleans_up(tmp_path
     bags.write_example(tmp_path / "next")
     assert not list(tmp_path.glob(f"{bags.TMP_PREFIX}*"))
     assert (tmp_path / "next").is_dir() and not out.exists()
+
+
+#: ``PlanTiming`` as bags before the planner's stages wrote it (commit 68f449a): no push_path,
+#: push_sweep, close and lift.
+OLD_PLAN_TIMING = "float64 regions\nfloat64 sampling\nfloat64 search\nfloat64 ik\nfloat64 approach\nfloat64 timing\nfloat64 risk\nfloat64 total\n"
+
+
+def test_a_bag_written_before_plan_timing_grew_still_reads(planned, tmp_path):
+    """A bag keeps its own message definitions: one with the old PlanTiming decodes with that one."""
+    import dataclasses
+
+    from rosbags.rosbag2 import Reader
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+    ours = bags.typestore()
+    old = get_typestore(Stores.ROS2_JAZZY)
+    types = {}
+    for f in sorted((bags._msg_dir() / "msg").glob("*.msg")):
+        text = OLD_PLAN_TIMING if f.stem == "PlanTiming" else f.read_text()
+        types.update(get_types_from_msg(text, f"pushgrasp_msgs/msg/{f.stem}"))
+    old.register(types)
+    Timing = old.types["pushgrasp_msgs/msg/PlanTiming"]
+    src, dst = planned["mcap"][1], tmp_path / "old-bag"
+    with Reader(src) as reader, bags.atomic_bag(dst, "mcap") as w:
+        conns = {c.id: w.add_connection(c.topic, c.msgtype, typestore=old if c.msgtype == bags.RESPONSE else ours) for c in reader.connections}
+        for conn, stamp, raw in reader.messages():
+            if conn.msgtype == bags.RESPONSE:
+                msg = ours.deserialize_cdr(raw, conn.msgtype)
+                timing = Timing(**{k: getattr(msg.timing, k) for k in ("regions", "sampling", "search", "ik", "approach", "timing", "risk", "total")})
+                raw = old.serialize_cdr(dataclasses.replace(msg, timing=timing), conn.msgtype)
+            w.write(conns[conn.id], stamp, raw)
+    new = [m for t, _, _, m in bags.read_messages(src) if t == "/pushgrasp/plan_response"]
+    back = [m for t, _, _, m in bags.read_messages(dst) if t == "/pushgrasp/plan_response"]
+    assert new and len(back) == len(new)
+    for a, b in zip(new, back, strict=True):
+        assert (b.status, b.message, b.planning_time) == (a.status, a.message, a.planning_time)
+        assert b.timing.ik == a.timing.ik and b.timing.total == a.timing.total and b.timing.push_path == 0.0
+        assert [list(p.positions) for p in b.trajectory.points] == [list(p.positions) for p in a.trajectory.points]
+        assert b.push_grasp.hand_start.pose.position.x == a.push_grasp.hand_start.pose.position.x

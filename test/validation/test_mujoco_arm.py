@@ -85,10 +85,8 @@ def test_plan_into_an_unseen_obstacle_is_reported(robot, default_plan):
         doc["objects"].append({"id": o.id, "shape": o.shape, "dims": dict(o.dims), "pose": list(o.pose), "sigma": [0.0, 0.0, 0.0]})
     doc["objects"].append({"id": "unseen", "shape": "box", "dims": {"x": 0.05, "y": 0.05, "z": 0.3}, "pose": [x, y, 0.0], "sigma": [0.0, 0.0, 0.0]})
     world_scene = parse_scene(doc)
-    from pushgrasp_ros.robot.collision import CollisionScene
-    from pushgrasp_ros.robot.planning import add_lift
-
-    traj = add_lift(robot, trajectory_from_json(plan, robot), CollisionScene(robot, scene.table, []))
+    traj = trajectory_from_json(plan, robot)
+    assert [n for n, _, _ in traj.stages][-2:] == ["close", "lift"]  # the plan's own lift, executed as planned
     world = build_world(robot, world_scene, None, np.random.default_rng(0))
     e = execute(world, robot, traj, scene.goal, plan["push"]["aperture"])
     assert not e.success and e.reason in ("arm hit something", "obstacle moved"), e

@@ -187,7 +187,7 @@ def plot_plan(scene, result, path: str, hand: PlanarHand | None = None, goal: st
     import textwrap
 
     from matplotlib.lines import Line2D
-    from matplotlib.patches import Circle, Patch, Rectangle
+    from matplotlib.patches import Patch, Rectangle
     from scipy.spatial import ConvexHull
 
     fig, ax = plt.subplots(figsize=(8.5, 7.2))
@@ -203,13 +203,7 @@ def plot_plan(scene, result, path: str, hand: PlanarHand | None = None, goal: st
         handles.append(Patch(fc="0.55", ec="k", label="robot base (arrow: its x axis)"))
 
     def footprint(o, pose):
-        x, y, yaw = pose
-        if o.shape == "cylinder":
-            return Circle((x, y), o.dims["radius"])
-        c, s = math.cos(yaw), math.sin(yaw)
-        hx, hy = o.dims["x"] / 2, o.dims["y"] / 2
-        corners = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]]) @ np.array([[c, s], [-s, c]]) + [x, y]
-        return Polygon(corners, closed=True)
+        return Polygon(o.solid.outline(pose), closed=True)
 
     goal = goal or getattr(result, "goal", None) or scene.goal
     samples = result.samples if result is not None else {}

@@ -1,5 +1,6 @@
 """A plan in 3-D, in one self-contained HTML file (meshcat): robot, table, objects, samples,
-the swept hand, the capture region and the trajectory as an animation.
+the swept hand, the capture region and the trajectory as an animation, the close and the lift
+with the goal held included.
 
 Pinocchio's ``MeshcatVisualizer`` loads the robot from our URDF (its collision
 shapes: the URDF has no separate visuals); meshcat's ``static_html`` writes
@@ -17,6 +18,8 @@ import math
 from pathlib import Path
 
 import numpy as np
+
+from pushgrasp_ros.shapes import Cylinder
 
 #: Colours (RGB 0-1).
 ARM_COLOR = (0.55, 0.58, 0.65)
@@ -52,6 +55,11 @@ def _cylinder_transform(x: float, y: float, z: float) -> np.ndarray:
     T[:3, :3] = [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]]
     T[:3, 3] = [x, y, z]
     return T
+
+
+def _object_transform(solid, pose, z: float) -> np.ndarray:
+    """Where meshcat puts an object's geometry for ``pose`` (x, y, yaw), its centre ``z`` high."""
+    return _cylinder_transform(pose[0], pose[1], z) if isinstance(solid, Cylinder) else _upright(pose[0], pose[1], z, pose[2])
 
 
 def _prism(polygon: np.ndarray, z0: float, z1: float):
@@ -132,15 +140,12 @@ def write_view(scene, plan: dict | None, html_path: str | Path, robot=None, *, s
         samples = own or ({o.id: o.sample_poses(samples, rng).tolist() for o in scene.objects if np.any(o.covariance)} if samples else {})
         for o in scene.objects:
             color = GOAL_COLOR if o.id == goal else OBSTACLE_COLOR
-            h = o.dims["height"] if o.shape == "cylinder" else o.dims["z"]
+            s = o.solid
+            h = s.height
             z = t.height + h / 2
             node = root["objects"][o.id]
-            if o.shape == "cylinder":
-                node.set_object(g.Cylinder(h, o.dims["radius"]), g.MeshLambertMaterial(color=_hex(color), opacity=0.9))
-                node.set_transform(_cylinder_transform(o.pose[0], o.pose[1], z))
-            else:
-                node.set_object(g.Box([o.dims["x"], o.dims["y"], h]), g.MeshLambertMaterial(color=_hex(color), opacity=0.9))
-                node.set_transform(_upright(o.pose[0], o.pose[1], z, o.pose[2]))
+            node.set_object(g.Cylinder(h, s.radius) if isinstance(s, Cylinder) else g.Box([s.x, s.y, h]), g.MeshLambertMaterial(color=_hex(color), opacity=0.9))
+            node.set_transform(_object_transform(s, o.pose, z))
             pts = np.asarray(samples.get(o.id) or [], dtype=float).reshape(-1, 3)
             if len(pts):
                 # Each sample: its centre at the top face and a short arrow along its yaw.
@@ -161,7 +166,7 @@ def write_view(scene, plan: dict | None, html_path: str | Path, robot=None, *, s
             h1 = np.array(push["hand_end"][:2]) if push.get("hand_end") else h0 + push["distance"] * v  # a service response has no end
             z_push = float(push["hand_start"][2])
             for k, cap in enumerate(hand.capsules):
-                from pushgrasp_ros.cli.plots import capsule_outline
+                from pushgrasp_ros.drawing.plots import capsule_outline
 
                 outline = capsule_outline(cap.p0, cap.p1, cap.radius)
                 world = np.concatenate([h0 + outline[:, :1] * v + outline[:, 1:2] * ph, h1 + outline[:, :1] * v + outline[:, 1:2] * ph])
@@ -185,6 +190,11 @@ def write_view(scene, plan: dict | None, html_path: str | Path, robot=None, *, s
             data, gdata = robot.model.createData(), pin.GeometryData(gm)
             animation = anim_mod.Animation(default_framerate=FPS)
             q = np.zeros(robot.model.nq)
+            # The goal held: from the close on it stands where the push leaves it (the plan's nominal
+            # end pose), and it rises with the hand through the lift.
+            stages = {st["name"]: (st["start"], st["end"]) for st in plan.get("stages") or []}
+            held = held_goal(scene, goal, push, stages)
+            z_lift = None
             for i, row in enumerate(Qs):
                 q[idx] = row
                 pin.framesForwardKinematics(robot.model, data, q)
@@ -192,6 +202,14 @@ def write_view(scene, plan: dict | None, html_path: str | Path, robot=None, *, s
                 with animation.at_frame(vis, i) as frame:
                     for k, go in enumerate(gm.geometryObjects):
                         frame[viz.getViewerNodeName(go, pin.GeometryType.VISUAL)].set_transform(gdata.oMg[k].homogeneous)
+                    if held is not None:
+                        tool_z = float((robot.config.X_WB @ data.oMf[robot.tool_id].homogeneous)[2, 3])
+                        if ts[i] >= held["close"]:
+                            z_lift = tool_z if z_lift is None or ts[i] < held["lift"] else z_lift
+                            rise = max(0.0, tool_z - z_lift) if ts[i] >= held["lift"] else 0.0
+                            frame[f"world/objects/{goal}"].set_transform(held["transform"](rise))
+                        else:
+                            frame[f"world/objects/{goal}"].set_transform(held["start"])
             vis.set_animation(animation, play=False)
             frames = len(Qs)
             # The page opens on the first frame.
@@ -215,6 +233,24 @@ def write_view(scene, plan: dict | None, html_path: str | Path, robot=None, *, s
     tmp.write_text(html)
     tmp.replace(html_path)
     return {"html": str(html_path), "bytes": len(html), "frames": frames, "fps": FPS, "drawn": drawn}
+
+
+def held_goal(scene, goal: str, push: dict | None, stages: dict) -> dict | None:
+    """Where the 3-D page draws the goal: at its mean pose until the close, then at the plan's
+    nominal end pose, raised with the hand through the lift; ``None`` when the plan has no lift."""
+    if not push or not push.get("goal_end") or "lift" not in stages or "close" not in stages:
+        return None
+    o = next((o for o in scene.objects if o.id == goal), None)
+    if o is None:
+        return None
+    z = scene.table.height + o.solid.height / 2
+    end = push["goal_end"]
+    return {
+        "close": stages["close"][0],
+        "lift": stages["lift"][0],
+        "start": _object_transform(o.solid, o.pose, z),
+        "transform": lambda rise: _object_transform(o.solid, end, z + rise),
+    }
 
 
 def _three_axes(d: np.ndarray) -> np.ndarray:

@@ -1,0 +1,267 @@
+"""Computing capture regions: the compiled batch (:mod:`pushgrasp_ros.mechanics.kernel`, numba) and the
+scalar reference (:mod:`pushgrasp_ros.mechanics.push`), one simulated push per line ``(y, theta)``
+of the grid (:func:`~pushgrasp_ros.capture.region.region_grid`), the worst over the friction and
+pressure cases of :class:`~pushgrasp_ros.capture.region.ParameterBounds`.  What a region answers
+(:class:`~pushgrasp_ros.capture.region.CaptureRegion`) is in :mod:`pushgrasp_ros.capture.region`.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+import numpy as np
+
+from pushgrasp_ros.capture.region import CAPTURE_MARGIN, CaptureRegion, GridOptions, ParameterBounds, region_grid
+from pushgrasp_ros.hand.barrett import BarrettHandGeometry, PlanarHand, planar_hand, points_in_convex_polygon, shrink_convex_polygon
+from pushgrasp_ros.mechanics.push import Pusher, PushOptions, Stop, conservative_limit_ratio
+from pushgrasp_ros.objects import ObjectSpec, parse_object_spec
+
+
+def _polygon_far_x(polygon: np.ndarray, y: float) -> float:
+    """Largest x of the convex polygon on the horizontal line at ``y`` (-inf if none)."""
+    a = polygon
+    b = np.roll(polygon, -1, axis=0)
+    best = -np.inf
+    for (x0, y0), (x1, y1) in zip(a, b, strict=True):
+        lo, hi = min(y0, y1), max(y0, y1)
+        if lo <= y <= hi:
+            if abs(y1 - y0) < 1e-15:
+                best = max(best, x0, x1)
+            else:
+                best = max(best, x0 + (y - y0) * (x1 - x0) / (y1 - y0))
+    return best
+
+
+def _simulate_line(pusher: Pusher, polygon: np.ndarray, x_ref: float, y: float, th: float, dmax: float) -> float:
+    """``b`` of one line for one parameter set, NaN if the line does not capture."""
+    traj = pusher.simulate(np.array([x_ref, y, th]), dmax, reject_rolling_out=True, settled_in=polygon)
+    inside = points_in_convex_polygon(traj.poses[:, :2], polygon)
+    if traj.stop not in (Stop.DISTANCE, Stop.STABLE) or not inside[-1]:
+        return math.nan
+    outside = np.flatnonzero(~inside)
+    if outside.size == 0:
+        return _polygon_far_x(polygon, y)
+    return x_ref - float(traj.s[outside[-1] + 1])
+
+
+def _line_worker(args: tuple) -> list[tuple[float, float, bool]]:
+    hand, footprint, options, dmax, lines = args
+    pushers = [Pusher(hand, footprint, o) for o in options]
+    polygon = shrink_convex_polygon(hand.captured_polygon, CAPTURE_MARGIN)
+    x_far = pushers[0].model.x_max + footprint.bounding_radius + 0.01
+    out = []
+    for y, th in lines:
+        travel = pushers[0].first_contact(np.array([x_far, y, th]))
+        if travel is None:
+            out.append((math.nan, math.nan, False))
+            continue
+        x_ref = x_far - travel
+        b = math.inf
+        for pusher in pushers:
+            bi = _simulate_line(pusher, polygon, x_ref, y, th, dmax)
+            if math.isnan(bi):
+                b = math.nan
+                break
+            b = min(b, bi)
+        out.append((x_ref, b, not math.isnan(b)))
+    return out
+
+
+#: Integrators of :func:`compute_capture_region`: the compiled batch (default)
+#: and the scalar reference of :mod:`pushgrasp_ros.mechanics.push`.
+INTEGRATORS = ("compiled", "scalar")
+
+
+def kernel_arrays(hand: PlanarHand, footprint, options: list[PushOptions]) -> dict:
+    """Everything :func:`pushgrasp_ros.mechanics.kernel.region_lines` needs but the lines (plain arrays)."""
+    p0, p1, r = hand.segments()
+    cap = np.column_stack([p0, p1, r]).astype(float)
+    if footprint.is_round:
+        verts = np.zeros((1, 2))
+        ux = uy = elen = np.zeros(1)
+        radius_disk = float(footprint.radius)
+    else:
+        verts = footprint.vertex_array.copy()
+        ed = np.roll(verts, -1, axis=0) - verts
+        elen = np.hypot(ed[:, 0], ed[:, 1])
+        ux, uy = ed[:, 0] / elen, ed[:, 1] / elen
+        radius_disk = 0.0
+    rb = float(footprint.bounding_radius)
+    x_min = float(np.min(np.minimum(p0[:, 0], p1[:, 0]) - r))
+    x_max = float(np.max(np.maximum(p0[:, 0], p1[:, 0]) + r))
+    steps = {o.step for o in options}
+    factors = {o.max_step_factor for o in options}
+    if len(steps) != 1 or len(factors) != 1:
+        raise ValueError("the parameter sets of one region must share the integration step")
+    c_max = conservative_limit_ratio(footprint)
+    return {
+        "params": np.array([[o.mu_c, c_max if o.c is None else o.c] for o in options], dtype=float),
+        "step": steps.pop(),
+        "max_step_factor": factors.pop(),
+        "cap": cap,
+        "sides": hand.finger_sides.astype(np.int64),
+        "verts": verts,
+        "radius_disk": radius_disk,
+        "ux": np.ascontiguousarray(ux),
+        "uy": np.ascontiguousarray(uy),
+        "elen": np.ascontiguousarray(elen),
+        "poly": np.ascontiguousarray(shrink_convex_polygon(hand.captured_polygon, CAPTURE_MARGIN)),
+        "y_span": float(np.max(np.abs(hand.captured_polygon[:, 1]))),
+        "rb": rb,
+        "x_min": x_min,
+        "x_max": x_max,
+    }
+
+
+def holds_nothing(hand: PlanarHand, footprint) -> bool:
+    """True if no object centre can end ``CAPTURE_MARGIN`` inside the hand polygon.
+
+    The object cannot pass the palm, so its centre stays at least its inradius
+    (the smallest distance from the centre to its boundary) in front of the
+    palm surface.  A hand opened so wide that the shrunk polygon is shallower
+    than that (less 5 mm for the simulation's contact tolerance) captures
+    nothing: every line is rejected without simulating it, which is what the
+    simulation gives there too (the bottle and the Pop-Tarts box at 0.30 m),
+    only without pushing each line the whole ``D_max`` first.
+    """
+    poly = shrink_convex_polygon(hand.captured_polygon, CAPTURE_MARGIN)
+    p0, p1, r = hand.segments()
+    palm = hand.finger_sides == 0
+    palm_front = float(np.max(np.maximum(p0[palm, 0], p1[palm, 0]) + r[palm]))
+    if footprint.is_round:
+        inradius = footprint.radius
+    else:
+        v = footprint.vertex_array
+        e = np.roll(v, -1, axis=0) - v
+        inradius = float(np.min(np.abs(e[:, 0] * v[:, 1] - e[:, 1] * v[:, 0]) / np.hypot(e[:, 0], e[:, 1])))
+    return float(poly[:, 0].max()) < palm_front + inradius - 0.005
+
+
+def _compiled_lines(
+    hand: PlanarHand, footprint, options, dmax: float, ys: np.ndarray, ths: np.ndarray, workers: int, progress, empty: bool = False
+) -> np.ndarray:
+    """All lines through the compiled kernel, in chunks on ``workers`` threads (the kernel releases the GIL).
+
+    ``empty``: the hand holds nothing (:func:`holds_nothing`): only the lines' ``x_ref``.
+    """
+    from pushgrasp_ros.mechanics import kernel
+
+    k = kernel_arrays(hand, footprint, options)
+    if empty:
+        k["params"] = k["params"][:0]
+    n = ys.shape[0]
+    out = np.empty((n, 3))
+    # Interleaved chunks: neighbouring lines cost alike, so every thread gets a fair share.
+    chunk = max(1, min(256, n // (workers * 4) or 1))
+    starts = list(range(0, n, chunk))
+
+    def run(i0: int) -> int:
+        i1 = min(n, i0 + chunk)
+        res = np.empty((i1 - i0, 3))
+        kernel.region_lines(
+            np.ascontiguousarray(ys[i0:i1]), np.ascontiguousarray(ths[i0:i1]), float(dmax), k["params"], k["step"], k["max_step_factor"],
+            k["cap"], k["sides"], k["verts"], k["radius_disk"], k["ux"], k["uy"], k["elen"], k["poly"], k["y_span"], k["rb"],
+            k["x_min"], k["x_max"], res,
+        )  # fmt: skip
+        out[i0:i1] = res
+        return i1 - i0
+
+    if workers <= 1:
+        for i0 in starts:
+            done = run(i0)
+            if progress:
+                progress(done)
+    else:
+        with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="pushgrasp_region") as ex:
+            for done in ex.map(run, starts):
+                if progress:
+                    progress(done)
+    return out
+
+
+def warm_up_kernel() -> float:
+    """Compile (or load from numba's on-disk cache) the push kernel: seconds spent."""
+    t = time.perf_counter()
+    hand = planar_hand(0.2)
+    for spec in ("cylinder:radius=0.03,height=0.1", "box:x=0.05,y=0.06,z=0.1"):
+        fp = parse_object_spec(spec).footprint()
+        opts = ParameterBounds(mu_levels=2, c_fractions=(1.0,)).push_options(fp)
+        _compiled_lines(hand, fp, opts, 0.3, np.array([0.0, 0.05]), np.array([0.0, 0.3]), 1, None)
+    return time.perf_counter() - t
+
+
+def compute_capture_region(
+    obj: ObjectSpec,
+    aperture: float,
+    *,
+    bounds: ParameterBounds | None = None,
+    grid: GridOptions | None = None,
+    hand: BarrettHandGeometry | None = None,
+    workers: int | None = None,
+    progress=None,
+    integrator: str = "compiled",
+) -> CaptureRegion:
+    """Simulate the push lines of a capture region.
+
+    ``workers``: threads (compiled) or processes (scalar); default: CPU
+    count, at most 8.  ``progress``: an optional callable taking the number
+    of lines just finished (e.g. a tqdm bar's ``update``).  ``integrator``:
+    ``"compiled"`` (:mod:`pushgrasp_ros.mechanics.kernel`, every line and
+    parameter set in one compiled batch) or ``"scalar"`` (the reference
+    :class:`~pushgrasp_ros.mechanics.push.Pusher`, one line at a time).
+    """
+    if integrator not in INTEGRATORS:
+        raise ValueError(f"integrator must be one of {', '.join(INTEGRATORS)}, got {integrator!r}")
+    bounds = bounds or ParameterBounds()
+    grid = grid or GridOptions()
+    geometry = hand or BarrettHandGeometry()
+    hand_planar = planar_hand(aperture, geometry)
+    footprint = obj.footprint()
+    options = bounds.push_options(footprint)
+    ys, thetas, period = region_grid(hand_planar, obj, grid)
+    ny = ys.shape[0]
+    workers = workers or min(os.cpu_count() or 1, 8)
+    if integrator == "compiled":
+        T, Y = np.meshgrid(thetas, ys, indexing="ij")
+        arr = _compiled_lines(hand_planar, footprint, options, grid.dmax, Y.ravel(), T.ravel(), workers, progress, holds_nothing(hand_planar, footprint))
+        arr = arr.reshape(len(thetas), ny, 3)
+    else:
+        arr = _scalar_lines(hand_planar, footprint, options, grid.dmax, ys, thetas, workers, progress).reshape(len(thetas), ny, 3)
+    return CaptureRegion(
+        object=obj,
+        aperture=float(aperture),
+        bounds=bounds,
+        c=conservative_limit_ratio(footprint),
+        grid=grid,
+        hand=geometry,
+        ys=ys,
+        thetas=thetas,
+        period=float(period),
+        x_ref=arr[..., 0],
+        b=arr[..., 1],
+        valid=arr[..., 2] > 0.5,
+    )
+
+
+def _scalar_lines(hand_planar, footprint, options, dmax, ys, thetas, workers, progress) -> np.ndarray:
+    """The reference: every line through :class:`Pusher`, in processes."""
+    lines = [(float(y), float(t)) for t in thetas for y in ys]
+    chunk = max(1, min(64, len(lines) // (workers * 8) or 1))
+    batches = [lines[i : i + chunk] for i in range(0, len(lines), chunk)]
+    tasks = [(hand_planar, footprint, options, dmax, batch) for batch in batches]
+    results: list[tuple[float, float, bool]] = []
+    if workers == 1:
+        for t in tasks:
+            results.extend(_line_worker(t))
+            if progress:
+                progress(len(t[-1]))
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as ex:
+            for t, res in zip(tasks, ex.map(_line_worker, tasks), strict=True):
+                results.extend(res)
+                if progress:
+                    progress(len(t[-1]))
+    return np.array(results, dtype=float)

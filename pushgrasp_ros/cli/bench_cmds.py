@@ -1,0 +1,109 @@
+"""``pushgrasp bench``: the benchmarks, each printing its figures and met or MISSED."""
+
+from __future__ import annotations
+
+import os
+
+from pushgrasp_ros.cli.args import SEED, UsageError, finite_float, int_in, writable
+from pushgrasp_ros.robot.config import robot_names
+
+
+def cmd_bench(args) -> int:
+    for opt in ("robot", "goal"):
+        if getattr(args, opt) and args.what != "table1":
+            raise UsageError(f"--{opt} applies to bench table1 only, not {args.what}")
+    if args.what == "mechanics":
+        from pushgrasp_ros.bench.mechanics import run_mechanics_bench
+
+        rows = run_mechanics_bench(repeats=args.repeats, boxes=args.boxes, seed=args.seed, reference=not args.no_reference)
+        return 0 if rows["met"] else 1
+    if args.what == "robot":
+        from pushgrasp_ros.bench.robot import run_robot_bench
+
+        run_robot_bench(problems=args.problems, seed=args.seed, compare_roboplan=not args.no_roboplan)
+        return 0
+    if args.what == "service":
+        from pushgrasp_ros.bench.service import run_service_bench
+
+        return 0 if run_service_bench(requests=args.requests)["met"] else 1
+    if args.what == "startup":
+        from pushgrasp_ros.bench.startup import run_startup_bench
+
+        return 0 if run_startup_bench(runs=args.repeats)["met"] else 1
+    if args.what == "table1":
+        from pushgrasp_ros.bench.table1 import run_table1
+
+        lo, hi = args.high_gap
+        if not 0.0 <= lo <= hi <= 0.5:
+            raise UsageError(f"--high-gap must be 0 <= LO <= HI <= 0.5 (m), got {lo} {hi}")
+        planner = None
+        if args.robot:
+            from pushgrasp_ros.planning.factory import build_planner
+
+            planner = build_planner(robot=args.robot)
+        from pushgrasp_ros.bench.table1 import goal_from_catalog
+
+        if args.goal:
+            try:
+                goal_from_catalog(args.goal)
+            except ValueError as exc:
+                raise UsageError(f"--goal: {exc}") from None
+        run_table1(
+            scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacles=args.obstacles or "both", high_gap=(lo, hi), planner=planner,
+            goal=args.goal or "juice_bottle",
+        )  # fmt: skip
+        return 0
+    if args.what == "execution":
+        from pushgrasp_ros.bench.execution import run_execution_bench
+
+        if args.obstacles == "both":
+            raise UsageError("bench execution takes --obstacles exact or uncertain (default uncertain), not both")
+        if args.three_d:
+            os.environ.setdefault("MUJOCO_GL", "egl")  # the failure's filmstrip renders headless
+            os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
+            from pushgrasp_ros.bench.execution3d import run_execution_3d_bench
+
+            out = run_execution_3d_bench(
+                scenes_per_cell=args.scenes_per_cell, trials=max(1, args.trials // 4), planar_trials=args.trials, seed=args.seed,
+                obstacles_uncertain=args.obstacles != "exact", out=args.out,
+            )  # fmt: skip
+            return 0 if out["met"] else 1
+        out = run_execution_bench(
+            scenes_per_cell=args.scenes_per_cell, trials=args.trials, seed=args.seed, obstacles_uncertain=args.obstacles != "exact", out=args.out
+        )
+        return 0 if out["met"] else 1
+    raise UsageError(f"unknown benchmark {args.what!r}")
+
+
+def register(sub) -> None:
+    """Add this group's subcommands to ``sub`` (the top-level subparsers)."""
+    p = sub.add_parser("bench", help="benchmarks that print figures")
+    p.add_argument("what", choices=["mechanics", "robot", "table1", "execution", "service", "startup"])
+    p.add_argument("--scenes-per-cell", type=int_in("--scenes-per-cell", 1, 100_000), default=10, help="table1, execution: scenes per clutter level")
+    p.add_argument("--out", type=writable("--out", directory=True), default=None, help="table1, execution: directory for the Markdown table and the CSV of every run")
+    p.add_argument("--trials", type=int_in("--trials", 1, 100_000), default=40, help="execution: MuJoCo executions per plan (true poses drawn independently)")
+    p.add_argument(
+        "--obstacles",
+        choices=["exact", "uncertain", "both"],
+        default=None,
+        help="table1: obstacle poses exact (the goal alone uncertain), uncertain like the goal's, or both tables (default); execution: exact or uncertain (default)",
+    )
+    p.add_argument(
+        "--high-gap",
+        nargs=2,
+        type=finite_float("--high-gap"),
+        default=[0.01, 0.05],
+        metavar=("LO", "HI"),
+        help="table1: high clutter's gap range (m, bounding circles) of each obstacle to an object placed before it",
+    )
+    p.add_argument("--repeats", type=int_in("--repeats", 1, 1000), default=5, help="mechanics, startup: runs per figure (medians)")
+    p.add_argument("--boxes", type=int_in("--boxes", 0, 1000), default=4, help="mechanics: random boxes (aspect <= 3, sides 4-20 cm) beside the corner cases")
+    p.add_argument("--no-reference", action="store_true", help="mechanics: skip the scalar reference integrator (the speed-up)")
+    p.add_argument("--problems", type=int_in("--problems", 1, 100_000), default=100, help="robot: random problems")
+    p.add_argument("--requests", type=int_in("--requests", 1, 100_000), default=30, help="service: back-to-back requests")
+    p.add_argument("--seed", type=SEED, default=0)
+    p.add_argument("--no-roboplan", action="store_true", help="robot: skip the roboplan comparison")
+    p.add_argument("--robot", choices=robot_names(), default=None, help="table1: the robot (default wam_barrett; the paper's targets are the WAM's)")
+    p.add_argument("--goal", default=None, help="table1: the goal, a catalog entry (default juice_bottle, the paper's)")
+    p.add_argument("--3d", dest="three_d", action="store_true", help="execution: execute in 3-D (arm, hand, lift) beside the planar check, push-grasp and TSR plans; 3-D trials per plan = --trials / 4")
+    p.set_defaults(func=cmd_bench)

@@ -1,0 +1,225 @@
+"""Candidate generators: the hand poses a planner may use, found by cheap, vectorized checks.
+
+For each push direction ``v`` over [0, 2 pi), aperture ``a`` and lateral
+offset ``o`` (hand moved sideways by ``o``), all goal and obstacle samples are
+put in the hand frame at once (numpy) and:
+
+- push-grasp (:class:`PushGraspCandidates`): the hand backs up along ``-v``
+  from over the goal until it is clear of every sample
+  (``FindInitialHandPose``); every goal sample must be in the capture region;
+  push distance = the largest needed;
+- static (:class:`StaticCandidates`, the Uncertainty-TSR baseline): a hand
+  pose that grasps every goal sample where it is (minimum push distance 0 for
+  all), placed mid-way in the feasible range.
+
+Capture look-up, planar overlap and planar sweep against the obstacle samples
+and arm reach are vectorized over samples and candidates.  Candidates come
+sorted: static grasps first, then by push distance, so the push-grasp
+planner finds a plan whenever the static planner's candidate works.  A
+generator also says which push lengths its candidate may use
+(:meth:`pushes`): the stages are the same for both.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pushgrasp_ros.capture.region import CaptureRegion
+from pushgrasp_ros.hand import metres
+from pushgrasp_ros.planning.clearance import ClearanceCache, ClearanceTable, covering_discs
+from pushgrasp_ros.planning.context import PlanContext
+from pushgrasp_ros.planning.options import PlannerKind
+
+#: Largest entry count of one array of the candidate search (a chunk of push directions).
+CHUNK_ELEMENTS = 200_000
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """A (direction, aperture, offset) choice that passed the cheap checks, with its back-up and push."""
+
+    v: float  # push direction angle (rad, world)
+    a_idx: int
+    offset: float
+    backoff: float  # hand origin = goal mean + offset * perp - backoff * v_hat
+    distance: float
+    static: bool
+
+
+def offset_checks(ox0, front, back, front0, b, d, hand0, vh, shoulder, z_push, tool_to_wrist, reach):
+    """Per row (one direction and lateral offset each): (overlap, sweep, reach ok) of a hand backed up by ``b`` pushing ``d``.
+
+    ``ox0`` [r, nobs]: obstacle discs along the push with the hand at the goal's
+    mean; ``front``/``back`` [r, nobs]: where each disc clears the hand at its
+    start (clearance included); ``front0``: the same without the clearance, for
+    the sweep; ``hand0`` [r, 2]: the hand origin at the start of the push;
+    ``vh`` [r, 2]: the push direction; ``tool_to_wrist``, ``reach``: the robot's
+    (:class:`RobotModel`: the wrist lies that far behind the tool, at most ``reach`` from the shoulder).
+    """
+    ox = ox0 + b[:, None]
+    overlap = np.any((ox < front) & (ox > back), axis=1)
+    sweep = (d > 0) & np.any((ox >= front0) & (ox - d[:, None] < front0), axis=1)
+    ok = np.ones(len(b), dtype=bool)
+    for p in (hand0, hand0 + d[:, None] * vh):
+        wrist = np.column_stack([p[:, 0] - tool_to_wrist * vh[:, 0], p[:, 1] - tool_to_wrist * vh[:, 1], np.full(len(b), z_push)])
+        ok &= ~(np.linalg.norm(wrist - shoulder, axis=1) > reach - 0.005)
+    return overlap, sweep, ok
+
+
+def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes: bool) -> tuple[list[Candidate], dict[str, int]]:
+    """Candidates that pass every cheap, vectorized check, best first, and the reject counts by check.
+
+    ``pushes``: push-grasps as well as static grasps (the push-grasp planner),
+    else static grasps alone (TSR).  Raises :class:`DeadlinePassed` once the
+    request's deadline has passed (checked per chunk of push directions).
+    """
+    opts = ctx.options
+    robot = ctx.robot
+    goal_obj, samples, regions, deadline = ctx.goal, ctx.distinct, ctx.regions, ctx.deadline
+    objects = ctx.scene.objects
+    g = samples[goal_obj.id]  # [n, 3]
+    mean = np.asarray(goal_obj.pose[:2], dtype=float)
+    obstacles = [(o, samples[o.id]) for o in objects if o.id != goal_obj.id]
+    discs = [covering_discs(o, s) for o, s in obstacles]
+    obs_xy = np.concatenate([d[0] for d in discs]) if discs else np.zeros((0, 2))  # [m, 2]
+    # Discs inflated by the clearance: a hand clear of them at its start keeps that distance
+    # from every sample; the push's sweep is checked against the discs themselves.
+    obs_r0 = np.concatenate([d[1] for d in discs]) if discs else np.zeros(0)  # [m]
+    obs_r = obs_r0 + opts.clearance
+    goal_xy, goal_r = covering_discs(goal_obj, g)
+    goal_r = goal_r + opts.clearance
+    X_WB = robot.X_WB
+    shoulder = X_WB.act(robot.shoulder)
+    arm = (robot.tool_to_wrist, robot.arm_reach)
+    z_push = robot.config.table.height + robot.config.push_height
+    out: list[Candidate] = []
+    rejects = {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0}
+    dirs = np.radians(np.arange(0.0, 360.0, opts.direction_step_deg))
+    rel, orel, grel = g[:, :2] - mean, obs_xy - mean, goal_xy - mean  # [n, 2] relative to the goal's mean
+    ng, nobs = len(g), len(obs_xy)
+    for a_idx, (a, region) in enumerate(regions):
+        points, cache = clearance_cache.get(a, region.planar_hand)
+        clearance = ClearanceTable(points, np.concatenate([obs_r0, obs_r, goal_r]), cache=cache)
+        offsets = np.arange(-a / 2, a / 2 + 1e-9, opts.offset_step)
+        no = len(offsets)
+        # Beyond this lateral distance from the goal's mean a disc clears the hand at every offset.
+        lateral_reach = clearance.reach + obs_r + np.max(np.abs(offsets)) + 3 * clearance.dy
+        # Directions in chunks, every offset and sample of a chunk at once; a chunk's arrays
+        # stay below CHUNK_ELEMENTS entries each, so a scene of many samples costs time, not memory.
+        chunk = max(1, CHUNK_ELEMENTS // (no * max(ng, nobs, len(goal_r), 1)))
+        for j0 in range(0, len(dirs), chunk):
+            deadline.check(f"in the candidate search (aperture {metres(a)} m of {len(regions)})")
+            vs = dirs[j0 : j0 + chunk]
+            nd = len(vs)
+            VH = np.column_stack([np.cos(vs), np.sin(vs)])  # push directions [nd, 2]
+            PH = np.column_stack([-np.sin(vs), np.cos(vs)])  # their left normals
+            # Hand frame with its origin at the goal's mean (b = 0, o = 0): x along the push.
+            gx0, gy0 = rel @ VH.T, rel @ PH.T  # [ng, nd]
+            gx0, gy0 = gx0.T, gy0.T  # [nd, ng]
+            gth = g[None, :, 2] - vs[:, None]
+            ox0, oy0 = (orel @ VH.T).T, (orel @ PH.T).T  # [nd, nobs]
+            # Discs laterally clear of the hand at every offset of the chunk cannot overlap or
+            # be swept (their clearance is -inf/+inf): they are left out of this chunk.
+            near = np.any(np.abs(oy0) < lateral_reach[None, :], axis=0)
+            ox0, oy0, c_r, c_r0 = ox0[:, near], oy0[:, near], obs_r[near], obs_r0[near]
+            shape = (nd, no, ng)
+            x_ref, b_line, cap = region.line_bounds_at(
+                gy0[:, None, :] - offsets[None, :, None], np.broadcast_to(gth[:, None, :], shape), np.isfinite(gx0)[:, None, :]
+            )
+            cap_all = cap.all(axis=2)  # [nd, no]
+            rejects["capture"] += int(np.sum(~cap_all))
+            if not cap_all.any():
+                continue
+            lo = np.max(x_ref - gx0[:, None, :], axis=2)  # smallest back-up clear of every goal sample
+            # ... and at least `clearance` from each (the goal's inflated discs ahead of the hand).
+            gdx0, gdy0 = (grel @ VH.T).T, (grel @ PH.T).T
+            gfront, _ = clearance(gdy0[:, None, :] - offsets[None, :, None], goal_r)  # [nd, no, goal discs]
+            lo = np.maximum(lo, np.max(gfront - gdx0[:, None, :], axis=2))
+            hi = np.min(b_line - gx0[:, None, :], axis=2)  # largest back-up with every sample in the hand
+            oy = oy0[:, None, :] - offsets[None, :, None]  # [nd, no, near discs]
+            front, back = clearance(oy, c_r)
+            front0 = clearance(oy, c_r0)[0]  # sweep: no clearance
+            # Every (direction, offset) that captures, in that order: static and push candidates'
+            # back-up b and push distance d, then the overlap, sweep and reach checks, as arrays.
+            # Per row [m, nobs]: where each obstacle disc clears the hand in front (front), behind
+            # (back), in front without the clearance (front0), and its x with the hand at the mean (ox).
+            J, K = np.nonzero(cap_all)
+            front_r, back_r, front0_r, ox0_r = front[J, K], back[J, K], front0[J, K], ox0[J]  # [m, nobs]
+            lo_r, hi_r, off, vh_r = lo[J, K], hi[J, K], offsets[K], VH[J]
+            side = mean[None, :] + off[:, None] * PH[J]  # hand origin before the back-up
+            static_ok = lo_r <= hi_r
+            b_s = (lo_r + hi_r) / 2
+            s_chk = offset_checks(ox0_r, front_r, back_r, front0_r, b_s, np.zeros(len(J)), side - b_s[:, None] * vh_r, vh_r, shoulder, z_push, *arm)
+            if pushes:
+                ahead = np.isfinite(front_r) & (ox0_r + lo_r[:, None] > back_r)
+                b_p = np.maximum(lo_r, np.max(np.where(ahead, front_r - ox0_r, -np.inf), axis=1, initial=-np.inf)) + opts.backoff_margin
+                d_p = np.maximum(0.0, np.max(gx0[J] + b_p[:, None] - b_line[J, K], axis=1))
+                p_chk = offset_checks(ox0_r, front_r, back_r, front0_r, b_p, d_p, side - b_p[:, None] * vh_r, vh_r, shoulder, z_push, *arm)
+            for i in range(len(J)):
+                cands = []
+                if static_ok[i]:
+                    cands.append((b_s[i], 0.0, True, s_chk))
+                elif not pushes:
+                    rejects["capture"] += 1
+                if pushes:
+                    if d_p[i] <= region.dmax and not (static_ok[i] and d_p[i] == 0.0):
+                        cands.append((b_p[i], d_p[i], bool(d_p[i] == 0.0), p_chk))
+                    elif d_p[i] > region.dmax:
+                        rejects["capture"] += 1
+                for b, d, static, (overlap, sweep, reach) in cands:
+                    if overlap[i]:
+                        rejects["overlap"] += 1
+                    elif sweep[i]:
+                        rejects["sweep"] += 1
+                    elif reach[i]:
+                        out.append(Candidate(float(vs[J[i]]), a_idx, float(off[i]), float(b), float(d), static))
+                    else:
+                        rejects["reach"] += 1
+    # Static grasps first, then by push distance; widest aperture and centred offset break ties.
+    out.sort(key=lambda k: (not k.static, round(k.distance, 3), k.a_idx, abs(k.offset)))
+    return out, rejects
+
+
+class StaticCandidates:
+    """The Uncertainty-TSR baseline: static hand poses that grasp every goal sample where it is."""
+
+    kind = PlannerKind.TSR
+    describes = "static hand pose grasps every goal sample"
+
+    def __init__(self, clearance_cache: ClearanceCache):
+        self.clearance_cache = clearance_cache
+
+    def candidates(self, ctx: PlanContext) -> tuple[list[Candidate], dict[str, int]]:
+        return search_candidates(ctx, self.clearance_cache, pushes=False)
+
+    def pushes(self, ctx: PlanContext, cand: Candidate, region: CaptureRegion) -> list[list[float]]:
+        """Push lengths (m) to try, in runs: a run ends at a failed path or sweep (a longer push fails
+        too) and goes on after a failed close or lift.  A static grasp is its own run of one."""
+        return [[cand.distance]]
+
+
+class PushGraspCandidates(StaticCandidates):
+    """The paper's planner: push-grasps (and static grasps), each push long enough to capture every goal sample.
+
+    With ``min_push``, a push of at least that length is tried first (a longer
+    push captures what a shorter does); the candidate's own push is the
+    fall-back.  Each run extends its push by up to ``extend_steps`` steps of
+    ``extend_step`` within D_max: where the closing fingers or the lift would
+    hit an obstacle, a longer push carries the goal further from the clutter.
+    """
+
+    kind = PlannerKind.PUSHGRASP
+    describes = "push-grasp captures every goal sample"
+
+    def candidates(self, ctx: PlanContext) -> tuple[list[Candidate], dict[str, int]]:
+        return search_candidates(ctx, self.clearance_cache, pushes=True)
+
+    def pushes(self, ctx: PlanContext, cand: Candidate, region: CaptureRegion) -> list[list[float]]:
+        opts = ctx.options
+        firsts = [cand.distance]
+        if min(opts.min_push, region.dmax) > cand.distance:
+            firsts.insert(0, min(opts.min_push, region.dmax))
+        ext = [k * opts.extend_step for k in range(1, opts.extend_steps + 1)]
+        return [[first] + [first + e for e in ext if first + e <= region.dmax] for first in firsts]

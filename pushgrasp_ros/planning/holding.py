@@ -1,0 +1,108 @@
+"""Where the hand holds the goal: the goal's pose after the push, each finger's contact with it,
+and the goal carried up by the lift against the obstacle samples (the close and lift stages' geometry)."""
+
+from __future__ import annotations
+
+import math
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from pushgrasp_ros.mechanics.push import Pusher
+from pushgrasp_ros.planning.context import PlanContext
+from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
+from pushgrasp_ros.shapes import geometry_points
+
+
+def _left(v: float) -> np.ndarray:
+    return np.array([-math.sin(v), math.cos(v)])
+
+
+def goal_after_push(ctx: PlanContext, draft) -> tuple[float, float, float]:
+    """The goal's mean pose (x, y, yaw, world) pushed ``draft.distance`` by the planar hand (quasi-static)."""
+    v_hat, left = draft.v_hat, _left(draft.cand.v)
+    rel = np.asarray(ctx.goal.pose[:2], dtype=float) - draft.h0
+    p_HO = np.array([rel @ v_hat, rel @ left, ctx.goal.pose[2] - draft.cand.v])  # goal in the hand frame at the start
+    if draft.distance > 0:
+        p_HO = Pusher(draft.region.planar_hand, ctx.goal.spec.footprint()).simulate(p_HO, draft.distance).poses[-1]
+    h1 = draft.h0 + draft.distance * v_hat
+    xy = h1 + p_HO[0] * v_hat + p_HO[1] * left
+    return float(xy[0]), float(xy[1]), float(p_HO[2] + draft.cand.v)
+
+
+def _finger_links(robot, slot: int) -> set[str]:
+    """Links moved by the hand joint in ``slot`` of the hand state (with their mimic followers)."""
+    m = robot.model
+    jid = _joint_of_q(m, int(robot.hand_q_idx[slot]))
+    return {f.name for f in m.frames if f.parentJoint == jid or jid in m.supports[f.parentJoint]}
+
+
+def _joint_of_q(m, q_index: int) -> int:
+    for j in range(1, m.njoints):
+        if m.idx_qs[j] == q_index and m.nqs[j] > 0:
+            return j
+    raise ValueError(f"no joint at q index {q_index}")
+
+
+def finger_contacts(ctx: PlanContext, draft, q_end: np.ndarray, closed: np.ndarray, step: float = 0.02) -> np.ndarray:
+    """The hand state where the close ends: each finger at its first contact with the goal (at
+    ``draft.goal_end``) plus the hand's squeeze, within its closing range; a finger that
+    meets nothing closes to its limit."""
+    robot, hand = ctx.robot, ctx.robot.hand
+    goal = ctx.goal
+    only_goal = CollisionScene(robot, ctx.scene.table, [Obstacle(goal.id, goal.shape, dict(goal.dims), draft.goal_end)], include_table=False)
+    out = np.array(closed, dtype=float)
+    for slot in hand.finger_slots:
+        links = _finger_links(robot, slot)
+        q0, q1 = float(draft.hand_open[slot]), float(closed[slot])
+
+        def touches(value: float, slot=slot, links=links) -> bool:
+            h = np.array(draft.hand_open, dtype=float)
+            h[slot] = value
+            return any(link in links for link, _ in only_goal.collisions(robot.full_q(q_end, h)))
+
+        n = max(1, int(math.ceil(abs(q1 - q0) / step)))
+        values = np.linspace(q0, q1, n + 1)
+        first = next((k for k, val in enumerate(values) if touches(float(val))), None)
+        if first is None:
+            continue  # meets nothing: to the limit
+        if first == 0:
+            contact = q0
+        else:
+            lo, hi = float(values[first - 1]), float(values[first])
+            for _ in range(8):  # to within step / 256
+                mid = 0.5 * (lo + hi)
+                lo, hi = (lo, mid) if touches(mid) else (mid, hi)
+            contact = hi
+        sign = math.copysign(1.0, q1 - q0)
+        out[slot] = contact + sign * hand.squeeze
+        out[slot] = min(out[slot], q1) if sign > 0 else max(out[slot], q1)
+    return out
+
+
+def lifted_goal_hit(ctx: PlanContext, pose: tuple[float, float, float], move: np.ndarray, samples: list[tuple[Obstacle, np.ndarray]]) -> str | None:
+    """The first obstacle sample that the goal, standing at ``pose`` and moved by ``move`` [3] (world),
+    sweeps into: the convex hull of its shape at both ends (exact for a translation)."""
+    goal = ctx.goal
+    geom = goal.obstacle().geometry()
+    z = ctx.scene.table.height + goal.spec.height / 2
+    R = pin.utils.rpyToMatrix(0.0, 0.0, pose[2])
+    p = geometry_points(geom) @ R.T + np.array([pose[0], pose[1], z])
+    p = np.concatenate([p, p + move])
+    centre = p.mean(axis=0)
+    radius = float(np.max(np.linalg.norm(p - centre, axis=1)))
+    verts = coal.StdVec_Vec3s()
+    for v in p:
+        verts.append(v)
+    hull = coal.Convex.convexHull(verts, False, None)
+    req, res, identity = coal.CollisionRequest(), coal.CollisionResult(), coal.Transform3s()
+    for obst, poses in samples:
+        zo = ctx.scene.table.height + obst.height / 2
+        near = np.linalg.norm(np.column_stack([poses[:, :2], np.full(len(poses), zo)]) - centre, axis=1) < radius + obst.bounding_radius
+        og = obst.geometry()
+        for x, y, yaw in poses[near]:
+            res.clear()
+            if coal.collide(hull, identity, og, coal.Transform3s(pin.utils.rpyToMatrix(0.0, 0.0, float(yaw)), np.array([x, y, zo])), req, res):
+                return obst.name
+    return None

@@ -1,0 +1,171 @@
+"""Approach planning: OMPL RRTConnect from the start to the pre-push configuration.
+
+:func:`plan_approach` plans a collision-free joint path from a start
+configuration to the pre-push configuration with OMPL's RRTConnect, bounded
+by time, by a request's :class:`~pushgrasp_ros.deadline.Deadline` and by
+planner iterations, seeded for repeatable runs, and shortened with OMPL's
+path simplifier.  The validity checker is the Coal collision check of
+:class:`CollisionScene`; OMPL's discrete motion validator checks edges at
+``resolution`` (a fraction of the joint space's extent, 0.002 of about 12.4
+rad, i.e. about 0.025 rad between checks).
+"""
+
+from __future__ import annotations
+
+import enum
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import util as ou
+
+from pushgrasp_ros.deadline import Deadline
+from pushgrasp_ros.robot.collision import CollisionScene
+
+_OMPL_SEED: list[int] = []
+
+
+def seed_ompl(seed: int) -> int:
+    """Seed OMPL's process-wide RNG; returns the seed in effect.
+
+    OMPL accepts a seed only before its first random number, so the first
+    call in a process wins: a seeded run is repeatable from a fresh process
+    (the CLI, the benchmark, a subprocess in the tests); later plans in the
+    same process continue that seeded stream.
+    """
+    if not _OMPL_SEED:
+        ou.setLogLevel(ou.LOG_WARN)
+        ou.RNG.setSeed(int(seed) + 1)  # OMPL rejects 0
+        _OMPL_SEED.append(int(seed))
+    return _OMPL_SEED[0]
+
+
+class ApproachStatus(enum.Enum):
+    SUCCESS = "success"
+    START_INVALID = "start_invalid"
+    GOAL_INVALID = "goal_invalid"
+    NO_PATH = "no_path"
+
+
+@dataclass(frozen=True)
+class ApproachOptions:
+    """RRTConnect options.
+
+    time_limit: planning time bound (s); max_iterations: planner iteration
+    bound; range: RRTConnect's extension step (rad, 0 = OMPL's default);
+    resolution: edge checking resolution (fraction of the space extent);
+    simplify: shorten the path (OMPL PathSimplifier: reduceVertices, then
+    ropeShortcutPath); seed: OMPL RNG seed
+    (see :func:`seed_ompl`: it takes effect once per process).
+    """
+
+    time_limit: float = 1.0
+    max_iterations: int = 20000
+    range: float = 0.0
+    resolution: float = 0.002
+    simplify: bool = True
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if not (self.time_limit > 0 and self.max_iterations > 0 and 0 < self.resolution <= 0.05):
+            raise ValueError("ApproachOptions: time_limit and max_iterations must be > 0, resolution in (0, 0.05]")
+
+
+@dataclass(frozen=True)
+class ApproachResult:
+    status: ApproachStatus
+    path: np.ndarray  # [n, 7] arm waypoints, start to goal (empty if none)
+    solve_time: float  # s
+    simplify_time: float  # s
+    message: str
+
+    @property
+    def ok(self) -> bool:
+        return self.status is ApproachStatus.SUCCESS
+
+
+def plan_approach(
+    scene: CollisionScene,
+    start: np.ndarray,
+    goal: np.ndarray,
+    hand_q: np.ndarray | float | None,
+    options: ApproachOptions | None = None,
+    deadline: Deadline | None = None,
+) -> ApproachResult:
+    """RRTConnect from arm configuration ``start`` to ``goal`` (7 each).
+
+    ``deadline``: the request's; the search's time limit is the smaller of
+    ``options.time_limit`` and what the deadline leaves (at least 1 ms: OMPL
+    needs a positive limit), and OMPL's termination condition (every planner
+    iteration) also ends it once the deadline is cancelled (a node shutting
+    down).
+
+    ``hand_q`` is the hand state held during the approach (an aperture or
+    the 4 hand angles).  Start and goal are checked first so that an invalid
+    one is reported as such, not as "no path".
+    """
+    opts = options or ApproachOptions()
+    robot = scene.robot
+    hq = robot.full_q(np.zeros(7), hand_q)[robot.hand_q_idx]
+    start = np.asarray(start, dtype=float)
+    goal = np.asarray(goal, dtype=float)
+    for name, q, status in (("start", start, ApproachStatus.START_INVALID), ("goal", goal, ApproachStatus.GOAL_INVALID)):
+        if not robot.within_limits(q):
+            return ApproachResult(status, np.zeros((0, 7)), 0.0, 0.0, f"{name} configuration is outside the joint limits")
+        hits = scene.collisions(robot.full_q(q, hq))
+        if hits:
+            return ApproachResult(status, np.zeros((0, 7)), 0.0, 0.0, f"{name} configuration in collision: " + ", ".join(f"{a}-{b}" for a, b in hits))
+
+    seed_ompl(opts.seed)
+    space = ob.RealVectorStateSpace(7)
+    bounds = ob.RealVectorBounds(7)
+    for i in range(7):
+        bounds.setLow(i, float(robot.limits.lower[i]))
+        bounds.setHigh(i, float(robot.limits.upper[i]))
+    space.setBounds(bounds)
+    ss = og.SimpleSetup(space)
+    q_full = robot.full_q(np.zeros(7), hq)
+    idx = robot.arm_q_idx
+
+    def valid(state) -> bool:
+        q_full[idx] = [state[i] for i in range(7)]
+        return not scene.in_collision(q_full)
+
+    ss.setStateValidityChecker(valid)
+    ss.getSpaceInformation().setStateValidityCheckingResolution(opts.resolution)
+    planner = og.RRTConnect(ss.getSpaceInformation())
+    if opts.range > 0:
+        planner.setRange(opts.range)
+    ss.setPlanner(planner)
+    s0, s1 = space.allocState(), space.allocState()
+    for i in range(7):
+        s0[i] = float(start[i])
+        s1[i] = float(goal[i])
+    ss.setStartAndGoalStates(s0, s1)
+    ss.setup()
+    calls = [0]
+    limit = opts.time_limit if deadline is None else max(1e-3, min(opts.time_limit, deadline.left()))
+    ends = time.perf_counter() + limit
+
+    def stop() -> bool:
+        calls[0] += 1
+        return calls[0] > opts.max_iterations or time.perf_counter() > ends or (deadline is not None and deadline.passed())
+
+    t0 = time.perf_counter()
+    solved = ss.solve(ob.PlannerTerminationCondition(stop))
+    t_solve = time.perf_counter() - t0
+    if not solved or not ss.haveExactSolutionPath():
+        return ApproachResult(ApproachStatus.NO_PATH, np.zeros((0, 7)), t_solve, 0.0, f"RRTConnect found no path within {limit:.3g} s / {opts.max_iterations} iterations")
+    t1 = time.perf_counter()
+    path = ss.getSolutionPath()
+    if opts.simplify:
+        # Vertex reduction then rope shortcutting: on the benchmark scenes a
+        # shorter path than SimpleSetup.simplifySolution in a sixth of the time.
+        ps = og.PathSimplifier(ss.getSpaceInformation())
+        ps.reduceVertices(path)
+        ps.ropeShortcutPath(path)
+    t_simp = time.perf_counter() - t1
+    pts = np.array([[path.getState(k)[i] for i in range(7)] for k in range(path.getStateCount())])
+    return ApproachResult(ApproachStatus.SUCCESS, pts, t_solve, t_simp, f"{len(pts)} waypoints")
