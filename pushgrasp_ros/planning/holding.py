@@ -45,7 +45,7 @@ def _joint_of_q(m, q_index: int) -> int:
     raise ValueError(f"no joint at q index {q_index}")
 
 
-def finger_contacts(ctx: PlanContext, draft, q_end: np.ndarray, closed: np.ndarray, step: float = 0.02) -> np.ndarray:
+def finger_contacts(ctx: PlanContext, draft, q_end: np.ndarray, closed: np.ndarray, step: float = 0.05) -> np.ndarray:
     """The hand state where the close ends: each finger at its first contact with the goal (at
     ``draft.goal_end``) plus the hand's squeeze, within its closing range; a finger that
     meets nothing closes to its limit."""
@@ -62,7 +62,7 @@ def finger_contacts(ctx: PlanContext, draft, q_end: np.ndarray, closed: np.ndarr
             h[slot] = value
             return any(link in links for link, _ in only_goal.collisions(robot.full_q(q_end, h)))
 
-        n = max(1, int(math.ceil(abs(q1 - q0) / step)))
+        n = max(4, int(math.ceil(abs(q1 - q0) / step)))
         values = np.linspace(q0, q1, n + 1)
         first = next((k for k, val in enumerate(values) if touches(float(val))), None)
         if first is None:
@@ -71,7 +71,7 @@ def finger_contacts(ctx: PlanContext, draft, q_end: np.ndarray, closed: np.ndarr
             contact = q0
         else:
             lo, hi = float(values[first - 1]), float(values[first])
-            for _ in range(8):  # to within step / 256
+            for _ in range(9):  # to within step / 512 (0.1 mrad)
                 mid = 0.5 * (lo + hi)
                 lo, hi = (lo, mid) if touches(mid) else (mid, hi)
             contact = hi
