@@ -157,6 +157,14 @@ def build_world(robot, scene, poses: dict[str, np.ndarray] | None = None, rng: n
         eq.objtype = mujoco.mjtObj.mjOBJ_JOINT
         eq.name1, eq.name2 = follower, leader
         eq.data = np.array([0.0, ratio, 0.0, 0.0, 0.0] + [0.0] * 7)
+    # The coupling is a worm drive in the BarrettHand: a contact cannot push a distal link open
+    # against it.  MuJoCo's default constraint (a 20 ms time constant) let a finger's contact with
+    # the goal straighten its distal link to a third of the coupled angle, so that its tip reached
+    # where no finger of the real hand goes: stiff, at twice the time step.
+    for eq in spec.equalities:
+        if eq.type == mujoco.mjtEq.mjEQ_JOINT:
+            eq.solref = [2 * opts.timestep, 1.0]
+            eq.solimp = [0.95, 0.99, 0.001, 0.5, 2.0]
     # Position servos, force limits from the URDF's effort.
     efforts = {j.name: float(robot.model.effortLimit[robot.model.joints[robot.model.getJointId(j.name)].idx_v]) for j in spec.joints if robot.model.existJointName(j.name)}
     names = list(ARM_JOINTS) + list(HAND_JOINTS)
