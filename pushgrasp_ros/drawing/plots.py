@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import math
+import textwrap
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.patches import Polygon  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch, Polygon, Rectangle  # noqa: E402
+from scipy.spatial import ConvexHull  # noqa: E402
 
 from pushgrasp_ros.capture.region import CaptureRegion  # noqa: E402
 from pushgrasp_ros.hand import metres  # noqa: E402
@@ -48,8 +51,6 @@ def _hand_axes(ax) -> None:
 
 
 def _hand_legend_handles():
-    from matplotlib.lines import Line2D
-    from matplotlib.patches import Patch
 
     return [
         Patch(fc="0.25", ec="k", alpha=0.9, label="hand (palm, fingers) at this aperture"),
@@ -78,9 +79,6 @@ def draw_hand(ax, hand: PlanarHand, *, color: str = "0.25", alpha: float = 0.9) 
 
 def plot_capture_region(region: CaptureRegion, path: str, thetas_deg: tuple[float, ...] = (0.0, 30.0, 60.0)) -> None:
     """Capture region figure like the paper's Fig. 3(b)/(c): hand, boundary, contours of d."""
-    import textwrap
-
-    from matplotlib.lines import Line2D
 
     round_obj = region.thetas.size == 1
     thetas = [0.0] if round_obj else [math.radians(t) for t in thetas_deg]
@@ -115,9 +113,6 @@ def plot_capture_region(region: CaptureRegion, path: str, thetas_deg: tuple[floa
 
 def plot_hand_comparison(panels: list[tuple[str, CaptureRegion]], path: str) -> None:
     """One object's capture regions for several hands side by side, same scale: (label, region) per panel, yaw 0."""
-    import textwrap
-
-    from matplotlib.lines import Line2D
 
     dmax = max(r.dmax for _, r in panels)
     fig, axes = plt.subplots(1, len(panels), figsize=(4.6 * len(panels) + 1.2, 7.6), squeeze=False, sharey=True)
@@ -149,7 +144,6 @@ def plot_hand_comparison(panels: list[tuple[str, CaptureRegion]], path: str) -> 
 
 def plot_validation(region: CaptureRegion, poses: np.ndarray, predicted: np.ndarray, captured: np.ndarray, path: str, title: str) -> None:
     """Fig. 5(a) style: region boundary, MuJoCo successes (o) and failures (x)."""
-    from matplotlib.lines import Line2D
 
     fig, ax = plt.subplots(figsize=(6.0, 7.0))
     xs = np.arange(-0.06, poses[:, 0].max() + 0.1, 0.0025)
@@ -171,7 +165,6 @@ def plot_validation(region: CaptureRegion, poses: np.ndarray, predicted: np.ndar
     ax.legend(handles=[*handles, Line2D([], [], color="k", lw=1.6, label="region boundary (yaw 0)"), *_hand_legend_handles()], loc="upper right", fontsize=6)
     if region.thetas.size > 1:
         title += "\nboundary drawn at yaw 0; samples have random yaw"
-    import textwrap
 
     ax.set_title(title + "\n" + textwrap.fill(worst_case_text(region), 80), fontsize=7)
     fig.savefig(path, dpi=110)
@@ -184,11 +177,6 @@ def plot_plan(scene, result, path: str, hand: PlanarHand | None = None, goal: st
 
     ``base``: the robot's mounting (x, y, yaw) in the world, drawn when given.
     """
-    import textwrap
-
-    from matplotlib.lines import Line2D
-    from matplotlib.patches import Patch, Rectangle
-    from scipy.spatial import ConvexHull
 
     fig, ax = plt.subplots(figsize=(8.5, 7.2))
     t = scene.table

@@ -17,8 +17,17 @@ import io
 import math
 from pathlib import Path
 
+import meshcat
+import meshcat.animation as anim_mod
+import meshcat.geometry as g
 import numpy as np
+import pinocchio as pin
+from pinocchio.visualize import MeshcatVisualizer
+from scipy.spatial import ConvexHull
 
+from pushgrasp_ros.drawing.plots import capsule_outline
+from pushgrasp_ros.hand.barrett import planar_hand
+from pushgrasp_ros.robot.model import RobotModel
 from pushgrasp_ros.shapes import Cylinder
 
 #: Colours (RGB 0-1).
@@ -64,7 +73,6 @@ def _object_transform(solid, pose, z: float) -> np.ndarray:
 
 def _prism(polygon: np.ndarray, z0: float, z1: float):
     """A triangle mesh of the convex ``polygon`` [m, 2] extruded from z0 to z1."""
-    import meshcat.geometry as g
 
     m = len(polygon)
     verts = np.concatenate([np.column_stack([polygon, np.full(m, z0)]), np.column_stack([polygon, np.full(m, z1)])])
@@ -96,15 +104,7 @@ def write_view(scene, plan: dict | None, html_path: str | Path, robot=None, *, s
     per object drawn from the scene's covariances with ``seed``.  Returns a
     summary: path, size, frames of the animation, what was drawn.
     """
-    import meshcat
-    import meshcat.animation as anim_mod
-    import meshcat.geometry as g
-    import pinocchio as pin
-    from pinocchio.visualize import MeshcatVisualizer
-    from scipy.spatial import ConvexHull
 
-    from pushgrasp_ros.hand.barrett import planar_hand
-    from pushgrasp_ros.robot.model import RobotModel
 
     robot = robot or RobotModel()
     html_path = Path(html_path)
@@ -166,8 +166,6 @@ def write_view(scene, plan: dict | None, html_path: str | Path, robot=None, *, s
             h1 = np.array(push["hand_end"][:2]) if push.get("hand_end") else h0 + push["distance"] * v  # a service response has no end
             z_push = float(push["hand_start"][2])
             for k, cap in enumerate(hand.capsules):
-                from pushgrasp_ros.drawing.plots import capsule_outline
-
                 outline = capsule_outline(cap.p0, cap.p1, cap.radius)
                 world = np.concatenate([h0 + outline[:, :1] * v + outline[:, 1:2] * ph, h1 + outline[:, :1] * v + outline[:, 1:2] * ph])
                 hull = world[ConvexHull(world).vertices]

@@ -21,6 +21,8 @@ from pushgrasp_msgs.srv import PlanPushGrasp
 from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Header
 
+from pushgrasp_ros.scene import load_scene
+
 STATUS_NAMES = {getattr(PlanPushGrasp.Response, n): n.lower() for n in ("SUCCESS", "NO_PLAN", "UNKNOWN_OBJECT", "NO_DETECTIONS", "INVALID_INPUT", "TIMEOUT", "BUSY", "INTERNAL_ERROR")}
 
 
@@ -170,8 +172,6 @@ def publish_detections(msg: DetectedObjectArray, *, topic: str = "detections", d
 
 def run_demo(scene_path: str, out_dir: str, *, timeout: float = 120.0) -> int:
     """The full loop: start the node, publish the scene's detections, call, print, draw, stop."""
-    from pushgrasp_ros.scene import load_scene
-
     scene = load_scene(scene_path)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
