@@ -82,3 +82,19 @@ def test_scene_alone_and_bad_plans(tmp_path):
     other = subprocess.run([*CLI, "view", "--plan", str(tmp_path / "other.json"), "--html", str(tmp_path / "x.html")], capture_output=True, text=True, timeout=120)
     assert other.returncode == 2 and "do not match" in other.stderr
     assert not (tmp_path / "x.html").exists()
+
+
+def test_the_page_holds_the_goal_from_the_close_and_lifts_it():
+    from pushgrasp_ros.config import DEFAULT_SCENE
+    from pushgrasp_ros.drawing.view import held_goal
+    from pushgrasp_ros.scene import load_scene
+
+    scene = load_scene(DEFAULT_SCENE)
+    goal = scene.object(scene.goal)
+    stages = {"push": (4.0, 5.0), "close": (5.0, 6.0), "lift": (6.0, 8.0)}
+    held = held_goal(scene, goal.id, {"goal_end": [0.61, 0.02, 0.3]}, stages)
+    assert held["close"] == 5.0 and held["lift"] == 6.0
+    z = scene.table.height + goal.solid.height / 2
+    np.testing.assert_allclose(held["start"][:3, 3], [goal.pose[0], goal.pose[1], z])
+    np.testing.assert_allclose(held["transform"](0.1)[:3, 3], [0.61, 0.02, z + 0.1])
+    assert held_goal(scene, goal.id, {"goal_end": [0.61, 0.02, 0.3]}, {"close": (5.0, 6.0)}) is None  # a plan without a lift
