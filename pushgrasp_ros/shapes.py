@@ -34,6 +34,18 @@ def geometry_points(geom: coal.CollisionGeometry, n: int = 16) -> np.ndarray:
     raise TypeError(f"no point set for {type(geom).__name__}")
 
 
+def swept_hull(points: np.ndarray, move: np.ndarray) -> tuple[coal.ConvexBase, np.ndarray, float]:
+    """The volume that ``points`` [m, 3] sweep moved by ``move`` [3] in a straight line: their convex
+    hull at both ends (exact for a convex body's translation), with a bounding sphere (centre, radius)."""
+    p = np.concatenate([points, points + np.asarray(move, dtype=float)])
+    centre = p.mean(axis=0)
+    radius = float(np.max(np.linalg.norm(p - centre, axis=1)))
+    verts = coal.StdVec_Vec3s()
+    for v in p:
+        verts.append(v)
+    return coal.Convex.convexHull(verts, False, None), centre, radius
+
+
 @dataclass(frozen=True)
 class Cylinder:
     """An upright cylinder standing on the table (m): its axis vertical, its pose's yaw irrelevant."""

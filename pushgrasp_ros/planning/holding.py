@@ -12,7 +12,7 @@ import pinocchio as pin
 from pushgrasp_ros.mechanics.push import Pusher
 from pushgrasp_ros.planning.context import PlanContext
 from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
-from pushgrasp_ros.shapes import geometry_points
+from pushgrasp_ros.shapes import geometry_points, swept_hull
 
 
 def _left(v: float) -> np.ndarray:
@@ -88,14 +88,7 @@ def lifted_goal_hit(ctx: PlanContext, pose: tuple[float, float, float], move: np
     geom = goal.obstacle().geometry()
     z = ctx.scene.table.height + goal.spec.height / 2
     R = pin.utils.rpyToMatrix(0.0, 0.0, pose[2])
-    p = geometry_points(geom) @ R.T + np.array([pose[0], pose[1], z])
-    p = np.concatenate([p, p + move])
-    centre = p.mean(axis=0)
-    radius = float(np.max(np.linalg.norm(p - centre, axis=1)))
-    verts = coal.StdVec_Vec3s()
-    for v in p:
-        verts.append(v)
-    hull = coal.Convex.convexHull(verts, False, None)
+    hull, centre, radius = swept_hull(geometry_points(geom) @ R.T + np.array([pose[0], pose[1], z]), move)
     req, res, identity = coal.CollisionRequest(), coal.CollisionResult(), coal.Transform3s()
     for obst, poses in samples:
         zo = ctx.scene.table.height + obst.height / 2

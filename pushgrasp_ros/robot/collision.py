@@ -28,7 +28,7 @@ import pinocchio as pin
 from pushgrasp_ros.deadline import Deadline
 from pushgrasp_ros.robot.config import TableConfig
 from pushgrasp_ros.robot.model import RobotModel
-from pushgrasp_ros.shapes import Shape, geometry_points, shape_of
+from pushgrasp_ros.shapes import Shape, geometry_points, shape_of, swept_hull
 
 
 @dataclass(frozen=True)
@@ -304,14 +304,8 @@ class CollisionScene:
         hulls = []
         d = np.asarray(push, dtype=float)
         for link, plist in pts_by_link.items():
-            p = np.concatenate(plist)
-            p = np.concatenate([p, p + d])
-            centre = p.mean(axis=0)
-            radius = float(np.max(np.linalg.norm(p - centre, axis=1)))
-            verts = coal.StdVec_Vec3s()
-            for v in p:
-                verts.append(v)
-            hulls.append((link, coal.Convex.convexHull(verts, False, None), centre, radius))
+            hull, centre, radius = swept_hull(np.concatenate(plist), d)
+            hulls.append((link, hull, centre, radius))
         return hulls
 
     def push_sweep_hits(

@@ -7,31 +7,18 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from test_stages import around  # the scene builder of the stage tests (pytest puts this folder on the path)
 
 from pushgrasp_ros.planning.context import PREPARATION
 from pushgrasp_ros.planning.factory import build_planner
 from pushgrasp_ros.planning.planner import STAGES, Outcome, Planner, PlannerKind, PlannerOptions
 from pushgrasp_ros.planning.stages import Close, Reject, all_stages
 from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
-from pushgrasp_ros.scene import parse_scene
 
 PLAN_TIMING = Path(__file__).resolve().parents[2] / "pushgrasp_msgs_py" / "msg" / "PlanTiming.msg"
-BOTTLE = {"shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}}
-CAN = {"shape": "cylinder", "dims": {"radius": 0.033, "height": 0.12}}
-
-
 @pytest.fixture(scope="module")
 def planner():
     return Planner(options=replace(PlannerOptions(), apertures=(0.26, 0.22, 0.18), time_budget=5.0))
-
-
-def around(gap: float, angles_deg, sigma=(0.0, 0.0, 0.0), goal_sigma=(0.005, 0.005, 0.0), samples=30):
-    """The bottle at (0.6, 0) with a can ``gap`` m away (surface to surface) at each angle."""
-    d = BOTTLE["dims"]["radius"] + CAN["dims"]["radius"] + gap
-    objs = [dict(BOTTLE, id="bottle", pose=[0.6, 0.0, 0.0], sigma=list(goal_sigma))]
-    for k, a in enumerate(np.radians(angles_deg)):
-        objs.append(dict(CAN, id=f"can{k}", pose=[0.6 + d * np.cos(a), d * np.sin(a), 0.0], sigma=list(sigma)))
-    return parse_scene({"objects": objs, "goal": "bottle", "samples": samples})
 
 
 def test_every_stage_is_timed_in_the_result_and_the_message_and_declares_its_rejects():
