@@ -31,7 +31,7 @@ its name, and returns a :class:`Reject` (its reason, and what it hit) or a
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
@@ -93,7 +93,6 @@ class Draft:
     lead_in: float = 0.0
     trajectory: JointTrajectory | None = None
     collision_estimate: float | None = None
-    segments: list[Segment] = field(default_factory=list)
 
     @classmethod
     def of(cls, ctx: PlanContext, cand: Candidate) -> Draft:
@@ -133,10 +132,7 @@ class Stage:
     def __call__(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
         ctx.deadline.check(f"before the {self.title}")
         with ctx.timed(self.name):
-            out = self.check(ctx, draft)
-        if isinstance(out, Segment):
-            draft.segments.append(out)
-        return out
+            return self.check(ctx, draft)
 
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
         raise NotImplementedError
