@@ -15,13 +15,9 @@ from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
 from pushgrasp_ros.shapes import geometry_points, swept_hull
 
 
-def _left(v: float) -> np.ndarray:
-    return np.array([-math.sin(v), math.cos(v)])
-
-
 def goal_after_push(ctx: PlanContext, draft) -> tuple[float, float, float]:
     """The goal's mean pose (x, y, yaw, world) pushed ``draft.distance`` by the planar hand (quasi-static)."""
-    v_hat, left = draft.v_hat, _left(draft.cand.v)
+    v_hat, left = draft.v_hat, draft.left
     rel = np.asarray(ctx.goal.pose[:2], dtype=float) - draft.h0
     p_HO = np.array([rel @ v_hat, rel @ left, ctx.goal.pose[2] - draft.cand.v])  # goal in the hand frame at the start
     if draft.distance > 0:

@@ -282,8 +282,7 @@ class Planner:
 
     def _success(self, ctx: PlanContext, draft: Draft, n_cands: int, checked: int, rejects: dict, blockers: dict) -> PlanResult:
         cand, region, dist = draft.cand, draft.region, draft.distance
-        v_hat = draft.v_hat
-        left = np.array([-v_hat[1], v_hat[0]])
+        v_hat, left = draft.v_hat, draft.left
         # Capture estimate: fresh goal samples captured by this push (d_i <= d).
         rel = ctx.fresh[:, :2] - draft.h0
         p_HO = np.column_stack([rel @ v_hat, rel @ left, ctx.fresh[:, 2] - cand.v])  # [m, 3] in the hand frame

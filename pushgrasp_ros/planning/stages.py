@@ -102,7 +102,13 @@ class Draft:
 
     @property
     def v_hat(self) -> np.ndarray:
+        """The push direction (world, unit): the hand frame's x."""
         return _ahead(self.cand.v)
+
+    @property
+    def left(self) -> np.ndarray:
+        """The hand frame's y (world, unit): to the left of the push."""
+        return _left(self.cand.v)
 
     def at(self, ctx: PlanContext, distance: float) -> None:
         """Aim the draft at a push of ``distance`` (m): what the push stages check next."""
