@@ -24,4 +24,8 @@ float64 push_sweep
 float64 close
 # The lift with the goal held: path IK, arm, hand and goal checked.
 float64 lift
+# A rearrangement's moves: a sweep's samples pushed by the hand's side (the mechanics), and a
+# pick-and-place's carry, put-down, release and retreat found and checked (the place).
+float64 mechanics
+float64 place
 float64 total

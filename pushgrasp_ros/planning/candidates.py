@@ -46,6 +46,13 @@ class Candidate:
     backoff: float  # hand origin = goal mean + offset * perp - backoff * v_hat
     distance: float
     static: bool
+    #: Where the hand moves (rad, world); ``None``: along ``v``, palm first (a push).  A sweep
+    #: (:mod:`pushgrasp_ros.planning.sweep`) moves the hand sideways, its side first.
+    travel: float | None = None
+
+    @property
+    def travel_angle(self) -> float:
+        return self.v if self.travel is None else self.travel
 
 
 def offset_checks(ox0, front, back, front0, b, d, hand0, vh, shoulder, z_push, tool_to_wrist, reach):
@@ -71,6 +78,10 @@ def offset_checks(ox0, front, back, front0, b, d, hand0, vh, shoulder, z_push, t
 def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes: bool) -> tuple[list[Candidate], dict[str, int]]:
     """Candidates that pass every cheap, vectorized check, best first, and the reject counts by check.
 
+    The counts also name the obstacles that the overlap and sweep checks rejected for:
+    ``counts["blockers"]`` maps an object id to the candidates its samples rejected (the
+    planar part of the negative goal region, :mod:`pushgrasp_ros.planning.rearrange`).
+
     ``pushes``: push-grasps as well as static grasps (the push-grasp planner),
     else static grasps alone (TSR).  Raises :class:`DeadlinePassed` once the
     request's deadline has passed (checked per chunk of push directions).
@@ -84,6 +95,7 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
     obstacles = [(o, samples[o.id]) for o in objects if o.id != goal_obj.id]
     discs = [covering_discs(o, s) for o, s in obstacles]
     obs_xy = np.concatenate([d[0] for d in discs]) if discs else np.zeros((0, 2))  # [m, 2]
+    owner = np.concatenate([np.full(len(d[0]), k) for k, d in enumerate(discs)]) if discs else np.zeros(0, dtype=int)  # disc -> obstacle
     # Discs inflated by the clearance: a hand clear of them at its start keeps that distance
     # from every sample; the push's sweep is checked against the discs themselves.
     obs_r0 = np.concatenate([d[1] for d in discs]) if discs else np.zeros(0)  # [m]
@@ -96,6 +108,7 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
     z_push = robot.config.table.height + robot.config.push_height
     out: list[Candidate] = []
     rejects = {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0}
+    blocked = np.zeros(len(obstacles), dtype=int)  # per obstacle: candidates its discs rejected
     dirs = np.radians(np.arange(0.0, 360.0, opts.direction_step_deg))
     rel, orel, grel = g[:, :2] - mean, obs_xy - mean, goal_xy - mean  # [n, 2] relative to the goal's mean
     ng, nobs = len(g), len(obs_xy)
@@ -123,7 +136,7 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
             # Discs laterally clear of the hand at every offset of the chunk cannot overlap or
             # be swept (their clearance is -inf/+inf): they are left out of this chunk.
             near = np.any(np.abs(oy0) < lateral_reach[None, :], axis=0)
-            ox0, oy0, c_r, c_r0 = ox0[:, near], oy0[:, near], obs_r[near], obs_r0[near]
+            ox0, oy0, c_r, c_r0, c_own = ox0[:, near], oy0[:, near], obs_r[near], obs_r0[near], owner[near]
             shape = (nd, no, ng)
             x_ref, b_line, cap = region.line_bounds_at(
                 gy0[:, None, :] - offsets[None, :, None], np.broadcast_to(gth[:, None, :], shape), np.isfinite(gx0)[:, None, :]
@@ -157,28 +170,32 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
                 b_p = np.maximum(lo_r, np.max(np.where(ahead, front_r - ox0_r, -np.inf), axis=1, initial=-np.inf)) + opts.backoff_margin
                 d_p = np.maximum(0.0, np.max(gx0[J] + b_p[:, None] - b_line[J, K], axis=1))
                 p_chk = offset_checks(ox0_r, front_r, back_r, front0_r, b_p, d_p, side - b_p[:, None] * vh_r, vh_r, shoulder, z_push, *arm)
+            hit_by = []  # per candidate kind: [m, near discs] which discs reject each row (overlap or sweep)
+            for b, d in [(b_s, np.zeros(len(J)))] + ([(b_p, d_p)] if pushes else []):
+                ox = ox0_r + b[:, None]
+                hit_by.append(((ox < front_r) & (ox > back_r)) | ((d[:, None] > 0) & (ox >= front0_r) & (ox - d[:, None] < front0_r)))
             for i in range(len(J)):
                 cands = []
                 if static_ok[i]:
-                    cands.append((b_s[i], 0.0, True, s_chk))
+                    cands.append((b_s[i], 0.0, True, s_chk, hit_by[0][i]))
                 elif not pushes:
                     rejects["capture"] += 1
                 if pushes:
                     if d_p[i] <= region.dmax and not (static_ok[i] and d_p[i] == 0.0):
-                        cands.append((b_p[i], d_p[i], bool(d_p[i] == 0.0), p_chk))
+                        cands.append((b_p[i], d_p[i], bool(d_p[i] == 0.0), p_chk, hit_by[1][i]))
                     elif d_p[i] > region.dmax:
                         rejects["capture"] += 1
-                for b, d, static, (overlap, sweep, reach) in cands:
-                    if overlap[i]:
-                        rejects["overlap"] += 1
-                    elif sweep[i]:
-                        rejects["sweep"] += 1
+                for b, d, static, (overlap, sweep, reach), by in cands:
+                    if overlap[i] or sweep[i]:
+                        rejects["overlap" if overlap[i] else "sweep"] += 1
+                        blocked[np.unique(c_own[by])] += 1
                     elif reach[i]:
                         out.append(Candidate(float(vs[J[i]]), a_idx, float(off[i]), float(b), float(d), static))
                     else:
                         rejects["reach"] += 1
     # Static grasps first, then by push distance; widest aperture and centred offset break ties.
     out.sort(key=lambda k: (not k.static, round(k.distance, 3), k.a_idx, abs(k.offset)))
+    rejects["blockers"] = {o.id: int(n) for (o, _), n in zip(obstacles, blocked, strict=True) if n}
     return out, rejects
 
 

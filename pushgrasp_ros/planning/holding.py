@@ -17,14 +17,21 @@ from pushgrasp_ros.shapes import geometry_points, swept_hull
 
 def goal_after_push(ctx: PlanContext, draft) -> tuple[float, float, float]:
     """The goal's mean pose (x, y, yaw, world) pushed ``draft.distance`` by the planar hand (quasi-static)."""
+    return tuple(float(v) for v in pushed_poses(ctx, draft, np.asarray(ctx.goal.pose, dtype=float)[None])[0])
+
+
+def pushed_poses(ctx: PlanContext, draft, poses: np.ndarray) -> np.ndarray:
+    """Goal poses [n, 3] (x, y, yaw, world) after the draft's push (quasi-static, the planar hand):
+    where the fingers close on each; a pose the hand never touches stays where it was."""
     v_hat, left = draft.v_hat, draft.left
-    rel = np.asarray(ctx.goal.pose[:2], dtype=float) - draft.h0
-    p_HO = np.array([rel @ v_hat, rel @ left, ctx.goal.pose[2] - draft.cand.v])  # goal in the hand frame at the start
+    rel = np.asarray(poses[:, :2], dtype=float) - draft.h0
+    p_HO = np.column_stack([rel @ v_hat, rel @ left, poses[:, 2] - draft.cand.v])  # in the hand frame at the start
     if draft.distance > 0:
-        p_HO = Pusher(draft.region.planar_hand, ctx.goal.spec.footprint()).simulate(p_HO, draft.distance).poses[-1]
+        pusher = Pusher(draft.region.planar_hand, ctx.goal.spec.footprint())
+        p_HO = np.array([pusher.simulate(p, draft.distance).poses[-1] for p in p_HO])
     h1 = draft.h0 + draft.distance * v_hat
-    xy = h1 + p_HO[0] * v_hat + p_HO[1] * left
-    return float(xy[0]), float(xy[1]), float(p_HO[2] + draft.cand.v)
+    xy = h1[None] + p_HO[:, :1] * v_hat[None] + p_HO[:, 1:2] * left[None]
+    return np.column_stack([xy, p_HO[:, 2] + draft.cand.v])
 
 
 def _finger_links(robot, slot: int) -> set[str]:
@@ -77,12 +84,14 @@ def finger_contacts(ctx: PlanContext, draft, q_end: np.ndarray, closed: np.ndarr
     return out
 
 
-def lifted_goal_hit(ctx: PlanContext, pose: tuple[float, float, float], move: np.ndarray, samples: list[tuple[Obstacle, np.ndarray]]) -> str | None:
-    """The first obstacle sample that the goal, standing at ``pose`` and moved by ``move`` [3] (world),
-    sweeps into: the convex hull of its shape at both ends (exact for a translation)."""
+def lifted_goal_hit(
+    ctx: PlanContext, pose: tuple[float, float, float], move: np.ndarray, samples: list[tuple[Obstacle, np.ndarray]], rise: float = 0.0
+) -> str | None:
+    """The first obstacle sample that the goal, at ``pose`` ``rise`` metres above the table and moved
+    by ``move`` [3] (world), sweeps into: the convex hull of its shape at both ends (exact for a translation)."""
     goal = ctx.goal
     geom = goal.obstacle().geometry()
-    z = ctx.scene.table.height + goal.spec.height / 2
+    z = ctx.scene.table.height + goal.spec.height / 2 + rise
     R = pin.utils.rpyToMatrix(0.0, 0.0, pose[2])
     hull, centre, radius = swept_hull(geometry_points(geom) @ R.T + np.array([pose[0], pose[1], z]), move)
     req, res, identity = coal.CollisionRequest(), coal.CollisionResult(), coal.Transform3s()

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -28,9 +28,11 @@ from pushgrasp_ros.catalog import snap_scene
 from pushgrasp_ros.deadline import Deadline, DeadlinePassed
 from pushgrasp_ros.hand import metres
 from pushgrasp_ros.objects import ObjectSpec
+from pushgrasp_ros.planning.actions import Action, ActionKind, PoseDistribution
 from pushgrasp_ros.planning.candidates import Candidate, PushGraspCandidates, StaticCandidates
 from pushgrasp_ros.planning.clearance import ClearanceCache
 from pushgrasp_ros.planning.context import PREPARATION, PlanContext
+from pushgrasp_ros.planning.holding import pushed_poses
 from pushgrasp_ros.planning.options import Outcome, PlannerKind, PlannerOptions
 from pushgrasp_ros.planning.result import PlanResult, PushGrasp
 from pushgrasp_ros.planning.risk import start_overlap
@@ -40,7 +42,31 @@ from pushgrasp_ros.robot.model import RobotModel, pose_from_se3
 from pushgrasp_ros.scene import Scene, SceneError
 
 #: The keys of :attr:`PlanResult.timing`: the preparation, then one per stage (they add up to planning_time).
-STAGES = PREPARATION + tuple(s.name for s in all_stages())
+#: ``mechanics`` and ``place`` are the stages of a rearrangement's moves (a sweep's pushed samples, a pick-and-place's place).
+STAGES = PREPARATION + tuple(s.name for s in all_stages()) + ("mechanics", "place")
+
+#: Distinct goal samples pushed through the mechanics for the pose distribution a push-grasp leaves.
+HELD_SAMPLES = 12
+
+
+@dataclass(frozen=True)
+class Task:
+    """What one plan does with its object: by default the planner's push-grasp (or TSR grasp).
+
+    ``generator``: candidates and push lengths (``None``: the planner's for the kind);
+    ``push_stages``: the stages of each push length (``None``: path, sweep, close, lift);
+    ``final_stages``: the stages after the push stages (``None``: approach, timing, risk);
+    ``needs_regions``: whether the object's capture regions are needed (a sweep's are not);
+    ``action``: the kind of :class:`Action` the plan becomes; ``data``: what the task's own
+    stages read (``ctx.task.data``: the place's free table, a sweep's negative region).
+    """
+
+    generator: object = None
+    push_stages: tuple | None = None
+    final_stages: tuple | None = None
+    needs_regions: bool = True
+    action: ActionKind = ActionKind.PUSH_GRASP
+    data: object = None
 
 
 class Planner:
@@ -142,6 +168,8 @@ class Planner:
         started: float | None = None,
         cancel=None,
         overrides: dict | None = None,
+        deadline: Deadline | None = None,
+        task: Task | None = None,
     ) -> PlanResult:
         """Plan for ``goal`` (default: the scene's goal).  Never raises for bad input: INVALID_INPUT.
 
@@ -151,6 +179,9 @@ class Planner:
         ``started`` (``time.perf_counter()`` when the request arrived; default:
         now).  ``cancel``: a ``threading.Event``; once set, the plan stops at
         its next check point with TIMEOUT (a node shutting down sets it).
+        ``deadline``: a deadline shared with other plans (a rearrangement's
+        sequence), in place of the budget's own.  ``task``: what the plan does
+        with its object (default: grasp it).
         """
         t0 = time.perf_counter() if started is None else started
         timing = dict.fromkeys(STAGES, 0.0)
@@ -158,17 +189,24 @@ class Planner:
             options = replace(self.options, **(overrides or {}))
         except (TypeError, ValueError) as exc:
             return _finish(PlanResult(Outcome.INVALID_INPUT, f"planner options: {exc}", kind, 0.0), t0, timing)
-        deadline = Deadline.after(options.time_budget, cancel, start=t0)
+        task = task or Task()
+        deadline = deadline or Deadline.after(options.time_budget, cancel, start=t0)
         try:
-            ctx = self.context(scene, goal, kind, seed, start_joints, options, deadline, timing)
+            ctx = self.context(scene, goal, kind, seed, start_joints, options, deadline, timing, needs_regions=task.needs_regions)
         except SceneError as exc:
             return _finish(PlanResult(Outcome.INVALID_INPUT, str(exc), kind, 0.0), t0, timing)
         except RegionsNotReady as exc:
             return _finish(PlanResult(Outcome.TIMEOUT, deadline.why() if deadline.cancelled else str(exc), kind, 0.0), t0, timing)
-        generator = self.generators[kind]
+        ctx.task = task
+        generator = task.generator or self.generators[kind]
+        stages = (
+            self.start_ik,
+            self.push_stages if task.push_stages is None else task.push_stages,
+            self.final_stages if task.final_stages is None else task.final_stages,
+        )
         progress = {"candidates": 0, "checked": 0}
         try:
-            result = self._search(ctx, generator, progress)
+            result = self._search(ctx, generator, progress, stages)
         except DeadlinePassed as exc:
             where = f" (full check {progress['checked']} of {progress['candidates']} candidates)" if progress["candidates"] else ""
             result = PlanResult(Outcome.TIMEOUT, f"{exc}{where}", kind, 0.0, candidates=progress["candidates"], full_checks=progress["checked"])
@@ -177,7 +215,7 @@ class Planner:
         result.samples, result.scene, result.goal = ctx.samples, ctx.scene, ctx.goal.id
         return _finish(result, t0, timing)
 
-    def context(self, scene, goal, kind, seed, start_joints, options: PlannerOptions, deadline: Deadline, timing: dict) -> PlanContext:
+    def context(self, scene, goal, kind, seed, start_joints, options: PlannerOptions, deadline: Deadline, timing: dict, needs_regions: bool = True) -> PlanContext:
         """The request's context: the goal checked, the scene snapped to the catalog, the regions and the samples.
 
         Raises :class:`SceneError` for bad input and :class:`RegionsNotReady` when the goal's regions miss the deadline.
@@ -202,7 +240,7 @@ class Planner:
             )
         t = time.perf_counter()
         try:
-            regions = self.regions(goal_obj.spec, deadline)
+            regions = self.regions(goal_obj.spec, deadline) if needs_regions else []
         except ValueError as exc:
             raise SceneError(f"goal {goal_id!r}: {exc}") from None
         except RegionsNotReady as exc:
@@ -216,10 +254,10 @@ class Planner:
         timing["sampling"] = time.perf_counter() - t
         return PlanContext(self.robot, options, kind, scene, goal_obj, start, seed, deadline, samples, fresh, regions, timing, self.seeds, notes)
 
-    def _search(self, ctx: PlanContext, generator, progress: dict) -> PlanResult:
+    def _search(self, ctx: PlanContext, generator, progress: dict, stages: tuple) -> PlanResult:
         """Algorithm 1: the generator's candidates, best first, each through the stages until one passes."""
         opts, kind = ctx.options, ctx.kind
-        if not ctx.regions:
+        if not ctx.regions and ctx.task.needs_regions:
             return PlanResult(Outcome.NO_PLAN, f"goal {ctx.goal.id!r} is too wide for every aperture in {opts.apertures}", kind, 0.0)
         cands, counts = generator.candidates(ctx)
         if not cands:
@@ -227,26 +265,30 @@ class Planner:
                 f"rejected: {counts['capture']} (direction, aperture, offset) choices miss goal samples, "
                 f"{counts['overlap']} overlap obstacle samples, {counts['sweep']} sweep into them, {counts['reach']} are out of the arm's reach"
             )
-            return PlanResult(Outcome.NO_PLAN, f"no {generator.describes} clear of the obstacle samples within reach ({why})", kind, 0.0)
+            return PlanResult(
+                Outcome.NO_PLAN, f"no {generator.describes} clear of the obstacle samples within reach ({why})", kind, 0.0, planar_blockers=counts.get("blockers", {})
+            )
         progress["candidates"] = len(cands)
         rejects: dict[str, int] = {}
         blockers: dict[str, int] = {}
         for cand in cands[: opts.max_full_checks]:
             ctx.deadline.check("before the next full check")
             progress["checked"] += 1
-            out = self._through_stages(ctx, generator, cand)
+            out = self._through_stages(ctx, generator, cand, stages)
             if isinstance(out, Draft):
-                return self._success(ctx, out, len(cands), progress["checked"], rejects, blockers)
+                res = self._success(ctx, out, len(cands), progress["checked"], rejects, blockers)
+                res.planar_blockers = counts.get("blockers", {})
+                return res
             rejects[out.reason] = rejects.get(out.reason, 0) + 1
             if out.hit is not None:
                 blockers[out.hit] = blockers.get(out.hit, 0) + 1
         why = "; ".join(f"{k}: {v}" for k, v in sorted(rejects.items(), key=lambda kv: -kv[1]))
         return PlanResult(
             Outcome.NO_PLAN, f"{len(cands)} candidates passed the capture and clearance checks, {progress['checked']} checked in full, none feasible ({why})", kind, 0.0,
-            candidates=len(cands), full_checks=progress["checked"], rejects=rejects, blockers=blockers,
+            candidates=len(cands), full_checks=progress["checked"], rejects=rejects, blockers=blockers, planar_blockers=counts.get("blockers", {}),
         )  # fmt: skip
 
-    def _through_stages(self, ctx: PlanContext, generator, cand: Candidate) -> Draft | Reject:
+    def _through_stages(self, ctx: PlanContext, generator, cand: Candidate, stages: tuple) -> Draft | Reject:
         """One candidate through every stage: the draft that passed them all, or the reject that counts.
 
         The push stages run for each push length the generator allows, in runs: a
@@ -254,8 +296,9 @@ class Planner:
         lift tries the next length.  The reject that counts is the last close or
         lift reject, else the first.
         """
+        start_ik, push_stages, final_stages = stages
         draft = Draft.of(ctx, cand)
-        out = self.start_ik(ctx, draft)
+        out = start_ik(ctx, draft)
         if isinstance(out, Reject):
             return out
         why: Reject | None = None
@@ -263,7 +306,7 @@ class Planner:
         for run in generator.pushes(ctx, cand, draft.region):
             for dist in run:
                 draft.at(ctx, dist)
-                out = next((r for r in (stage(ctx, draft) for stage in self.push_stages) if isinstance(r, Reject)), None)
+                out = next((r for r in (stage(ctx, draft) for stage in push_stages) if isinstance(r, Reject)), None)
                 if out is None:
                     passed = True
                     break
@@ -274,7 +317,7 @@ class Planner:
                 break
         if not passed:
             return why
-        for stage in self.final_stages:
+        for stage in final_stages:
             out = stage(ctx, draft)
             if isinstance(out, Reject):
                 return out
@@ -282,34 +325,49 @@ class Planner:
 
     def _success(self, ctx: PlanContext, draft: Draft, n_cands: int, checked: int, rejects: dict, blockers: dict) -> PlanResult:
         cand, region, dist = draft.cand, draft.region, draft.distance
-        v_hat, left = draft.v_hat, draft.left
-        # Capture estimate: fresh goal samples captured by this push (d_i <= d).
-        rel = ctx.fresh[:, :2] - draft.h0
-        p_HO = np.column_stack([rel @ v_hat, rel @ left, ctx.fresh[:, 2] - cand.v])  # [m, 3] in the hand frame
-        fd = region.min_push_distance(p_HO)
-        est = float(np.mean(np.isfinite(fd) & (fd <= dist + 1e-9)))
-        overlap = start_overlap(region.planar_hand, ctx.goal.spec.footprint(), p_HO)
+        if region is not None:
+            # Capture estimate: fresh goal samples captured by this push (d_i <= d).
+            rel = ctx.fresh[:, :2] - draft.h0
+            p_HO = np.column_stack([rel @ draft.v_hat, rel @ draft.left, ctx.fresh[:, 2] - cand.v])  # [m, 3] in the hand frame
+            fd = region.min_push_distance(p_HO)
+            est = float(np.mean(np.isfinite(fd) & (fd <= dist + 1e-9)))
+            overlap = start_overlap(region.planar_hand, ctx.goal.spec.footprint(), p_HO)
+        else:  # a sweep: its own stage estimated it from the mechanics
+            est, overlap = float(draft.estimate), None
+        travel = draft.travel_hat
         push = PushGrasp(
-            direction=(math.cos(cand.v), math.sin(cand.v)),
+            direction=(float(travel[0]), float(travel[1])),
             distance=dist,
             aperture=draft.aperture,
             lateral_offset=cand.offset,
             hand_start=pose_from_se3(draft.X0),
             hand_end=pose_from_se3(draft.X1),
             lead_in=float(draft.lead_in),
-            close_positions=[float(v) for v in draft.close_q],
-            goal_end=list(draft.goal_end),
+            close_positions=[] if draft.close_q is None else [float(v) for v in draft.close_q],
+            goal_end=[] if draft.goal_end is None else list(draft.goal_end),
             lift_height=ctx.options.lift_height,
         )
         what = "static grasp" if dist == 0 else f"push of {dist:.3f} m"
-        if dist > cand.distance:
+        if ctx.task.action is ActionKind.SWEEP:
+            what = f"sweep of {dist:.3f} m with the hand's side"
+        elif dist > cand.distance:
             what += f" ({dist - cand.distance:.2f} m longer than needed, so the fingers close and lift clear of the obstacles)"
         res = PlanResult(
             Outcome.SUCCESS, f"{what} at aperture {metres(draft.aperture)} m after {checked} full checks of {n_cands} candidates", ctx.kind, 0.0,
             push, draft.trajectory, est, collision_estimate=draft.collision_estimate, start_overlap=overlap,
             candidates=n_cands, full_checks=checked, rejects=rejects, blockers=blockers,
         )  # fmt: skip
-        res.region = region
+        res.region, res.draft = region, draft
+        after = draft.after
+        if after is None:  # held in the hand: where the push leaves each of (a subset of) the samples
+            held = ctx.distinct[ctx.goal.id]
+            after = PoseDistribution.of(pushed_poses(ctx, draft, held[: HELD_SAMPLES]))
+        res.actions = [
+            Action(
+                ctx.task.action, ctx.goal.id, draft.trajectory, est, float(draft.collision_estimate), after, push,
+                place=draft.place, message=res.message,
+            )  # fmt: skip
+        ]
         return res
 
 

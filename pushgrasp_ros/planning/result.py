@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pushgrasp_ros.capture.region import CaptureRegion
+from pushgrasp_ros.planning.actions import Action, push_json, sequence_estimate
 from pushgrasp_ros.planning.options import Outcome, PlannerKind
 from pushgrasp_ros.robot.trajectory import JointTrajectory
 from pushgrasp_ros.scene import Scene
@@ -53,6 +54,14 @@ class PlanResult:
     rejects: dict[str, int] = field(default_factory=dict)
     #: Objects (ids, or "table") named by those rejects: what blocked the candidates, with counts.
     blockers: dict[str, int] = field(default_factory=dict)
+    #: Obstacles whose samples rejected (direction, aperture, offset) choices in the planar
+    #: clearance checks of the candidate search (overlap at the start, sweep along the push).
+    planar_blockers: dict[str, int] = field(default_factory=dict)
+    #: The plan as a sequence of actions, the goal's push-grasp last (one action: the fields
+    #: above describe it, as they always did; more: they describe the last, the goal's).
+    actions: list[Action] = field(default_factory=list)
+    #: What a rearrangement search tried: one entry per sequence it planned or gave up on.
+    tried: list[dict] = field(default_factory=list)
     samples: dict[str, np.ndarray] = field(default_factory=dict)
     #: Wall time (s): regions, sampling, search, then one entry per stage (they add up to planning_time).
     timing: dict[str, float] = field(default_factory=dict)
@@ -63,9 +72,17 @@ class PlanResult:
     #: The goal object's id.
     goal: str | None = None
 
+    #: The candidate that passed every stage (success only; not in the JSON).
+    draft: object = None
+
     @property
     def ok(self) -> bool:
         return self.outcome is Outcome.SUCCESS
+
+    @property
+    def success_estimate(self) -> float | None:
+        """The whole sequence's success estimate (the product of its actions'), ``None`` without actions."""
+        return sequence_estimate(self.actions) if self.actions else None
 
     def to_json(self) -> dict:
         doc = {
@@ -79,6 +96,7 @@ class PlanResult:
             "full_checks": self.full_checks,
             "rejects": dict(self.rejects),
             "blockers": dict(self.blockers),
+            "planar_blockers": dict(self.planar_blockers),
             "capture_estimate": self.capture_estimate,
             "collision_estimate": self.collision_estimate,
             "start_overlap": self.start_overlap,
@@ -87,19 +105,7 @@ class PlanResult:
             "trajectory": None,
         }
         if self.push is not None:
-            p = self.push
-            doc["push"] = {
-                "direction": list(p.direction),
-                "distance": p.distance,
-                "aperture": p.aperture,
-                "lateral_offset": p.lateral_offset,
-                "hand_start": p.hand_start,
-                "hand_end": p.hand_end,
-                "lead_in": p.lead_in,
-                "close_positions": list(p.close_positions),
-                "goal_end": list(p.goal_end),
-                "lift_height": p.lift_height,
-            }
+            doc["push"] = push_json(self.push)
         if self.samples:
             # The planner's pose samples of every object (x, y, yaw, world): what it kept clear of.
             doc["samples"] = {k: np.round(np.asarray(v, dtype=float), 5).tolist() for k, v in self.samples.items()}
@@ -119,4 +125,8 @@ class PlanResult:
             doc["joint_names"] = tj["joint_names"]
             doc["trajectory"] = [{"t": pt["t"], "positions": pt["positions"]} for pt in tj["points"]]
             doc["stages"] = tj["stages"]
+        doc["success_estimate"] = self.success_estimate
+        doc["actions"] = [a.to_json() for a in self.actions]
+        if self.tried:
+            doc["tried"] = list(self.tried)
         return doc

@@ -93,17 +93,32 @@ class Draft:
     lead_in: float = 0.0
     trajectory: JointTrajectory | None = None
     collision_estimate: float | None = None
+    #: What the task's own stages add: the stages after the lift (a place's carry, put-down,
+    #: release and retreat), the object's pose distribution afterwards, where it is set down,
+    #: and a sweep's capture estimate (from the mechanics: no capture region).
+    after_segments: tuple = ()
+    after: object = None  # pushgrasp_ros.planning.actions.PoseDistribution
+    place: tuple[float, float, float] | None = None
+    estimate: float | None = None
 
     @classmethod
     def of(cls, ctx: PlanContext, cand: Candidate) -> Draft:
-        a, region = ctx.regions[cand.a_idx]
-        h0 = np.asarray(ctx.goal.pose[:2], dtype=float) + cand.offset * _left(cand.v) - cand.backoff * _ahead(cand.v)
+        if cand.travel is None:
+            a, region = ctx.regions[cand.a_idx]
+        else:  # a sweep: the hand's side pushes, no capture region
+            a, region = ctx.options.apertures[cand.a_idx], None
+        h0 = np.asarray(ctx.goal.pose[:2], dtype=float) + cand.offset * _left(cand.travel_angle) - cand.backoff * _ahead(cand.travel_angle)
         return cls(cand, a, region, ctx.robot.hand_q(a), h0, push_tool_pose(h0[0], h0[1], cand.v, ctx.z_push))
 
     @property
     def v_hat(self) -> np.ndarray:
         """The push direction (world, unit): the hand frame's x."""
         return _ahead(self.cand.v)
+
+    @property
+    def travel_hat(self) -> np.ndarray:
+        """Where the hand moves (world, unit): ``v_hat`` for a push, sideways for a sweep."""
+        return _ahead(self.cand.travel_angle)
 
     @property
     def left(self) -> np.ndarray:
@@ -113,7 +128,7 @@ class Draft:
     def at(self, ctx: PlanContext, distance: float) -> None:
         """Aim the draft at a push of ``distance`` (m): what the push stages check next."""
         self.distance = distance
-        h1 = self.h0 + distance * self.v_hat
+        h1 = self.h0 + distance * self.travel_hat
         self.X1 = push_tool_pose(h1[0], h1[1], self.cand.v, ctx.z_push)
         self.push = self.close_q = self.goal_end = self.lift = None
 
@@ -181,7 +196,7 @@ class StartIK(Stage):
 
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
         robot, full, hq, cand = ctx.robot, ctx.scenes.full, draft.hand_open, draft.cand
-        h1 = draft.h0 + cand.distance * draft.v_hat
+        h1 = draft.h0 + cand.distance * draft.travel_hat
         X1 = push_tool_pose(h1[0], h1[1], cand.v, ctx.z_push)
         seen: dict = {}
 
@@ -213,7 +228,7 @@ class PushSweep(Stage):
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
         if draft.distance > 0:
             scenes = ctx.scenes
-            move = np.array([*(draft.distance * draft.v_hat), 0.0])
+            move = np.array([*(draft.distance * draft.travel_hat), 0.0])
             hits = scenes.push.push_sweep_hits(ctx.robot.full_q(draft.start_q, draft.hand_open), move, scenes.obstacle_samples)
             if hits:
                 return self.reject(self.HIT, hits[0][1])
@@ -303,7 +318,7 @@ class Approach(Stage):
     def _plan(self, ctx: PlanContext, draft: Draft) -> tuple[ApproachResult, float]:
         robot, opts, scenes, cand = ctx.robot, ctx.options, ctx.scenes, draft.cand
         full, coarse, hq, X0, q_pre = scenes.full, scenes.coarse, draft.hand_open, draft.X0, draft.start_q
-        c, s = math.cos(cand.v), math.sin(cand.v)
+        c, s = draft.travel_hat
         # Back far enough that the fingertips (at most 0.17 m ahead of the palm) leave the goal's hull.
         back = max(0.05, scenes.goal_hull_radius + 0.18 - cand.backoff)
         top = robot.config.table.height + max((o.height for o in coarse.obstacles), default=0.0) + 0.10
@@ -338,7 +353,7 @@ class TimeParameterisation(Stage):
         robot = ctx.robot
         draft.trajectory = build_trajectory(
             robot, robot.hand_q(None), draft.approach.path, draft.push.path, draft.push.waypoints, draft.aperture, draft.close_q,
-            draft.lift.path, draft.lift.waypoints, ctx.options.trajectory,
+            draft.lift.path, draft.lift.waypoints, ctx.options.trajectory, after=draft.after_segments,
         )  # fmt: skip
         return Segment(self.name)
 

@@ -122,6 +122,19 @@ def parameterize_joint_path(path: np.ndarray, vlim: np.ndarray, alim: np.ndarray
 
 
 @dataclass(frozen=True)
+class Segment:
+    """A stage appended after the lift: a Cartesian line (``path`` [n, 7] with tool ``points`` [n, 3],
+    the hand held at ``hand``) or, with ``points`` ``None``, the hand moving from ``hand`` to
+    ``hand_to`` with the arm still at ``path[-1]``."""
+
+    name: str
+    path: np.ndarray
+    points: np.ndarray | None
+    hand: np.ndarray
+    hand_to: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
 class TrajectoryOptions:
     """Limits for the combined trajectory.
 
@@ -152,21 +165,22 @@ def build_trajectory(
     lift_path: np.ndarray | None = None,
     lift_points: np.ndarray | None = None,
     options: TrajectoryOptions | None = None,
+    after: tuple[Segment, ...] = (),
 ) -> JointTrajectory:
-    """One trajectory: open the hand at the start, approach, push, close, lift.
+    """One trajectory: open the hand at the start, approach, push, close, lift, then ``after``.
 
     approach_path: [n, 7] from the start to the pre-push configuration.
     push_path / push_points: [m, 7] joints and [m, 3] tool positions along
     the push (from :func:`~pushgrasp_ros.robot.ik.cartesian_path_ik`); the
     lift's likewise, from the end of the push up (``None``: no lift stage).
-    close_hand_q: the hand joints where the close ends.
+    close_hand_q: the hand joints where the close ends; ``None``: no close (a sweep: the
+    hand stays open).  ``after``: the stages that follow (the place of a pick-and-place).
     """
     opts = options or TrajectoryOptions()
     dt = opts.dt
     vlim = robot.limits.velocity
     alim = np.asarray(opts.accel_limits, dtype=float)
     hand_open = robot.hand_q(aperture)
-    close_hand_q = np.asarray(close_hand_q, dtype=float)
     names = robot.joint_names
     T, P, V, stages = [], [], [], []
     t0 = 0.0
@@ -205,11 +219,20 @@ def build_trajectory(
     t, q, qd = parameterize_joint_path(approach_path, vlim, alim, dt)
     add("approach", t, q, qd, np.repeat(hand_open[None], len(t), 0), np.zeros((len(t), len(hand_open))))
     line("push", push_path, push_points, opts.push_speed, hand_open)
-    t, hq, hv = hand_move(hand_open, close_hand_q)
-    a1 = push_path[-1]
-    add("close", t, np.repeat(a1[None], len(t), 0), np.zeros((len(t), 7)), hq, hv)
+    held = hand_open
+    if close_hand_q is not None:
+        held = np.asarray(close_hand_q, dtype=float)
+        t, hq, hv = hand_move(hand_open, held)
+        a1 = push_path[-1]
+        add("close", t, np.repeat(a1[None], len(t), 0), np.zeros((len(t), 7)), hq, hv)
     if lift_path is not None:
-        line("lift", lift_path, lift_points, opts.lift_speed, close_hand_q)
+        line("lift", lift_path, lift_points, opts.lift_speed, held)
+    for seg in after:
+        if seg.points is not None:
+            line(seg.name, seg.path, seg.points, opts.lift_speed, np.asarray(seg.hand, dtype=float))
+        else:
+            t, hq, hv = hand_move(np.asarray(seg.hand, dtype=float), np.asarray(seg.hand_to, dtype=float))
+            add(seg.name, t, np.repeat(seg.path[-1][None], len(t), 0), np.zeros((len(t), 7)), hq, hv)
     positions, velocities = clamp_to_limits(robot, np.concatenate(P), np.concatenate(V))
     return JointTrajectory(names, np.concatenate(T), positions, velocities, stages)
 

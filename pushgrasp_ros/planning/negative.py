@@ -1,0 +1,79 @@
+"""The negative goal region: the volume that later actions need free (Dogar & Srinivasa 2012).
+
+A later action's trajectory (the goal's push-grasp, planned as if its blockers
+were gone) sweeps the robot through the workspace, and pushes the goal along
+the table.  An object moved earlier must end clear of both: no sample of its
+new pose distribution may touch the robot anywhere along those trajectories
+(Coal, every configuration), nor the goal's footprint on its way from its
+samples to where the push leaves it.  A planar outline (the tool's path near
+the table as discs) rejects most places at once.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pushgrasp_ros.planning.risk import CollisionRisk
+from pushgrasp_ros.robot.collision import Obstacle
+
+#: Radius (m) around the tool's path within which the hand's parts may pass (palm to fingertips, sideways).
+HAND_REACH = 0.17
+#: Height (m) above the table below which the tool's path counts for the planar outline.
+LOW = 0.30
+
+
+class NegativeRegion:
+    """What later actions sweep: their joint paths [k, nq] (full q) and the goal's planar corridor."""
+
+    def __init__(self, robot, table, paths: list[np.ndarray], corridor: np.ndarray | None = None, corridor_radius: float = 0.0):
+        """``corridor`` [m, 2]: the goal's centre along its push (its samples and where they end), ``corridor_radius`` its footprint's."""
+        self.robot, self.table = robot, table
+        self.paths = [np.asarray(p, dtype=float) for p in paths if len(p)]
+        pts = []
+        for Q in self.paths:
+            for q in Q:
+                t = robot.tool_pose(q).translation
+                if t[2] < table.height + LOW:
+                    pts.append(t[:2])
+        self.points = np.array(pts).reshape(-1, 2)
+        self.corridor = np.zeros((0, 2)) if corridor is None else np.asarray(corridor, dtype=float).reshape(-1, 2)
+        self.corridor_radius = float(corridor_radius)
+
+    @classmethod
+    def of_plans(cls, robot, table, plans) -> NegativeRegion:
+        """The region of :class:`~pushgrasp_ros.planning.result.PlanResult` s (their trajectories, their goals' pushes)."""
+        paths, corridor, radius = [], [], 0.0
+        for res in plans:
+            P = res.trajectory.positions
+            n_arm = len(robot.arm_q_idx)
+            paths.append(np.array([robot.full_q(p[:n_arm], p[n_arm:]) for p in P[:: max(1, len(P) // 150)]] + [robot.full_q(P[-1][:n_arm], P[-1][n_arm:])]))
+            if res.samples and res.goal in res.samples:
+                s = res.samples[res.goal][:, :2]
+                corridor.append(s)
+                if res.push is not None and res.push.goal_end:
+                    corridor.append(np.linspace(np.mean(s, axis=0), np.asarray(res.push.goal_end[:2]), 8))
+                radius = max(radius, res.scene.object(res.goal).solid.planar_radius)
+        return cls(robot, table, paths, np.concatenate(corridor) if corridor else None, radius)
+
+    def planar_clear(self, xy: np.ndarray, radius: float, margin: float = 0.01) -> np.ndarray:
+        """Per position [n, 2] of an object of planar ``radius``: clear of the tool's low path and the goal's corridor."""
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        ok = np.ones(len(xy), dtype=bool)
+        for pts, r in ((self.points, HAND_REACH), (self.corridor, self.corridor_radius)):
+            if len(pts):
+                d = np.linalg.norm(xy[:, None, :] - pts[None, :, :], axis=2).min(axis=1)
+                ok &= d > r + radius + margin
+        return ok
+
+    def hits(self, obstacle: Obstacle, poses: np.ndarray) -> np.ndarray:
+        """Per pose [n, 3] of ``obstacle``: whether the robot, anywhere along the later paths, touches it there."""
+        poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+        hit = np.zeros(len(poses), dtype=bool)
+        if len(self.corridor):
+            d = np.linalg.norm(poses[:, None, :2] - self.corridor[None], axis=2).min(axis=1)
+            hit |= d < self.corridor_radius + obstacle.bounding_radius + 0.005
+        if self.paths and len(poses):
+            risk = CollisionRisk(self.robot, self.table, [(obstacle, poses)])
+            for Q in self.paths:
+                hit |= risk.hits(Q)
+        return hit

@@ -1,0 +1,174 @@
+"""Pick-and-place of an obstacle: its push-grasp and lift, then the place stage (carry, put down, release, retreat).
+
+The hand keeps its orientation from the close to the release, so the held
+object only translates: it is set down where the push left it in the hand,
+moved by the carry's translation.  Its pose distribution afterwards is that
+of the goal samples pushed into the hand by the quasi-static mechanics,
+moved the same way (:func:`~pushgrasp_ros.planning.holding.pushed_poses`).
+
+A spot is free when the placed samples stand on the table (a margin inside
+its edge), clear of the robot's base, of every other object's samples, and
+of the negative region (every later action's swept volume,
+:class:`~pushgrasp_ros.planning.negative.NegativeRegion`), and the wrist can
+reach it.  Spots are tried nearest first (the shortest carry).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pushgrasp_ros.planning.actions import PoseDistribution
+from pushgrasp_ros.planning.clearance import covering_discs
+from pushgrasp_ros.planning.context import PlanContext
+from pushgrasp_ros.planning.holding import lifted_goal_hit, pushed_poses
+from pushgrasp_ros.planning.negative import NegativeRegion
+from pushgrasp_ros.planning.stages import Draft, Reject, Segment, Stage
+from pushgrasp_ros.robot.ik import cartesian_path_ik
+from pushgrasp_ros.robot.trajectory import Segment as TrajSegment
+
+
+@dataclass(frozen=True)
+class PlaceOptions:
+    """grid: spacing (m) of the spots tried; edge: margin (m) inside the table's edge;
+    base_clearance: distance (m) from the robot's base axis; spacing: gap (m) to every
+    other object's samples; max_spots: spots checked in full; drop: height (m) above
+    the table where the object is let go."""
+
+    grid: float = 0.03
+    edge: float = 0.03
+    base_clearance: float = 0.35
+    spacing: float = 0.02
+    max_spots: int = 6
+    drop: float = 0.004
+
+
+@dataclass(frozen=True)
+class PlaceTask:
+    """What the place stage reads (``ctx.task.data``): the region to keep clear, its options."""
+
+    negative: NegativeRegion | None
+    options: PlaceOptions = PlaceOptions()
+
+
+def free_spots(ctx: PlanContext, held: np.ndarray, negative: NegativeRegion | None, opts: PlaceOptions) -> np.ndarray:
+    """Translations [k, 2] of the held samples [n, 3] that set the object down on a free spot, nearest first."""
+    table, robot, obj = ctx.scene.table, ctx.robot, ctx.goal
+    (cx, cy), (sx, sy) = table.center, table.size
+    r_obj = obj.solid.planar_radius
+    mean = held[:, :2].mean(axis=0)
+    xs = np.arange(cx - sx / 2 + opts.edge + r_obj, cx + sx / 2 - opts.edge - r_obj + 1e-9, opts.grid)
+    ys = np.arange(cy - sy / 2 + opts.edge + r_obj, cy + sy / 2 - opts.edge - r_obj + 1e-9, opts.grid)
+    spots = np.array([(x, y) for x in xs for y in ys]).reshape(-1, 2)
+    delta = spots - mean
+    placed = held[None, :, :2] + delta[:, None, :]  # [k, n, 2]
+    ok = np.all((np.abs(placed[..., 0] - cx) <= sx / 2 - opts.edge - r_obj) & (np.abs(placed[..., 1] - cy) <= sy / 2 - opts.edge - r_obj), axis=1)
+    base = robot.X_WB.translation[:2]
+    ok &= np.linalg.norm(placed - base, axis=2).min(axis=1) > opts.base_clearance
+    for o in ctx.scene.objects:
+        if o.id == obj.id:
+            continue
+        xy, r = covering_discs(o, ctx.distinct[o.id])
+        if len(xy) == 0:
+            continue
+        d = np.linalg.norm(placed[:, :, None, :] - xy[None, None], axis=3) - r[None, None] - r_obj  # [k, n, m]
+        ok &= d.min(axis=(1, 2)) > opts.spacing
+    if negative is not None:
+        ok &= np.all(negative.planar_clear(placed.reshape(-1, 2), r_obj).reshape(len(spots), -1), axis=1)
+    delta = delta[ok]
+    return delta[np.argsort(np.linalg.norm(delta, axis=1), kind="stable")]
+
+
+class Place(Stage):
+    """Carry the held object to a free spot at a height clear of every object, set it down, open, rise."""
+
+    name, title = "place", "place"
+    NO_SPOT = "place: no free spot on the table clear of the later actions"
+    NO_PATH = "place: no smooth IK for the carry, put-down or retreat"
+    HIT = "place: the arm or the held object hits an obstacle sample or the table"
+    IN_REGION = "place: the placed samples are inside a later action's swept volume"
+    reasons = (NO_SPOT, NO_PATH, HIT, IN_REGION)
+
+    def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
+        task: PlaceTask = ctx.task.data
+        opts = task.options
+        held = pushed_poses(ctx, draft, ctx.distinct[ctx.goal.id])
+        spots = free_spots(ctx, held, task.negative, opts)
+        if len(spots) == 0:
+            return self.reject(self.NO_SPOT)
+        why = self.reject(self.NO_SPOT)
+        for delta in spots[: opts.max_spots]:
+            ctx.deadline.check("in the place stage")
+            placed = held + np.array([delta[0], delta[1], 0.0])
+            if task.negative is not None and np.any(task.negative.hits(ctx.goal.obstacle(), placed)):
+                why = self.reject(self.IN_REGION)
+                continue
+            out = self._spot(ctx, draft, delta)
+            if isinstance(out, Reject):
+                why = out
+                continue
+            draft.after_segments = out
+            draft.after = PoseDistribution.of(placed)
+            g = draft.goal_end
+            draft.place = (float(g[0] + delta[0]), float(g[1] + delta[1]), float(g[2]))
+            return Segment(self.name)
+        return why
+
+    def _spot(self, ctx: PlanContext, draft: Draft, delta: np.ndarray) -> Reject | tuple:
+        robot, scenes, opts = ctx.robot, ctx.scenes, ctx.options
+        hand, open_q = draft.close_q, draft.hand_open
+        q_lift = draft.lift.path[-1]
+        X_lift = robot.tool_pose(robot.full_q(q_lift, hand))
+        tallest = max((o.solid.height for o in ctx.scene.objects if o.id != ctx.goal.id), default=0.0)
+        z_push = ctx.z_push
+        carry_z = max(X_lift.translation[2], z_push + tallest + 0.03)
+        goal_at = np.array(draft.goal_end, dtype=float)  # the object's pose while held, before the carry
+        lift_rise = X_lift.translation[2] - z_push
+        waypoints = []
+        p = X_lift.translation.copy()
+        if carry_z > p[2] + 1e-6:
+            waypoints.append(("carry", np.array([p[0], p[1], carry_z]), hand, True))
+        waypoints.append(("carry", np.array([p[0] + delta[0], p[1] + delta[1], carry_z]), hand, True))
+        waypoints.append(("place", np.array([p[0] + delta[0], p[1] + delta[1], z_push + ctx.task.data.options.drop]), hand, True))
+        segs: list[TrajSegment] = []
+        q, X = q_lift, X_lift
+        held_rise = lift_rise
+        for name, target, hq, holding in waypoints:
+            X1 = X.copy()
+            X1.translation = target
+            path = cartesian_path_ik(robot, X, X1, q, hand_q=hq, resolution=0.01)
+            if not path.ok:
+                return self.reject(self.NO_PATH)
+            Q = np.array([robot.full_q(v, hq) for v in path.path])
+            for a, b in zip(Q[:-1], Q[1:], strict=True):
+                if (hit := scenes.push.segment_first_hit(a, b)) is not None:
+                    return self.reject(self.HIT, hit)
+            if holding:
+                move = path.waypoints[-1] - path.waypoints[0]
+                # The held object's pose at the start of this line, lifted by `held_rise` (its sweep is a translation).
+                start = X.translation - X_lift.translation
+                pose = (goal_at[0] + start[0], goal_at[1] + start[1], goal_at[2])
+                if (hit := lifted_goal_hit(ctx, pose, move, scenes.obstacle_samples, rise=held_rise)) is not None:
+                    return self.reject(self.HIT, hit)
+                held_rise += move[2]
+            segs.append(TrajSegment(name, path.path, path.waypoints, hq))
+            q, X = path.path[-1], X1
+        # Release: the fingers open to the push aperture; then the open hand rises.
+        a, b = robot.full_q(q, hand), robot.full_q(q, open_q)
+        if (hit := scenes.push.segment_first_hit(a, b)) is not None:
+            return self.reject(self.HIT, hit)
+        segs.append(TrajSegment("release", q[None], None, hand, open_q))
+        # The open hand rises until its fingers clear the object's top.
+        rise = max(opts.lift_height, ctx.goal.solid.height - robot.config.push_height + 0.04)
+        X1 = X.copy()
+        X1.translation = X.translation + np.array([0.0, 0.0, rise])
+        path = cartesian_path_ik(robot, X, X1, q, hand_q=open_q, resolution=0.01)
+        if not path.ok:
+            return self.reject(self.NO_PATH)
+        Q = np.array([robot.full_q(v, open_q) for v in path.path])
+        for a, b in zip(Q[:-1], Q[1:], strict=True):
+            if (hit := scenes.push.segment_first_hit(a, b)) is not None:
+                return self.reject(self.HIT, hit)
+        segs.append(TrajSegment("retreat", path.path, path.waypoints, open_q))
+        return tuple(segs)

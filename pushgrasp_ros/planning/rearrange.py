@@ -1,0 +1,275 @@
+"""Rearrangement planning under uncertainty: move what blocks the goal, then push-grasp it.
+
+After Dogar & Srinivasa, "A Planning Framework for Non-Prehensile
+Manipulation under Clutter and Uncertainty" (Autonomous Robots 33, 2012).
+
+1. The goal's own push-grasp is planned first; where it has a plan, that is
+   the answer (one action, field for field the plain planner's).
+2. Otherwise its rejects name the objects that blocked its candidates: in the
+   planar clearance checks of the candidate search and in the push-sweep,
+   close, lift and approach stages (:attr:`PlanResult.blockers`,
+   :attr:`PlanResult.planar_blockers`).
+3. For a blocker ``b``, the goal is planned as if ``b`` were gone (and, where
+   that still fails, the next blocker too, up to the action limit).  That
+   plan's trajectory and the goal's push are the *negative goal region*
+   (:class:`~pushgrasp_ros.planning.negative.NegativeRegion`): what the
+   goal's grasp needs free.
+4. Each object of the removed set whose samples touch that region is moved
+   out of it: a pick-and-place (:mod:`~pushgrasp_ros.planning.place`) or a
+   sweep (:mod:`~pushgrasp_ros.planning.sweep`), each planned through every
+   stage against the other objects' samples, from where the previous action
+   left the arm.  Its result, the object's pose distribution afterwards,
+   replaces the object in the scene the next action is planned in: later
+   actions avoid it by their own checks, so no object is moved into a later
+   action's path.
+5. Sequences are searched best first by their success estimate (the product
+   of each action's capture estimate and its chance of touching nothing; an
+   unfinished sequence's product bounds any of its completions), fewer
+   actions first among equals, with at most ``max_actions`` moves before the
+   goal's grasp.  Everything shares the request's deadline; the answer lists
+   what it tried.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import time
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from pushgrasp_ros.deadline import Deadline, DeadlinePassed
+from pushgrasp_ros.planning.actions import ActionKind, sequence_estimate
+from pushgrasp_ros.planning.negative import NegativeRegion
+from pushgrasp_ros.planning.options import Outcome, PlannerKind
+from pushgrasp_ros.planning.place import Place, PlaceTask
+from pushgrasp_ros.planning.planner import STAGES, Planner, Task
+from pushgrasp_ros.planning.result import PlanResult
+from pushgrasp_ros.planning.stages import Approach, CollisionEstimate, PushPath, PushSweep
+from pushgrasp_ros.planning.sweep import Rise, SweepCandidates, SweepMechanics, SweepTask, SweepTiming
+from pushgrasp_ros.scene import Scene, SceneError
+
+
+@dataclass(frozen=True)
+class RearrangeOptions:
+    """max_actions: moves before the goal's grasp; blockers: blockers tried per sequence;
+    goal_full_checks / move_full_checks: candidates checked in full per plan of the goal
+    inside the search / of a move (the plain planner's ``max_full_checks`` is for one plan
+    alone); kinds: the moves tried, in order."""
+
+    max_actions: int = 3
+    blockers: int = 3
+    goal_full_checks: int = 20
+    move_full_checks: int = 12
+    kinds: tuple[ActionKind, ...] = (ActionKind.PICK_AND_PLACE, ActionKind.SWEEP)
+
+    def __post_init__(self) -> None:
+        if not 0 <= self.max_actions <= 3:
+            raise ValueError(f"max_actions must be in [0, 3], got {self.max_actions}")
+        if not self.kinds or any(k is ActionKind.PUSH_GRASP for k in self.kinds):
+            raise ValueError("kinds: the moves are pick_and_place and sweep")
+
+
+@dataclass
+class _Node:
+    scene: Scene
+    actions: list  # moves so far (Action)
+    start: np.ndarray  # arm joints where the last move left the arm
+    goal: PlanResult | None = None  # the goal's plan in this scene, once tried
+    #: The negative region this sequence is clearing and the objects still in it, in order.
+    pending: tuple | None = None
+
+
+def moved(scene: Scene, obj_id: str, after) -> Scene:
+    """``scene`` with ``obj_id`` at the mean and covariance of its pose distribution ``after``."""
+    objs = tuple(replace(o, pose=tuple(after.mean), covariance=np.array(after.covariance)) if o.id == obj_id else o for o in scene.objects)
+    return replace(scene, objects=objs)
+
+
+def without(scene: Scene, ids) -> Scene:
+    return replace(scene, objects=tuple(o for o in scene.objects if o.id not in set(ids)))
+
+
+class Rearranger:
+    """Plans action sequences with a :class:`Planner`'s stages (see the module's docstring)."""
+
+    def __init__(self, planner: Planner, options: RearrangeOptions | None = None):
+        self.planner = planner
+        self.options = options or RearrangeOptions()
+        p = planner
+        self._stages = {
+            ActionKind.PICK_AND_PLACE: dict(final_stages=(Place(), *p.final_stages), action=ActionKind.PICK_AND_PLACE),
+            ActionKind.SWEEP: dict(
+                generator=SweepCandidates(), push_stages=(PushPath(), PushSweep(), SweepMechanics(), Rise()),
+                final_stages=(Approach(), SweepTiming(), CollisionEstimate()), needs_regions=False, action=ActionKind.SWEEP,
+            ),  # fmt: skip
+        }
+
+    def plan(self, scene: Scene, goal: str | None = None, *, seed: int = 0, start_joints=None, started: float | None = None, cancel=None, overrides: dict | None = None) -> PlanResult:
+        """A sequence of at most ``max_actions`` moves and the goal's push-grasp; never raises for bad input."""
+        t0 = time.perf_counter() if started is None else started
+        planner = self.planner
+        try:
+            budget = replace(planner.options, **(overrides or {})).time_budget
+        except (TypeError, ValueError) as exc:
+            return _timed(PlanResult(Outcome.INVALID_INPUT, f"planner options: {exc}", PlannerKind.PUSHGRASP, 0.0), t0, [])
+        deadline = Deadline.after(budget, cancel, start=t0)
+        runs: list[PlanResult] = []
+        first = planner.plan(scene, goal, seed=seed, start_joints=start_joints, started=t0, overrides=overrides, deadline=deadline)
+        runs.append(first)
+        if first.ok or first.outcome is Outcome.INVALID_INPUT or self.options.max_actions == 0:
+            return _timed(first, t0, runs)
+        goal_id = first.goal or goal or scene.goal
+        start = np.asarray(start_joints if start_joints is not None else (scene.start_joints or planner.robot.config.home_joints), dtype=float)
+        tried: list[dict] = [{"actions": [], "result": first.outcome.value, "message": first.message}]
+        ov = dict(overrides or {})
+        counter = itertools.count()
+        root = _Node(scene, [], start, first)
+        heap = [(-1.0, 0, next(counter), root)]
+        best_fail = first
+        try:
+            while heap:
+                key, n_moves, _, node = heapq.heappop(heap)
+                deadline.check(f"in the rearrangement search ({len(tried)} sequences tried)")
+                if node.goal is None:  # a new scene: the goal's grasp in it
+                    node.goal = planner.plan(node.scene, goal_id, seed=seed, start_joints=node.start, started=t0, overrides={**ov, "max_full_checks": self.options.goal_full_checks}, deadline=deadline)
+                    runs.append(node.goal)
+                    tried.append({"actions": _names(node.actions), "result": node.goal.outcome.value, "message": node.goal.message})
+                    if node.goal.ok:
+                        est = sequence_estimate([*node.actions, *node.goal.actions])
+                        heapq.heappush(heap, (-est, n_moves, next(counter), _Node(node.scene, [*node.actions, *node.goal.actions], node.start, node.goal)))
+                        continue
+                    best_fail = node.goal
+                if node.goal.ok:  # a whole sequence, the best left
+                    return _timed(self._answer(node, tried), t0, runs)
+                if n_moves >= self.options.max_actions:
+                    continue
+                for child in self._moves(node, goal_id, seed, ov, deadline, runs, tried):
+                    heapq.heappush(heap, (-sequence_estimate(child.actions), len(child.actions), next(counter), child))
+        except DeadlinePassed as exc:
+            res = PlanResult(Outcome.TIMEOUT, f"{exc}; tried {len(tried)} sequences: {_summary(tried)}", PlannerKind.PUSHGRASP, 0.0)
+            res.tried, res.goal, res.scene = tried, goal_id, scene
+            return _timed(res, t0, runs)
+        res = PlanResult(
+            Outcome.NO_PLAN,
+            f"no sequence of at most {self.options.max_actions} moves frees the goal: {best_fail.message}; tried {len(tried)} sequences: {_summary(tried)}",
+            PlannerKind.PUSHGRASP, 0.0, rejects=first.rejects, blockers=first.blockers, planar_blockers=first.planar_blockers,
+        )  # fmt: skip
+        res.tried, res.goal, res.scene = tried, goal_id, scene
+        return _timed(res, t0, runs)
+
+    # -- the search's steps ----------------------------------------------------------
+    def _moves(self, node: _Node, goal_id: str, seed: int, ov: dict, deadline: Deadline, runs: list, tried: list) -> list[_Node]:
+        """Children of ``node``: one move each, of an object that blocks the goal, out of the negative region."""
+        left = self.options.max_actions - len(node.actions)
+        plans = [node.pending] if node.pending else self._regions(node, goal_id, seed, ov, deadline, runs, tried, left)
+        out = []
+        for negative, blocking in plans:
+            obj, rest = blocking[0], tuple(blocking[1:])
+            for kind in self.options.kinds:
+                res = self._move(node, obj, kind, negative, seed, ov, deadline)
+                runs.append(res)
+                tried.append({"actions": [*_names(node.actions), f"{kind.value} {obj}"], "result": res.outcome.value, "message": res.message})
+                if res.ok:
+                    a = res.actions[0]
+                    end = a.trajectory.positions[-1][: len(self.planner.robot.arm_q_idx)]
+                    out.append(_Node(moved(node.scene, obj, a.after), [*node.actions, a], end, pending=(negative, rest) if rest else None))
+        return out
+
+    def _regions(self, node: _Node, goal_id: str, seed: int, ov: dict, deadline: Deadline, runs: list, tried: list, left: int) -> list[tuple]:
+        """Negative regions for the goal in ``node``'s scene and the objects in each, at most ``left``.
+
+        Per blocker (most named first): the goal planned without it and, where that fails, without
+        the next blocker the relaxed plan names too; the removed objects whose samples the relaxed
+        plan's region holds are the ones to move, in the order found.
+        """
+        planner, opts = self.planner, self.options
+        out, seen = [], set()
+        for b in _ranked_blockers(node.goal, goal_id, node.scene)[: opts.blockers]:
+            removed = [b]
+            while True:
+                key = tuple(sorted(removed))
+                if key in seen:
+                    relaxed = None
+                    break
+                seen.add(key)
+                relaxed = planner.plan(
+                    without(node.scene, removed), goal_id, seed=seed, start_joints=node.start, overrides={**ov, "max_full_checks": opts.goal_full_checks}, deadline=deadline
+                )
+                runs.append(relaxed)
+                tried.append({"actions": _names(node.actions), "relaxed": list(removed), "result": relaxed.outcome.value, "message": relaxed.message})
+                if relaxed.ok or len(removed) >= left:
+                    break
+                more = [o for o in _ranked_blockers(relaxed, goal_id, node.scene) if o not in removed]
+                if not more:
+                    break
+                removed.append(more[0])
+            if relaxed is None or not relaxed.ok:
+                continue
+            negative = NegativeRegion.of_plans(planner.robot, node.scene.table, [relaxed])
+            blocking = [o for o in removed if np.any(negative.hits(node.scene.object(o).obstacle(), _samples(node.scene, o)))] or [b]
+            out.append((negative, blocking))
+        return out
+
+    def _move(self, node: _Node, obj: str, kind: ActionKind, negative: NegativeRegion, seed: int, ov: dict, deadline: Deadline) -> PlanResult:
+        data = PlaceTask(negative) if kind is ActionKind.PICK_AND_PLACE else SweepTask(negative)
+        task = Task(data=data, **self._stages[kind])
+        over = {**ov, "max_full_checks": self.options.move_full_checks}
+        return self.planner.plan(node.scene, obj, seed=seed, start_joints=node.start, overrides=over, deadline=deadline, task=task)
+
+    def _answer(self, node: _Node, tried: list) -> PlanResult:
+        res = node.goal
+        res.actions = list(node.actions)
+        moves = res.actions[:-1]
+        if moves:
+            what = ", then ".join(f"{a.kind.value.replace('_', '-')} {a.object_id}" for a in moves)
+            res.message = f"{what}, then the goal's {res.message} (sequence success estimate {sequence_estimate(res.actions):.3f}, {len(tried)} sequences tried)"
+        res.tried = tried
+        return res
+
+
+def _samples(scene: Scene, obj: str) -> np.ndarray:
+    """Pose samples of ``obj`` (seeded): its mean pose alone when it is exact."""
+    o = scene.object(obj)
+    return o.sample_poses(30, np.random.default_rng(0)) if np.any(o.covariance) else np.asarray(o.pose, dtype=float)[None]
+
+
+def _ranked_blockers(res: PlanResult, goal_id: str, scene: Scene) -> list[str]:
+    """Objects that rejected the goal's candidates, most often first (the stages' and the planar checks')."""
+    ids = {o.id for o in scene.objects} - {goal_id}
+    count: dict[str, int] = {}
+    for src in (res.blockers, res.planar_blockers):
+        for k, n in src.items():
+            if k in ids:
+                count[k] = count.get(k, 0) + n
+    return [k for k, _ in sorted(count.items(), key=lambda kv: (-kv[1], kv[0]))]
+
+
+def _names(actions) -> list[str]:
+    return [f"{a.kind.value} {a.object_id}" for a in actions]
+
+
+def _summary(tried: list[dict]) -> str:
+    parts = []
+    for t in tried[:8]:
+        seq = " + ".join(t["actions"]) or "the goal alone"
+        if "relaxed" in t:
+            seq += f" (without {', '.join(t['relaxed'])})"
+        parts.append(f"{seq}: {t['result']}")
+    return "; ".join(parts) + ("; ..." if len(tried) > 8 else "")
+
+
+def _timed(res: PlanResult, t0: float, runs: list[PlanResult]) -> PlanResult:
+    """The result with the whole request's time, and every plan's timing added up by stage."""
+    timing = dict.fromkeys(STAGES, 0.0)
+    for r in runs:
+        for k, v in r.timing.items():
+            timing[k] = timing.get(k, 0.0) + v
+    res.planning_time = time.perf_counter() - t0
+    timing["search"] = max(0.0, timing.get("search", 0.0) + res.planning_time - sum(timing.values()))
+    res.timing = timing
+    return res
+
+
+__all__ = ["RearrangeOptions", "Rearranger", "SceneError"]

@@ -1,0 +1,192 @@
+"""Sweep: push an obstacle sideways with the side of the open hand, out of the negative region.
+
+The hand keeps the push height and moves along its own y axis, its outer
+finger first (``side`` +1: its left, -1: its right).  In the sweep's frame (x
+along the motion) the planar hand's parts, turned by a quarter, are a pusher
+like any other: :class:`~pushgrasp_ros.mechanics.push.Pusher` integrates the
+quasi-static push of each of the object's samples, and where they end is the
+object's pose distribution afterwards.  The sweep's capture estimate is the
+fraction of those samples that end clear of the negative region and on the
+table.
+
+The stages are the planner's (start IK against every sample, the sweep's
+path and swept hand against the other objects' samples, approach, timing,
+collision estimate) with the mechanics in place of the close and a rise of
+the open hand in place of the lift.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from pushgrasp_ros.hand.barrett import Capsule, PlanarHand, planar_hand
+from pushgrasp_ros.mechanics.push import Pusher
+from pushgrasp_ros.planning.actions import PoseDistribution
+from pushgrasp_ros.planning.candidates import Candidate
+from pushgrasp_ros.planning.context import PlanContext
+from pushgrasp_ros.planning.negative import NegativeRegion
+from pushgrasp_ros.planning.stages import Draft, Reject, Segment, Stage, TimeParameterisation
+from pushgrasp_ros.robot.ik import cartesian_path_ik
+
+
+@dataclass(frozen=True)
+class SweepOptions:
+    """directions: sweep directions tried (deg step over [0, 360)); pushes: how far (m) the hand
+    pushes past its first contact; samples: object samples pushed through the mechanics;
+    min_estimate: the smallest fraction of them that must end clear of the negative region."""
+
+    direction_step_deg: float = 45.0
+    pushes: tuple[float, ...] = (0.08, 0.12, 0.16)
+    samples: int = 16
+    min_estimate: float = 0.6
+
+
+@dataclass(frozen=True)
+class SweepTask:
+    negative: NegativeRegion | None
+    options: SweepOptions = SweepOptions()
+
+
+def side_pusher(hand: PlanarHand, side: int) -> PlanarHand:
+    """The planar hand in the sweep's frame (x: the motion, the hand's ``side`` first): its parts turned by a quarter."""
+
+    def turn(p):
+        return (side * p[1], -side * p[0])
+
+    caps = tuple(Capsule(f"side_{c.name}", turn(c.p0), turn(c.p1), c.radius) for c in hand.capsules + hand.body)
+    # No capture polygon (nothing is grasped); a point at the origin keeps the pusher's roll-out test off.
+    return PlanarHand(hand.aperture, caps, np.zeros((3, 2)), hand.geometry)
+
+
+def _lead(pusher: PlanarHand) -> float:
+    """How far (m) ahead of the tool origin the pusher reaches along the motion."""
+    return max(max(c.p0[0], c.p1[0]) + c.radius for c in pusher.capsules)
+
+
+def _span(pusher: PlanarHand) -> tuple[float, float]:
+    """The sweep-frame y range of the parts that lead (within 3 cm of the front)."""
+    lead = _lead(pusher)
+    ys = [y for c in pusher.capsules for x, y in (c.p0, c.p1) if max(c.p0[0], c.p1[0]) + c.radius > lead - 0.03]
+    return min(ys), max(ys)
+
+
+class SweepCandidates:
+    """Sweeps of the object: directions, the hand's side, push lengths; the object's samples on the side's middle."""
+
+    describes = "sweep moves the object"
+
+    def candidates(self, ctx: PlanContext) -> tuple[list[Candidate], dict]:
+        opts: SweepOptions = ctx.task.data.options
+        aps = ctx.options.apertures
+        a_idx = len(aps) // 2
+        hand = planar_hand(aps[a_idx], ctx.robot.hand)
+        obj = ctx.goal
+        samples = ctx.distinct[obj.id]
+        mean = np.asarray(obj.pose[:2], dtype=float)
+        r = obj.solid.planar_radius
+        out = []
+        table = ctx.scene.table
+        base = ctx.robot.X_WB.translation[:2]
+        for u_deg in np.arange(0.0, 360.0, opts.direction_step_deg):
+            u = math.radians(u_deg)
+            uh, lh = np.array([math.cos(u), math.sin(u)]), np.array([-math.sin(u), math.cos(u)])
+            for side in (1, -1):
+                pusher = side_pusher(hand, side)
+                lo, hi = _span(pusher)
+                v = u - side * math.pi / 2  # the hand's yaw: its `side` faces u
+                # The samples' middle on the middle of the leading parts: h0 = mean + offset * left(u) - backoff * u.
+                offset = -(lo + hi) / 2
+                ahead = (samples[:, :2] - mean) @ uh
+                backoff = _lead(pusher) + ctx.options.clearance + r + max(0.0, -float(ahead.min())) + 0.01
+                for push in opts.pushes:
+                    gap = backoff - _lead(pusher) - r
+                    d = gap + push
+                    end = mean + push * uh
+                    # Cheap checks: the object's nominal end on the table, away from the base.
+                    (cx, cy), (sx, sy) = table.center, table.size
+                    if abs(end[0] - cx) > sx / 2 - r - 0.03 or abs(end[1] - cy) > sy / 2 - r - 0.03:
+                        continue
+                    if np.linalg.norm(end - base) < 0.35:
+                        continue
+                    out.append((push, Candidate(float(v), a_idx, float(offset), float(backoff), float(d), False, travel=float(u))))
+        neg = ctx.task.data.negative
+        if neg is not None:  # nominal ends clear of the negative region first
+            clear = [bool(neg.planar_clear((np.asarray(obj.pose[:2]) + p * np.array([math.cos(c.travel), math.sin(c.travel)]))[None], r)[0]) for p, c in out]
+            out = [o for o, ok in sorted(zip(out, clear, strict=True), key=lambda t: (not t[1], t[0][0])) if ok] + [o for o, ok in zip(out, clear, strict=True) if not ok]
+        return [c for _, c in out], {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0, "blockers": {}}
+
+    def pushes(self, ctx: PlanContext, cand: Candidate, region) -> list[list[float]]:
+        return [[cand.distance]]
+
+
+class SweepMechanics(Stage):
+    """Where the sweep leaves the object: each sample pushed by the hand's side (quasi-static)."""
+
+    name, title = "mechanics", "sweep mechanics"
+    STAYS = "sweep: too few pushed samples end clear of the negative region, on the table"
+    reasons = (STAYS,)
+
+    def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
+        task: SweepTask = ctx.task.data
+        side = 1 if math.isclose((draft.cand.travel - draft.cand.v) % (2 * math.pi), math.pi / 2, abs_tol=1e-6) else -1
+        pusher = Pusher(side_pusher(planar_hand(draft.aperture, ctx.robot.hand), side), ctx.goal.spec.footprint())
+        u = draft.cand.travel
+        uh, lh = np.array([math.cos(u), math.sin(u)]), np.array([-math.sin(u), math.cos(u)])
+        samples = ctx.distinct[ctx.goal.id][: task.options.samples]
+        rel = samples[:, :2] - draft.h0
+        ends = []
+        for p in np.column_stack([rel @ uh, rel @ lh, samples[:, 2] - u]):
+            e = pusher.simulate(p, draft.distance, stop_when_stable=False).poses[-1]
+            ends.append(e)
+        ends = np.array(ends)
+        h1 = draft.h0 + draft.distance * uh
+        world = np.column_stack([h1[0] + ends[:, 0] * uh[0] + ends[:, 1] * lh[0], h1[1] + ends[:, 0] * uh[1] + ends[:, 1] * lh[1], ends[:, 2] + u])
+        table, r = ctx.scene.table, ctx.goal.solid.planar_radius
+        (cx, cy), (sx, sy) = table.center, table.size
+        ok = (np.abs(world[:, 0] - cx) <= sx / 2 - r - 0.02) & (np.abs(world[:, 1] - cy) <= sy / 2 - r - 0.02)
+        if task.negative is not None:
+            ok &= ~task.negative.hits(ctx.goal.obstacle(), world)
+        est = float(np.mean(ok))
+        if est < task.options.min_estimate:
+            return self.reject(self.STAYS)
+        draft.after, draft.estimate = PoseDistribution.of(world), est
+        draft.goal_end = tuple(float(v) for v in PoseDistribution.of(world).mean)
+        return Segment(self.name)
+
+
+class Rise(Stage):
+    """The open hand straight up ``lift_height`` after the sweep, against the other objects' samples and the table."""
+
+    name, title = "lift", "rise after the sweep"
+    NO_PATH = "rise: no smooth IK"
+    HIT = "rising hand hits an obstacle sample or the table"
+    reasons = (NO_PATH, HIT)
+
+    def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
+        robot, hq = ctx.robot, draft.hand_open
+        q_end = draft.push.path[-1]
+        X0 = robot.tool_pose(robot.full_q(q_end, hq))
+        X1 = X0.copy()
+        X1.translation = X0.translation + np.array([0.0, 0.0, ctx.options.lift_height])
+        path = cartesian_path_ik(robot, X0, X1, q_end, hand_q=hq, resolution=0.01)
+        if not path.ok:
+            return self.reject(self.NO_PATH)
+        Q = np.array([robot.full_q(q, hq) for q in path.path])
+        for a, b in zip(Q[:-1], Q[1:], strict=True):
+            if (hit := ctx.scenes.push.segment_first_hit(a, b)) is not None:
+                return self.reject(self.HIT, hit)
+        draft.lift = path
+        return Segment(self.name, path.path, path.waypoints, hq)
+
+
+class SweepTiming(TimeParameterisation):
+    """The trajectory of open, approach, sweep, retreat: the push's and the lift's, named as what they are here."""
+
+    def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
+        out = super().check(ctx, draft)
+        names = {"push": "sweep", "lift": "retreat"}
+        draft.trajectory.stages = [(names.get(n, n), a, b) for n, a, b in draft.trajectory.stages]
+        return out
