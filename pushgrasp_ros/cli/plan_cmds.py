@@ -13,6 +13,7 @@ from pushgrasp_ros.cli.args import (
     add_planner_args,
     add_robot,
     emit,
+    finite_float,
     int_in,
     load_scene_arg,
     planner_for,
@@ -37,7 +38,15 @@ def cmd_plan(args) -> int:
     except (ValueError, SceneError) as exc:
         raise UsageError(str(exc)) from None
     prepared = time.perf_counter() - t
-    result = planner.plan(scene, args.goal, kind=PlannerKind(args.planner), seed=args.seed)
+    overrides = {"checks": args.checks}
+    if args.time_budget is not None:
+        overrides["time_budget"] = args.time_budget
+    if args.planner == "rearrange":
+        from pushgrasp_ros.planning.rearrange import Rearranger
+
+        result = Rearranger(planner).plan(scene, args.goal, seed=args.seed, overrides=overrides)
+    else:
+        result = planner.plan(scene, args.goal, kind=PlannerKind(args.planner), seed=args.seed, overrides=overrides)
     doc = result.to_json()
     doc["prepare_s"] = prepared
     if args.png:
@@ -53,8 +62,9 @@ def cmd_plan(args) -> int:
         doc["png"] = args.png
     emit(doc, args.json)
     if args.json:
-        summary = {k: doc[k] for k in ("status", "message", "planner", "planning_time_s", "capture_estimate")}
+        summary = {k: doc[k] for k in ("status", "message", "planner", "planning_time_s", "capture_estimate", "success_estimate")}
         summary["push"] = doc["push"]
+        summary["actions"] = [f"{a['kind']} {a['object']}" for a in doc["actions"]]
         emit(summary, None)
     if result.outcome.value == "invalid_input":
         print(f"pushgrasp plan: error: {result.message}", file=sys.stderr)
@@ -156,7 +166,13 @@ def register(sub) -> None:
     p = sub.add_parser("plan", help="plan a push-grasp (or a static TSR grasp) in a scene file")
     p.add_argument("--scene", default=str(DEFAULT_SCENE), help="scene YAML (default: the built-in default scene)")
     p.add_argument("--goal", default=None, help="goal object id (default: the scene's goal)")
-    p.add_argument("--planner", choices=["pushgrasp", "tsr"], default="pushgrasp")
+    p.add_argument(
+        "--planner", choices=["pushgrasp", "tsr", "rearrange"], default="pushgrasp",
+        help="pushgrasp: the goal's push-grasp (paper Algorithm 1); tsr: the static baseline; rearrange: where the goal has no "
+        "push-grasp, move what blocks it first (sweeps, pick-and-places; at most 3) (default: %(default)s)",
+    )  # fmt: skip
+    p.add_argument("--checks", choices=["samples", "risk"], default="samples", help="samples: every obstacle sample is a wall; risk: bound the collision estimate's 95%% upper end by max_collision_risk instead (default: %(default)s)")
+    p.add_argument("--time-budget", type=finite_float("--time-budget"), default=None, help="planning time bound (s) of the whole request (default: the planner config's)")
     p.add_argument("--seed", type=SEED, default=0)
     p.add_argument("--json", type=writable("--json"), default=None, help="write the full result here (default: stdout)")
     p.add_argument("--png", type=writable("--png"), default=None, help="top view of the plan")

@@ -105,7 +105,12 @@ class PlanContext:
         #: The IK restarts' generator, seeded per request.
         self.rng = np.random.default_rng(self.seed + 17)
         #: Every distinct sample: an object with an exact pose has n equal samples and enters once.
+        #: Risk-bounded checks see each obstacle at its mean pose alone (its samples may be touched).
         self.distinct = {k: np.unique(v, axis=0) for k, v in self.samples.items()}
+        if self.options.checks == "risk":
+            for o in self.scene.objects:
+                if o.id != self.goal.id:
+                    self.distinct[o.id] = np.asarray(o.pose, dtype=float)[None]
         self.z_push = self.robot.config.table.height + self.robot.config.push_height
 
     @cached_property

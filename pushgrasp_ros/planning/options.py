@@ -17,6 +17,10 @@ class Outcome(enum.Enum):
     TIMEOUT = "timeout"
 
 
+#: How the checks treat the obstacles' samples (:attr:`PlannerOptions.checks`).
+CHECKS = ("samples", "risk")
+
+
 class PlannerKind(enum.Enum):
     PUSHGRASP = "pushgrasp"
     TSR = "tsr"
@@ -57,6 +61,13 @@ class PlannerOptions:
         checked 1 mm above the table touched it in 3-D execution.
     max_collision_risk: candidates whose collision estimate (see
         :mod:`pushgrasp_ros.planning.risk`) is above it are rejected.
+    checks: ``"samples"`` (the paper's Algorithm 1): every obstacle sample is
+        a wall for every check.  ``"risk"`` (risk-bounded): the checks see
+        each obstacle at its mean pose alone, its samples may be touched, and
+        a plan stands when the upper end of the 95 % (Clopper-Pearson)
+        interval of its collision estimate over ``collision_draws`` fresh
+        draws is at most ``max_collision_risk``; that upper end is the
+        collision estimate reported.
     collision_draws: fresh joint draws of the objects' poses for that estimate.
     lift_height: how far (m) the closed hand rises straight up with the goal
         held, after the close: planned and checked in every plan (the goal
@@ -87,6 +98,7 @@ class PlannerOptions:
     max_collision_risk: float = 0.05
     collision_draws: int = 1000
     lift_height: float = 0.10
+    checks: str = "samples"
     approach: ApproachOptions = field(default_factory=ApproachOptions)
     trajectory: TrajectoryOptions = field(default_factory=TrajectoryOptions)
 
@@ -113,5 +125,7 @@ class PlannerOptions:
             raise ValueError(f"arm_table_clearance must be in [0, 0.05] m, got {self.arm_table_clearance}")
         if not (math.isfinite(self.min_push) and 0.0 <= self.min_push <= 0.5):
             raise ValueError(f"min_push must be in [0, 0.5] m, got {self.min_push}")
+        if self.checks not in CHECKS:
+            raise ValueError(f"checks must be one of {', '.join(CHECKS)}, got {self.checks!r}")
         if not (math.isfinite(self.lift_height) and 0.0 < self.lift_height <= 0.5):
             raise ValueError(f"lift_height must be in (0, 0.5] m, got {self.lift_height}")

@@ -118,7 +118,8 @@ class Rearranger:
         runs: list[PlanResult] = []
         first = planner.plan(scene, goal, seed=seed, start_joints=start_joints, started=t0, overrides=overrides, deadline=deadline)
         runs.append(first)
-        if first.ok or first.outcome is Outcome.INVALID_INPUT or self.options.max_actions == 0:
+        if first.ok or first.outcome in (Outcome.INVALID_INPUT, Outcome.TIMEOUT) or self.options.max_actions == 0:
+            first.tried = [] if first.ok else [{"actions": [], "result": first.outcome.value, "message": first.message}]
             return _timed(first, t0, runs)
         goal_id = first.goal or goal or scene.goal
         start = np.asarray(start_joints if start_joints is not None else (scene.start_joints or planner.robot.config.home_joints), dtype=float)
@@ -147,6 +148,7 @@ class Rearranger:
                     continue
                 for child in self._moves(node, goal_id, seed, ov, deadline, runs, tried):
                     heapq.heappush(heap, (-sequence_estimate(child.actions), len(child.actions), next(counter), child))
+            deadline.check(f"in the rearrangement search ({len(tried)} sequences tried)")  # a plan that timed out inside
         except DeadlinePassed as exc:
             res = PlanResult(Outcome.TIMEOUT, f"{exc}; tried {len(tried)} sequences: {_summary(tried)}", PlannerKind.PUSHGRASP, 0.0)
             res.tried, res.goal, res.scene = tried, goal_id, scene

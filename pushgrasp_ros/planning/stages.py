@@ -359,7 +359,8 @@ class TimeParameterisation(Stage):
 
 
 class CollisionEstimate(Stage):
-    """The fraction of fresh joint draws of the obstacles' poses that the whole trajectory touches."""
+    """The fraction of fresh joint draws of the obstacles' poses that the whole trajectory touches
+    (risk-bounded checks: the upper end of its 95 % interval, :func:`upper_bound`)."""
 
     name, title = "risk", "collision estimate"
     ABOVE = "collision estimate above max_collision_risk"
@@ -369,10 +370,22 @@ class CollisionEstimate(Stage):
         robot = ctx.robot
         Q = np.array([robot.full_q(p[: len(robot.arm_q_idx)], p[len(robot.arm_q_idx) :]) for p in draft.trajectory.positions])
         col = ctx.risk.estimate(Q, deadline=ctx.deadline)
+        if ctx.options.checks == "risk":  # the upper end of its 95 % interval, not the mean
+            col = upper_bound(col, ctx.risk.n)
         if col > ctx.options.max_collision_risk:
             return self.reject(self.ABOVE)
         draft.collision_estimate = col
         return Segment(self.name)
+
+
+def upper_bound(rate: float, n: int, confidence: float = 0.95) -> float:
+    """The upper end of the two-sided Clopper-Pearson interval of a rate seen in ``n`` draws."""
+    if n <= 0:
+        return float(rate)
+    from scipy.stats import beta
+
+    k = round(rate * n)
+    return 1.0 if k >= n else float(beta.ppf(1 - (1 - confidence) / 2, k + 1, n - k))
 
 
 def default_stages() -> tuple[StartIK, tuple[Stage, ...], tuple[Stage, ...]]:

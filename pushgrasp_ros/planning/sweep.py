@@ -26,6 +26,7 @@ from pushgrasp_ros.hand.barrett import Capsule, PlanarHand, planar_hand
 from pushgrasp_ros.mechanics.push import Pusher
 from pushgrasp_ros.planning.actions import PoseDistribution
 from pushgrasp_ros.planning.candidates import Candidate
+from pushgrasp_ros.planning.clearance import clearance_points, covering_discs
 from pushgrasp_ros.planning.context import PlanContext
 from pushgrasp_ros.planning.negative import NegativeRegion
 from pushgrasp_ros.planning.stages import Draft, Reject, Segment, Stage, TimeParameterisation
@@ -90,6 +91,19 @@ class SweepCandidates:
         out = []
         table = ctx.scene.table
         base = ctx.robot.X_WB.translation[:2]
+        # The other objects' samples as discs, and the hand's discs: the start and the sweep kept clear of them.
+        others = [covering_discs(o, ctx.distinct[o.id]) for o in ctx.scene.objects if o.id != obj.id]
+        oxy = np.concatenate([d[0] for d in others]) if others else np.zeros((0, 2))
+        orad = np.concatenate([d[1] for d in others]) if others else np.zeros(0)
+        hand_pts = clearance_points(hand)
+        counts = {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0, "blockers": {}}
+
+        def clear(h: np.ndarray, v: float, extra: float) -> bool:
+            c, s_ = math.cos(v), math.sin(v)
+            w = h + hand_pts[:, :1] * np.array([c, s_]) + hand_pts[:, 1:2] * np.array([-s_, c])
+            if not len(oxy):
+                return True
+            return bool(np.all(np.linalg.norm(w[:, None] - oxy[None], axis=2) > hand_pts[:, 2:3] + orad[None] + extra))
         for u_deg in np.arange(0.0, 360.0, opts.direction_step_deg):
             u = math.radians(u_deg)
             uh, lh = np.array([math.cos(u), math.sin(u)]), np.array([-math.sin(u), math.cos(u)])
@@ -111,12 +125,19 @@ class SweepCandidates:
                         continue
                     if np.linalg.norm(end - base) < 0.35:
                         continue
+                    h0 = mean + offset * lh - backoff * uh
+                    if not clear(h0, v, ctx.options.clearance):
+                        counts["overlap"] += 1
+                        continue
+                    if not all(clear(h0 + t * uh, v, 0.0) for t in np.arange(0.02, d + 1e-9, 0.02)):
+                        counts["sweep"] += 1
+                        continue
                     out.append((push, Candidate(float(v), a_idx, float(offset), float(backoff), float(d), False, travel=float(u))))
         neg = ctx.task.data.negative
         if neg is not None:  # nominal ends clear of the negative region first
             clear = [bool(neg.planar_clear((np.asarray(obj.pose[:2]) + p * np.array([math.cos(c.travel), math.sin(c.travel)]))[None], r)[0]) for p, c in out]
             out = [o for o, ok in sorted(zip(out, clear, strict=True), key=lambda t: (not t[1], t[0][0])) if ok] + [o for o, ok in zip(out, clear, strict=True) if not ok]
-        return [c for _, c in out], {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0, "blockers": {}}
+        return [c for _, c in out], counts
 
     def pushes(self, ctx: PlanContext, cand: Candidate, region) -> list[list[float]]:
         return [[cand.distance]]

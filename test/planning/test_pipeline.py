@@ -25,7 +25,7 @@ def test_every_stage_is_timed_in_the_result_and_the_message_and_declares_its_rej
     stages = all_stages()
     names = [s.name for s in stages]
     assert names == ["ik", "push_path", "push_sweep", "close", "lift", "approach", "timing", "risk"]
-    assert STAGES == PREPARATION + tuple(names)
+    assert STAGES == PREPARATION + tuple(names) + ("mechanics", "place")
     fields = [ln.split()[1] for ln in PLAN_TIMING.read_text().splitlines() if ln.strip() and not ln.startswith("#")]
     assert sorted(fields) == sorted([*STAGES, "total"]), "PlanTiming.msg must have a field per stage"
     reasons = [r for s in stages for r in s.reasons]

@@ -1,0 +1,143 @@
+"""Rearrangement: moves out of the negative goal region, the sequence search, risk-bounded checks."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from pushgrasp_ros.planning.actions import ActionKind, PoseDistribution, sequence_estimate
+from pushgrasp_ros.planning.negative import NegativeRegion
+from pushgrasp_ros.planning.planner import Outcome, Planner, PlannerOptions
+from pushgrasp_ros.planning.rearrange import RearrangeOptions, Rearranger
+from pushgrasp_ros.planning.stages import upper_bound
+from pushgrasp_ros.scene import parse_scene
+
+BOTTLE = {"shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}}
+CAN = {"shape": "cylinder", "dims": {"radius": 0.033, "height": 0.12}}
+
+
+@pytest.fixture(scope="module")
+def planner():
+    return Planner(options=replace(PlannerOptions(), apertures=(0.26, 0.22, 0.18), time_budget=5.0))
+
+
+def ring(side_gap: float, front_gap: float = 0.02, x: float = 0.72, sigma: float = 0.003):
+    """The bottle with a can in front of it (towards the robot) and a can on each side (``sigma``: theirs, m)."""
+    d = BOTTLE["dims"]["radius"] + CAN["dims"]["radius"]
+    objs = [dict(BOTTLE, id="bottle", pose=[x, 0.0, 0.0], sigma=[0.005, 0.005, 0.0])]
+    objs.append(dict(CAN, id="front", pose=[x - d - front_gap, 0.0, 0.0], sigma=[sigma, sigma, 0.0]))
+    for k, sgn in enumerate((1, -1)):
+        objs.append(dict(CAN, id=f"side{k}", pose=[x + 0.01, sgn * (d + side_gap), 0.0], sigma=[sigma, sigma, 0.0]))
+    return parse_scene({"objects": objs, "goal": "bottle", "samples": 30})
+
+
+@pytest.fixture(scope="module")
+def blocked(planner):
+    scene = ring(0.09)
+    return scene, Rearranger(planner, RearrangeOptions(kinds=(ActionKind.PICK_AND_PLACE,))).plan(scene, overrides={"time_budget": 30.0})
+
+
+def test_a_goal_with_its_own_push_grasp_is_one_action_read_as_today(planner):
+    scene = ring(0.30, front_gap=0.25)
+    alone = planner.plan(scene)
+    seq = Rearranger(planner).plan(scene)
+    assert alone.ok and seq.ok
+    assert len(seq.actions) == 1 and seq.actions[0].kind is ActionKind.PUSH_GRASP
+    a = seq.actions[0]
+    assert a.object_id == "bottle" and a.trajectory is seq.trajectory and a.push == seq.push
+    # The same push-grasp (OMPL's stream goes on between plans of one process: the approach may differ).
+    assert seq.push == alone.push and seq.capture_estimate == alone.capture_estimate
+    assert [n for n, _, _ in seq.trajectory.stages] == [n for n, _, _ in alone.trajectory.stages]
+    doc = seq.to_json()
+    assert doc["actions"][0]["trajectory"] == doc["trajectory"] and doc["actions"][0]["push"] == doc["push"]
+
+
+def test_the_planar_checks_name_what_blocks_the_goal(planner):
+    res = planner.plan(ring(0.09))
+    assert res.outcome is Outcome.NO_PLAN
+    assert "front" in res.planar_blockers and set(res.planar_blockers) <= {"front", "side0", "side1"}
+
+
+def test_a_blocked_goal_is_freed_by_a_pick_and_place_of_its_blocker(planner, blocked):
+    scene, res = blocked
+    assert planner.plan(scene).outcome is Outcome.NO_PLAN
+    assert res.ok, res.message
+    kinds = [a.kind for a in res.actions]
+    assert kinds[-1] is ActionKind.PUSH_GRASP and res.actions[-1].object_id == "bottle"
+    assert ActionKind.PICK_AND_PLACE in kinds and 2 <= len(kinds) <= 4
+    move = res.actions[0]
+    assert [n for n, _, _ in move.trajectory.stages][-4:] == ["carry", "place", "release", "retreat"] or "release" in move.stages
+    # Each action starts where the previous one left the arm.
+    for a, b in zip(res.actions[:-1], res.actions[1:], strict=True):
+        np.testing.assert_allclose(a.trajectory.positions[-1][:7], b.trajectory.positions[0][:7], atol=1e-9)
+    # The sequence's estimate is the product of its actions'.
+    assert res.success_estimate == pytest.approx(sequence_estimate(res.actions))
+    assert 0 < res.success_estimate <= 1
+
+
+def test_a_moved_object_stays_on_the_table_clear_of_the_base_and_of_every_later_action(planner, blocked):
+    scene, res = blocked
+    robot = planner.robot
+    table = scene.table
+    for k, a in enumerate(res.actions[:-1]):
+        s = a.after.samples
+        (cx, cy), (sx, sy) = table.center, table.size
+        assert np.all(np.abs(s[:, 0] - cx) < sx / 2) and np.all(np.abs(s[:, 1] - cy) < sy / 2)
+        assert np.min(np.linalg.norm(s[:, :2] - robot.X_WB.translation[:2], axis=1)) > 0.3
+        # Every later action's trajectory keeps clear of where this one left its object.
+        later = [b.trajectory for b in res.actions[k + 1 :]]
+        paths = [np.array([robot.full_q(p[:7], p[7:]) for p in t.positions]) for t in later]
+        region = NegativeRegion(robot, table, paths)
+        obst = scene.object(a.object_id).obstacle()
+        assert not np.any(region.hits(replace(obst, pose=a.after.mean), s))
+
+
+def test_the_answer_says_what_it_tried(blocked):
+    _, res = blocked
+    assert res.tried and res.tried[0]["actions"] == [] and res.tried[0]["result"] == "no_plan"
+    assert any("relaxed" in t for t in res.tried)
+    doc = res.to_json()
+    assert len(doc["actions"]) == len(res.actions) and doc["tried"] == res.tried
+    assert doc["actions"][0]["kind"] == "pick_and_place" and len(doc["actions"][0]["after"]["covariance"]) == 3
+
+
+def test_a_budget_too_small_for_the_sequence_is_timeout_naming_what_was_tried(planner):
+    res = Rearranger(planner).plan(ring(0.09), overrides={"time_budget": 0.3})
+    assert res.outcome is Outcome.TIMEOUT
+    assert "tried" in res.message and res.tried
+    assert res.planning_time < 0.3 + 0.5
+
+
+def test_no_moves_allowed_is_the_planner_alone(planner):
+    res = Rearranger(planner, RearrangeOptions(max_actions=0)).plan(ring(0.09))
+    assert res.outcome is Outcome.NO_PLAN and res.actions == []
+
+
+def test_the_upper_confidence_bound_of_a_rate():
+    # Clopper-Pearson, 0 of n: 1 - 0.025 ** (1 / n).
+    assert upper_bound(0.0, 1000) == pytest.approx(1 - 0.025 ** (1 / 1000), rel=1e-6)
+    assert upper_bound(0.02, 1000) > 0.02 and upper_bound(1.0, 10) == 1.0
+
+
+def test_risk_bounded_checks_report_the_upper_bound_and_keep_it_below_the_limit(planner):
+    scene = ring(0.10, front_gap=0.3, sigma=0.01)
+    res = planner.plan(scene, overrides={"checks": "risk"})
+    assert res.ok, res.message  # the obstacles at their means in the checks...
+    assert res.collision_estimate <= planner.options.max_collision_risk  # ...and the bound on the fresh draws holds
+    assert res.collision_estimate >= upper_bound(0.0, planner.options.collision_draws) - 1e-12
+    with pytest.raises(ValueError, match="checks must be one of"):
+        PlannerOptions(checks="all")
+
+
+def test_a_pose_distribution_and_its_ellipse():
+    rng = np.random.default_rng(0)
+    s = np.column_stack([rng.normal(0.5, 0.01, 400), rng.normal(0.1, 0.02, 400), rng.normal(math.pi - 0.01, 0.05, 400)])
+    s[:, 2] = (s[:, 2] + np.pi) % (2 * np.pi) - np.pi  # some yaws wrap to -pi
+    d = PoseDistribution.of(s)
+    assert d.mean[0] == pytest.approx(0.5, abs=0.003) and abs(abs(d.mean[2]) - (math.pi - 0.01)) < 0.02
+    assert math.sqrt(d.covariance[2, 2]) == pytest.approx(math.hypot(0.05, 0.05), rel=0.15)  # unwrapped, floor added
+    assert d.contains((0.5, 0.1)) and d.contains((0.5, 0.1 + 2.4 * 0.02 + 0.015))
+    assert not d.contains((0.5, 0.1 + 2.5 * 0.0206 + 0.03))
