@@ -30,6 +30,8 @@ def cmd_plan(args) -> int:
     from pushgrasp_ros.planning.options import PlannerKind
     from pushgrasp_ros.scene import SceneError
 
+    if args.time_budget is not None and not args.time_budget > 0:
+        raise UsageError(f"--time-budget must be positive (s), got {args.time_budget}")
     scene = load_scene_arg(args.scene)
     planner = planner_for(args)(scene)
     t = time.perf_counter()

@@ -101,6 +101,8 @@ CASES = {
     ("plan", "--scene"): [["plan", "--scene", NOPE]],
     ("plan", "--planner"): [["plan", "--planner", "bogus"]],
     ("plan", "--png"): [["plan", "--png", BADDIR]],
+    ("plan", "--checks"): [["plan", "--checks", "all"]],
+    ("plan", "--time-budget"): [["plan", "--time-budget", "0"], ["plan", "--time-budget", "nan"]],
     ("validate-plan", "--scene"): [["validate-plan", "--scene", NOPE]],
     ("validate-plan", "--trials"): [["validate-plan", "--scene", "config/scenes/default.yaml", "--trials", "0"]],
     ("cache warm", "--object"): [["cache", "warm", "--object", "teapot"]],
