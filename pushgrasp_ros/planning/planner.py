@@ -16,7 +16,6 @@ planned with its own :class:`~pushgrasp_ros.planning.context.PlanContext`:
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, replace
 
