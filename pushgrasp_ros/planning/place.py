@@ -24,8 +24,7 @@ from pushgrasp_ros.planning.clearance import covering_discs
 from pushgrasp_ros.planning.context import PlanContext
 from pushgrasp_ros.planning.holding import lifted_goal_hit, pushed_poses
 from pushgrasp_ros.planning.negative import NegativeRegion
-from pushgrasp_ros.planning.stages import Draft, Reject, Segment, Stage
-from pushgrasp_ros.robot.ik import cartesian_path_ik
+from pushgrasp_ros.planning.stages import Draft, Reject, Segment, Stage, straight_line
 from pushgrasp_ros.robot.trajectory import Segment as TrajSegment
 
 
@@ -63,7 +62,7 @@ def free_spots(ctx: PlanContext, held: np.ndarray, negative: NegativeRegion | No
     spots = np.array([(x, y) for x in xs for y in ys]).reshape(-1, 2)
     delta = spots - mean
     placed = held[None, :, :2] + delta[:, None, :]  # [k, n, 2]
-    ok = np.all((np.abs(placed[..., 0] - cx) <= sx / 2 - opts.edge - r_obj) & (np.abs(placed[..., 1] - cy) <= sy / 2 - opts.edge - r_obj), axis=1)
+    ok = np.all(table.holds(placed, opts.edge + r_obj), axis=1)
     base = robot.X_WB.translation[:2]
     ok &= np.linalg.norm(placed - base, axis=2).min(axis=1) > opts.base_clearance
     for o in ctx.scene.objects:
@@ -116,59 +115,49 @@ class Place(Stage):
         return why
 
     def _spot(self, ctx: PlanContext, draft: Draft, delta: np.ndarray) -> Reject | tuple:
-        robot, scenes, opts = ctx.robot, ctx.scenes, ctx.options
+        """The carry (up to a height clear of every other object, across), the put-down, the release
+        and the retreat to the spot ``delta`` [2] away, each checked; or the first reject."""
+        robot, scenes = ctx.robot, ctx.scenes
         hand, open_q = draft.close_q, draft.hand_open
-        q_lift = draft.lift.path[-1]
-        X_lift = robot.tool_pose(robot.full_q(q_lift, hand))
+        q, X = draft.lift.path[-1], robot.tool_pose(robot.full_q(draft.lift.path[-1], hand))
+        p = X.translation.copy()
         tallest = max((o.solid.height for o in ctx.scene.objects if o.id != ctx.goal.id), default=0.0)
-        z_push = ctx.z_push
-        carry_z = max(X_lift.translation[2], z_push + tallest + 0.03)
-        goal_at = np.array(draft.goal_end, dtype=float)  # the object's pose while held, before the carry
-        lift_rise = X_lift.translation[2] - z_push
-        waypoints = []
-        p = X_lift.translation.copy()
-        if carry_z > p[2] + 1e-6:
-            waypoints.append(("carry", np.array([p[0], p[1], carry_z]), hand, True))
-        waypoints.append(("carry", np.array([p[0] + delta[0], p[1] + delta[1], carry_z]), hand, True))
-        waypoints.append(("place", np.array([p[0] + delta[0], p[1] + delta[1], z_push + ctx.task.data.options.drop]), hand, True))
+        carry_z = max(p[2], ctx.z_push + tallest + 0.03)
+        ahead = np.array([delta[0], delta[1], 0.0])
+        lines = [("carry", np.array([p[0], p[1], carry_z])), ("carry", np.array([p[0], p[1], carry_z]) + ahead)]
+        lines.append(("place", np.array([p[0] + delta[0], p[1] + delta[1], ctx.z_push + ctx.task.data.options.drop])))
+        if carry_z <= p[2] + 1e-6:
+            lines.pop(0)
+        held = np.array(draft.goal_end, dtype=float)  # the object's pose while held, at the lift's top
         segs: list[TrajSegment] = []
-        q, X = q_lift, X_lift
-        held_rise = lift_rise
-        for name, target, hq, holding in waypoints:
-            X1 = X.copy()
-            X1.translation = target
-            path = cartesian_path_ik(robot, X, X1, q, hand_q=hq, resolution=0.01)
+        for name, target in lines:
+            path, hit = straight_line(ctx, X, target, q, hand)
             if not path.ok:
                 return self.reject(self.NO_PATH)
-            Q = np.array([robot.full_q(v, hq) for v in path.path])
-            for a, b in zip(Q[:-1], Q[1:], strict=True):
-                if (hit := scenes.push.segment_first_hit(a, b)) is not None:
-                    return self.reject(self.HIT, hit)
-            if holding:
-                move = path.waypoints[-1] - path.waypoints[0]
-                # The held object's pose at the start of this line, lifted by `held_rise` (its sweep is a translation).
-                start = X.translation - X_lift.translation
-                pose = (goal_at[0] + start[0], goal_at[1] + start[1], goal_at[2])
-                if (hit := lifted_goal_hit(ctx, pose, move, scenes.obstacle_samples, rise=held_rise)) is not None:
-                    return self.reject(self.HIT, hit)
-                held_rise += move[2]
-            segs.append(TrajSegment(name, path.path, path.waypoints, hq))
-            q, X = path.path[-1], X1
-        # Release: the fingers open to the push aperture; then the open hand rises.
-        a, b = robot.full_q(q, hand), robot.full_q(q, open_q)
-        if (hit := scenes.push.segment_first_hit(a, b)) is not None:
+            if hit is not None:
+                return self.reject(self.HIT, hit)
+            # The held object only translates with the hand: its swept hull from this line's start.
+            at = X.translation - p
+            pose = (held[0] + at[0], held[1] + at[1], held[2])
+            rise = X.translation[2] - ctx.z_push
+            if (hit := lifted_goal_hit(ctx, pose, path.waypoints[-1] - path.waypoints[0], scenes.obstacle_samples, rise=rise)) is not None:
+                return self.reject(self.HIT, hit)
+            if segs and segs[-1].name == name:  # one carry stage: up, then across
+                last = segs.pop()
+                path_q, pts = np.concatenate([last.path, path.path[1:]]), np.concatenate([last.points, path.waypoints[1:]])
+            else:
+                path_q, pts = path.path, path.waypoints
+            segs.append(TrajSegment(name, path_q, pts, hand))
+            q, X = path.path[-1], robot.tool_pose(robot.full_q(path.path[-1], hand))
+        # Release: the fingers open to the push aperture; then the open hand rises until its fingers clear the object's top.
+        if (hit := scenes.push.segment_first_hit(robot.full_q(q, hand), robot.full_q(q, open_q))) is not None:
             return self.reject(self.HIT, hit)
         segs.append(TrajSegment("release", q[None], None, hand, open_q))
-        # The open hand rises until its fingers clear the object's top.
-        rise = max(opts.lift_height, ctx.goal.solid.height - robot.config.push_height + 0.04)
-        X1 = X.copy()
-        X1.translation = X.translation + np.array([0.0, 0.0, rise])
-        path = cartesian_path_ik(robot, X, X1, q, hand_q=open_q, resolution=0.01)
+        up = max(ctx.options.lift_height, ctx.goal.solid.height - robot.config.push_height + 0.04)
+        path, hit = straight_line(ctx, X, X.translation + np.array([0.0, 0.0, up]), q, open_q)
         if not path.ok:
             return self.reject(self.NO_PATH)
-        Q = np.array([robot.full_q(v, open_q) for v in path.path])
-        for a, b in zip(Q[:-1], Q[1:], strict=True):
-            if (hit := scenes.push.segment_first_hit(a, b)) is not None:
-                return self.reject(self.HIT, hit)
+        if hit is not None:
+            return self.reject(self.HIT, hit)
         segs.append(TrajSegment("retreat", path.path, path.waypoints, open_q))
         return tuple(segs)

@@ -277,19 +277,32 @@ class Lift(Stage):
         robot, scenes, height = ctx.robot, ctx.scenes, ctx.options.lift_height
         q_end, hand = draft.push.path[-1], draft.close_q
         X0 = robot.tool_pose(robot.full_q(q_end, hand))
-        X1 = X0.copy()
-        X1.translation = X0.translation + np.array([0.0, 0.0, height])
-        path = cartesian_path_ik(robot, X0, X1, q_end, hand_q=hand, resolution=0.01)
+        path, hit = straight_line(ctx, X0, X0.translation + np.array([0.0, 0.0, height]), q_end, hand)
         if not path.ok:
             return self.reject(self.NO_PATH)
-        Q = np.array([robot.full_q(q, hand) for q in path.path])
-        for a, b in zip(Q[:-1], Q[1:], strict=True):
-            if (hit := scenes.push.segment_first_hit(a, b)) is not None:
-                return self.reject(self.HIT, hit)
+        if hit is not None:
+            return self.reject(self.HIT, hit)
         if (hit := lifted_goal_hit(ctx, draft.goal_end, path.waypoints[-1] - path.waypoints[0], scenes.obstacle_samples)) is not None:
             return self.reject(self.GOAL_HIT, hit)
         draft.lift = path
         return Segment(self.name, path.path, path.waypoints, hand)
+
+
+def straight_line(ctx: PlanContext, X0: pin.SE3, to: np.ndarray, q_start: np.ndarray, hand: np.ndarray) -> tuple[PathIKResult, str | None]:
+    """The tool's straight line from ``X0`` to the position ``to`` [3] (orientation kept), as a
+    smooth path IK in 1 cm steps, and the first object (or ``"table"``) the arm and hand hit
+    along it against the obstacle samples (``None``: clear, or no path)."""
+    robot = ctx.robot
+    X1 = X0.copy()
+    X1.translation = np.asarray(to, dtype=float)
+    path = cartesian_path_ik(robot, X0, X1, q_start, hand_q=hand, resolution=0.01)
+    if not path.ok:
+        return path, None
+    Q = np.array([robot.full_q(q, hand) for q in path.path])
+    for a, b in zip(Q[:-1], Q[1:], strict=True):
+        if (hit := ctx.scenes.push.segment_first_hit(a, b)) is not None:
+            return path, hit
+    return path, None
 
 
 class Approach(Stage):

@@ -29,8 +29,7 @@ from pushgrasp_ros.planning.candidates import Candidate
 from pushgrasp_ros.planning.clearance import clearance_points, covering_discs
 from pushgrasp_ros.planning.context import PlanContext
 from pushgrasp_ros.planning.negative import NegativeRegion
-from pushgrasp_ros.planning.stages import Draft, Reject, Segment, Stage, TimeParameterisation
-from pushgrasp_ros.robot.ik import cartesian_path_ik
+from pushgrasp_ros.planning.stages import Draft, Reject, Segment, Stage, TimeParameterisation, straight_line
 
 
 @dataclass(frozen=True)
@@ -120,8 +119,7 @@ class SweepCandidates:
                     d = gap + push
                     end = mean + push * uh
                     # Cheap checks: the object's nominal end on the table, away from the base.
-                    (cx, cy), (sx, sy) = table.center, table.size
-                    if abs(end[0] - cx) > sx / 2 - r - 0.03 or abs(end[1] - cy) > sy / 2 - r - 0.03:
+                    if not table.holds(end, r + 0.03):
                         continue
                     if np.linalg.norm(end - base) < 0.35:
                         continue
@@ -166,8 +164,7 @@ class SweepMechanics(Stage):
         h1 = draft.h0 + draft.distance * uh
         world = np.column_stack([h1[0] + ends[:, 0] * uh[0] + ends[:, 1] * lh[0], h1[1] + ends[:, 0] * uh[1] + ends[:, 1] * lh[1], ends[:, 2] + u])
         table, r = ctx.scene.table, ctx.goal.solid.planar_radius
-        (cx, cy), (sx, sy) = table.center, table.size
-        ok = (np.abs(world[:, 0] - cx) <= sx / 2 - r - 0.02) & (np.abs(world[:, 1] - cy) <= sy / 2 - r - 0.02)
+        ok = table.holds(world[:, :2], r + 0.02)
         if task.negative is not None:
             ok &= ~task.negative.hits(ctx.goal.obstacle(), world)
         est = float(np.mean(ok))
@@ -190,15 +187,11 @@ class Rise(Stage):
         robot, hq = ctx.robot, draft.hand_open
         q_end = draft.push.path[-1]
         X0 = robot.tool_pose(robot.full_q(q_end, hq))
-        X1 = X0.copy()
-        X1.translation = X0.translation + np.array([0.0, 0.0, ctx.options.lift_height])
-        path = cartesian_path_ik(robot, X0, X1, q_end, hand_q=hq, resolution=0.01)
+        path, hit = straight_line(ctx, X0, X0.translation + np.array([0.0, 0.0, ctx.options.lift_height]), q_end, hq)
         if not path.ok:
             return self.reject(self.NO_PATH)
-        Q = np.array([robot.full_q(q, hq) for q in path.path])
-        for a, b in zip(Q[:-1], Q[1:], strict=True):
-            if (hit := ctx.scenes.push.segment_first_hit(a, b)) is not None:
-                return self.reject(self.HIT, hit)
+        if hit is not None:
+            return self.reject(self.HIT, hit)
         draft.lift = path
         return Segment(self.name, path.path, path.waypoints, hq)
 

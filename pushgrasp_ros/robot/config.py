@@ -48,6 +48,11 @@ class TableConfig:
         if not self.thickness > 0:
             raise ValueError(f"table.thickness must be positive, got {self.thickness!r}")
 
+    def holds(self, xy, margin: float = 0.0):
+        """Per point [..., 2] (x, y): whether it lies on the top at least ``margin`` (m) inside its edge."""
+        d = np.abs(np.asarray(xy, dtype=float) - np.asarray(self.center))
+        return (d[..., 0] <= self.size[0] / 2 - margin) & (d[..., 1] <= self.size[1] / 2 - margin)
+
 
 @dataclass(frozen=True)
 class HandConfig:
