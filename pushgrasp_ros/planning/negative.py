@@ -55,15 +55,19 @@ class NegativeRegion:
                 radius = max(radius, res.scene.object(res.goal).solid.planar_radius)
         return cls(robot, table, paths, np.concatenate(corridor) if corridor else None, radius)
 
-    def planar_clear(self, xy: np.ndarray, radius: float, margin: float = 0.01) -> np.ndarray:
-        """Per position [n, 2] of an object of planar ``radius``: clear of the tool's low path and the goal's corridor."""
+    def planar_gap(self, xy: np.ndarray, radius: float) -> np.ndarray:
+        """Per position [n, 2] of an object of planar ``radius``: its gap (m) to the tool's low path
+        (grown by the hand's reach) and to the goal's corridor; negative: inside."""
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
-        ok = np.ones(len(xy), dtype=bool)
+        gap = np.full(len(xy), np.inf)
         for pts, r in ((self.points, HAND_REACH), (self.corridor, self.corridor_radius)):
             if len(pts):
-                d = np.linalg.norm(xy[:, None, :] - pts[None, :, :], axis=2).min(axis=1)
-                ok &= d > r + radius + margin
-        return ok
+                gap = np.minimum(gap, np.linalg.norm(xy[:, None, :] - pts[None, :, :], axis=2).min(axis=1) - r - radius)
+        return gap
+
+    def planar_clear(self, xy: np.ndarray, radius: float, margin: float = 0.01) -> np.ndarray:
+        """Per position [n, 2] of an object of planar ``radius``: clear of the tool's low path and the goal's corridor."""
+        return self.planar_gap(xy, radius) > margin
 
     def hits(self, obstacle: Obstacle, poses: np.ndarray) -> np.ndarray:
         """Per pose [n, 3] of ``obstacle``: whether the robot, anywhere along the later paths, touches it there."""

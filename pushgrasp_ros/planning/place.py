@@ -24,7 +24,7 @@ from pushgrasp_ros.planning.clearance import covering_discs
 from pushgrasp_ros.planning.context import PlanContext
 from pushgrasp_ros.planning.holding import lifted_goal_hit, pushed_poses
 from pushgrasp_ros.planning.negative import NegativeRegion
-from pushgrasp_ros.planning.stages import Draft, Reject, Segment, Stage, straight_line
+from pushgrasp_ros.planning.stages import Draft, Reject, Segment, Stage, clear_rise, straight_line
 from pushgrasp_ros.robot.trajectory import Segment as TrajSegment
 
 
@@ -33,7 +33,8 @@ class PlaceOptions:
     """grid: spacing (m) of the spots tried; edge: margin (m) inside the table's edge;
     base_clearance: distance (m) from the robot's base axis; spacing: gap (m) to every
     other object's samples; max_spots: spots checked in full; drop: height (m) above
-    the table where the object is let go."""
+    the table where the object is let go; palm_gap: how far (m) from the palm a held
+    sample may end (:class:`Hold`)."""
 
     grid: float = 0.03
     edge: float = 0.03
@@ -41,6 +42,7 @@ class PlaceOptions:
     spacing: float = 0.02
     max_spots: int = 6
     drop: float = 0.004
+    palm_gap: float = 0.02
 
 
 @dataclass(frozen=True)
@@ -79,6 +81,28 @@ def free_spots(ctx: PlanContext, held: np.ndarray, negative: NegativeRegion | No
     return delta[np.argsort(np.linalg.norm(delta, axis=1), kind="stable")]
 
 
+class Hold(Stage):
+    """The object deep enough in the hand to be carried: every sample, pushed into the hand by the
+    mechanics, ends against the palm (within ``PlaceOptions.palm_gap``).  A grasp near the
+    fingertips lifts a goal but squeezes out an object that is carried and set down: in MuJoCo
+    the fingers closing 7.5 cm out flung a bottle upwards.  A longer push may bring it in."""
+
+    name, title = "close", "hold check"
+    SHALLOW = "hold: the pushed samples end too far from the palm to carry"
+    reasons = (SHALLOW,)
+    longer_may_help = True
+
+    def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
+        held = pushed_poses(ctx, draft, ctx.distinct[ctx.goal.id])
+        h1 = draft.h0 + draft.distance * draft.v_hat
+        depth = (held[:, :2] - h1) @ draft.v_hat  # each centre's distance ahead of the palm's tool origin
+        gap = depth - ctx.goal.solid.planar_radius
+        if float(np.max(gap)) > ctx.task.data.options.palm_gap:
+            return self.reject(self.SHALLOW)
+        draft.held = held
+        return Segment(self.name)
+
+
 class Place(Stage):
     """Carry the held object to a free spot at a height clear of every object, set it down, open, rise."""
 
@@ -92,7 +116,7 @@ class Place(Stage):
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
         task: PlaceTask = ctx.task.data
         opts = task.options
-        held = pushed_poses(ctx, draft, ctx.distinct[ctx.goal.id])
+        held = draft.held
         spots = free_spots(ctx, held, task.negative, opts)
         if len(spots) == 0:
             return self.reject(self.NO_SPOT)
@@ -153,8 +177,7 @@ class Place(Stage):
         if (hit := scenes.push.segment_first_hit(robot.full_q(q, hand), robot.full_q(q, open_q))) is not None:
             return self.reject(self.HIT, hit)
         segs.append(TrajSegment("release", q[None], None, hand, open_q))
-        up = max(ctx.options.lift_height, ctx.goal.solid.height - robot.config.push_height + 0.04)
-        path, hit = straight_line(ctx, X, X.translation + np.array([0.0, 0.0, up]), q, open_q)
+        path, hit = straight_line(ctx, X, X.translation + np.array([0.0, 0.0, clear_rise(ctx)]), q, open_q)
         if not path.ok:
             return self.reject(self.NO_PATH)
         if hit is not None:

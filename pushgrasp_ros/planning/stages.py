@@ -100,6 +100,7 @@ class Draft:
     after: object = None  # pushgrasp_ros.planning.actions.PoseDistribution
     place: tuple[float, float, float] | None = None
     estimate: float | None = None
+    held: np.ndarray | None = None  # a pick-and-place: the object's samples where the push leaves them in the hand
 
     @classmethod
     def of(cls, ctx: PlanContext, cand: Candidate) -> Draft:
@@ -303,6 +304,13 @@ def straight_line(ctx: PlanContext, X0: pin.SE3, to: np.ndarray, q_start: np.nda
         if (hit := ctx.scenes.push.segment_first_hit(a, b)) is not None:
             return path, hit
     return path, None
+
+
+def clear_rise(ctx: PlanContext) -> float:
+    """How far (m) the open hand rises after letting its object go: ``lift_height``, or until its
+    fingers (at push height) clear the object's top by 4 cm, so that the next action's approach
+    starts clear of the object wherever it stands."""
+    return max(ctx.options.lift_height, ctx.goal.solid.height - ctx.robot.config.push_height + 0.04)
 
 
 class Approach(Stage):

@@ -23,25 +23,29 @@ from dataclasses import dataclass
 import numpy as np
 
 from pushgrasp_ros.hand.barrett import Capsule, PlanarHand, planar_hand
-from pushgrasp_ros.mechanics.push import Pusher
+from pushgrasp_ros.mechanics.push import PushOptions, Pusher
 from pushgrasp_ros.planning.actions import PoseDistribution
 from pushgrasp_ros.planning.candidates import Candidate
 from pushgrasp_ros.planning.clearance import clearance_points, covering_discs
 from pushgrasp_ros.planning.context import PlanContext
 from pushgrasp_ros.planning.negative import NegativeRegion
-from pushgrasp_ros.planning.stages import Draft, Reject, Segment, Stage, TimeParameterisation, straight_line
+from pushgrasp_ros.planning.stages import Draft, Reject, Segment, Stage, TimeParameterisation, clear_rise, straight_line
 
 
 @dataclass(frozen=True)
 class SweepOptions:
     """directions: sweep directions tried (deg step over [0, 360)); pushes: how far (m) the hand
-    pushes past its first contact; samples: object samples pushed through the mechanics;
+    pushes past its first contact; samples: object samples pushed through the mechanics,
+    each at every finger-object friction of ``frictions`` and shifted sideways by 0 and
+    +-``jitter`` (m);
     min_estimate: the smallest fraction of them that must end clear of the negative region."""
 
-    direction_step_deg: float = 45.0
-    pushes: tuple[float, ...] = (0.08, 0.12, 0.16)
-    samples: int = 16
-    min_estimate: float = 0.6
+    direction_step_deg: float = 22.5
+    pushes: tuple[float, ...] = (0.08, 0.12, 0.16, 0.20)
+    samples: int = 8
+    jitter: float = 0.01
+    frictions: tuple[float, ...] = (0.1, 0.8)
+    min_estimate: float = 0.4
 
 
 @dataclass(frozen=True)
@@ -66,11 +70,12 @@ def _lead(pusher: PlanarHand) -> float:
     return max(max(c.p0[0], c.p1[0]) + c.radius for c in pusher.capsules)
 
 
-def _span(pusher: PlanarHand) -> tuple[float, float]:
-    """The sweep-frame y range of the parts that lead (within 3 cm of the front)."""
-    lead = _lead(pusher)
-    ys = [y for c in pusher.capsules for x, y in (c.p0, c.p1) if max(c.p0[0], c.p1[0]) + c.radius > lead - 0.03]
-    return min(ys), max(ys)
+def _contacts_y(pusher: PlanarHand) -> tuple[float, float]:
+    """Where (sweep-frame y, m) the object's centre may meet the hand's side: at the part that
+    leads (a Barrett finger's knuckle), and half-way from the palm's line to it, where it slides
+    along the proximal link into the corner by the palm."""
+    lead = max((p for c in pusher.capsules for p in (c.p0, c.p1)), key=lambda p: p[0])
+    return float(lead[1]), float(lead[1]) / 2
 
 
 class SweepCandidates:
@@ -108,13 +113,11 @@ class SweepCandidates:
             uh, lh = np.array([math.cos(u), math.sin(u)]), np.array([-math.sin(u), math.cos(u)])
             for side in (1, -1):
                 pusher = side_pusher(hand, side)
-                lo, hi = _span(pusher)
                 v = u - side * math.pi / 2  # the hand's yaw: its `side` faces u
-                # The samples' middle on the middle of the leading parts: h0 = mean + offset * left(u) - backoff * u.
-                offset = -(lo + hi) / 2
                 ahead = (samples[:, :2] - mean) @ uh
                 backoff = _lead(pusher) + ctx.options.clearance + r + max(0.0, -float(ahead.min())) + 0.01
-                for push in opts.pushes:
+                # The samples' middle where the side meets it: h0 = mean + offset * left(u) - backoff * u.
+                for push, offset in ((p_, -y) for y in _contacts_y(pusher) for p_ in opts.pushes):
                     gap = backoff - _lead(pusher) - r
                     d = gap + push
                     end = mean + push * uh
@@ -132,9 +135,10 @@ class SweepCandidates:
                         continue
                     out.append((push, Candidate(float(v), a_idx, float(offset), float(backoff), float(d), False, travel=float(u))))
         neg = ctx.task.data.negative
-        if neg is not None:  # nominal ends clear of the negative region first
-            clear = [bool(neg.planar_clear((np.asarray(obj.pose[:2]) + p * np.array([math.cos(c.travel), math.sin(c.travel)]))[None], r)[0]) for p, c in out]
-            out = [o for o, ok in sorted(zip(out, clear, strict=True), key=lambda t: (not t[1], t[0][0])) if ok] + [o for o, ok in zip(out, clear, strict=True) if not ok]
+        if neg is not None:  # the nominal ends farthest from the negative region first (up to 5 cm), then the shorter pushes
+            ends = np.array([np.asarray(obj.pose[:2]) + p * np.array([math.cos(c.travel), math.sin(c.travel)]) for p, c in out]).reshape(-1, 2)
+            gaps = np.minimum(neg.planar_gap(ends, r), 0.05)
+            out = [o for _, o in sorted(zip(gaps, out, strict=True), key=lambda t: (-round(float(t[0]), 3), t[1][0]))]
         return [c for _, c in out], counts
 
     def pushes(self, ctx: PlanContext, cand: Candidate, region) -> list[list[float]]:
@@ -151,16 +155,20 @@ class SweepMechanics(Stage):
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
         task: SweepTask = ctx.task.data
         side = 1 if math.isclose((draft.cand.travel - draft.cand.v) % (2 * math.pi), math.pi / 2, abs_tol=1e-6) else -1
-        pusher = Pusher(side_pusher(planar_hand(draft.aperture, ctx.robot.hand), side), ctx.goal.spec.footprint())
+        hand = side_pusher(planar_hand(draft.aperture, ctx.robot.hand), side)
         u = draft.cand.travel
         uh, lh = np.array([math.cos(u), math.sin(u)]), np.array([-math.sin(u), math.cos(u)])
         samples = ctx.distinct[ctx.goal.id][: task.options.samples]
         rel = samples[:, :2] - draft.h0
-        ends = []
-        for p in np.column_stack([rel @ uh, rel @ lh, samples[:, 2] - u]):
-            e = pusher.simulate(p, draft.distance, stop_when_stable=False).poses[-1]
-            ends.append(e)
-        ends = np.array(ends)
+        starts = np.column_stack([rel @ uh, rel @ lh, samples[:, 2] - u])
+        # Each sample at both ends of the finger friction's range (with little the object slides along
+        # the hand's side, with much it sticks) and moved sideways by +-`jitter`: where the side meets
+        # it at a knuckle, a small shift decides which way it slides (MuJoCo showed both).
+        shifts = [np.array([0.0, dy, 0.0]) for dy in (-task.options.jitter, 0.0, task.options.jitter)]
+        ends = np.array([
+            Pusher(hand, ctx.goal.spec.footprint(), PushOptions(mu_c=mu)).simulate(p + dp, draft.distance, stop_when_stable=False).poses[-1]
+            for mu in task.options.frictions for p in starts for dp in shifts
+        ])  # fmt: skip
         h1 = draft.h0 + draft.distance * uh
         world = np.column_stack([h1[0] + ends[:, 0] * uh[0] + ends[:, 1] * lh[0], h1[1] + ends[:, 0] * uh[1] + ends[:, 1] * lh[1], ends[:, 2] + u])
         table, r = ctx.scene.table, ctx.goal.solid.planar_radius
@@ -176,7 +184,8 @@ class SweepMechanics(Stage):
 
 
 class Rise(Stage):
-    """The open hand straight up ``lift_height`` after the sweep, against the other objects' samples and the table."""
+    """The open hand straight up after the sweep until its fingers clear the object's top
+    (:func:`~pushgrasp_ros.planning.stages.clear_rise`), against the other objects' samples and the table."""
 
     name, title = "lift", "rise after the sweep"
     NO_PATH = "rise: no smooth IK"
@@ -187,7 +196,7 @@ class Rise(Stage):
         robot, hq = ctx.robot, draft.hand_open
         q_end = draft.push.path[-1]
         X0 = robot.tool_pose(robot.full_q(q_end, hq))
-        path, hit = straight_line(ctx, X0, X0.translation + np.array([0.0, 0.0, ctx.options.lift_height]), q_end, hq)
+        path, hit = straight_line(ctx, X0, X0.translation + np.array([0.0, 0.0, clear_rise(ctx)]), q_end, hq)
         if not path.ok:
             return self.reject(self.NO_PATH)
         if hit is not None:
