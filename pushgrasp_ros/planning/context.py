@@ -100,6 +100,9 @@ class PlanContext:
     seeds: object  # :class:`~pushgrasp_ros.planning.seeds.SeedLibrary`
     #: Notes on the scene as planned (catalog matches), appended to the result's message.
     notes: list[str] = field(default_factory=list)
+    #: The hand joints the trajectory starts from (``None``: the robot's rest state); a
+    #: rearrangement's later action starts where the previous one left the hand.
+    start_hand: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         #: The IK restarts' generator, seeded per request.

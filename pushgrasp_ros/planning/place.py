@@ -41,7 +41,7 @@ class PlaceOptions:
     base_clearance: float = 0.35
     spacing: float = 0.02
     max_spots: int = 6
-    drop: float = 0.004
+    drop: float = 0.03
     palm_gap: float = 0.02
 
 
@@ -99,7 +99,13 @@ class Hold(Stage):
         gap = depth - ctx.goal.solid.planar_radius
         if float(np.max(gap)) > ctx.task.data.options.palm_gap:
             return self.reject(self.SHALLOW)
-        draft.held = held
+        # The close then moves it sideways towards the hand's centre line (MuJoCo: up to 5 cm, the
+        # lone finger pushing it against the pair): it is held anywhere between, so both count.
+        left = draft.left
+        side = (held[:, :2] - h1) @ left
+        centred = held.copy()
+        centred[:, :2] -= side[:, None] * left[None]
+        draft.held = np.concatenate([held, centred])
         return Segment(self.name)
 
 
@@ -152,7 +158,12 @@ class Place(Stage):
         lines.append(("place", np.array([p[0] + delta[0], p[1] + delta[1], ctx.z_push + ctx.task.data.options.drop])))
         if carry_z <= p[2] + 1e-6:
             lines.pop(0)
-        held = np.array(draft.goal_end, dtype=float)  # the object's pose while held, at the lift's top
+        # The object's nominal pose while held (the lift's top): where the push left it, and moved to the hand's centre line.
+        g = np.array(draft.goal_end, dtype=float)
+        h1 = draft.h0 + draft.distance * draft.v_hat
+        centred = g.copy()
+        centred[:2] -= ((g[:2] - h1) @ draft.left) * draft.left
+        nominal = (g, centred)
         segs: list[TrajSegment] = []
         for name, target in lines:
             path, hit = straight_line(ctx, X, target, q, hand)
@@ -162,10 +173,11 @@ class Place(Stage):
                 return self.reject(self.HIT, hit)
             # The held object only translates with the hand: its swept hull from this line's start.
             at = X.translation - p
-            pose = (held[0] + at[0], held[1] + at[1], held[2])
             rise = X.translation[2] - ctx.z_push
-            if (hit := lifted_goal_hit(ctx, pose, path.waypoints[-1] - path.waypoints[0], scenes.obstacle_samples, rise=rise)) is not None:
-                return self.reject(self.HIT, hit)
+            for held in nominal:
+                pose = (held[0] + at[0], held[1] + at[1], held[2])
+                if (hit := lifted_goal_hit(ctx, pose, path.waypoints[-1] - path.waypoints[0], scenes.obstacle_samples, rise=rise)) is not None:
+                    return self.reject(self.HIT, hit)
             if segs and segs[-1].name == name:  # one carry stage: up, then across
                 last = segs.pop()
                 path_q, pts = np.concatenate([last.path, path.path[1:]]), np.concatenate([last.points, path.waypoints[1:]])
@@ -173,10 +185,12 @@ class Place(Stage):
                 path_q, pts = path.path, path.waypoints
             segs.append(TrajSegment(name, path_q, pts, hand))
             q, X = path.path[-1], robot.tool_pose(robot.full_q(path.path[-1], hand))
-        # Release: the fingers open to the push aperture; then the open hand rises until its fingers clear the object's top.
-        if (hit := scenes.push.segment_first_hit(robot.full_q(q, hand), robot.full_q(q, open_q))) is not None:
+        # Release: the fingers open to the push aperture from wherever they stalled on the object
+        # (checked and timed from their limit); then the open hand rises until they clear its top.
+        closed = robot.hand.closed_positions(open_q)
+        if (hit := scenes.push.segment_first_hit(robot.full_q(q, closed), robot.full_q(q, open_q))) is not None:
             return self.reject(self.HIT, hit)
-        segs.append(TrajSegment("release", q[None], None, hand, open_q))
+        segs.append(TrajSegment("release", q[None], None, closed, open_q))
         path, hit = straight_line(ctx, X, X.translation + np.array([0.0, 0.0, clear_rise(ctx)]), q, open_q)
         if not path.ok:
             return self.reject(self.NO_PATH)

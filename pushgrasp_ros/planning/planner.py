@@ -169,6 +169,7 @@ class Planner:
         overrides: dict | None = None,
         deadline: Deadline | None = None,
         task: Task | None = None,
+        start_hand=None,
     ) -> PlanResult:
         """Plan for ``goal`` (default: the scene's goal).  Never raises for bad input: INVALID_INPUT.
 
@@ -180,7 +181,8 @@ class Planner:
         its next check point with TIMEOUT (a node shutting down sets it).
         ``deadline``: a deadline shared with other plans (a rearrangement's
         sequence), in place of the budget's own.  ``task``: what the plan does
-        with its object (default: grasp it).
+        with its object (default: grasp it).  ``start_hand``: the hand joints
+        the trajectory starts from (default: the robot's rest state).
         """
         t0 = time.perf_counter() if started is None else started
         timing = dict.fromkeys(STAGES, 0.0)
@@ -197,6 +199,8 @@ class Planner:
         except RegionsNotReady as exc:
             return _finish(PlanResult(Outcome.TIMEOUT, deadline.why() if deadline.cancelled else str(exc), kind, 0.0), t0, timing)
         ctx.task = task
+        if start_hand is not None:
+            ctx.start_hand = np.asarray(start_hand, dtype=float)
         generator = task.generator or self.generators[kind]
         stages = (
             self.start_ik,

@@ -76,6 +76,7 @@ class _Node:
     scene: Scene
     actions: list  # moves so far (Action)
     start: np.ndarray  # arm joints where the last move left the arm
+    hand: np.ndarray | None = None  # hand joints where it left the hand
     goal: PlanResult | None = None  # the goal's plan in this scene, once tried
     #: The negative region this sequence is clearing and the objects still in it, in order.
     pending: tuple | None = None
@@ -126,7 +127,7 @@ class Rearranger:
         tried: list[dict] = [{"actions": [], "result": first.outcome.value, "message": first.message}]
         ov = dict(overrides or {})
         counter = itertools.count()
-        root = _Node(scene, [], start, first)
+        root = _Node(scene, [], start, None, first)
         heap = [(-1.0, 0, next(counter), root)]
         best_fail = first
         try:
@@ -134,16 +135,19 @@ class Rearranger:
                 key, n_moves, _, node = heapq.heappop(heap)
                 deadline.check(f"in the rearrangement search ({len(tried)} sequences tried)")
                 if node.goal is None:  # a new scene: the goal's grasp in it
-                    node.goal = planner.plan(node.scene, goal_id, seed=seed, start_joints=node.start, started=t0, overrides={**ov, "max_full_checks": self.options.goal_full_checks}, deadline=deadline)
+                    node.goal = planner.plan(
+                        node.scene, goal_id, seed=seed, start_joints=node.start, start_hand=node.hand, started=t0,
+                        overrides={**ov, "max_full_checks": self.options.goal_full_checks}, deadline=deadline,
+                    )  # fmt: skip
                     runs.append(node.goal)
                     tried.append({"actions": _names(node.actions), "result": node.goal.outcome.value, "message": node.goal.message})
                     if node.goal.ok:
                         est = sequence_estimate([*node.actions, *node.goal.actions])
-                        heapq.heappush(heap, (-est, n_moves, next(counter), _Node(node.scene, [*node.actions, *node.goal.actions], node.start, node.goal)))
+                        heapq.heappush(heap, (-est, n_moves, next(counter), _Node(node.scene, [*node.actions, *node.goal.actions], node.start, node.hand, node.goal)))
                         continue
                     best_fail = node.goal
                 if node.goal.ok:  # a whole sequence, the best left
-                    return _timed(self._answer(node, tried), t0, runs)
+                    return _timed(self._answer(node, tried, first.scene), t0, runs)
                 if n_moves >= self.options.max_actions:
                     continue
                 for child in self._moves(node, goal_id, seed, ov, deadline, runs, tried):
@@ -175,8 +179,9 @@ class Rearranger:
                 tried.append({"actions": [*_names(node.actions), f"{kind.value} {obj}"], "result": res.outcome.value, "message": res.message})
                 if res.ok:
                     a = res.actions[0]
-                    end = a.trajectory.positions[-1][: len(self.planner.robot.arm_q_idx)]
-                    out.append(_Node(moved(node.scene, obj, a.after), [*node.actions, a], end, pending=(negative, rest) if rest else None))
+                    n_arm = len(self.planner.robot.arm_q_idx)
+                    end = a.trajectory.positions[-1]
+                    out.append(_Node(moved(node.scene, obj, a.after), [*node.actions, a], end[:n_arm], end[n_arm:], pending=(negative, rest) if rest else None))
         return out
 
     def _regions(self, node: _Node, goal_id: str, seed: int, ov: dict, deadline: Deadline, runs: list, tried: list, left: int) -> list[tuple]:
@@ -197,7 +202,7 @@ class Rearranger:
                     break
                 seen.add(key)
                 relaxed = planner.plan(
-                    without(node.scene, removed), goal_id, seed=seed, start_joints=node.start, overrides={**ov, "max_full_checks": opts.goal_full_checks}, deadline=deadline
+                    without(node.scene, removed), goal_id, seed=seed, start_joints=node.start, start_hand=node.hand, overrides={**ov, "max_full_checks": opts.goal_full_checks}, deadline=deadline
                 )
                 runs.append(relaxed)
                 tried.append({"actions": _names(node.actions), "relaxed": list(removed), "result": relaxed.outcome.value, "message": relaxed.message})
@@ -218,10 +223,13 @@ class Rearranger:
         data = PlaceTask(negative) if kind is ActionKind.PICK_AND_PLACE else SweepTask(negative)
         task = Task(data=data, **self._stages[kind])
         over = {**ov, "max_full_checks": self.options.move_full_checks}
-        return self.planner.plan(node.scene, obj, seed=seed, start_joints=node.start, overrides=over, deadline=deadline, task=task)
+        return self.planner.plan(node.scene, obj, seed=seed, start_joints=node.start, start_hand=node.hand, overrides=over, deadline=deadline, task=task)
 
-    def _answer(self, node: _Node, tried: list) -> PlanResult:
+    def _answer(self, node: _Node, tried: list, scene: Scene) -> PlanResult:
+        """The sequence's result: the goal's plan with every action, and the scene as it was planned first
+        (its objects where they stood before the first move; each action says where its object ends)."""
         res = node.goal
+        res.scene = scene
         res.actions = list(node.actions)
         moves = res.actions[:-1]
         if moves:

@@ -373,7 +373,7 @@ class TimeParameterisation(Stage):
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
         robot = ctx.robot
         draft.trajectory = build_trajectory(
-            robot, robot.hand_q(None), draft.approach.path, draft.push.path, draft.push.waypoints, draft.aperture, draft.close_q,
+            robot, robot.hand_q(None) if ctx.start_hand is None else ctx.start_hand, draft.approach.path, draft.push.path, draft.push.waypoints, draft.aperture, draft.close_q,
             draft.lift.path, draft.lift.waypoints, ctx.options.trajectory, after=draft.after_segments,
         )  # fmt: skip
         return Segment(self.name)

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pushgrasp_ros.hand.barrett import Capsule, PlanarHand, planar_hand
-from pushgrasp_ros.mechanics.push import PushOptions, Pusher
+from pushgrasp_ros.mechanics.push import Pusher, PushOptions
 from pushgrasp_ros.planning.actions import PoseDistribution
 from pushgrasp_ros.planning.candidates import Candidate
 from pushgrasp_ros.planning.clearance import clearance_points, covering_discs

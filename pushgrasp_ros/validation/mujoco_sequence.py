@@ -48,6 +48,8 @@ def _run(world: World, robot, traj, opts: SimOptions) -> float:
     grip_from = stage.get("close", (np.inf, np.inf))
     grip_to = stage.get("release", (traj.duration + opts.settle_time, None))[0]
     closed = np.array([robot.model.upperPositionLimit[i] for i in robot.hand_q_idx[1:]])
+    release = stage.get("release")
+    stalled = None  # the fingers where they stalled, when the release begins
     worst = 0.0
     n_arm = len(robot.arm_q_idx)
     steps = int((traj.duration + opts.settle_time) / opts.timestep)
@@ -58,6 +60,13 @@ def _run(world: World, robot, traj, opts: SimOptions) -> float:
         if grip_from[0] <= t < grip_to:
             frac = min(1.0, (t - grip_from[0]) / max(grip_from[1] - grip_from[0], 1e-6))
             target[n_arm + 1 :] = target[n_arm + 1 :] + frac * (closed - target[n_arm + 1 :])
+        elif release is not None and release[0] <= t < release[1]:
+            # The fingers open from where they stalled, at the planned pace, not from the planned contact.
+            if stalled is None:
+                stalled = d.qpos[world.hand_qpos][1:].copy()
+            frac = (t - release[0]) / max(release[1] - release[0], 1e-6)
+            goal = np.array([np.interp(release[1], times, P[:, j]) for j in range(n_arm + 1, P.shape[1])])
+            target[n_arm + 1 :] = stalled + frac * (goal - stalled)
         servo(world, target[:n_arm], speed, target[n_arm:])
         mujoco.mj_step(m, d)
         worst = max(worst, float(np.max(np.abs(d.qpos[world.arm_qpos] - target[:n_arm]))))

@@ -36,7 +36,7 @@ def ring(side_gap: float, front_gap: float = 0.02, x: float = 0.72, sigma: float
 
 @pytest.fixture(scope="module")
 def blocked(planner):
-    scene = ring(0.09)
+    scene = ring(0.09, front_gap=0.04)
     return scene, Rearranger(planner, RearrangeOptions(kinds=(ActionKind.PICK_AND_PLACE,))).plan(scene, overrides={"time_budget": 30.0})
 
 
@@ -76,6 +76,8 @@ def test_a_blocked_goal_is_freed_by_a_pick_and_place_of_its_blocker(planner, blo
     # The sequence's estimate is the product of its actions'.
     assert res.success_estimate == pytest.approx(sequence_estimate(res.actions))
     assert 0 < res.success_estimate <= 1
+    # The answer's scene is the one planned first: every object where it stood before the first move.
+    assert {o.id: o.pose for o in res.scene.objects} == {o.id: o.pose for o in scene.objects}
 
 
 def test_a_moved_object_stays_on_the_table_clear_of_the_base_and_of_every_later_action(planner, blocked):
