@@ -13,6 +13,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/DetectedObject.msg"
   "msg/DetectedObjectArray.msg"
   "msg/PushGrasp.msg"
+  "msg/PushGraspAction.msg"
   "msg/PlanTiming.msg"
   "msg/PlanPushGraspRequest.msg"
   "msg/PlanPushGraspResponse.msg"

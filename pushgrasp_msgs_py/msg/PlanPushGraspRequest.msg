@@ -8,7 +8,8 @@ string goal_id
 # Start configuration; empty name and position: the latest
 # sensor_msgs/JointState received, else the configured home configuration.
 sensor_msgs/JointState start_state
-# "pushgrasp" (default when empty) or "tsr" (the static Uncertainty-TSR baseline).
+# "pushgrasp" (default when empty), "tsr" (the static Uncertainty-TSR baseline) or
+# "rearrange" (where clutter blocks the goal, move the blockers first: see actions).
 string planner
 # Pose samples per object; 0: the configured default.
 uint32 samples

@@ -21,3 +21,9 @@ trajectory_msgs/JointTrajectory trajectory
 float64 planning_time
 # planning_time by stage.
 pushgrasp_msgs/PlanTiming timing
+# The plan as a sequence of actions, the goal's push-grasp last.  One action: the fields above
+# describe it.  More (planner "rearrange"): the fields above describe the last; run every
+# action's trajectory in order.
+pushgrasp_msgs/PushGraspAction[] actions
+# The sequence's success estimate: the product of its actions'.
+float64 success_estimate

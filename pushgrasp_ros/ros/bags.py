@@ -354,7 +354,7 @@ def plan_offline(path: str | Path, out: str | Path, *, goal: str | None = None, 
     # The planner (pinocchio, coal, OMPL, numba) and the node: imported by this command alone.
     from pushgrasp_ros.planning.factory import build_planner
     from pushgrasp_ros.planning.options import PlannerKind
-    from pushgrasp_ros.ros.convert import detections_to_scene, push_grasp_msg, trajectory_msg
+    from pushgrasp_ros.ros.convert import action_msg, detections_to_scene, push_grasp_msg, trajectory_msg
     from pushgrasp_ros.ros.params import STATUS
     from pushgrasp_ros.scene import SceneError
 
@@ -395,6 +395,8 @@ def plan_offline(path: str | Path, out: str | Path, *, goal: str | None = None, 
                 if result.ok:
                     res.push_grasp = push_grasp_msg(result, msg.header.frame_id, msg.header.stamp)
                     res.trajectory = trajectory_msg(result.trajectory, msg.header.frame_id, msg.header.stamp)
+                    res.actions = [action_msg(a, msg.header.frame_id, msg.header.stamp, planner.robot.config.table.height) for a in result.actions]
+                    res.success_estimate = float(result.success_estimate or 0.0)
                     counts["success"] += 1
             except SceneError as exc:
                 res.status = R.UNKNOWN_OBJECT if "unknown object id" in str(exc) else (R.NO_DETECTIONS if "empty" in str(exc) else R.INVALID_INPUT)

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 from builtin_interfaces.msg import Duration
-from geometry_msgs.msg import Point, Pose, PoseStamped, Vector3
-from pushgrasp_msgs.msg import DetectedObject, PushGrasp
+from geometry_msgs.msg import Point, Pose, PoseStamped, PoseWithCovariance, Vector3
+from pushgrasp_msgs.msg import DetectedObject, PlanPushGraspResponse, PushGrasp, PushGraspAction
 from std_msgs.msg import ColorRGBA, Header
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
@@ -93,21 +93,74 @@ def pose_msg(xyzquat) -> Pose:
 
 def push_grasp_msg(result, frame_id: str, stamp) -> PushGrasp:
     """The PushGrasp message of a successful :class:`PlanResult`."""
-    push = result.push
+    return push_msg(result.push, result.capture_estimate, result.collision_estimate, result.start_overlap, frame_id, stamp)
+
+
+def push_msg(push, capture: float | None, collision: float | None, overlap: float | None, frame_id: str, stamp) -> PushGrasp:
+    """A :class:`~pushgrasp_ros.planning.result.PushGrasp` and its estimates as a message."""
     return PushGrasp(
         direction=Vector3(x=float(push.direction[0]), y=float(push.direction[1]), z=0.0),
         distance=float(push.distance),
         aperture=float(push.aperture),
         lateral_offset=float(push.lateral_offset),
         hand_start=PoseStamped(header=Header(frame_id=frame_id, stamp=stamp), pose=pose_msg(push.hand_start)),
-        capture_estimate=float(result.capture_estimate or 0.0),
-        collision_estimate=float(result.collision_estimate or 0.0),
-        start_overlap=float(result.start_overlap or 0.0),
+        capture_estimate=float(capture or 0.0),
+        collision_estimate=float(collision or 0.0),
+        start_overlap=float(overlap or 0.0),
     )
+
+
+def response_msg(res) -> PlanPushGraspResponse:
+    """The service's response as the message of the same fields (``planned_sequence``, the bags)."""
+    out = PlanPushGraspResponse()
+    for f in res.get_fields_and_field_types():
+        setattr(out, f, getattr(res, f))
+    return out
 
 
 def _color(r, g, b, a=1.0) -> ColorRGBA:
     return ColorRGBA(r=float(r), g=float(g), b=float(b), a=float(a))
+
+
+ACTION_KINDS = {"push_grasp": PushGraspAction.PUSH_GRASP, "sweep": PushGraspAction.SWEEP, "pick_and_place": PushGraspAction.PICK_AND_PLACE}
+
+
+def action_msg(action, frame_id: str, stamp, table_height: float) -> PushGraspAction:
+    """A plan's :class:`~pushgrasp_ros.planning.actions.Action` as a message."""
+    m = PushGraspAction(kind=ACTION_KINDS[action.kind.value], object_id=action.object_id)
+    m.push_grasp = push_msg(action.push, action.capture_estimate, action.collision_estimate, None, frame_id, stamp)
+    m.trajectory = trajectory_msg(action.trajectory, frame_id, stamp)
+    m.stage_names = [n for n, _, _ in action.trajectory.stages]
+    m.stage_starts = [float(a) for _, a, _ in action.trajectory.stages]
+    m.stage_ends = [float(b) for _, _, b in action.trajectory.stages]
+    m.capture_estimate, m.collision_estimate = float(action.capture_estimate), float(action.collision_estimate)
+    m.success_estimate = float(action.success_estimate)
+    x, y, yaw = action.after.mean
+    m.pose_after = PoseWithCovariance()
+    m.pose_after.pose.position = Point(x=float(x), y=float(y), z=float(table_height))
+    m.pose_after.pose.orientation.z, m.pose_after.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+    cov = np.zeros((6, 6))
+    cov[np.ix_(XY_YAW, XY_YAW)] = action.after.covariance
+    m.pose_after.covariance = [float(v) for v in cov.ravel()]
+    return m
+
+
+def action_json(msg: PushGraspAction) -> dict:
+    """A :class:`PushGraspAction` message as one entry of the plan JSON's ``actions`` (what
+    :func:`pushgrasp_ros.validation.mujoco_sequence.execute_sequence` runs)."""
+    kinds = {v: k for k, v in ACTION_KINDS.items()}
+    traj = msg.trajectory
+    cov = np.array(msg.pose_after.covariance, dtype=float).reshape(6, 6)[np.ix_(XY_YAW, XY_YAW)]
+    q = msg.pose_after.pose.orientation
+    return {
+        "kind": kinds.get(msg.kind, "push_grasp"),
+        "object": msg.object_id,
+        "joint_names": list(traj.joint_names),
+        "trajectory": [{"t": p.time_from_start.sec + p.time_from_start.nanosec * 1e-9, "positions": list(p.positions)} for p in traj.points],
+        "stages": [{"name": n, "start": a, "end": b} for n, a, b in zip(msg.stage_names, msg.stage_starts, msg.stage_ends, strict=True)],
+        "after": {"mean": [msg.pose_after.pose.position.x, msg.pose_after.pose.position.y, 2 * math.atan2(q.z, q.w)], "covariance": cov.tolist()},
+        "push": {"aperture": float(msg.push_grasp.aperture)},
+    }
 
 
 #: The marker of each shape kind.

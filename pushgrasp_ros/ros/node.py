@@ -5,8 +5,11 @@ Topics (names are parameters):
   set wins; a set older than ``detection_timeout`` is ignored) and
   ``joint_states`` (sensor_msgs/JointState, the default start);
 - serves ``plan_push_grasp`` (pushgrasp_msgs/PlanPushGrasp);
-- publishes ``planned_trajectory`` (trajectory_msgs/JointTrajectory) and
-  ``markers`` (visualization_msgs/MarkerArray) after each successful plan.
+- publishes ``planned_sequence`` (pushgrasp_msgs/PlanPushGraspResponse, the
+  answer with its actions) and ``markers`` (visualization_msgs/MarkerArray)
+  after each successful plan, and ``planned_trajectory``
+  (trajectory_msgs/JointTrajectory) after each one-action plan: a sequence
+  (planner ``rearrange``) is run action by action from ``planned_sequence``.
 
 Planning runs in the service callback on a multi-threaded executor, so the
 node keeps receiving messages and answering while it plans; one plan at a
@@ -30,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 import rclpy
-from pushgrasp_msgs.msg import DetectedObjectArray
+from pushgrasp_msgs.msg import DetectedObjectArray, PlanPushGraspResponse
 from pushgrasp_msgs.srv import PlanPushGrasp
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
@@ -48,8 +51,9 @@ from pushgrasp_ros.hand.barrett import planar_hand
 from pushgrasp_ros.planning.factory import build_planner
 from pushgrasp_ros.planning.options import PlannerKind
 from pushgrasp_ros.planning.planner import Planner
+from pushgrasp_ros.planning.rearrange import Rearranger
 from pushgrasp_ros.robot.description import world_urdf
-from pushgrasp_ros.ros.convert import detections_to_scene, plan_markers, push_grasp_msg, trajectory_msg
+from pushgrasp_ros.ros.convert import action_msg, detections_to_scene, plan_markers, push_grasp_msg, response_msg, trajectory_msg
 from pushgrasp_ros.ros.params import PARAMS, STATUS, check_params, descriptor
 from pushgrasp_ros.ros.tools import rclpy_until_signal
 from pushgrasp_ros.scene import Limits, SceneError
@@ -87,6 +91,7 @@ class PushGraspNode(Node):
         self.inputs.create_subscription(JointState, p("joint_states_topic").value, self._on_joint_state, 10, callback_group=topics)
         self._traj_pub = self.create_publisher(JointTrajectory, p("trajectory_topic").value, 10)
         self._marker_pub = self.create_publisher(MarkerArray, p("markers_topic").value, 10)
+        self._seq_pub = self.create_publisher(PlanPushGraspResponse, p("sequence_topic").value, 10)
         # The robot description, latched: RViz and robot_state_publisher started later get it too.
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
         self._description_pub = self.create_publisher(String, p("robot_description_topic").value, latched)
@@ -142,8 +147,10 @@ class PushGraspNode(Node):
                 _malloc_trim()
                 continue
             try:
-                traj, marker_args = job
-                self._traj_pub.publish(traj)
+                res, marker_args = job
+                if len(res.actions) <= 1:
+                    self._traj_pub.publish(res.trajectory)
+                self._seq_pub.publish(response_msg(res))
                 self._marker_pub.publish(plan_markers(*marker_args))
             except Exception as exc:  # noqa: BLE001 - a failed visualization must not stop the node
                 self.get_logger().warning(f"could not publish trajectory/markers: {exc!r}")
@@ -251,8 +258,8 @@ class PushGraspNode(Node):
             res.status, res.message = Response.UNKNOWN_OBJECT, f"unknown object id {req.goal_id!r}; detected: {', '.join(ids)}"
             return res
         kind_name = req.planner or p("default_planner").value
-        if kind_name not in ("pushgrasp", "tsr"):
-            res.status, res.message = Response.INVALID_INPUT, f"planner must be 'pushgrasp' or 'tsr', got {req.planner!r}"
+        if kind_name not in ("pushgrasp", "tsr", "rearrange"):
+            res.status, res.message = Response.INVALID_INPUT, f"planner must be 'pushgrasp', 'tsr' or 'rearrange', got {req.planner!r}"
             return res
         if not (math.isfinite(req.time_budget) and 0.0 <= req.time_budget <= 600.0):
             res.status, res.message = Response.INVALID_INPUT, f"time_budget must be in [0, 600] s, got {req.time_budget}"
@@ -280,11 +287,14 @@ class PushGraspNode(Node):
         # This request's options: the planner's own are shared by every request and never written.
         overrides = {
             "time_budget": float(budget), "max_sample_poses": int(p("max_sample_poses").value),
-            "max_collision_risk": float(p("max_collision_risk").value), "clearance": float(p("clearance").value),
+            "max_collision_risk": float(p("max_collision_risk").value), "clearance": float(p("clearance").value), "checks": p("checks").value,
         }  # fmt: skip
-        result = planner.plan(
-            scene, req.goal_id, kind=PlannerKind(kind_name), seed=int(p("seed").value), start_joints=start, started=started, cancel=self._cancel, overrides=overrides,
-        )  # fmt: skip
+        if kind_name == "rearrange":
+            result = Rearranger(planner).plan(scene, req.goal_id, seed=int(p("seed").value), start_joints=start, started=started, cancel=self._cancel, overrides=overrides)
+        else:
+            result = planner.plan(
+                scene, req.goal_id, kind=PlannerKind(kind_name), seed=int(p("seed").value), start_joints=start, started=started, cancel=self._cancel, overrides=overrides,
+            )  # fmt: skip
         res.status = STATUS[result.outcome]
         res.message = result.message
         self.get_logger().info(f"{result.outcome.value} in {result.planning_time:.3f} s: {result.message}")
@@ -297,7 +307,9 @@ class PushGraspNode(Node):
             res.trajectory = trajectory_msg(result.trajectory, frame, stamp)
             hand = planar_hand(result.push.aperture, planner.robot.hand)
             table_h = planner.robot.config.table.height
-            self._outbox.put((res.trajectory, (result.scene or scene, result, req.goal_id, hand, result.region, frame, stamp, table_h)))
+            res.actions = [action_msg(a, frame, stamp, table_h) for a in result.actions]
+            res.success_estimate = float(result.success_estimate or 0.0)
+            self._outbox.put((res, (result.scene or scene, result, req.goal_id, hand, result.region, frame, stamp, table_h)))
         return res
 
 
