@@ -34,7 +34,9 @@ class PlaceOptions:
     base_clearance: distance (m) from the robot's base axis; spacing: gap (m) to every
     other object's samples; max_spots: spots checked in full; drop: height (m) above
     the table where the object is let go; palm_gap: how far (m) from the palm a held
-    sample may end (:class:`Hold`)."""
+    sample may end, and max_width_ratio the widest the object may be across the hand, as
+    a fraction of the aperture (:class:`Hold`; MuJoCo: a crackers box 0.162 m across at
+    0.22 and a bottle 0.072 m across at 0.14 were squeezed out, cans 0.066 m at 0.22 held)."""
 
     grid: float = 0.03
     edge: float = 0.03
@@ -43,6 +45,7 @@ class PlaceOptions:
     max_spots: int = 6
     drop: float = 0.03
     palm_gap: float = 0.02
+    max_width_ratio: float = 0.5
 
 
 @dataclass(frozen=True)
@@ -82,18 +85,25 @@ def free_spots(ctx: PlanContext, held: np.ndarray, negative: NegativeRegion | No
 
 
 class Hold(Stage):
-    """The object deep enough in the hand to be carried: every sample, pushed into the hand by the
-    mechanics, ends against the palm (within ``PlaceOptions.palm_gap``).  A grasp near the
+    """The object deep enough in the hand, and narrow enough across it, to be carried: every sample,
+    pushed into the hand by the mechanics, ends against the palm (within ``PlaceOptions.palm_gap``).  A grasp near the
     fingertips lifts a goal but squeezes out an object that is carried and set down: in MuJoCo
     the fingers closing 7.5 cm out flung a bottle upwards.  A longer push may bring it in."""
 
     name, title = "close", "hold check"
     SHALLOW = "hold: the pushed samples end too far from the palm to carry"
-    reasons = (SHALLOW,)
+    WIDE = "hold: the object is too wide across the hand to carry"
+    reasons = (SHALLOW, WIDE)
     longer_may_help = True
 
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
         held = pushed_poses(ctx, draft, ctx.distinct[ctx.goal.id])
+        opts = ctx.task.data.options
+        # Its width across the hand wherever it is held: a wide box (crackers, 16 cm across at an
+        # aperture of 0.22 m) is squeezed out by the closing fingertips in MuJoCo.
+        width = max(float(np.ptp(ctx.goal.solid.outline(p) @ draft.left)) for p in held)
+        if width > opts.max_width_ratio * draft.aperture:
+            return self.reject(self.WIDE)
         h1 = draft.h0 + draft.distance * draft.v_hat
         depth = (held[:, :2] - h1) @ draft.v_hat  # each centre's distance ahead of the palm's tool origin
         gap = depth - ctx.goal.solid.planar_radius

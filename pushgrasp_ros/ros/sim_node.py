@@ -10,6 +10,10 @@ BarrettHand, the table and a scene's objects at true poses drawn from their cova
   lift included (the planner plans and checks both), in a worker thread,
   faster than real time; the fingers close until they stall, as the
   BarrettHand's do;
+- executes every ``planned_sequence`` (pushgrasp_msgs/PlanPushGraspResponse)
+  of two or more actions action by action, one trajectory per action in
+  order, judged by :func:`pushgrasp_ros.validation.mujoco_sequence.execute_sequence`
+  (a one-action plan arrives on ``planned_trajectory`` too and runs from there);
 - publishes ``execution_outcome`` (``pushgrasp_msgs/ExecutionOutcome``):
   success, the reason, every object's final pose; then draws new true poses
   for the next round (parameter ``redraw``).
@@ -22,11 +26,12 @@ from __future__ import annotations
 
 import dataclasses
 import threading
+from types import SimpleNamespace
 
 import numpy as np
 import rclpy
 from geometry_msgs.msg import Pose
-from pushgrasp_msgs.msg import DetectedObjectArray, ExecutionOutcome
+from pushgrasp_msgs.msg import DetectedObjectArray, ExecutionOutcome, PlanPushGraspResponse
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
@@ -58,6 +63,7 @@ class SimNode(Node):
         self._det_pub = self.create_publisher(DetectedObjectArray, "detections", 10)
         self._out_pub = self.create_publisher(ExecutionOutcome, "execution_outcome", 10)
         self.create_subscription(JointTrajectory, "planned_trajectory", self._on_trajectory, 10)
+        self.create_subscription(PlanPushGraspResponse, "planned_sequence", self._on_sequence, 10)
         self.create_timer(1.0 / float(p("joint_state_rate")), self._publish_joints)
         self.create_timer(1.0 / float(p("detection_rate")), self._publish_detections)
         self.executed = 0
@@ -100,6 +106,36 @@ class SimNode(Node):
             return
         self._busy.set()
         threading.Thread(target=self._execute, args=(msg,), name="pushgrasp_sim_execute", daemon=True).start()
+
+    def _on_sequence(self, msg: PlanPushGraspResponse) -> None:
+        if len(msg.actions) < 2:
+            return  # a one-action plan: executed from planned_trajectory
+        if self._busy.is_set():
+            self._outcome(False, "rejected: a trajectory is already executing")
+            return
+        self._busy.set()
+        threading.Thread(target=self._execute_sequence, args=(msg,), name="pushgrasp_sim_sequence", daemon=True).start()
+
+    def _execute_sequence(self, msg: PlanPushGraspResponse) -> None:
+        from pushgrasp_ros.ros.convert import action_json
+        from pushgrasp_ros.validation.mujoco_sequence import execute_sequence
+
+        try:
+            plan = {"actions": [action_json(a) for a in msg.actions]}
+            goal = plan["actions"][-1]["object"] or self.goal
+            out = execute_sequence(self.world, self.robot, plan, goal)
+            with self._lock:
+                self._q = self._read_q()
+            self.executed += 1
+            summary = SimpleNamespace(goal_rise=out["goal_rise"], obstacle_moved=out["others_moved"], max_tracking_error=out["max_tracking_error"])
+            self._outcome(out["success"], f"{out['reason']} ({len(msg.actions)} actions)", summary)
+        except Exception as exc:  # noqa: BLE001 - a failed execution is an outcome, not a dead simulator
+            self.get_logger().error(f"sequence execution failed: {exc!r}")
+            self._outcome(False, f"rejected: {exc}")
+        finally:
+            if self.get_parameter("redraw").value:
+                self._new_world()
+            self._busy.clear()
 
     def _execute(self, msg: JointTrajectory) -> None:
         try:

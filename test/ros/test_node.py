@@ -93,6 +93,9 @@ def test_plan_over_ros(node_process):
     assert g.hand_start.header.frame_id == "world" and 0 < g.capture_estimate <= 1
     assert 0 <= g.collision_estimate <= 0.05 and 0 <= g.start_overlap <= 1  # the default max_collision_risk holds
     assert res.planning_time > 0
+    # One action: the plan as it always was, and the same as its only action.
+    assert len(res.actions) == 1 and res.actions[0].kind == res.actions[0].PUSH_GRASP and res.actions[0].object_id == "bottle"
+    assert len(res.actions[0].trajectory.points) == len(traj.points) and res.success_estimate > 0
     # view_dir set: the node writes the plan's 3-D page after the answer (wait for the file, bounded).
     end = time.monotonic() + 60
     pages = []
@@ -105,6 +108,38 @@ def test_plan_over_ros(node_process):
     # The TSR baseline cannot grasp this bottle statically under its uncertainty.
     res = call(node, client, goal_id="bottle", planner="tsr")
     assert res.status == R.NO_PLAN and "static" in res.message
+    assert proc.poll() is None
+
+
+def test_a_blocked_goal_is_planned_as_a_sequence_over_ros(node_process):
+    """planner "rearrange": the answer's actions in order, each its own trajectory; the sequence on planned_sequence."""
+    from pushgrasp_msgs.msg import PlanPushGraspResponse
+
+    from pushgrasp_ros.scene import parse_scene
+
+    node, client, proc = node_process
+    got = []
+    node.create_subscription(PlanPushGraspResponse, "planned_sequence", got.append, 10)
+    bottle, can = {"shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}}, {"shape": "cylinder", "dims": {"radius": 0.033, "height": 0.12}}
+    d = 0.067
+    objs = [dict(bottle, id="bottle", pose=[0.72, 0.0, 0.0], sigma=[0.005, 0.005, 0.0]), dict(can, id="front", pose=[0.72 - d - 0.04, 0.0, 0.0], sigma=[0.003, 0.003, 0.0])]
+    objs += [dict(can, id=f"side{k}", pose=[0.73, s * (d + 0.09), 0.0], sigma=[0.003, 0.003, 0.0]) for k, s in enumerate((1, -1))]
+    publish(node, scene_to_detections(parse_scene({"objects": objs, "goal": "bottle", "samples": 30})))
+    assert call(node, client, goal_id="bottle").status == R.NO_PLAN
+    res = call(node, client, goal_id="bottle", planner="rearrange", samples=30, time_budget=120.0, timeout=200.0)
+    assert res.status == R.SUCCESS, res.message
+    assert len(res.actions) >= 2 and res.actions[-1].kind == res.actions[-1].PUSH_GRASP and res.actions[-1].object_id == "bottle"
+    for a in res.actions[:-1]:
+        assert a.kind in (a.SWEEP, a.PICK_AND_PLACE) and a.object_id in {"front", "side0", "side1"}
+        assert len(a.trajectory.points) > 2 and len(a.stage_names) == len(a.stage_starts) == len(a.stage_ends)
+        assert a.stage_names[-1] == "retreat" and 0 < a.success_estimate <= 1
+        cov = np.array(a.pose_after.covariance).reshape(6, 6)
+        assert np.all(np.linalg.eigvalsh(cov[np.ix_([0, 1, 5], [0, 1, 5])]) > 0)
+    assert res.success_estimate == pytest.approx(np.prod([a.success_estimate for a in res.actions]))
+    end = time.monotonic() + 10
+    while not any(len(m.actions) == len(res.actions) for m in got) and time.monotonic() < end:
+        rclpy.spin_once(node, timeout_sec=0.1)
+    assert any(len(m.actions) == len(res.actions) for m in got), "the sequence did not reach planned_sequence"
     assert proc.poll() is None
 
 
