@@ -178,7 +178,11 @@ def write_view(scene, plan: dict | None, html_path: str | Path, robot=None, *, s
                 root["capture_region"].set_object(g.LineLoop(g.PointsGeometry(pts.T), g.LineBasicMaterial(color=_hex(REGION_COLOR), linewidth=3)))
                 drawn.append("capture_region")
         traj = (plan or {}).get("trajectory")
-        if traj:
+        actions = (plan or {}).get("actions") or []
+        if len(actions) > 1:  # a sequence: every action's trajectory in turn, each moved object with it
+            frames = _animate_sequence(vis, viz, gm, robot, scene, actions)
+            drawn.append(f"animation of {len(actions)} actions")
+        elif traj:
             names = plan["joint_names"]
             idx = [robot.model.joints[robot.model.getJointId(n)].idx_q for n in names]
             times = np.array([p["t"] for p in traj])
@@ -231,6 +235,64 @@ def write_view(scene, plan: dict | None, html_path: str | Path, robot=None, *, s
     tmp.write_text(html)
     tmp.replace(html_path)
     return {"html": str(html_path), "bytes": len(html), "frames": frames, "fps": FPS, "drawn": drawn}
+
+
+def _animate_sequence(vis, viz, gm, robot, scene, actions: list[dict]) -> int:
+    """The actions one after another: the robot along each trajectory; the object an action moves
+    at its start pose until the action's close (a sweep: its sweep), then with the hand (held from
+    the close to the release or the end, where the push left it in the hand; swept: along the
+    sweep to where the action says it ends), then at that end pose.  Returns the frames."""
+    objs = {o.id: o for o in scene.objects}
+    poses = {o.id: tuple(o.pose) for o in scene.objects}
+    z_of = {o.id: scene.table.height + o.solid.height / 2 for o in scene.objects}
+    data, gdata = robot.model.createData(), pin.GeometryData(gm)
+    animation = anim_mod.Animation(default_framerate=FPS)
+    q = np.zeros(robot.model.nq)
+    X_WB = np.asarray(robot.config.X_WB, dtype=float)
+    i = 0
+    for a in actions:
+        names = a["joint_names"]
+        idx = [robot.model.joints[robot.model.getJointId(n)].idx_q for n in names]
+        times = np.array([p["t"] for p in a["trajectory"]])
+        Q = np.array([p["positions"] for p in a["trajectory"]])
+        ts = np.arange(0.0, times[-1] + 1e-9, 1.0 / FPS)
+        stages = {st["name"]: (st["start"], st["end"]) for st in a.get("stages") or []}
+        oid, o = a["object"], objs.get(a["object"])
+        end = tuple(a["after"]["mean"]) if a.get("after") else poses.get(oid)
+        grip = stages.get("close", (np.inf, np.inf))[0]
+        release = stages.get("release", (np.inf, np.inf))[0]
+        sweep = stages.get("sweep")
+        rel = None
+        for t in ts:
+            q[idx] = [np.interp(t, times, Q[:, j]) for j in range(Q.shape[1])]
+            pin.framesForwardKinematics(robot.model, data, q)
+            pin.updateGeometryPlacements(robot.model, data, gm, gdata)
+            with animation.at_frame(vis, i) as frame:
+                for k, go in enumerate(gm.geometryObjects):
+                    frame[viz.getViewerNodeName(go, pin.GeometryType.VISUAL)].set_transform(gdata.oMg[k].homogeneous)
+                if o is not None:
+                    tool = X_WB @ data.oMf[robot.tool_id].homogeneous
+                    if sweep is not None and t >= sweep[0]:
+                        f = min(1.0, (t - sweep[0]) / max(sweep[1] - sweep[0], 1e-9))
+                        start = poses[oid]
+                        at = tuple(start[j] + f * (end[j] - start[j]) for j in range(3))
+                        T = _object_transform(o.solid, at, z_of[oid])
+                    elif grip <= t < release:
+                        if rel is None:  # held where the push left it: fixed to the tool from here on
+                            held = a["push"].get("goal_end") or poses[oid]
+                            rel = np.linalg.inv(tool) @ _object_transform(o.solid, held, z_of[oid])
+                        T = tool @ rel
+                    elif t >= release:
+                        T = _object_transform(o.solid, end, z_of[oid])
+                    else:
+                        T = _object_transform(o.solid, poses[oid], z_of[oid])
+                    frame[f"world/objects/{oid}"].set_transform(T)
+            i += 1
+        if oid in poses and end is not None:
+            poses[oid] = end
+    vis.set_animation(animation, play=False)
+    viz.display(robot.full_q(np.array(robot.config.home_joints), None))
+    return i
 
 
 def held_goal(scene, goal: str, push: dict | None, stages: dict) -> dict | None:

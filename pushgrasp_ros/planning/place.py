@@ -15,6 +15,7 @@ reach it.  Spots are tried nearest first (the shortest carry).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,9 +23,9 @@ import numpy as np
 from pushgrasp_ros.planning.actions import PoseDistribution
 from pushgrasp_ros.planning.clearance import covering_discs
 from pushgrasp_ros.planning.context import PlanContext
-from pushgrasp_ros.planning.holding import lifted_goal_hit, pushed_poses
+from pushgrasp_ros.planning.holding import finger_contacts, goal_after_push, lifted_goal_hit, pushed_poses
 from pushgrasp_ros.planning.negative import NegativeRegion
-from pushgrasp_ros.planning.stages import Draft, Reject, Segment, Stage, clear_rise, straight_line
+from pushgrasp_ros.planning.stages import Close, Draft, Reject, Segment, Stage, clear_rise, straight_line
 from pushgrasp_ros.robot.trajectory import Segment as TrajSegment
 
 
@@ -36,7 +37,8 @@ class PlaceOptions:
     the table where the object is let go; palm_gap: how far (m) from the palm a held
     sample may end, and max_width_ratio the widest the object may be across the hand, as
     a fraction of the aperture (:class:`Hold`; MuJoCo: a crackers box 0.162 m across at
-    0.22 and a bottle 0.072 m across at 0.14 were squeezed out, cans 0.066 m at 0.22 held)."""
+    0.22 and a bottle 0.072 m across at 0.14 were squeezed out, cans 0.066 m at 0.22 held);
+    stall_margin: how far (rad) past its contact each finger is checked (:class:`CloseToStall`)."""
 
     grid: float = 0.03
     edge: float = 0.03
@@ -46,6 +48,7 @@ class PlaceOptions:
     drop: float = 0.03
     palm_gap: float = 0.02
     max_width_ratio: float = 0.5
+    stall_margin: float = 0.3
 
 
 @dataclass(frozen=True)
@@ -82,6 +85,30 @@ def free_spots(ctx: PlanContext, held: np.ndarray, negative: NegativeRegion | No
         ok &= np.all(negative.planar_clear(placed.reshape(-1, 2), r_obj).reshape(len(spots), -1), axis=1)
     delta = delta[ok]
     return delta[np.argsort(np.linalg.norm(delta, axis=1), kind="stable")]
+
+
+class CloseToStall(Close):
+    """The close of an obstacle that is picked up: each finger checked until it stalls on the
+    object (its contact at the object's nominal pose after the push, plus ``stall_margin`` rad
+    for the object's spread), not to its limit.  In clutter 1-4 cm apart the sweep to the limit
+    hits the neighbours, and the fingers of a real hand stop on what they close on."""
+
+    def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
+        robot, hand = ctx.robot, ctx.robot.hand
+        q_end = draft.push.path[-1]
+        closed = hand.closed_positions(draft.hand_open)
+        draft.goal_end = goal_after_push(ctx, draft)
+        draft.close_q = finger_contacts(ctx, draft, q_end, closed)
+        margin = ctx.task.data.options.stall_margin
+        reach = np.array(draft.close_q, dtype=float)
+        for slot in hand.finger_slots:
+            lo, hi = sorted((float(draft.hand_open[slot]), float(closed[slot])))
+            step = math.copysign(margin, float(closed[slot]) - float(draft.hand_open[slot]))
+            reach[slot] = min(max(reach[slot] + step, lo), hi)
+        hit = ctx.scenes.push.segment_first_hit(robot.full_q(q_end, draft.hand_open), robot.full_q(q_end, reach))
+        if hit is not None:
+            return self.reject(self.HIT, hit)
+        return Segment(self.name, q_end[None], None, draft.close_q)
 
 
 class Hold(Stage):

@@ -43,7 +43,7 @@ from pushgrasp_ros.deadline import Deadline, DeadlinePassed
 from pushgrasp_ros.planning.actions import ActionKind, sequence_estimate
 from pushgrasp_ros.planning.negative import NegativeRegion
 from pushgrasp_ros.planning.options import Outcome, PlannerKind
-from pushgrasp_ros.planning.place import Hold, Place, PlaceTask
+from pushgrasp_ros.planning.place import CloseToStall, Hold, Place, PlaceTask
 from pushgrasp_ros.planning.planner import STAGES, Planner, Task
 from pushgrasp_ros.planning.result import PlanResult
 from pushgrasp_ros.planning.stages import Approach, CollisionEstimate, PushPath, PushSweep
@@ -100,7 +100,9 @@ class Rearranger:
         self.options = options or RearrangeOptions()
         p = planner
         self._stages = {
-            ActionKind.PICK_AND_PLACE: dict(push_stages=(*p.push_stages[:3], Hold(), *p.push_stages[3:]), final_stages=(Place(), *p.final_stages), action=ActionKind.PICK_AND_PLACE),
+            ActionKind.PICK_AND_PLACE: dict(
+                push_stages=(*p.push_stages[:2], CloseToStall(), Hold(), *p.push_stages[3:]), final_stages=(Place(), *p.final_stages), action=ActionKind.PICK_AND_PLACE,
+            ),  # fmt: skip
             ActionKind.SWEEP: dict(
                 generator=SweepCandidates(), push_stages=(PushPath(), PushSweep(), SweepMechanics(), Rise()),
                 final_stages=(Approach(), SweepTiming(), CollisionEstimate()), needs_regions=False, action=ActionKind.SWEEP,

@@ -101,6 +101,28 @@ def test_sim_publishes_states_and_detections_and_executes_a_plan(loop):
     assert all(p.poll() is None for p in procs)
 
 
+@pytest.mark.parametrize("loop", [["--exact-detections", "--scene", "config/scenes/blocked.yaml"]], indirect=True)
+def test_sim_executes_a_rearrangement_action_by_action(loop):
+    """A blocked goal: the node plans a sequence (planner rearrange), the simulator runs every action in turn."""
+    node, procs, tmp = loop
+    states, detections, outcomes = _listen(node)
+    _spin_until(node, lambda: len(detections) >= 2, 120, "detections from the simulator")
+    res = call_service("bottle", "rearrange", timeout=240, time_budget=120.0, node=node)
+    end = time.monotonic() + 60
+    while res.status == res.NO_DETECTIONS and time.monotonic() < end:
+        seen = len(detections)
+        _spin_until(node, lambda seen=seen: len(detections) > seen, 30, "the next detection set")
+        res = call_service("bottle", "rearrange", timeout=240, time_budget=120.0, node=node)
+    assert res.status == res.SUCCESS, res.message
+    assert len(res.actions) >= 2
+    _spin_until(node, lambda: outcomes, 600, "execution outcome of the sequence")
+    o = outcomes[0]
+    assert o.reason.endswith(f"({len(res.actions)} actions)"), o.reason
+    assert o.success, f"the blocked scene's sequence failed in the simulator: {o.reason}; " + (tmp / "sim.log").read_text()[-2000:]
+    assert o.goal_rise > 0.05
+    assert all(p.poll() is None for p in procs)
+
+
 def test_a_trajectory_of_other_joints_is_rejected_with_a_reason(loop):
     from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
