@@ -56,13 +56,15 @@ class RearrangeOptions:
     """max_actions: moves before the goal's grasp; blockers: blockers tried per sequence;
     goal_full_checks / move_full_checks: candidates checked in full per plan of the goal
     inside the search / of a move (the plain planner's ``max_full_checks`` is for one plan
-    alone); kinds: the moves tried, in order."""
+    alone); kinds: the moves tried, in order; move_checks: the moves' ``checks``
+    (``None``: the request's)."""
 
     max_actions: int = 3
     blockers: int = 3
     goal_full_checks: int = 20
     move_full_checks: int = 12
     kinds: tuple[ActionKind, ...] = (ActionKind.PICK_AND_PLACE, ActionKind.SWEEP)
+    move_checks: str | None = None
 
     def __post_init__(self) -> None:
         if not 0 <= self.max_actions <= 3:
@@ -225,6 +227,8 @@ class Rearranger:
         data = PlaceTask(negative) if kind is ActionKind.PICK_AND_PLACE else SweepTask(negative)
         task = Task(data=data, **self._stages[kind])
         over = {**ov, "max_full_checks": self.options.move_full_checks}
+        if self.options.move_checks is not None:
+            over["checks"] = self.options.move_checks
         return self.planner.plan(node.scene, obj, seed=seed, start_joints=node.start, start_hand=node.hand, overrides=over, deadline=deadline, task=task)
 
     def _answer(self, node: _Node, tried: list, scene: Scene) -> PlanResult:

@@ -102,6 +102,18 @@ class SweepCandidates:
         hand_pts = clearance_points(hand)
         counts = {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0, "blockers": {}}
 
+        shoulder = ctx.robot.X_WB.act(ctx.robot.shoulder)
+
+        def reachable(h: np.ndarray, v: float) -> bool:
+            """The wrist behind the tool within the arm's reach, and the hand not turned back towards the base
+            (the arm reaches over its own base for no push of ours: the IK fails there)."""
+            x = np.array([math.cos(v), math.sin(v)])
+            out = h - shoulder[:2]
+            if x @ out < -0.3 * np.linalg.norm(out):
+                return False
+            wrist = np.array([h[0] - ctx.robot.tool_to_wrist * x[0], h[1] - ctx.robot.tool_to_wrist * x[1], ctx.z_push])
+            return bool(np.linalg.norm(wrist - shoulder) <= ctx.robot.arm_reach - 0.005)
+
         def clear(h: np.ndarray, v: float, extra: float) -> bool:
             c, s_ = math.cos(v), math.sin(v)
             w = h + hand_pts[:, :1] * np.array([c, s_]) + hand_pts[:, 1:2] * np.array([-s_, c])
@@ -127,6 +139,9 @@ class SweepCandidates:
                     if np.linalg.norm(end - base) < 0.35:
                         continue
                     h0 = mean + offset * lh - backoff * uh
+                    if not reachable(h0, v) or not reachable(h0 + d * uh, v):
+                        counts["reach"] += 1
+                        continue
                     if not clear(h0, v, ctx.options.clearance):
                         counts["overlap"] += 1
                         continue

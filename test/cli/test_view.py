@@ -98,3 +98,20 @@ def test_the_page_holds_the_goal_from_the_close_and_lifts_it():
     np.testing.assert_allclose(held["start"][:3, 3], [goal.pose[0], goal.pose[1], z])
     np.testing.assert_allclose(held["transform"](0.1)[:3, 3], [0.61, 0.02, z + 0.1])
     assert held_goal(scene, goal.id, {"goal_end": [0.61, 0.02, 0.3]}, {"close": (5.0, 6.0)}) is None  # a plan without a lift
+
+
+def test_a_sequence_page_plays_every_action_in_turn(tmp_path):
+    """A rearrangement plan: the page animates each action's trajectory one after another."""
+    from pushgrasp_ros.drawing.view import FPS, write_view
+    from pushgrasp_ros.planning.factory import build_planner
+    from pushgrasp_ros.planning.rearrange import Rearranger
+    from pushgrasp_ros.scene import load_scene
+
+    scene = load_scene("config/scenes/blocked.yaml")
+    res = Rearranger(build_planner()).plan(scene, overrides={"time_budget": 60.0})
+    assert res.ok and len(res.actions) >= 2, res.message
+    doc = res.to_json()
+    out = write_view(res.scene, doc, tmp_path / "seq.html")
+    assert f"animation of {len(res.actions)} actions" in out["drawn"]
+    # Every action's frames, one after another.
+    assert out["frames"] == sum(len(np.arange(0.0, a.trajectory.duration + 1e-9, 1.0 / FPS)) for a in res.actions)
