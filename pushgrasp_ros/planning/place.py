@@ -37,7 +37,9 @@ class PlaceOptions:
     the table where the object is let go; palm_gap: how far (m) from the palm a held
     sample may end, and max_width_ratio the widest the object may be across the hand, as
     a fraction of the aperture (:class:`Hold`; MuJoCo: a crackers box 0.162 m across at
-    0.22 and a bottle 0.072 m across at 0.14 were squeezed out, cans 0.066 m at 0.22 held);
+    0.22 and a bottle 0.072 m across at 0.14 were squeezed out, cans 0.066 m at 0.22 held),
+    min_width_ratio the narrowest (a juice box 0.039-0.058 m across at 0.26 slipped out
+    in the carry);
     stall_margin: how far (rad) past its contact each finger is checked (:class:`CloseToStall`)."""
 
     grid: float = 0.03
@@ -48,6 +50,7 @@ class PlaceOptions:
     drop: float = 0.03
     palm_gap: float = 0.02
     max_width_ratio: float = 0.5
+    min_width_ratio: float = 0.28
     stall_margin: float = 0.3
 
 
@@ -112,7 +115,8 @@ class CloseToStall(Close):
 
 
 class Hold(Stage):
-    """The object deep enough in the hand, and narrow enough across it, to be carried: every sample,
+    """The object deep enough in the hand, and neither too wide nor too narrow across it for the
+    aperture, to be carried: every sample,
     pushed into the hand by the mechanics, ends against the palm (within ``PlaceOptions.palm_gap``).  A grasp near the
     fingertips lifts a goal but squeezes out an object that is carried and set down: in MuJoCo
     the fingers closing 7.5 cm out flung a bottle upwards.  A longer push may bring it in."""
@@ -120,7 +124,8 @@ class Hold(Stage):
     name, title = "close", "hold check"
     SHALLOW = "hold: the pushed samples end too far from the palm to carry"
     WIDE = "hold: the object is too wide across the hand to carry"
-    reasons = (SHALLOW, WIDE)
+    NARROW = "hold: the object is too narrow for the aperture to carry"
+    reasons = (SHALLOW, WIDE, NARROW)
     longer_may_help = True
 
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
@@ -128,9 +133,11 @@ class Hold(Stage):
         opts = ctx.task.data.options
         # Its width across the hand wherever it is held: a wide box (crackers, 16 cm across at an
         # aperture of 0.22 m) is squeezed out by the closing fingertips in MuJoCo.
-        width = max(float(np.ptp(ctx.goal.solid.outline(p) @ draft.left)) for p in held)
-        if width > opts.max_width_ratio * draft.aperture:
+        widths = [float(np.ptp(ctx.goal.solid.outline(p) @ draft.left)) for p in held]
+        if max(widths) > opts.max_width_ratio * draft.aperture:
             return self.reject(self.WIDE)
+        if min(widths) < opts.min_width_ratio * draft.aperture:
+            return self.reject(self.NARROW)
         h1 = draft.h0 + draft.distance * draft.v_hat
         depth = (held[:, :2] - h1) @ draft.v_hat  # each centre's distance ahead of the palm's tool origin
         gap = depth - ctx.goal.solid.planar_radius
