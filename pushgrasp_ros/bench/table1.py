@@ -48,7 +48,9 @@ PAPER = {
 }  # fmt: skip
 #: Planning-time targets per cell (s): median and worst scene.
 TIME_MEDIAN, TIME_MAX = 0.5, 5.0
-READINGS = {"exact": (False,), "uncertain": (True,), "both": (False, True)}
+#: Readings: obstacles exact (False), every object uncertain (True), and every object uncertain
+#: with risk-bounded checks ("risk": ``PlannerOptions.checks = "risk"``).
+READINGS = {"exact": (False,), "uncertain": (True,), "both": (False, True), "risk": ("risk",), "all": (False, True, "risk")}
 GOAL = {"id": "juice_bottle", "shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}}
 OBSTACLES = [
     {"shape": "cylinder", "dims": {"radius": 0.036, "height": 0.216}, "name": "fuze"},
@@ -158,9 +160,10 @@ def run_table1(
         for obstacle_uncertainty, clutter in ((u, c) for u in readings for c in CLUTTER):
             for i, layout in enumerate(layouts[clutter]):
                 for sigma in SIGMAS:
-                    scene = parse_scene(with_sigma(layout, sigma, obstacle_uncertainty))
+                    scene = parse_scene(with_sigma(layout, sigma, bool(obstacle_uncertainty)))
+                    checks = {"checks": "risk"} if obstacle_uncertainty == "risk" else None
                     for kind in (PlannerKind.TSR, PlannerKind.PUSHGRASP):
-                        res = planner.plan(scene, kind=kind, seed=seed * 1000 + i)
+                        res = planner.plan(scene, kind=kind, seed=seed * 1000 + i, overrides=checks)
                         if on_result is not None:
                             on_result(scene, res)
                         rows.append(
@@ -186,9 +189,13 @@ def run_table1(
     robot = planner.robot.config.name
     wam = planner.robot.config.hand.kind == "barrett" and goal == GOAL["id"]
     for u in readings:
-        name = "uncertain" if u else "exact"
+        name = "risk" if u == "risk" else "uncertain" if u else "exact"
         sel = [r for r in rows if r["obstacles_uncertain"] == u]
-        title = "every object has the level's uncertainty" if u else "obstacle poses exact, the goal's pose has the level's uncertainty"
+        title = {
+            "risk": "every object has the level's uncertainty, risk-bounded checks (the collision estimate's 95 % upper end bounded)",
+            "uncertain": "every object has the level's uncertainty",
+            "exact": "obstacle poses exact, the goal's pose has the level's uncertainty",
+        }[name]
         part = f"## Obstacles {name}: {title}\n\n" + format_table(sel, scenes_per_cell) + "\n\n" + format_stages(sel)
         if wam:
             targets[name] = check_targets(sel, scenes_per_cell)

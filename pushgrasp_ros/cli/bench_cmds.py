@@ -61,8 +61,8 @@ def cmd_bench(args) -> int:
     if args.what == "execution":
         from pushgrasp_ros.bench.execution import run_execution_bench
 
-        if args.obstacles == "both":
-            raise UsageError("bench execution takes --obstacles exact or uncertain (default uncertain), not both")
+        if args.obstacles in ("both", "risk", "all"):
+            raise UsageError(f"bench execution takes --obstacles exact or uncertain (default uncertain), not {args.obstacles}")
         if args.three_d:
             os.environ.setdefault("MUJOCO_GL", "egl")  # the failure's filmstrip renders headless
             os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
@@ -89,9 +89,10 @@ def register(sub) -> None:
     p.add_argument("--trials", type=int_in("--trials", 1, 100_000), default=40, help="execution: MuJoCo executions per plan (true poses drawn independently)")
     p.add_argument(
         "--obstacles",
-        choices=["exact", "uncertain", "both"],
+        choices=["exact", "uncertain", "both", "risk", "all"],
         default=None,
-        help="table1: obstacle poses exact (the goal alone uncertain), uncertain like the goal's, or both tables (default); execution: exact or uncertain (default)",
+        help="table1: obstacle poses exact (the goal alone uncertain), uncertain like the goal's, both tables (default), risk (uncertain, "
+        "risk-bounded checks) or all three; execution: exact or uncertain (default)",
     )
     p.add_argument(
         "--high-gap",

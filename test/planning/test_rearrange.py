@@ -143,3 +143,26 @@ def test_a_pose_distribution_and_its_ellipse():
     assert math.sqrt(d.covariance[2, 2]) == pytest.approx(math.hypot(0.05, 0.05), rel=0.15)  # unwrapped, floor added
     assert d.contains((0.5, 0.1)) and d.contains((0.5, 0.1 + 2.4 * 0.02 + 0.015))
     assert not d.contains((0.5, 0.1 + 2.5 * 0.0206 + 0.03))
+
+
+FUZE = {"shape": "cylinder", "dims": {"radius": 0.036, "height": 0.216}}
+
+
+def test_a_scene_that_only_a_sweep_frees():
+    """A fuze bottle in front of the goal, two beside: too wide to carry at the apertures that reach it, swept aside."""
+    from pushgrasp_ros.planning.factory import build_planner
+
+    planner = build_planner()  # every aperture of the robot's, down to 0.12 m
+    objs = [dict(BOTTLE, id="bottle", pose=[0.78, 0.0, 0.0], sigma=[0.01, 0.01, 0.0]), dict(FUZE, id="front", pose=[0.67, 0.0, 0.0], sigma=[0.005, 0.005, 0.0])]
+    objs += [dict(FUZE, id=f"side{k}", pose=[0.80, s * 0.15, 0.0], sigma=[0.005, 0.005, 0.0]) for k, s in enumerate((1, -1))]
+    scene = parse_scene({"objects": objs, "goal": "bottle", "samples": 30})
+    assert planner.plan(scene).outcome is Outcome.NO_PLAN
+    carry = Rearranger(planner, RearrangeOptions(kinds=(ActionKind.PICK_AND_PLACE,))).plan(scene, overrides={"time_budget": 30.0})
+    assert carry.outcome is Outcome.NO_PLAN, [a.kind for a in carry.actions]
+    res = Rearranger(planner).plan(scene, overrides={"time_budget": 30.0})
+    assert res.ok, res.message
+    sweep = res.actions[0]
+    assert sweep.kind is ActionKind.SWEEP and sweep.object_id == "front" and sweep.stages[-2:] == ["sweep", "retreat"]
+    # The swept samples moved: the distribution afterwards is away from where the bottle stood.
+    assert np.linalg.norm(np.asarray(sweep.after.mean[:2]) - [0.67, 0.0]) > 0.05
+    assert 0 < sweep.capture_estimate <= 1
