@@ -199,11 +199,8 @@ def write_view(scene, plan: dict | None, html_path: str | Path, robot=None, *, s
             z_lift = None
             for i, row in enumerate(Qs):
                 q[idx] = row
-                pin.framesForwardKinematics(robot.model, data, q)
-                pin.updateGeometryPlacements(robot.model, data, gm, gdata)
                 with animation.at_frame(vis, i) as frame:
-                    for k, go in enumerate(gm.geometryObjects):
-                        frame[viz.getViewerNodeName(go, pin.GeometryType.VISUAL)].set_transform(gdata.oMg[k].homogeneous)
+                    _place_robot(frame, viz, robot, gm, data, gdata, q)
                     if held is not None:
                         tool_z = float((robot.config.X_WB @ data.oMf[robot.tool_id].homogeneous)[2, 3])
                         if ts[i] >= held["close"]:
@@ -237,6 +234,14 @@ def write_view(scene, plan: dict | None, html_path: str | Path, robot=None, *, s
     return {"html": str(html_path), "bytes": len(html), "frames": frames, "fps": FPS, "drawn": drawn}
 
 
+def _place_robot(frame, viz, robot, gm, data, gdata, q: np.ndarray) -> None:
+    """One animation frame of the robot at ``q`` (forward kinematics into ``data``/``gdata``)."""
+    pin.framesForwardKinematics(robot.model, data, q)
+    pin.updateGeometryPlacements(robot.model, data, gm, gdata)
+    for k, go in enumerate(gm.geometryObjects):
+        frame[viz.getViewerNodeName(go, pin.GeometryType.VISUAL)].set_transform(gdata.oMg[k].homogeneous)
+
+
 def _animate_sequence(vis, viz, gm, robot, scene, actions: list[dict]) -> int:
     """The actions one after another: the robot along each trajectory; the object an action moves
     at its start pose until the action's close (a sweep: its sweep), then with the hand (held from
@@ -265,11 +270,8 @@ def _animate_sequence(vis, viz, gm, robot, scene, actions: list[dict]) -> int:
         rel = None
         for t in ts:
             q[idx] = [np.interp(t, times, Q[:, j]) for j in range(Q.shape[1])]
-            pin.framesForwardKinematics(robot.model, data, q)
-            pin.updateGeometryPlacements(robot.model, data, gm, gdata)
             with animation.at_frame(vis, i) as frame:
-                for k, go in enumerate(gm.geometryObjects):
-                    frame[viz.getViewerNodeName(go, pin.GeometryType.VISUAL)].set_transform(gdata.oMg[k].homogeneous)
+                _place_robot(frame, viz, robot, gm, data, gdata, q)
                 if o is not None:
                     tool = X_WB @ data.oMf[robot.tool_id].homogeneous
                     if sweep is not None and t >= sweep[0]:

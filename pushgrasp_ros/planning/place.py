@@ -23,7 +23,7 @@ import numpy as np
 from pushgrasp_ros.planning.actions import PoseDistribution
 from pushgrasp_ros.planning.clearance import covering_discs
 from pushgrasp_ros.planning.context import PlanContext
-from pushgrasp_ros.planning.holding import finger_contacts, goal_after_push, lifted_goal_hit, pushed_poses
+from pushgrasp_ros.planning.holding import lifted_goal_hit, pushed_poses
 from pushgrasp_ros.planning.negative import NegativeRegion
 from pushgrasp_ros.planning.stages import Close, Draft, Reject, Segment, Stage, clear_rise, straight_line
 from pushgrasp_ros.robot.trajectory import Segment as TrajSegment
@@ -96,30 +96,23 @@ class CloseToStall(Close):
     for the object's spread), not to its limit.  In clutter 1-4 cm apart the sweep to the limit
     hits the neighbours, and the fingers of a real hand stop on what they close on."""
 
-    def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
-        robot, hand = ctx.robot, ctx.robot.hand
-        q_end = draft.push.path[-1]
-        closed = hand.closed_positions(draft.hand_open)
-        draft.goal_end = goal_after_push(ctx, draft)
-        draft.close_q = finger_contacts(ctx, draft, q_end, closed)
+    def reach(self, ctx: PlanContext, draft: Draft, q_end: np.ndarray, closed: np.ndarray) -> np.ndarray:
+        self.contacts(ctx, draft, q_end, closed)
         margin = ctx.task.data.options.stall_margin
         reach = np.array(draft.close_q, dtype=float)
-        for slot in hand.finger_slots:
+        for slot in ctx.robot.hand.finger_slots:
             lo, hi = sorted((float(draft.hand_open[slot]), float(closed[slot])))
             step = math.copysign(margin, float(closed[slot]) - float(draft.hand_open[slot]))
             reach[slot] = min(max(reach[slot] + step, lo), hi)
-        hit = ctx.scenes.push.segment_first_hit(robot.full_q(q_end, draft.hand_open), robot.full_q(q_end, reach))
-        if hit is not None:
-            return self.reject(self.HIT, hit)
-        return Segment(self.name, q_end[None], None, draft.close_q)
+        return reach
 
 
 class Hold(Stage):
     """The object deep enough in the hand, and neither too wide nor too narrow across it for the
-    aperture, to be carried: every sample,
-    pushed into the hand by the mechanics, ends against the palm (within ``PlaceOptions.palm_gap``).  A grasp near the
-    fingertips lifts a goal but squeezes out an object that is carried and set down: in MuJoCo
-    the fingers closing 7.5 cm out flung a bottle upwards.  A longer push may bring it in."""
+    aperture, to be carried: every sample, pushed into the hand by the mechanics, ends against
+    the palm (within ``PlaceOptions.palm_gap``).  A grasp near the fingertips lifts a goal but
+    squeezes out an object that is carried and set down: in MuJoCo the fingers closing 7.5 cm
+    out flung a bottle upwards.  A longer push may bring it in."""
 
     name, title = "close", "hold check"
     SHALLOW = "hold: the pushed samples end too far from the palm to carry"

@@ -255,12 +255,21 @@ class Close(Stage):
         robot, hand = ctx.robot, ctx.robot.hand
         q_end = draft.push.path[-1]
         closed = hand.closed_positions(draft.hand_open)
-        hit = ctx.scenes.push.segment_first_hit(robot.full_q(q_end, draft.hand_open), robot.full_q(q_end, closed))
+        hit = ctx.scenes.push.segment_first_hit(robot.full_q(q_end, draft.hand_open), robot.full_q(q_end, self.reach(ctx, draft, q_end, closed)))
         if hit is not None:
             return self.reject(self.HIT, hit)
+        if draft.close_q is None:
+            self.contacts(ctx, draft, q_end, closed)
+        return Segment(self.name, q_end[None], None, draft.close_q)
+
+    def reach(self, ctx: PlanContext, draft: Draft, q_end: np.ndarray, closed: np.ndarray) -> np.ndarray:
+        """How far the fingers are checked: to their joint limit."""
+        return closed
+
+    def contacts(self, ctx: PlanContext, draft: Draft, q_end: np.ndarray, closed: np.ndarray) -> None:
+        """Where the close ends: the goal's pose after the push and each finger's contact with it."""
         draft.goal_end = goal_after_push(ctx, draft)
         draft.close_q = finger_contacts(ctx, draft, q_end, closed)
-        return Segment(self.name, q_end[None], None, draft.close_q)
 
 
 class Lift(Stage):

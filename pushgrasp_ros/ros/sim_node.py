@@ -101,20 +101,19 @@ class SimNode(Node):
         self._det_pub.publish(scene_to_detections(seen, self.get_parameter("frame_id").value, self.get_clock().now().to_msg()))
 
     def _on_trajectory(self, msg: JointTrajectory) -> None:
-        if self._busy.is_set():
-            self._outcome(False, "rejected: a trajectory is already executing")
-            return
-        self._busy.set()
-        threading.Thread(target=self._execute, args=(msg,), name="pushgrasp_sim_execute", daemon=True).start()
+        self._start(self._execute, msg, "pushgrasp_sim_execute")
 
     def _on_sequence(self, msg: PlanPushGraspResponse) -> None:
-        if len(msg.actions) < 2:
-            return  # a one-action plan: executed from planned_trajectory
+        if len(msg.actions) >= 2:  # a one-action plan is executed from planned_trajectory
+            self._start(self._execute_sequence, msg, "pushgrasp_sim_sequence")
+
+    def _start(self, run, msg, name: str) -> None:
+        """``run(msg)`` in a worker thread, or a rejection while another execution runs."""
         if self._busy.is_set():
             self._outcome(False, "rejected: a trajectory is already executing")
             return
         self._busy.set()
-        threading.Thread(target=self._execute_sequence, args=(msg,), name="pushgrasp_sim_sequence", daemon=True).start()
+        threading.Thread(target=run, args=(msg,), name=name, daemon=True).start()
 
     def _execute_sequence(self, msg: PlanPushGraspResponse) -> None:
         from pushgrasp_ros.ros.convert import action_json
