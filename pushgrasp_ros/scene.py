@@ -28,7 +28,7 @@ import numpy as np
 import yaml
 
 from pushgrasp_ros.objects import SHAPE_KEYS, ObjectSpec
-from pushgrasp_ros.robot.collision import Obstacle
+from pushgrasp_ros.robot.collision import Obstacle, overlaps
 from pushgrasp_ros.robot.config import RobotConfig, TableConfig
 from pushgrasp_ros.shapes import Shape, shape_of
 
@@ -86,6 +86,54 @@ class SceneObject:
         if not np.any(self.covariance):
             return np.repeat(np.asarray(self.pose, dtype=float)[None], n, 0)
         return rng.multivariate_normal(np.asarray(self.pose, dtype=float), self.covariance, size=n, method="eigh")
+
+
+def possible_samples(scene: Scene, oid: str, n: int, rng: np.random.Generator, redraw: np.random.Generator, rounds: int = 30) -> np.ndarray:
+    """``n`` pose samples [n, 3] of object ``oid``, none inside an object whose pose is exact.
+
+    Two solids cannot stand in one place: where an object's pose is known, a sample of
+    another that interpenetrates it is not a pose that object may be in.  The samples
+    are the object's Gaussian conditioned on that (rejection sampling): the draws from
+    ``rng`` are kept where they are possible and the rest drawn again from ``redraw``
+    (so a scene where nothing overlaps gets exactly ``rng``'s draws).  After ``rounds``
+    redraws the samples still impossible are kept as drawn (a scene whose means overlap).
+    """
+    o = scene.object(oid)
+    out = o.sample_poses(n, rng)
+    known = [k.obstacle() for k in scene.objects if k.id != oid and not np.any(k.covariance)]
+    if not known or not np.any(o.covariance):
+        return out
+
+    def impossible(poses: np.ndarray) -> np.ndarray:
+        bad = np.zeros(len(poses), dtype=bool)
+        for k in known:
+            bad |= overlaps(k, o.obstacle(), poses, scene.table.height)
+        return bad
+
+    bad = impossible(out)
+    for _ in range(rounds):
+        if not bad.any():
+            break
+        idx = np.flatnonzero(bad)
+        new = o.sample_poses(len(idx), redraw)
+        out[idx] = new
+        bad[idx] = impossible(new)
+    return out
+
+
+def possible_truth(scene: Scene, rng: np.random.Generator, tries: int = 200) -> dict[str, np.ndarray]:
+    """One draw of every object's true pose from its covariance, no two objects interpenetrating
+    (joint rejection sampling: the whole draw again while any pair overlaps; the last draw after ``tries``)."""
+    for _ in range(tries):
+        poses = {o.id: o.sample_poses(1, rng)[0] for o in scene.objects}
+        objs = list(scene.objects)
+        clash = any(
+            overlaps(replace(a, pose=tuple(poses[a.id])).obstacle(), b.obstacle(), poses[b.id][None], scene.table.height)[0]
+            for i, a in enumerate(objs) for b in objs[i + 1:]
+        )  # fmt: skip
+        if not clash:
+            return poses
+    return poses
 
 
 @dataclass(frozen=True)

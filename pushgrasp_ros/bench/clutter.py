@@ -121,7 +121,8 @@ def run_clutter(planner, tiers=TIERS, scenes_per_cell: int = 10, seeds=(0,), tri
     rows = []
     for k, (seed, cell, doc) in enumerate(tqdm(work, desc="clutter scenes", unit="scene", file=sys.stderr)):
         scene = parse_scene(doc)
-        planner.prepare_scene(scene)
+        for o in scene.objects:  # every object's regions beforehand, as the node warms its catalog at start
+            planner.prepare_scene(scene, o.id)
         for mode in MODES:
             over = {"time_budget": BUDGET[mode]}
             if mode == "rearrange":

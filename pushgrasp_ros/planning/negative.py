@@ -5,7 +5,10 @@ were gone) sweeps the robot through the workspace, and pushes the goal along
 the table.  An object moved earlier must end clear of both: no sample of its
 new pose distribution may touch the robot anywhere along those trajectories
 (Coal, every configuration), nor the goal's footprint on its way from its
-samples to where the push leaves it.  A planar outline (the tool's path near
+mean pose to where the push leaves it.  The goal's own samples are not part
+of the region: where a moved object may stand against them is each move's
+own check (every other object's samples), and the goal's grasp is planned
+again against the moved object's new distribution.  A planar outline (the tool's path near
 the table as discs) rejects most places at once.
 """
 
@@ -26,7 +29,7 @@ class NegativeRegion:
     """What later actions sweep: their joint paths [k, nq] (full q) and the goal's planar corridor."""
 
     def __init__(self, robot, table, paths: list[np.ndarray], corridor: np.ndarray | None = None, corridor_radius: float = 0.0):
-        """``corridor`` [m, 2]: the goal's centre along its push (its samples and where they end), ``corridor_radius`` its footprint's."""
+        """``corridor`` [m, 2]: the goal's centre along its push (from its mean to where it ends), ``corridor_radius`` its footprint's."""
         self.robot, self.table = robot, table
         self.paths = [np.asarray(p, dtype=float) for p in paths if len(p)]
         pts = []
@@ -47,11 +50,10 @@ class NegativeRegion:
             P = res.trajectory.positions
             n_arm = len(robot.arm_q_idx)
             paths.append(np.array([robot.full_q(p[:n_arm], p[n_arm:]) for p in P[:: max(1, len(P) // 150)]] + [robot.full_q(P[-1][:n_arm], P[-1][n_arm:])]))
-            if res.samples and res.goal in res.samples:
-                s = res.samples[res.goal][:, :2]
-                corridor.append(s)
-                if res.push is not None and res.push.goal_end:
-                    corridor.append(np.linspace(np.mean(s, axis=0), np.asarray(res.push.goal_end[:2]), 8))
+            if res.goal is not None and res.scene is not None:
+                mean = np.asarray(res.scene.object(res.goal).pose[:2], dtype=float)
+                end = np.asarray(res.push.goal_end[:2]) if res.push is not None and res.push.goal_end else mean
+                corridor.append(np.linspace(mean, end, 8))
                 radius = max(radius, res.scene.object(res.goal).solid.planar_radius)
         return cls(robot, table, paths, np.concatenate(corridor) if corridor else None, radius)
 

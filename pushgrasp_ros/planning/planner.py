@@ -24,7 +24,7 @@ import numpy as np
 from pushgrasp_ros.capture.region import CaptureRegion, GridOptions, ParameterBounds, apertures_for
 from pushgrasp_ros.capture.store import RegionsNotReady, RegionStore
 from pushgrasp_ros.catalog import snap_scene
-from pushgrasp_ros.deadline import Deadline, DeadlinePassed
+from pushgrasp_ros.deadline import Deadline, DeadlinePassed, Progress
 from pushgrasp_ros.hand import metres
 from pushgrasp_ros.objects import ObjectSpec
 from pushgrasp_ros.planning.actions import Action, ActionKind, PoseDistribution
@@ -38,7 +38,7 @@ from pushgrasp_ros.planning.risk import start_overlap
 from pushgrasp_ros.planning.seeds import SeedLibrary
 from pushgrasp_ros.planning.stages import Draft, Reject, all_stages, default_stages
 from pushgrasp_ros.robot.model import RobotModel, pose_from_se3
-from pushgrasp_ros.scene import Scene, SceneError
+from pushgrasp_ros.scene import Scene, SceneError, possible_samples
 
 #: The keys of :attr:`PlanResult.timing`: the preparation, then one per stage (they add up to planning_time).
 #: ``mechanics`` and ``place`` are the stages of a rearrangement's moves (a sweep's pushed samples, a pick-and-place's place).
@@ -170,6 +170,7 @@ class Planner:
         deadline: Deadline | None = None,
         task: Task | None = None,
         start_hand=None,
+        progress: Progress | None = None,
     ) -> PlanResult:
         """Plan for ``goal`` (default: the scene's goal).  Never raises for bad input: INVALID_INPUT.
 
@@ -183,6 +184,9 @@ class Planner:
         sequence), in place of the budget's own.  ``task``: what the plan does
         with its object (default: grasp it).  ``start_hand``: the hand joints
         the trajectory starts from (default: the robot's rest state).
+        ``progress``: where the stages report what they do, and the plan's
+        success estimate once found (without ``deadline``: a shared deadline
+        carries its own).
         """
         t0 = time.perf_counter() if started is None else started
         timing = dict.fromkeys(STAGES, 0.0)
@@ -191,7 +195,8 @@ class Planner:
         except (TypeError, ValueError) as exc:
             return _finish(PlanResult(Outcome.INVALID_INPUT, f"planner options: {exc}", kind, 0.0), t0, timing)
         task = task or Task()
-        deadline = deadline or Deadline.after(options.time_budget, cancel, start=t0)
+        own = deadline is None
+        deadline = deadline or Deadline.after(options.time_budget, cancel, start=t0, progress=progress)
         try:
             ctx = self.context(scene, goal, kind, seed, start_joints, options, deadline, timing, needs_regions=task.needs_regions)
         except SceneError as exc:
@@ -215,6 +220,8 @@ class Planner:
             result = PlanResult(Outcome.TIMEOUT, f"{exc}{where}", kind, 0.0, candidates=progress["candidates"], full_checks=progress["checked"])
         if ctx.notes:
             result.message += "; " + "; ".join(ctx.notes)
+        if own and result.ok and deadline.progress is not None:  # a whole plan, not a step of a sequence
+            deadline.progress.best = max(deadline.progress.best, float(result.success_estimate or 0.0))
         result.samples, result.scene, result.goal = ctx.samples, ctx.scene, ctx.goal.id
         return _finish(result, t0, timing)
 
@@ -243,6 +250,7 @@ class Planner:
             )
         t = time.perf_counter()
         try:
+            deadline.at_stage("regions")
             regions = self.regions(goal_obj.spec, deadline) if needs_regions else []
         except ValueError as exc:
             raise SceneError(f"goal {goal_id!r}: {exc}") from None
@@ -252,8 +260,9 @@ class Planner:
             timing["regions"] = time.perf_counter() - t
         t = time.perf_counter()
         rng = np.random.default_rng(seed)
-        samples = {o.id: o.sample_poses(n, rng) for o in scene.objects}  # [n, 3] each
-        fresh = goal_obj.sample_poses(options.fresh_samples, np.random.default_rng(seed + 1_000_003))
+        redraw = np.random.default_rng([seed, 31_337])
+        samples = {o.id: possible_samples(scene, o.id, n, rng, redraw) for o in scene.objects}  # [n, 3] each
+        fresh = possible_samples(scene, goal_id, options.fresh_samples, np.random.default_rng(seed + 1_000_003), redraw)
         timing["sampling"] = time.perf_counter() - t
         return PlanContext(self.robot, options, kind, scene, goal_obj, start, seed, deadline, samples, fresh, regions, timing, self.seeds, notes)
 
@@ -262,6 +271,7 @@ class Planner:
         opts, kind = ctx.options, ctx.kind
         if not ctx.regions and ctx.task.needs_regions:
             return PlanResult(Outcome.NO_PLAN, f"goal {ctx.goal.id!r} is too wide for every aperture in {opts.apertures}", kind, 0.0)
+        ctx.deadline.at_stage("search")
         cands, counts = generator.candidates(ctx)
         if not cands:
             why = (
@@ -276,7 +286,10 @@ class Planner:
         blockers: dict[str, int] = {}
         for cand in cands[: opts.max_full_checks]:
             ctx.deadline.check("before the next full check")
+            ctx.deadline.at_stage("search")
             progress["checked"] += 1
+            if ctx.deadline.progress is not None:
+                ctx.deadline.progress.checked += 1
             out = self._through_stages(ctx, generator, cand, stages)
             if isinstance(out, Draft):
                 res = self._success(ctx, out, len(cands), progress["checked"], rejects, blockers)

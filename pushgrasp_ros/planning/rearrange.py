@@ -39,7 +39,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from pushgrasp_ros.deadline import Deadline, DeadlinePassed
+from pushgrasp_ros.deadline import Deadline, DeadlinePassed, Progress
 from pushgrasp_ros.planning.actions import ActionKind, sequence_estimate
 from pushgrasp_ros.planning.negative import NegativeRegion
 from pushgrasp_ros.planning.options import Outcome, PlannerKind
@@ -111,18 +111,26 @@ class Rearranger:
             ),  # fmt: skip
         }
 
-    def plan(self, scene: Scene, goal: str | None = None, *, seed: int = 0, start_joints=None, started: float | None = None, cancel=None, overrides: dict | None = None) -> PlanResult:
-        """A sequence of at most ``max_actions`` moves and the goal's push-grasp; never raises for bad input."""
+    def plan(
+        self, scene: Scene, goal: str | None = None, *, seed: int = 0, start_joints=None, started: float | None = None, cancel=None, overrides: dict | None = None,
+        progress: Progress | None = None,
+    ) -> PlanResult:  # fmt: skip
+        """A sequence of at most ``max_actions`` moves and the goal's push-grasp; never raises for bad input.
+
+        ``progress``: where every plan of the search reports its stage and checks, and the best whole
+        sequence's success estimate once one is found."""
         t0 = time.perf_counter() if started is None else started
         planner = self.planner
         try:
             budget = replace(planner.options, **(overrides or {})).time_budget
         except (TypeError, ValueError) as exc:
             return _timed(PlanResult(Outcome.INVALID_INPUT, f"planner options: {exc}", PlannerKind.PUSHGRASP, 0.0), t0, [])
-        deadline = Deadline.after(budget, cancel, start=t0)
+        deadline = Deadline.after(budget, cancel, start=t0, progress=progress)
         runs: list[PlanResult] = []
         first = planner.plan(scene, goal, seed=seed, start_joints=start_joints, started=t0, overrides=overrides, deadline=deadline)
         runs.append(first)
+        if first.ok and progress is not None:
+            progress.best = max(progress.best, float(first.success_estimate or 0.0))
         if first.ok or first.outcome in (Outcome.INVALID_INPUT, Outcome.TIMEOUT) or self.options.max_actions == 0:
             first.tried = [] if first.ok else [{"actions": [], "result": first.outcome.value, "message": first.message}]
             return _timed(first, t0, runs)
@@ -151,6 +159,8 @@ class Rearranger:
                         continue
                     best_fail = node.goal
                 if node.goal.ok:  # a whole sequence, the best left
+                    if progress is not None:
+                        progress.best = max(progress.best, -key)
                     return _timed(self._answer(node, tried, first.scene), t0, runs)
                 if n_moves >= self.options.max_actions:
                     continue
@@ -173,8 +183,8 @@ class Rearranger:
     def _moves(self, node: _Node, goal_id: str, seed: int, ov: dict, deadline: Deadline, runs: list, tried: list) -> list[_Node]:
         """Children of ``node``: one move each, of an object that blocks the goal, out of the negative region."""
         left = self.options.max_actions - len(node.actions)
-        plans = [node.pending] if node.pending else self._regions(node, goal_id, seed, ov, deadline, runs, tried, left)
         out = []
+        plans = [node.pending] if node.pending else self._regions(node, goal_id, seed, ov, deadline, runs, tried, left)
         for negative, blocking in plans:
             obj, rest = blocking[0], tuple(blocking[1:])
             for kind in self.options.kinds:
@@ -182,11 +192,14 @@ class Rearranger:
                 runs.append(res)
                 tried.append({"actions": [*_names(node.actions), f"{kind.value} {obj}"], "result": res.outcome.value, "message": res.message})
                 if res.ok:
-                    a = res.actions[0]
-                    n_arm = len(self.planner.robot.arm_q_idx)
-                    end = a.trajectory.positions[-1]
-                    out.append(_Node(moved(node.scene, obj, a.after), [*node.actions, a], end[:n_arm], end[n_arm:], pending=(negative, rest) if rest else None))
+                    out.append(self._child(node, obj, res.actions[0], (negative, rest) if rest else None))
         return out
+
+    def _child(self, node: _Node, obj: str, a, pending) -> _Node:
+        """The node after move ``a`` of ``obj``: the object at its new distribution, the arm and hand where ``a`` left them."""
+        n_arm = len(self.planner.robot.arm_q_idx)
+        end = a.trajectory.positions[-1]
+        return _Node(moved(node.scene, obj, a.after), [*node.actions, a], end[:n_arm], end[n_arm:], pending=pending)
 
     def _regions(self, node: _Node, goal_id: str, seed: int, ov: dict, deadline: Deadline, runs: list, tried: list, left: int) -> list[tuple]:
         """Negative regions for the goal in ``node``'s scene and the objects in each, at most ``left``.

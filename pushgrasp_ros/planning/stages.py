@@ -153,6 +153,7 @@ class Stage:
 
     def __call__(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
         ctx.deadline.check(f"before the {self.title}")
+        ctx.deadline.at_stage(self.name)
         with ctx.timed(self.name):
             return self.check(ctx, draft)
 

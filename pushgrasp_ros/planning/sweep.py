@@ -26,7 +26,7 @@ from pushgrasp_ros.hand.barrett import Capsule, PlanarHand, planar_hand
 from pushgrasp_ros.mechanics.push import Pusher, PushOptions
 from pushgrasp_ros.planning.actions import PoseDistribution
 from pushgrasp_ros.planning.candidates import Candidate
-from pushgrasp_ros.planning.clearance import clearance_points, covering_discs
+from pushgrasp_ros.planning.clearance import clear_of_others, clearance_points, covering_discs
 from pushgrasp_ros.planning.context import PlanContext
 from pushgrasp_ros.planning.negative import NegativeRegion
 from pushgrasp_ros.planning.stages import Draft, Reject, Segment, Stage, TimeParameterisation, clear_rise, straight_line
@@ -38,7 +38,9 @@ class SweepOptions:
     pushes past its first contact; samples: object samples pushed through the mechanics,
     each at every finger-object friction of ``frictions`` and shifted sideways by 0 and
     +-``jitter`` (m);
-    min_estimate: the smallest fraction of them that must end clear of the negative region."""
+    min_estimate: the smallest fraction of them that must end clear of the negative region;
+    spacing: the least gap (m) between the swept object, on its way and at its end, and every
+    other object's samples; base_clearance: the least distance (m) of its end from the base axis."""
 
     direction_step_deg: float = 22.5
     pushes: tuple[float, ...] = (0.08, 0.12, 0.16, 0.20)
@@ -46,6 +48,8 @@ class SweepOptions:
     jitter: float = 0.01
     frictions: tuple[float, ...] = (0.1, 0.8)
     min_estimate: float = 0.4
+    spacing: float = 0.005
+    base_clearance: float = 0.35
 
 
 @dataclass(frozen=True)
@@ -149,11 +153,17 @@ class SweepCandidates:
                         counts["sweep"] += 1
                         continue
                     out.append((push, Candidate(float(v), a_idx, float(offset), float(backoff), float(d), False, travel=float(u))))
+        # The nominal ends with the most room first: farthest from the negative region and from the
+        # others' samples (each counted up to `room`), then the shorter pushes.
         neg = ctx.task.data.negative
-        if neg is not None:  # the nominal ends farthest from the negative region first (up to 5 cm), then the shorter pushes
-            ends = np.array([np.asarray(obj.pose[:2]) + p * np.array([math.cos(c.travel), math.sin(c.travel)]) for p, c in out]).reshape(-1, 2)
-            gaps = np.minimum(neg.planar_gap(ends, r), 0.05)
-            out = [o for _, o in sorted(zip(gaps, out, strict=True), key=lambda t: (-round(float(t[0]), 3), t[1][0]))]
+        ends = np.array([mean + p * np.array([math.cos(c.travel), math.sin(c.travel)]) for p, c in out]).reshape(-1, 2)
+        room = 0.05 if neg is not None else 0.10
+        gaps = np.full(len(ends), room)
+        if neg is not None:
+            gaps = np.minimum(gaps, neg.planar_gap(ends, r))
+        if len(oxy) and len(ends):
+            gaps = np.minimum(gaps, (np.linalg.norm(ends[:, None] - oxy[None], axis=2) - orad[None]).min(axis=1) - r)
+        out = [o for _, o in sorted(zip(gaps, out, strict=True), key=lambda t: (-round(float(t[0]), 3), t[1][0]))]
         return [c for _, c in out], counts
 
     def pushes(self, ctx: PlanContext, cand: Candidate, region) -> list[list[float]]:
@@ -165,7 +175,8 @@ class SweepMechanics(Stage):
 
     name, title = "mechanics", "sweep mechanics"
     STAYS = "sweep: too few pushed samples end clear of the negative region, on the table"
-    reasons = (STAYS,)
+    INTO = "sweep: the object is pushed into another object's samples"
+    reasons = (STAYS, INTO)
 
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
         task: SweepTask = ctx.task.data
@@ -180,22 +191,60 @@ class SweepMechanics(Stage):
         # the hand's side, with much it sticks) and moved sideways by +-`jitter`: where the side meets
         # it at a knuckle, a small shift decides which way it slides (MuJoCo showed both).
         shifts = [np.array([0.0, dy, 0.0]) for dy in (-task.options.jitter, 0.0, task.options.jitter)]
-        ends = np.array([
-            Pusher(hand, ctx.goal.spec.footprint(), PushOptions(mu_c=mu)).simulate(p + dp, draft.distance, stop_when_stable=False).poses[-1]
-            for mu in task.options.frictions for p in starts for dp in shifts
-        ])  # fmt: skip
-        h1 = draft.h0 + draft.distance * uh
-        world = np.column_stack([h1[0] + ends[:, 0] * uh[0] + ends[:, 1] * lh[0], h1[1] + ends[:, 0] * uh[1] + ends[:, 1] * lh[1], ends[:, 2] + u])
-        table, r = ctx.scene.table, ctx.goal.solid.planar_radius
-        ok = table.holds(world[:, :2], r + 0.02)
-        if task.negative is not None:
-            ok &= ~task.negative.hits(ctx.goal.obstacle(), world)
-        est = float(np.mean(ok))
-        if est < task.options.min_estimate:
-            return self.reject(self.STAYS)
+        pushers = {mu: Pusher(hand, ctx.goal.spec.footprint(), PushOptions(mu_c=mu)) for mu in task.options.frictions}
+        n = len(task.options.frictions) * len(starts) * len(shifts)
+        ends, good = [], 0
+        for p in starts:  # a sample at a time; stop once too few can end clear
+            runs = [pushers[mu].simulate(p + dp, draft.distance, stop_when_stable=False) for mu in task.options.frictions for dp in shifts]
+            world = np.array([self._world(draft, run.poses[-1], run.s[-1], uh, lh, u) for run in runs])
+            ends.append(world)
+            hit = self._pushed_into(ctx, task, draft, runs, uh, lh, u)
+            if hit is not None:
+                return self.reject(self.INTO, hit)
+            good += int(self._clear(ctx, task, draft, world).sum())
+            if good + n - sum(map(len, ends)) < task.options.min_estimate * n:
+                return self.reject(self.STAYS)
+        world = np.concatenate(ends)
+        est = good / n
         draft.after, draft.estimate = PoseDistribution.of(world), est
         draft.goal_end = tuple(float(v) for v in PoseDistribution.of(world).mean)
         return Segment(self.name)
+
+    def _pushed_into(self, ctx: PlanContext, task: SweepTask, draft: Draft, runs: list, uh, lh, u: float) -> str | None:
+        """The other object that the swept object comes within ``spacing`` of (it would push it: the
+        same rule as the hand's), on its way or where it ends in any run; ``None``: none."""
+        way = []
+        for run in runs:
+            idx = np.linspace(0, len(run.s) - 1, 6).round().astype(int)[1:]  # where it stands now is not its way
+            way += [self._world(draft, run.poses[i], run.s[i], uh, lh, u) for i in idx]
+        ok = clear_of_others(ctx, ctx.goal, np.array(way), task.options.spacing)
+        return None if ok.all() else _nearest_other(ctx, np.array(way)[~ok][0])
+
+    def _clear(self, ctx: PlanContext, task: SweepTask, draft: Draft, world: np.ndarray) -> np.ndarray:
+        """Per run: the object ends on the table, away from the base and clear of the negative region."""
+        r = ctx.goal.solid.planar_radius
+        ok = ctx.scene.table.holds(world[:, :2], r + 0.02)
+        ok &= np.linalg.norm(world[:, :2] - ctx.robot.X_WB.translation[:2], axis=1) > task.options.base_clearance
+        if task.negative is not None and ok.any():
+            ok[ok] &= ~task.negative.hits(ctx.goal.obstacle(), world[ok])
+        return ok
+
+    @staticmethod
+    def _world(draft: Draft, pose: np.ndarray, s: float, uh: np.ndarray, lh: np.ndarray, u: float) -> np.ndarray:
+        """A pose in the hand's frame, the hand ``s`` (m) into the sweep, in the world."""
+        h = draft.h0 + s * uh
+        return np.array([h[0] + pose[0] * uh[0] + pose[1] * lh[0], h[1] + pose[0] * uh[1] + pose[1] * lh[1], pose[2] + u])
+
+
+def _nearest_other(ctx: PlanContext, pose: np.ndarray) -> str | None:
+    """The other object whose samples lie nearest ``pose`` (what the swept object would push)."""
+    best, name = np.inf, None
+    for o in ctx.scene.objects:
+        if o.id != ctx.goal.id:
+            d = float(np.min(np.linalg.norm(ctx.distinct[o.id][:, :2] - pose[:2], axis=1)))
+            if d < best:
+                best, name = d, o.id
+    return name
 
 
 class Rise(Stage):

@@ -66,6 +66,21 @@ class Obstacle:
         return self.solid.coal()
 
 
+def overlaps(a: Obstacle, b: Obstacle, poses: np.ndarray, table_height: float) -> np.ndarray:
+    """Per pose [n, 3] of ``b``: whether ``b`` there interpenetrates ``a`` at its pose, both standing on the table (Coal)."""
+    poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+    ga, gb = a.geometry(), b.geometry()
+    ta = coal.Transform3s(pin.utils.rpyToMatrix(0.0, 0.0, float(a.pose[2])), np.array([a.pose[0], a.pose[1], table_height + a.height / 2]))
+    req, res = coal.CollisionRequest(), coal.CollisionResult()
+    near = np.linalg.norm(poses[:, :2] - np.asarray(a.pose[:2]), axis=1) < a.bounding_radius + b.bounding_radius
+    out = np.zeros(len(poses), dtype=bool)
+    for k in np.flatnonzero(near):
+        x, y, yaw = poses[k]
+        res.clear()
+        out[k] = coal.collide(ga, ta, gb, coal.Transform3s(pin.utils.rpyToMatrix(0.0, 0.0, float(yaw)), np.array([x, y, table_height + b.height / 2])), req, res)
+    return out
+
+
 def _placement(x: float, y: float, z: float, yaw: float) -> pin.SE3:
     return pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, yaw), np.array([x, y, z]))
 

@@ -40,7 +40,7 @@ from trajectory_msgs.msg import JointTrajectory
 from pushgrasp_ros.robot.model import RobotModel
 from pushgrasp_ros.robot.trajectory import JointTrajectory as Traj
 from pushgrasp_ros.ros.tools import rclpy_until_signal, scene_to_detections
-from pushgrasp_ros.scene import load_scene
+from pushgrasp_ros.scene import load_scene, possible_truth
 from pushgrasp_ros.validation.mujoco_arm import build_world, execute, set_configuration
 
 
@@ -72,7 +72,7 @@ class SimNode(Node):
     # ------------------------------------------------------------------
     def _new_world(self) -> None:
         with self._lock:
-            self.true_poses = {o.id: o.sample_poses(1, self.rng)[0] for o in self.scene.objects}
+            self.true_poses = possible_truth(self.scene, self.rng)
             self.world = build_world(self.robot, self.scene, self.true_poses, self.rng)
             set_configuration(self.world, self.robot.full_q(np.array(self.robot.config.home_joints), None), self.robot)
             self._q = self._read_q()

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pushgrasp_ros.robot.trajectory import JointTrajectory
+from pushgrasp_ros.scene import possible_truth
 from pushgrasp_ros.validation.mujoco_world import SimOptions, World, build_world, contact_pairs, servo, set_configuration, tool_pose
 
 __all__ = ["Execution", "NoRenderer", "SimOptions", "World", "build_world", "execute", "planned_trajectory", "render_stages", "set_configuration", "simulate_plan", "trajectory_from_json", "wilson_interval"]
@@ -165,7 +166,7 @@ def simulate_plan(robot, scene, plan: dict, goal: str, trials: int, seed: int, o
     rng = np.random.default_rng([seed, 3_141_592])
     runs = []
     for k in range(trials):
-        poses = {o.id: o.sample_poses(1, rng)[0] for o in scene.objects}
+        poses = possible_truth(scene, rng)
         world = build_world(robot, scene, poses, rng, opts)
         e = execute(world, robot, traj, goal, aperture, opts)
         runs.append({"trial": k, **e.to_json(), "true_poses": {i: [float(v) for v in p] for i, p in poses.items()}, "frictions": world.frictions, "masses": world.masses})
@@ -218,7 +219,7 @@ def render_stages(robot, scene, plan: dict, goal: str, seed: int = 0, options: S
     opts = options or SimOptions()
     traj, aperture = planned_trajectory(robot, plan)
     rng = np.random.default_rng([seed, 3_141_592])
-    poses = {o.id: o.sample_poses(1, rng)[0] for o in scene.objects}
+    poses = possible_truth(scene, rng)
     world = build_world(robot, scene, poses, rng, opts)
     renderer = mujoco.Renderer(world.model, *size)
     names = ["start"] + [n for n, _, _ in traj.stages]

@@ -20,6 +20,7 @@ import time
 import numpy as np
 
 from pushgrasp_ros.planning.actions import PoseDistribution
+from pushgrasp_ros.scene import possible_truth
 from pushgrasp_ros.validation.mujoco_arm import _in_hand, trajectory_from_json, wilson_interval
 from pushgrasp_ros.validation.mujoco_world import SimOptions, World, build_world, servo, set_configuration
 
@@ -132,12 +133,13 @@ def execute_sequence(world: World, robot, plan: dict, goal: str, options: SimOpt
 
 
 def simulate_sequence(robot, scene, plan: dict, goal: str, trials: int, seed: int, options: SimOptions | None = None) -> dict:
-    """``trials`` executions of the plan's actions on true poses drawn from the scene's covariances (seeded)."""
+    """``trials`` executions of the plan's actions on true poses drawn from the scene's covariances (seeded),
+    no two objects interpenetrating (:func:`~pushgrasp_ros.scene.possible_truth`)."""
     opts = options or SimOptions()
     rng = np.random.default_rng([seed, 2_718_281])
     runs = []
     for k in range(trials):
-        poses = {o.id: o.sample_poses(1, rng)[0] for o in scene.objects}
+        poses = possible_truth(scene, rng)
         world = build_world(robot, scene, poses, rng, opts)
         runs.append({"trial": k, **execute_sequence(world, robot, plan, goal, opts)})
     ok = sum(r["success"] for r in runs)

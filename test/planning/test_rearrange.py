@@ -166,3 +166,61 @@ def test_a_scene_that_only_a_sweep_frees():
     # The swept samples moved: the distribution afterwards is away from where the bottle stood.
     assert np.linalg.norm(np.asarray(sweep.after.mean[:2]) - [0.67, 0.0]) > 0.05
     assert 0 < sweep.capture_estimate <= 1
+
+
+def _context(planner, scene, obj):
+    from pushgrasp_ros.deadline import Deadline
+    from pushgrasp_ros.planning.options import PlannerKind
+
+    return planner.context(scene, obj, PlannerKind.PUSHGRASP, 0, None, planner.options, Deadline.after(30.0), dict.fromkeys(("regions", "sampling"), 0.0))
+
+
+def test_samples_are_the_poses_an_object_may_be_in_beside_a_known_obstacle(planner):
+    """A can known exactly, beside a bottle whose Gaussian spreads into it: the bottle's samples are that
+    Gaussian conditioned on not interpenetrating the can (and are the plain draws where nothing overlaps)."""
+    from pushgrasp_ros.scene import possible_samples, possible_truth
+
+    d = BOTTLE["dims"]["radius"] + CAN["dims"]["radius"]
+    can = [0.7, d + 0.01]
+
+    def scene(can_sigma, y=can[1]):
+        objs = [dict(BOTTLE, id="bottle", pose=[0.7, 0.0, 0.0], sigma=[0.02, 0.02, 0.0]), dict(CAN, id="can", pose=[0.7, y, 0.0], sigma=can_sigma)]
+        return parse_scene({"objects": objs, "goal": "bottle", "samples": 50})
+
+    plain = scene([0.0] * 3).object("bottle").sample_poses(50, np.random.default_rng(3))
+    got = possible_samples(scene([0.0] * 3), "bottle", 50, np.random.default_rng(3), np.random.default_rng(4))
+    inside = np.linalg.norm(plain[:, :2] - can, axis=1) < d
+    assert inside.sum() >= 3 and len(got) == 50
+    assert np.all(np.linalg.norm(got[:, :2] - can, axis=1) >= d - 1e-6)
+    assert np.array_equal(got[~inside], plain[~inside])  # the possible draws kept as drawn
+    # The planner's samples and the capture estimate's fresh draws are those.
+    ctx = _context(planner, scene([0.0] * 3), "bottle")
+    assert np.all(np.linalg.norm(ctx.samples["bottle"][:, :2] - can, axis=1) >= d - 1e-6)
+    assert np.all(np.linalg.norm(ctx.fresh[:, :2] - can, axis=1) >= d - 1e-6)
+    # Nothing known to overlap (the can uncertain, or far): the plain draws.
+    for sc in (scene([0.005, 0.005, 0.0]), scene([0.0] * 3, y=0.3)):
+        assert np.array_equal(possible_samples(sc, "bottle", 50, np.random.default_rng(3), np.random.default_rng(4)), plain)
+    # True poses for a simulator: no two objects interpenetrate.
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        t = possible_truth(scene([0.01, 0.01, 0.0]), rng)
+        assert np.linalg.norm(t["bottle"][:2] - t["can"][:2]) >= d - 1e-6
+
+
+def test_clear_of_others_is_the_footprints_gap_to_every_other_objects_samples(planner):
+    from pushgrasp_ros.planning.clearance import clear_of_others
+
+    scene = parse_scene({"objects": [dict(BOTTLE, id="bottle", pose=[0.7, 0.0, 0.0]), dict(CAN, id="can", pose=[0.7, 0.2, 0.0])], "goal": "bottle"})
+    ctx = _context(planner, scene, "can")
+    d = BOTTLE["dims"]["radius"] + CAN["dims"]["radius"]
+    poses = np.array([[0.7, d + 0.004, 0.0], [0.7, d + 0.006, 0.0], [0.7 + d + 0.01, 0.0, 1.0]])
+    assert clear_of_others(ctx, ctx.goal, poses, 0.005).tolist() == [False, True, True]
+
+
+def test_the_negative_region_is_the_robot_paths_and_the_goals_push_not_its_samples(planner, blocked):
+    scene, res = blocked
+    region = NegativeRegion.of_plans(planner.robot, scene.table, [res])
+    # The corridor runs from the goal's mean pose to where its push leaves it.
+    assert np.allclose(region.corridor[0], scene.object("bottle").pose[:2]) and np.allclose(region.corridor[-1], res.push.goal_end[:2])
+    assert len(region.corridor) == 8
+
