@@ -5,6 +5,8 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 OUT ?= out
+# ROS discovery on this host only for the demo, the tests and the benchmarks, unless the caller sets it.
+export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 # Capture regions: one cache for make targets and direct calls alike ($PUSHGRASP_CACHE_DIR,
 # else ~/.cache/pushgrasp), so `pushgrasp plan` after `make demo` reuses what the demo computed.
 

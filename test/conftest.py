@@ -1,12 +1,16 @@
 from __future__ import annotations
 
 import math
+import os
 
 import pytest
 
 from pushgrasp_ros.capture.compute import compute_capture_region
 from pushgrasp_ros.capture.region import GridOptions
 from pushgrasp_ros.objects import parse_object_spec
+
+# Every node the tests start, and every client, finds its peers on this host only (unless told otherwise).
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
 
 @pytest.fixture(scope="session")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 import signal
 import sys
 from pathlib import Path
@@ -91,6 +92,8 @@ def cmd_demo(args) -> int:
     from pushgrasp_ros.ros.tools import run_demo
 
     load_scene_arg(args.scene)  # a bad scene is a usage error before any node starts
+    # The demo's node and client stay on this host unless the caller says otherwise.
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     return run_demo(args.scene, args.out)
 
 

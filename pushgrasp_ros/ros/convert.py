@@ -25,6 +25,39 @@ def yaw_of(q) -> float:
     return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
 
 
+#: Largest |C[i][j] - C[j][i]| of a pose covariance (ROS's 6x6, row-major) still read as symmetric.
+SYMMETRY_TOLERANCE = 1e-9
+
+
+def check_finite_pose(pose, where: str) -> None:
+    """A ``geometry_msgs/PoseWithCovariance`` whose every number is finite and whose covariance is
+    symmetric (within :data:`SYMMETRY_TOLERANCE`), else a :class:`SceneError` naming the field.
+
+    The planner reads x, y, the yaw and the (x, y, rot z) block alone, but a NaN or an
+    asymmetry elsewhere says the sender is broken, and a plan on its other numbers is not to
+    be trusted."""
+    p, q = pose.pose.position, pose.pose.orientation
+    for name, v in (("position.x", p.x), ("position.y", p.y), ("position.z", p.z), ("orientation.x", q.x), ("orientation.y", q.y), ("orientation.z", q.z), ("orientation.w", q.w)):
+        if not math.isfinite(v):
+            raise SceneError(f"{where}: pose.pose.{name} is non-finite ({v}); every number of a pose must be finite")
+    cov = np.asarray(pose.covariance, dtype=float)
+    if cov.size != 36:
+        raise SceneError(f"{where}: pose.covariance has {cov.size} entries, not 36")
+    bad = np.flatnonzero(~np.isfinite(cov))
+    if bad.size:
+        k = int(bad[0])
+        raise SceneError(f"{where}: pose.covariance[{k}] (row {k // 6}, column {k % 6}) is non-finite ({cov[k]}); every entry must be finite")
+    c6 = cov.reshape(6, 6)
+    asym = np.abs(c6 - c6.T)
+    if asym.max() > SYMMETRY_TOLERANCE:
+        i, j = np.unravel_index(int(np.argmax(asym)), asym.shape)
+        i, j = (int(i), int(j)) if i < j else (int(j), int(i))
+        raise SceneError(
+            f"{where}: pose.covariance is not symmetric: row {i}, column {j} is {c6[i, j]} but row {j}, column {i} is {c6[j, i]} "
+            f"(they may differ by at most {SYMMETRY_TOLERANCE:g})"
+        )
+
+
 def detections_to_scene(objects: list[DetectedObject], goal: str, table, samples: int | None, limits=None) -> Scene:
     """Validate detected objects into a :class:`Scene` (errors name the object and field).
 
@@ -43,7 +76,11 @@ def detections_to_scene(objects: list[DetectedObject], goal: str, table, samples
             shape, keys = "box", ("x", "y", "z")
         else:
             raise SceneError(f"{where}: unknown shape {o.shape} (0 cylinder, 1 box)")
+        check_finite_pose(o.pose, where)
         dims = list(o.dimensions)
+        bad = [k for k, v in enumerate(dims) if not math.isfinite(v)]
+        if bad:
+            raise SceneError(f"{where}: dimensions[{bad[0]}] is non-finite ({dims[bad[0]]})")
         if len(dims) != len(keys):
             raise SceneError(f"{where}: {shape} needs {len(keys)} dimensions ({', '.join(keys)}), got {len(dims)}")
         p = o.pose.pose.position

@@ -153,6 +153,32 @@ def nan_pose(o):
     o.pose.pose.position.x = float("nan")
 
 
+def nan_z(o):
+    o.pose.pose.position.z = float("nan")
+
+
+def inf_orientation(o):
+    o.pose.pose.orientation.x = float("inf")
+
+
+def nan_outside_the_block(o):
+    c = list(o.pose.covariance)
+    c[14] = float("nan")  # (z, z): a block the planner does not read
+    o.pose.covariance = c
+
+
+def asymmetric(o):
+    c = list(o.pose.covariance)
+    c[1], c[6] = 1e-4, 2e-4  # (x, y) and (y, x)
+    o.pose.covariance = c
+
+
+def asymmetric_outside_the_block(o):
+    c = list(o.pose.covariance)
+    c[3] = 1e-6  # (x, rot x); (rot x, x) stays 0
+    o.pose.covariance = c
+
+
 def not_psd(o):
     c = list(o.pose.covariance)
     c[0] = -0.01
@@ -191,6 +217,11 @@ def wild_variance(o):
     "mutate, message",
     [
         (nan_pose, "non-finite"),
+        (nan_z, "pose.pose.position.z is non-finite"),
+        (inf_orientation, "pose.pose.orientation.x is non-finite"),
+        (nan_outside_the_block, "pose.covariance[14] (row 2, column 2) is non-finite"),
+        (asymmetric, "pose.covariance is not symmetric: row 0, column 1"),
+        (asymmetric_outside_the_block, "pose.covariance is not symmetric: row 0, column 3"),
         (not_psd, "not positive semi-definite"),
         (negative_dims, "must be positive"),
         (bad_shape, "unknown shape"),
