@@ -13,7 +13,7 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 .PHONY: demo test venv lint bench clean browser
 
 MSGS := $(VENV)/.pushgrasp_msgs
-MSG_SRC := $(wildcard pushgrasp_msgs_py/msg/*.msg pushgrasp_msgs_py/srv/*.srv) pushgrasp_msgs_py/CMakeLists.txt pushgrasp_msgs_py/package.xml
+MSG_SRC := $(wildcard pushgrasp_msgs_py/msg/*.msg pushgrasp_msgs_py/srv/*.srv pushgrasp_msgs_py/action/*.action) pushgrasp_msgs_py/CMakeLists.txt pushgrasp_msgs_py/package.xml
 
 $(STAMP): requirements.lock setup.py
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -30,10 +30,31 @@ $(MSGS): $(STAMP) $(MSG_SRC)
 	  || (cat build/pushgrasp_msgs.log; false)
 	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake --build build/pushgrasp_msgs -j2 >> build/pushgrasp_msgs.log 2>&1 || (tail -50 build/pushgrasp_msgs.log; false)
 	cmake --install build/pushgrasp_msgs >> build/pushgrasp_msgs.log 2>&1
-	$(BIN)/python -c "from pushgrasp_msgs.srv import PlanPushGrasp"
+	$(BIN)/python -c "from pushgrasp_msgs.srv import PlanPushGrasp; from pushgrasp_msgs.action import PlanPushGrasp"
 	touch $(MSGS)
 
-venv: $(STAMP) $(MSGS)
+# vision_msgs 4.1.1's interfaces (vision_msgs_py/), built the same way: no wheel of them is on the
+# index.  With a ROS 2 install that has vision_msgs sourced, `make VISION_MSGS=system` builds none.
+VISION_MSGS ?= own
+VISION := $(VENV)/.vision_msgs-$(VISION_MSGS)
+VISION_SRC := $(wildcard vision_msgs_py/msg/*.msg) vision_msgs_py/CMakeLists.txt vision_msgs_py/package.xml
+
+$(VENV)/.vision_msgs-own: $(STAMP) $(VISION_SRC)
+	rm -rf build/vision_msgs && mkdir -p build
+	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake -S vision_msgs_py -B build/vision_msgs -DCMAKE_PREFIX_PATH=$(CURDIR)/$(VENV) \
+	  -DCMAKE_INSTALL_PREFIX=$(CURDIR)/$(VENV) -DPython3_EXECUTABLE=$(CURDIR)/$(BIN)/python -DBUILD_TESTING=OFF > build/vision_msgs.log 2>&1 \
+	  || (cat build/vision_msgs.log; false)
+	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake --build build/vision_msgs -j2 >> build/vision_msgs.log 2>&1 || (tail -50 build/vision_msgs.log; false)
+	cmake --install build/vision_msgs >> build/vision_msgs.log 2>&1
+	$(BIN)/python -c "from vision_msgs.msg import Detection3DArray"
+	touch $@
+
+$(VENV)/.vision_msgs-system: $(STAMP)
+	@$(BIN)/python -c "from vision_msgs.msg import Detection3DArray" || \
+	  { echo "VISION_MSGS=system: no vision_msgs on this Python's path; source a ROS 2 install that has it, or leave VISION_MSGS unset"; false; }
+	touch $@
+
+venv: $(STAMP) $(MSGS) $(VISION)
 
 # A real browser for the 3-D view's test (test/cli/test_view.py): Debian's chromium, installed
 # when it is missing and we may (root); otherwise the test says how.
@@ -44,14 +65,14 @@ browser:
 	      || { tail -20 build/apt-chromium.log; false; }; \
 	    else echo "chromium is missing: sudo apt-get install chromium (the 3-D view's test needs it)"; fi; }
 
-demo: $(STAMP) $(MSGS)
+demo: $(STAMP) $(MSGS) $(VISION)
 	$(BIN)/pushgrasp demo --scene config/scenes/default.yaml --out $(OUT)
 
-test: $(STAMP) $(MSGS) browser
+test: $(STAMP) $(MSGS) $(VISION) browser
 	$(BIN)/ruff check pushgrasp_ros test
 	$(BIN)/python -m pytest -q test
 
-bench: $(STAMP) $(MSGS)
+bench: $(STAMP) $(MSGS) $(VISION)
 	$(BIN)/pushgrasp bench mechanics
 	$(BIN)/pushgrasp bench robot
 	$(BIN)/pushgrasp bench table1 --out $(OUT)/table1

@@ -8,6 +8,7 @@ find_package(std_msgs REQUIRED)
 find_package(geometry_msgs REQUIRED)
 find_package(sensor_msgs REQUIRED)
 find_package(trajectory_msgs REQUIRED)
+find_package(action_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/DetectedObject.msg"
@@ -19,7 +20,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/PlanPushGraspResponse.msg"
   "msg/ExecutionOutcome.msg"
   "srv/PlanPushGrasp.srv"
-  DEPENDENCIES builtin_interfaces std_msgs geometry_msgs sensor_msgs trajectory_msgs
+  "action/PlanPushGrasp.action"
+  DEPENDENCIES builtin_interfaces std_msgs geometry_msgs sensor_msgs trajectory_msgs action_msgs
 )
 
 # The ROS 2 wheels from PyPI export the include directory of the interpreter

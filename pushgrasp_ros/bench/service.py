@@ -5,6 +5,8 @@ uncertainty (fast plans), then sends ``requests`` calls back to back and
 reports, as medians: client round-trip time, the node's planning time, and
 their difference (the service overhead: transport, message conversion,
 trajectory and marker messages); plus the throughput in plans per second.
+Then the action: ``cancels`` long rearrangement goals, each cancelled while it
+plans, and the time from the client's cancel request to its CANCELED result.
 """
 
 from __future__ import annotations
@@ -22,9 +24,58 @@ from pushgrasp_ros.ros.tools import handshake, publish_detections, scene_to_dete
 from pushgrasp_ros.scene import parse_scene
 
 SCENE = {"objects": [{"id": "bottle", "shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}, "pose": [0.55, 0.0, 0.0]}], "goal": "bottle"}
+#: A slow goal for the cancel figures: the bottle ringed by cans (config/scenes/blocked.yaml), planned by rearrangement.
+CAN = {"shape": "cylinder", "dims": {"radius": 0.033, "height": 0.12}, "sigma": [0.003, 0.003, 0.0]}
+BLOCKED = {
+    "objects": [
+        {"id": "bottle", "shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}, "pose": [0.72, 0.0, 0.0], "sigma": [0.005, 0.005, 0.0]},
+        dict(CAN, id="front", pose=[0.613, 0.0, 0.0]), dict(CAN, id="side0", pose=[0.73, 0.157, 0.0]), dict(CAN, id="side1", pose=[0.73, -0.157, 0.0]),
+    ],
+    "goal": "bottle",
+}  # fmt: skip
+#: Target: a cancelled goal is CANCELED this soon (s) after the client's cancel request, every time.
+CANCEL_TARGET = 0.1
 
 
-def run_service_bench(requests: int = 30) -> dict:
+def cancel_latencies(node, pub, cancels: int) -> list[float]:
+    """Seconds from each cancel request to the CANCELED result, as the client sees them: a long
+    rearrangement goal sent, cancelled at its first feedback (then at 0.3-1.5 s into the plan, in turn)."""
+    from action_msgs.msg import GoalStatus
+    from pushgrasp_msgs.action import PlanPushGrasp as PlanAction
+    from rclpy.action import ActionClient
+
+    client = ActionClient(node, PlanAction, "plan_push_grasp")
+    if not client.wait_for_server(timeout_sec=30.0):
+        raise RuntimeError("no plan_push_grasp action server within 30 s")
+    blocked = scene_to_detections(parse_scene(BLOCKED))
+    out = []
+    for k in range(cancels):
+        blocked.header.stamp = node.get_clock().now().to_msg()
+        pub.publish(blocked)
+        seen = []
+        fut = client.send_goal_async(
+            PlanAction.Goal(goal_id="bottle", planner="rearrange", samples=200, time_budget=120.0), feedback_callback=lambda _m, seen=seen: seen.append(time.perf_counter())
+        )  # fmt: skip
+        rclpy.spin_until_future_complete(node, fut, timeout_sec=30.0)
+        handle = fut.result()
+        if handle is None or not handle.accepted:
+            raise RuntimeError("the cancel bench's goal was not accepted")
+        wait = (0.0, 0.3, 0.8, 1.5)[k % 4]
+        end = time.perf_counter() + 60.0
+        while (not seen or time.perf_counter() - seen[0] < wait) and time.perf_counter() < end:
+            rclpy.spin_once(node, timeout_sec=0.005)
+        t = time.perf_counter()
+        handle.cancel_goal_async()
+        res = handle.get_result_async()
+        rclpy.spin_until_future_complete(node, res, timeout_sec=30.0)
+        if res.result() is None or res.result().status != GoalStatus.STATUS_CANCELED:
+            raise RuntimeError(f"cancelled goal ended {None if res.result() is None else res.result().status}, not CANCELED")
+        out.append(time.perf_counter() - t)
+    client.destroy()
+    return out
+
+
+def run_service_bench(requests: int = 30, cancels: int = 12) -> dict:
     """Print the figures; returns them with ``"met"``: both overhead targets met."""
     import tempfile
 
@@ -74,6 +125,7 @@ def run_service_bench(requests: int = 30) -> dict:
                 plan.append(b)
             wall = time.perf_counter() - t0
             rejected = [once("teapot", PlanPushGrasp.Response.UNKNOWN_OBJECT)[0] for _ in range(requests)]
+            cancel = cancel_latencies(node, pub, cancels) if cancels else []
         finally:
             node.destroy_node()
             rclpy.try_shutdown()
@@ -81,7 +133,8 @@ def run_service_bench(requests: int = 30) -> dict:
             proc.wait(timeout=20)
     over = [a - b for a, b in zip(rtt, plan, strict=True)]
     over_ms, rej_ms = 1e3 * statistics.median(over), 1e3 * statistics.median(rejected)
-    met = over_ms <= 10.0 and rej_ms <= 3.0
+    cancel_ok = not cancel or max(cancel) <= CANCEL_TARGET
+    met = over_ms <= 10.0 and rej_ms <= 3.0 and cancel_ok
     rows = {
         "round trip (client), median": f"{1e3 * statistics.median(rtt):.1f} ms",
         "planning time (node: the whole request), median": f"{1e3 * statistics.median(plan):.1f} ms",
@@ -89,10 +142,14 @@ def run_service_bench(requests: int = 30) -> dict:
         "service overhead, max": f"{1e3 * max(over):.1f} ms",
         "rejection (unknown id) round trip, median": f"{rej_ms:.1f} ms (target <= 3 ms: {'met' if rej_ms <= 3 else 'MISSED'})",
         "throughput, back-to-back requests": f"{requests / wall:.2f} plans/s",
+        **(
+            {f"action cancel to CANCELED ({len(cancel)} goals), median / max": f"{1e3 * statistics.median(cancel):.1f} / {1e3 * max(cancel):.1f} ms (target max <= {1e3 * CANCEL_TARGET:.0f} ms: {'met' if cancel_ok else 'MISSED'})"}
+            if cancel else {}
+        ),
         "load average (1 min) after": f"{os.getloadavg()[0]:.2f}",
     }
     width = max(map(len, rows))
     print(f"pushgrasp bench service  ({requests} requests, one-object scene without uncertainty, detections refreshed every second)")
     for k, v in rows.items():
         print(f"  {k:<{width}}  {v}")
-    return {"overhead_ms": over_ms, "rejection_ms": rej_ms, "throughput": requests / wall, "met": met}
+    return {"overhead_ms": over_ms, "rejection_ms": rej_ms, "throughput": requests / wall, "cancel_s": cancel, "met": met}

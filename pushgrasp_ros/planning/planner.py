@@ -197,6 +197,8 @@ class Planner:
         task = task or Task()
         own = deadline is None
         deadline = deadline or Deadline.after(options.time_budget, cancel, start=t0, progress=progress)
+        if deadline.passed():  # cancelled, or a shared deadline spent: nothing to start
+            return _finish(PlanResult(Outcome.TIMEOUT, f"{deadline.why()} before planning {goal or scene.goal!r}", kind, 0.0), t0, timing)
         try:
             ctx = self.context(scene, goal, kind, seed, start_joints, options, deadline, timing, needs_regions=task.needs_regions)
         except SceneError as exc:

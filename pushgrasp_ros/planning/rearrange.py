@@ -223,6 +223,7 @@ class Rearranger:
                 )
                 runs.append(relaxed)
                 tried.append({"actions": _names(node.actions), "relaxed": list(removed), "result": relaxed.outcome.value, "message": relaxed.message})
+                deadline.check(f"in the rearrangement search (the goal without {', '.join(removed)})")
                 if relaxed.ok or len(removed) >= left:
                     break
                 more = [o for o in _ranked_blockers(relaxed, goal_id, node.scene) if o not in removed]
@@ -242,7 +243,9 @@ class Rearranger:
         over = {**ov, "max_full_checks": self.options.move_full_checks}
         if self.options.move_checks is not None:
             over["checks"] = self.options.move_checks
-        return self.planner.plan(node.scene, obj, seed=seed, start_joints=node.start, start_hand=node.hand, overrides=over, deadline=deadline, task=task)
+        res = self.planner.plan(node.scene, obj, seed=seed, start_joints=node.start, start_hand=node.hand, overrides=over, deadline=deadline, task=task)
+        deadline.check(f"in the rearrangement search (planning {kind.value} {obj})")  # a plan stopped inside: stop the search too
+        return res
 
     def _answer(self, node: _Node, tried: list, scene: Scene) -> PlanResult:
         """The sequence's result: the goal's plan with every action, and the scene as it was planned first

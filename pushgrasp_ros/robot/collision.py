@@ -287,7 +287,12 @@ class CollisionScene:
         if len(self.gmodel.collisionPairs) > POOL_MAX_PAIRS or self._groups is not None:
             # More than a few objects: the broad phase, one configuration at a time, is faster
             # than testing every pair in parallel, and needs no per-thread copies of the pair data.
-            return np.array([self.in_collision(q) for q in Q], dtype=bool)
+            out = np.zeros(len(Q), dtype=bool)
+            for k, q in enumerate(Q):
+                if self.deadline is not None and k % 4 == 3:
+                    self.deadline.check(f"in a collision check ({k} of {len(Q)} configurations)")
+                out[k] = self.in_collision(q)
+            return out
         res = pin.computeCollisionsInParallel(self.pool_size, self.pool, np.asfortranarray(Q.T), True, False)
         return np.asarray(res, dtype=bool)
 

@@ -7,7 +7,7 @@ import math
 import numpy as np
 from builtin_interfaces.msg import Duration
 from geometry_msgs.msg import Point, Pose, PoseStamped, PoseWithCovariance, Vector3
-from pushgrasp_msgs.msg import DetectedObject, PlanPushGraspResponse, PushGrasp, PushGraspAction
+from pushgrasp_msgs.msg import DetectedObject, DetectedObjectArray, PlanPushGraspResponse, PushGrasp, PushGraspAction
 from std_msgs.msg import ColorRGBA, Header
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
@@ -56,6 +56,60 @@ def check_finite_pose(pose, where: str) -> None:
             f"{where}: pose.covariance is not symmetric: row {i}, column {j} is {c6[i, j]} but row {j}, column {i} is {c6[j, i]} "
             f"(they may differ by at most {SYMMETRY_TOLERANCE:g})"
         )
+
+
+def detections3d_to_objects(msg, catalog, tolerance: float, min_score: float, default_sigma) -> tuple[DetectedObjectArray, int]:
+    """A ``vision_msgs/Detection3DArray`` as our ``DetectedObjectArray`` (then :func:`detections_to_scene`).
+
+    Per detection: the hypothesis with the highest score names the class and gives the pose
+    (with its covariance); a detection whose best score is below ``min_score`` is dropped.  The
+    id is ``Detection3D.id``, or ``<class_id>_<k>`` (k: 0, 1, ... in the array's order per class)
+    where it is empty.  The class is looked up in ``catalog`` (a name or an alias): its shape and
+    dimensions; an unknown class is a cylinder where the bounding box's x and y sizes agree
+    within ``tolerance`` (diameter their mean, height z), else a box of the bounding box's size.
+    A pose covariance that is all zero gets the prior ``default_sigma`` (x, y, yaw std devs).
+    Returns the array and how many detections got the prior; bad numbers raise :class:`SceneError`
+    naming the detection and the field.
+    """
+    out = DetectedObjectArray(header=msg.header)
+    per_class: dict[str, int] = {}
+    priors = 0
+    for i, d in enumerate(msg.detections):
+        where = f"detection {i} ({d.id!r})"
+        if not d.results:
+            raise SceneError(f"{where}: no hypotheses (results is empty): the class and the pose come from its best hypothesis")
+        scores = [h.hypothesis.score for h in d.results]
+        if not all(math.isfinite(v) for v in scores):
+            raise SceneError(f"{where}: a hypothesis score is non-finite ({scores})")
+        best = d.results[int(np.argmax(scores))]
+        if best.hypothesis.score < min_score:
+            continue
+        cls = best.hypothesis.class_id
+        k = per_class.get(cls, 0)
+        per_class[cls] = k + 1
+        oid = d.id or f"{cls}_{k}"
+        where = f"detection {i} ({oid!r})"
+        check_finite_pose(best.pose, where)
+        size = d.bbox.size
+        if not all(math.isfinite(v) for v in (size.x, size.y, size.z)):
+            raise SceneError(f"{where}: bbox.size ({size.x}, {size.y}, {size.z}) is non-finite")
+        entry = catalog.by_name(cls) if (catalog is not None and cls) else None
+        if entry is not None:
+            dims = dict(entry.spec.dims)
+            shape = DetectedObject.SHAPE_CYLINDER if entry.spec.shape == "cylinder" else DetectedObject.SHAPE_BOX
+            values = [dims["radius"], dims["height"]] if entry.spec.shape == "cylinder" else [dims["x"], dims["y"], dims["z"]]
+        elif abs(size.x - size.y) <= tolerance:
+            shape, values = DetectedObject.SHAPE_CYLINDER, [(size.x + size.y) / 4.0, size.z]
+        else:
+            shape, values = DetectedObject.SHAPE_BOX, [size.x, size.y, size.z]
+        cov = np.asarray(best.pose.covariance, dtype=float).reshape(6, 6)
+        if not np.any(cov):
+            sx, sy, syaw = (float(v) for v in default_sigma)
+            cov[0, 0], cov[1, 1], cov[5, 5] = sx * sx, sy * sy, syaw * syaw
+            priors += 1
+        pose = PoseWithCovariance(pose=best.pose.pose, covariance=cov.ravel().tolist())
+        out.objects.append(DetectedObject(id=oid, shape=shape, dimensions=[float(v) for v in values], pose=pose))
+    return out, priors
 
 
 def detections_to_scene(objects: list[DetectedObject], goal: str, table, samples: int | None, limits=None) -> Scene:

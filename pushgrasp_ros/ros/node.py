@@ -1,10 +1,14 @@
 """The ROS 2 node: detections in, push-grasp plans out.
 
 Topics (names are parameters):
-- subscribes ``detections`` (pushgrasp_msgs/DetectedObjectArray; the latest
-  set wins; a set older than ``detection_timeout`` is ignored) and
+- subscribes ``detections`` (pushgrasp_msgs/DetectedObjectArray) and
+  ``detections_3d`` (vision_msgs/Detection3DArray): the latest set from either
+  wins; a set older than ``detection_timeout`` is ignored; and
   ``joint_states`` (sensor_msgs/JointState, the default start);
-- serves ``plan_push_grasp`` (pushgrasp_msgs/PlanPushGrasp);
+- serves ``plan_push_grasp`` (pushgrasp_msgs/PlanPushGrasp), a service for quick
+  calls, and the action of the same name (pushgrasp_msgs/action/PlanPushGrasp):
+  the same request and answer, with feedback every 0.1 s and at each stage
+  change seen (polled at 50 Hz), and cancel;
 - publishes ``planned_sequence`` (pushgrasp_msgs/PlanPushGraspResponse, the
   answer with its actions) and ``markers`` (visualization_msgs/MarkerArray)
   after each successful plan, and ``planned_trajectory``
@@ -13,7 +17,8 @@ Topics (names are parameters):
 
 Planning runs in the service callback on a multi-threaded executor, so the
 node keeps receiving messages and answering while it plans; one plan at a
-time: a request that arrives meanwhile is answered at once with BUSY.
+time: a service request that arrives meanwhile is answered at once with BUSY,
+and an action goal is rejected (the log says why).
 OMPL holds the GIL inside ``solve()`` but takes it back at each Python
 validity check, so the other executor threads keep running.
 """
@@ -33,9 +38,11 @@ from pathlib import Path
 
 import numpy as np
 import rclpy
+from pushgrasp_msgs.action import PlanPushGrasp as PlanAction
 from pushgrasp_msgs.msg import DetectedObjectArray, PlanPushGraspResponse
 from pushgrasp_msgs.srv import PlanPushGrasp
 from rcl_interfaces.msg import SetParametersResult
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.node import Node
@@ -43,17 +50,27 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from trajectory_msgs.msg import JointTrajectory
+from vision_msgs.msg import Detection3DArray
 from visualization_msgs.msg import MarkerArray
 
 from pushgrasp_ros.capture.compute import warm_up_kernel
 from pushgrasp_ros.capture.store import WARM
+from pushgrasp_ros.deadline import Progress
 from pushgrasp_ros.hand.barrett import planar_hand
 from pushgrasp_ros.planning.factory import build_planner
 from pushgrasp_ros.planning.options import PlannerKind
 from pushgrasp_ros.planning.planner import Planner
 from pushgrasp_ros.planning.rearrange import Rearranger
 from pushgrasp_ros.robot.description import world_urdf
-from pushgrasp_ros.ros.convert import action_msg, detections_to_scene, plan_markers, push_grasp_msg, response_msg, trajectory_msg
+from pushgrasp_ros.ros.convert import (
+    action_msg,
+    detections3d_to_objects,
+    detections_to_scene,
+    plan_markers,
+    push_grasp_msg,
+    response_msg,
+    trajectory_msg,
+)
 from pushgrasp_ros.ros.params import PARAMS, STATUS, check_params, descriptor
 from pushgrasp_ros.ros.tools import rclpy_until_signal
 from pushgrasp_ros.scene import Limits, SceneError
@@ -89,6 +106,8 @@ class PushGraspNode(Node):
         topics = MutuallyExclusiveCallbackGroup()
         self.inputs.create_subscription(DetectedObjectArray, p("detections_topic").value, self._on_detections, 10, callback_group=topics)
         self.inputs.create_subscription(JointState, p("joint_states_topic").value, self._on_joint_state, 10, callback_group=topics)
+        self.inputs.create_subscription(Detection3DArray, p("detections_3d_topic").value, self._on_detections, 10, callback_group=topics)
+        self._prior_logged = False
         self._traj_pub = self.create_publisher(JointTrajectory, p("trajectory_topic").value, 10)
         self._marker_pub = self.create_publisher(MarkerArray, p("markers_topic").value, 10)
         self._seq_pub = self.create_publisher(PlanPushGraspResponse, p("sequence_topic").value, 10)
@@ -101,7 +120,13 @@ class PushGraspNode(Node):
         self._views = 0
         threading.Thread(target=self._publish_worker, name="pushgrasp_publish", daemon=True).start()
         self.create_service(PlanPushGrasp, p("service_name").value, self._on_plan, callback_group=ReentrantCallbackGroup())
-        self.get_logger().info(f"ready: service {p('service_name').value}, detections on {p('detections_topic').value}")
+        self._goal_cancel = _Cancel("planning stopped: the goal was cancelled")
+        self._goal_started = 0.0
+        self._action = ActionServer(
+            self, PlanAction, p("action_name").value, execute_callback=self._execute_goal, goal_callback=self._on_goal,
+            cancel_callback=self._on_cancel, callback_group=ReentrantCallbackGroup(),
+        )  # fmt: skip
+        self.get_logger().info(f"ready: service and action {p('service_name').value} / {p('action_name').value}, detections on {p('detections_topic').value}")
 
     # ------------------------------------------------------------------
     def _check_params(self, params) -> SetParametersResult:
@@ -169,6 +194,13 @@ class PushGraspNode(Node):
             self.get_logger().info(f"3-D view of the plan: {path}")
         except Exception as exc:  # noqa: BLE001 - a failed view must not stop the node
             self.get_logger().warning(f"could not write the 3-D view {path}: {exc!r}")
+        # Keep the newest view_keep pages (their names sort by time): the directory stays bounded.
+        pages = sorted(Path(view_dir).glob("plan-*-*.html"))
+        for old in pages[: max(0, len(pages) - int(self.get_parameter("view_keep").value))]:
+            try:
+                old.unlink()
+            except OSError as exc:
+                self.get_logger().warning(f"could not delete the old 3-D view {old}: {exc!r}")
 
     def cancel_planning(self) -> None:
         """Stop a plan in progress at its next check point (TIMEOUT: the node is shutting down)."""
@@ -176,12 +208,14 @@ class PushGraspNode(Node):
 
     def destroy_node(self):
         self._cancel.set()
+        self._action.destroy()
         self._outbox.put(None)
         self.inputs.destroy_node()
         self._planner.store.close()  # the region being computed finishes (atomic write), nothing new starts
         return super().destroy_node()
 
-    def _on_detections(self, msg: DetectedObjectArray) -> None:
+    def _on_detections(self, msg: DetectedObjectArray | Detection3DArray) -> None:
+        """The latest set from either topic is the scene (a Detection3DArray is converted when planned)."""
         with self._data_lock:
             self._detections = (msg, time.monotonic())
 
@@ -226,13 +260,73 @@ class PushGraspNode(Node):
             self._lock.release()
             self._outbox.put(_TRIM)  # after the answer has gone out
 
-    def _plan(self, req, res, started: float):
+    # -- the action ----------------------------------------------------------------
+    def _on_goal(self, goal) -> GoalResponse:
+        """Accept a goal when nothing plans (the lock is held from here to the goal's end), else reject it at once."""
+        if not self._lock.acquire(blocking=False):
+            self.get_logger().warning(f"goal to plan {goal.goal_id!r} rejected: another plan is running; one plan at a time: retry when it is done")
+            return GoalResponse.REJECT
+        self._goal_started = time.perf_counter()
+        self._goal_cancel.clear()
+        return GoalResponse.ACCEPT
+
+    def _on_cancel(self, goal_handle) -> CancelResponse:
+        self._goal_cancel.set()  # the plan stops at its next check point
+        return CancelResponse.ACCEPT
+
+    def _execute_goal(self, goal_handle) -> PlanAction.Result:
+        """Plan the goal (the service's checks and planners), publishing feedback meanwhile; SUCCESS
+        succeeds, a cancel is CANCELED, every other status aborts with the status and message."""
+        started = self._goal_started or time.perf_counter()
+        res = PlanAction.Result()
+        progress, done = Progress(), threading.Event()
+        feeder = threading.Thread(target=self._feed, args=(goal_handle, progress, started, done), name="pushgrasp_feedback", daemon=True)
+        feeder.start()
+        try:
+            self._plan(goal_handle.request, res, started, cancel=_Either(self._goal_cancel, self._cancel), progress=progress)
+        except Exception as exc:  # noqa: BLE001 - the node must answer and keep running
+            self.get_logger().error(f"internal error while planning: {exc!r}\n{traceback.format_exc()}")
+            res.status = PlanAction.Result.INTERNAL_ERROR
+            res.message = f"internal error while planning (not a problem with the goal; see the node's log): {exc!r}"
+        finally:
+            res.planning_time = time.perf_counter() - started
+            res.timing.total = res.planning_time
+            done.set()
+            feeder.join()
+            self._lock.release()
+            self._outbox.put(_TRIM)
+        if self._goal_cancel.is_set():
+            res.status = PlanAction.Result.CANCELED
+            res.message = f"cancelled after {res.planning_time:.3f} s ({res.message})"
+            goal_handle.canceled()
+        elif res.status == PlanAction.Result.SUCCESS:
+            goal_handle.succeed()
+        else:
+            goal_handle.abort()
+        return res
+
+    @staticmethod
+    def _feed(goal_handle, progress: Progress, started: float, done: threading.Event) -> None:
+        """Feedback every 0.1 s and at each stage change seen, until the plan is done."""
+        last_stage, last_t = None, 0.0
+        while not done.wait(0.02):
+            now = time.perf_counter()
+            if progress.stage != last_stage or now - last_t >= 0.1:
+                last_stage, last_t = progress.stage, now
+                fb = PlanAction.Feedback(stage=last_stage, candidates_checked=int(progress.checked), best_estimate=float(progress.best), elapsed=now - started)
+                try:
+                    goal_handle.publish_feedback(fb)
+                except Exception:  # noqa: BLE001 - the goal ended meanwhile
+                    return
+
+    # -- one plan, for the service and the action ---------------------------------------
+    def _plan(self, req, res, started: float, cancel=None, progress: Progress | None = None):
         p = self.get_parameter
         with self._data_lock:
             det = self._detections
             js = self._joint_state
         if det is None:
-            res.status, res.message = Response.NO_DETECTIONS, f"no detections received on {p('detections_topic').value}"
+            res.status, res.message = Response.NO_DETECTIONS, f"no detections received on {p('detections_topic').value} or {p('detections_3d_topic').value}"
             return res
         msg, received = det
         frame = p("frame_id").value
@@ -250,6 +344,17 @@ class PushGraspNode(Node):
         if age > p("detection_timeout").value:
             res.status, res.message = Response.NO_DETECTIONS, f"latest detections were {what} {age:.1f} s ago (detection_timeout {p('detection_timeout').value} s)"
             return res
+        if isinstance(msg, Detection3DArray):
+            try:
+                msg, priors = detections3d_to_objects(
+                    msg, self._planner.catalog, float(p("catalog_tolerance").value), float(p("min_score").value), list(p("default_sigma").value)
+                )  # fmt: skip
+            except SceneError as exc:
+                res.status, res.message = Response.INVALID_INPUT, f"{p('detections_3d_topic').value}: {exc}"
+                return res
+            if priors and not self._prior_logged:
+                self._prior_logged = True
+                self.get_logger().info(f"vision_msgs detections with an all-zero pose covariance get the prior default_sigma {list(p('default_sigma').value)} (x m, y m, yaw rad); logged once")
         if not msg.objects:
             res.status, res.message = Response.NO_DETECTIONS, "the latest detection set is empty"
             return res
@@ -289,11 +394,15 @@ class PushGraspNode(Node):
             "time_budget": float(budget), "max_sample_poses": int(p("max_sample_poses").value),
             "max_collision_risk": float(p("max_collision_risk").value), "clearance": float(p("clearance").value), "checks": p("checks").value,
         }  # fmt: skip
+        cancel = cancel or self._cancel
         if kind_name == "rearrange":
-            result = Rearranger(planner).plan(scene, req.goal_id, seed=int(p("seed").value), start_joints=start, started=started, cancel=self._cancel, overrides=overrides)
+            result = Rearranger(planner).plan(
+                scene, req.goal_id, seed=int(p("seed").value), start_joints=start, started=started, cancel=cancel, overrides=overrides, progress=progress,
+            )  # fmt: skip
         else:
             result = planner.plan(
-                scene, req.goal_id, kind=PlannerKind(kind_name), seed=int(p("seed").value), start_joints=start, started=started, cancel=self._cancel, overrides=overrides,
+                scene, req.goal_id, kind=PlannerKind(kind_name), seed=int(p("seed").value), start_joints=start, started=started, cancel=cancel, overrides=overrides,
+                progress=progress,
             )  # fmt: skip
         res.status = STATUS[result.outcome]
         res.message = result.message
@@ -314,6 +423,28 @@ class PushGraspNode(Node):
 
 
 _TRIM = object()  # outbox job: give freed heap memory back to the system
+
+
+class _Cancel(threading.Event):
+    """A cancel flag with the message a plan stopped by it reports (:meth:`Deadline.why`)."""
+
+    def __init__(self, reason: str):
+        super().__init__()
+        self.reason = reason
+
+
+class _Either:
+    """Set when either flag is: a goal's cancel, or the node shutting down (its reason is the one set)."""
+
+    def __init__(self, *flags):
+        self.flags = flags
+
+    def is_set(self) -> bool:
+        return any(f.is_set() for f in self.flags)
+
+    @property
+    def reason(self) -> str | None:
+        return next((getattr(f, "reason", None) for f in self.flags if f.is_set()), None)
 
 
 def _malloc_trim() -> None:

@@ -21,11 +21,15 @@ STATUS = {
 PARAMS = {
     # name: (default, description, range or choices)
     "detections_topic": ("detections", "DetectedObjectArray input topic", None),
+    "detections_3d_topic": ("detections_3d", "vision_msgs/Detection3DArray input topic (the latest set from it or detections_topic is the scene)", None),
+    "min_score": (0.0, "vision_msgs detections whose best hypothesis scores below this are dropped", (0.0, 1.0)),
+    "default_sigma": ([0.01, 0.01, 0.1], "prior std devs (x m, y m, yaw rad) of a vision_msgs detection whose pose covariance is all zero", (0.0, 1.0)),
     "joint_states_topic": ("joint_states", "JointState input topic (start configuration)", None),
     "trajectory_topic": ("planned_trajectory", "JointTrajectory output topic", None),
     "markers_topic": ("markers", "MarkerArray output topic for RViz", None),
     "robot_description_topic": ("robot_description", "std_msgs/String output topic (transient local): the URDF with a frame_id link at the robot's mounting", None),
     "service_name": ("plan_push_grasp", "PlanPushGrasp service name", None),
+    "action_name": ("plan_push_grasp", "PlanPushGrasp action name (pushgrasp_msgs/action/PlanPushGrasp: the service's request and answer, with feedback and cancel)", None),
     "frame_id": ("world", "frame of detections and outputs (the table frame)", None),
     "detection_timeout": (10.0, "seconds after which a detection set is stale", (0.1, 3600.0)),
     "joint_state_timeout": (2.0, "seconds after which the last joint state is not used as start", (0.0, 3600.0)),
@@ -40,7 +44,8 @@ PARAMS = {
     "seed": (0, "seed of the pose samples and IK restarts", (0, 2**31 - 1)),
     "max_collision_risk": (0.05, "reject plans whose trajectory touches another object in more of 1000 fresh pose draws", (0.0, 1.0)),
     "clearance": (0.005, "distance (m) kept between the hand at a static grasp or push start and every pose sample", (0.0, 0.05)),
-    "view_dir": ("", "write a 3-D view (self-contained HTML, pushgrasp view) of every successful plan into this directory; empty: off", None),
+    "view_dir": ("", "write a 3-D view (self-contained HTML, pushgrasp view) of every successful plan into this directory; empty: off (read-only: set at start)", None),
+    "view_keep": (20, "how many of its newest 3-D views the node keeps in view_dir; older ones are deleted (read-only: set at start)", (1, 1000)),
     "robot": ("wam_barrett", "the robot: a name of config/robots/ (wam_barrett, panda)", tuple(robot_names())),
     "robot_config": ("", "a robot file (config/robots/*.yaml format) instead of robot's (empty: config/robots/<robot>.yaml)", None),
     "planner_config": ("", "planner config YAML (empty: config/planner.yaml)", None),
@@ -49,13 +54,17 @@ PARAMS = {
     "catalog_tolerance": (0.005, "largest dimension difference (m) for a detection to match a catalog entry", (0.0, 0.05)),
     "warm_catalog": (True, "load or compute every catalog object's capture regions in the background at start", None),
 }
-STARTUP_ONLY = {"robot", "catalog", "catalog_tolerance", "warm_catalog", "service_name"}
+#: Read-only (set at start): what names a path or a name others reach the node by, or changes what it
+#: writes, so that no DDS peer on the domain can point the node's files elsewhere at run time.
+STARTUP_ONLY = {"robot", "catalog", "catalog_tolerance", "warm_catalog", "service_name", "action_name", "view_dir", "view_keep"}
 
 
 def descriptor(name: str, default, desc: str, rng) -> ParameterDescriptor:
     d = ParameterDescriptor(name=name, description=desc, read_only=name.endswith("_config") or name.endswith("_topic") or name in STARTUP_ONLY)
     if isinstance(default, bool):
         d.type = ParameterType.PARAMETER_BOOL
+    elif isinstance(default, list):
+        d.type = ParameterType.PARAMETER_DOUBLE_ARRAY
     elif isinstance(default, float) and rng:
         d.type = ParameterType.PARAMETER_DOUBLE
         d.floating_point_range = [FloatingPointRange(from_value=float(rng[0]), to_value=float(rng[1]), step=0.0)]
@@ -77,6 +86,10 @@ def check_params(params) -> SetParametersResult:
             continue
         default, _, rng = spec
         v = prm.value
+        if isinstance(default, list):
+            vals = list(v) if isinstance(v, list | tuple) else None
+            if vals is None or len(vals) != len(default) or not all(isinstance(x, float | int) and math.isfinite(x) and rng[0] <= x <= rng[1] for x in vals):
+                return SetParametersResult(successful=False, reason=f"{prm.name} must be {len(default)} numbers in [{rng[0]}, {rng[1]}], got {v!r}")
         if isinstance(default, float) and rng and not (isinstance(v, float | int) and math.isfinite(v) and rng[0] <= v <= rng[1]):
             return SetParametersResult(successful=False, reason=f"{prm.name} must be a number in [{rng[0]}, {rng[1]}], got {v!r}")
         if isinstance(default, int) and not isinstance(default, bool) and rng and not isinstance(default, float):

@@ -143,7 +143,7 @@ def call_service(goal: str, planner: str = "", *, service: str = "plan_push_gras
             rclpy.try_shutdown()
 
 
-def publish_detections(msg: DetectedObjectArray, *, topic: str = "detections", duration: float = 2.0, rate: float = 5.0, node=None, counter=None) -> int:
+def publish_detections(msg, *, topic: str = "detections", duration: float = 2.0, rate: float = 5.0, node=None, counter=None) -> int:
     """Publish ``msg`` at ``rate`` Hz for ``duration`` s (``math.inf``: until interrupted); returns the count.
 
     ``counter``: a one-element list kept at the count as it goes (read it after an interrupt).
@@ -153,7 +153,7 @@ def publish_detections(msg: DetectedObjectArray, *, topic: str = "detections", d
         rclpy.init()
         node = rclpy.create_node("pushgrasp_publish")
     try:
-        pub = node.create_publisher(DetectedObjectArray, topic, 10)
+        pub = node.create_publisher(type(msg), topic, 10)  # DetectedObjectArray, or a vision_msgs Detection3DArray
         end = time.monotonic() + duration
         n = 0
         while time.monotonic() < end:
