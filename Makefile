@@ -54,7 +54,29 @@ $(VENV)/.vision_msgs-system: $(STAMP)
 	  { echo "VISION_MSGS=system: no vision_msgs on this Python's path; source a ROS 2 install that has it, or leave VISION_MSGS unset"; false; }
 	touch $@
 
-venv: $(STAMP) $(MSGS) $(VISION)
+# control_msgs' FollowJointTrajectory (control_msgs_py/), the same way; `make CONTROL_MSGS=system` builds none.
+CONTROL_MSGS ?= own
+CONTROL := $(VENV)/.control_msgs-$(CONTROL_MSGS)
+CONTROL_SRC := $(wildcard control_msgs_py/msg/*.msg control_msgs_py/action/*.action) control_msgs_py/CMakeLists.txt control_msgs_py/package.xml
+
+$(VENV)/.control_msgs-own: $(STAMP) $(CONTROL_SRC)
+	rm -rf build/control_msgs && mkdir -p build
+	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake -S control_msgs_py -B build/control_msgs -DCMAKE_PREFIX_PATH=$(CURDIR)/$(VENV) \
+	  -DCMAKE_INSTALL_PREFIX=$(CURDIR)/$(VENV) -DPython3_EXECUTABLE=$(CURDIR)/$(BIN)/python -DBUILD_TESTING=OFF > build/control_msgs.log 2>&1 \
+	  || (cat build/control_msgs.log; false)
+	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake --build build/control_msgs -j2 >> build/control_msgs.log 2>&1 || (tail -50 build/control_msgs.log; false)
+	cmake --install build/control_msgs >> build/control_msgs.log 2>&1
+	$(BIN)/python -c "from control_msgs.action import FollowJointTrajectory"
+	touch $@
+
+$(VENV)/.control_msgs-system: $(STAMP)
+	@$(BIN)/python -c "from control_msgs.action import FollowJointTrajectory" || \
+	  { echo "CONTROL_MSGS=system: no control_msgs on this Python's path; source a ROS 2 install that has it, or leave CONTROL_MSGS unset"; false; }
+	touch $@
+
+INTERFACES := $(MSGS) $(VISION) $(CONTROL)
+
+venv: $(STAMP) $(INTERFACES)
 
 # A real browser for the 3-D view's test (test/cli/test_view.py): Debian's chromium, installed
 # when it is missing and we may (root); otherwise the test says how.
@@ -65,14 +87,14 @@ browser:
 	      || { tail -20 build/apt-chromium.log; false; }; \
 	    else echo "chromium is missing: sudo apt-get install chromium (the 3-D view's test needs it)"; fi; }
 
-demo: $(STAMP) $(MSGS) $(VISION)
+demo: $(STAMP) $(INTERFACES)
 	$(BIN)/pushgrasp demo --scene config/scenes/default.yaml --out $(OUT)
 
-test: $(STAMP) $(MSGS) $(VISION) browser
+test: $(STAMP) $(INTERFACES) browser
 	$(BIN)/ruff check pushgrasp_ros test
 	$(BIN)/python -m pytest -q test
 
-bench: $(STAMP) $(MSGS) $(VISION)
+bench: $(STAMP) $(INTERFACES)
 	$(BIN)/pushgrasp bench mechanics
 	$(BIN)/pushgrasp bench robot
 	$(BIN)/pushgrasp bench table1 --out $(OUT)/table1

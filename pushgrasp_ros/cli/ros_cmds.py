@@ -25,6 +25,8 @@ def cmd_sim(args) -> int:
         ros_args += ["-p", f"goal:={args.goal}"]
     if args.exact_detections:
         ros_args += ["-p", "noise:=false"]
+    if args.controller_only:
+        ros_args += ["-p", "execute_topics:=false"]
     return sim_main(args.scene, [sys.argv[0], *ros_args])
 
 
@@ -132,6 +134,10 @@ def register(sub) -> None:
     p.add_argument("--seed", type=SEED, default=0, help="seed of the true poses, the detection noise, masses and frictions")
     p.add_argument("--frame-id", default="world", help="frame of detections and outcomes (the planning node's frame_id)")
     p.add_argument("--exact-detections", action="store_true", help="publish the true poses (with the covariances) instead of noisy ones: every detection set the same, the plan repeatable")
+    p.add_argument(
+        "--controller-only", action="store_true",
+        help="execute only what comes through the follow_joint_trajectory action (as a real arm's controller), not planned_trajectory or planned_sequence",
+    )  # fmt: skip
     p.set_defaults(func=cmd_sim)
 
 

@@ -6,7 +6,18 @@ BarrettHand, the table and a scene's objects at true poses drawn from their cova
   drawn from its covariance, with that covariance in the message, as a
   perception node would (parameter ``noise`` false: the true poses, the
   covariance still in the message);
-- executes every ``planned_trajectory`` it receives as it is, its close and
+- serves ``joint_trajectory_controller/follow_joint_trajectory``
+  (control_msgs/action/FollowJointTrajectory) as ros2_control's joint
+  trajectory controller does: a goal with unknown or missing joints, no
+  points, times that do not increase, non-finite numbers, a multi-DOF part or
+  a stamp too old to start is rejected (the log says why); path and goal
+  tolerances (the goal's, else ``path_tolerance`` / ``goal_tolerance`` for the
+  arm joints; the fingers stall on what they hold and are unconstrained unless
+  the goal names them); feedback of desired, actual and error; the result
+  codes SUCCESSFUL, PATH_TOLERANCE_VIOLATED and GOAL_TOLERANCE_VIOLATED with
+  the joint and the amount named; one goal at a time;
+- unless ``execute_topics`` is false (``pushgrasp sim --controller-only``),
+  executes every ``planned_trajectory`` it receives as it is, its close and
   lift included (the planner plans and checks both), in a worker thread,
   faster than real time; the fingers close until they stall, as the
   BarrettHand's do;
@@ -30,12 +41,15 @@ from types import SimpleNamespace
 
 import numpy as np
 import rclpy
+from control_msgs.action import FollowJointTrajectory
 from geometry_msgs.msg import Pose
 from pushgrasp_msgs.msg import DetectedObjectArray, ExecutionOutcome, PlanPushGraspResponse
+from rclpy.action import ActionServer, GoalResponse
+from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
-from trajectory_msgs.msg import JointTrajectory
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from pushgrasp_ros.robot.model import RobotModel
 from pushgrasp_ros.robot.trajectory import JointTrajectory as Traj
@@ -47,7 +61,11 @@ from pushgrasp_ros.validation.mujoco_arm import build_world, execute, set_config
 class SimNode(Node):
     def __init__(self, scene_path: str, **kwargs):
         super().__init__("pushgrasp_sim", **kwargs)
-        for name, default in (("frame_id", "world"), ("goal", ""), ("seed", 0), ("detection_rate", 2.0), ("joint_state_rate", 100.0), ("redraw", True), ("noise", True)):
+        for name, default in (
+            ("frame_id", "world"), ("goal", ""), ("seed", 0), ("detection_rate", 2.0), ("joint_state_rate", 100.0), ("redraw", True), ("noise", True),
+            ("controller_action", "joint_trajectory_controller/follow_joint_trajectory"), ("path_tolerance", 0.1), ("goal_tolerance", 0.05),
+            ("execute_topics", True),
+        ):  # fmt: skip
             self.declare_parameter(name, default)
         p = lambda n: self.get_parameter(n).value  # noqa: E731
         self.scene = load_scene(scene_path)
@@ -64,6 +82,9 @@ class SimNode(Node):
         self._out_pub = self.create_publisher(ExecutionOutcome, "execution_outcome", 10)
         self.create_subscription(JointTrajectory, "planned_trajectory", self._on_trajectory, 10)
         self.create_subscription(PlanPushGraspResponse, "planned_sequence", self._on_sequence, 10)
+        self._fjt = ActionServer(
+            self, FollowJointTrajectory, p("controller_action"), execute_callback=self._follow, goal_callback=self._check_goal, callback_group=ReentrantCallbackGroup()
+        )  # fmt: skip
         self.create_timer(1.0 / float(p("joint_state_rate")), self._publish_joints)
         self.create_timer(1.0 / float(p("detection_rate")), self._publish_detections)
         self.executed = 0
@@ -101,10 +122,11 @@ class SimNode(Node):
         self._det_pub.publish(scene_to_detections(seen, self.get_parameter("frame_id").value, self.get_clock().now().to_msg()))
 
     def _on_trajectory(self, msg: JointTrajectory) -> None:
-        self._start(self._execute, msg, "pushgrasp_sim_execute")
+        if self.get_parameter("execute_topics").value:
+            self._start(self._execute, msg, "pushgrasp_sim_execute")
 
     def _on_sequence(self, msg: PlanPushGraspResponse) -> None:
-        if len(msg.actions) >= 2:  # a one-action plan is executed from planned_trajectory
+        if len(msg.actions) >= 2 and self.get_parameter("execute_topics").value:  # a one-action plan is executed from planned_trajectory
             self._start(self._execute_sequence, msg, "pushgrasp_sim_sequence")
 
     def _start(self, run, msg, name: str) -> None:
@@ -136,32 +158,146 @@ class SimNode(Node):
                 self._new_world()
             self._busy.clear()
 
+    def _trajectory(self, msg: JointTrajectory) -> tuple[Traj, float]:
+        """The message as the executor's trajectory (stages found from the hand's motion) and its
+        aperture; ValueError naming what is wrong (the first reason ros2_control's controller would give)."""
+        names = list(msg.joint_names)
+        unknown = [n for n in names if n not in self.robot.joint_names]
+        missing = [n for n in self.robot.joint_names if n not in names]
+        if unknown or missing or len(set(names)) != len(names):
+            raise _Invalid(
+                f"the trajectory's joints do not match the controller's {list(self.robot.joint_names)}: "
+                f"unknown {unknown}, missing {missing}{', some named twice' if len(set(names)) != len(names) else ''}",
+                FollowJointTrajectory.Result.INVALID_JOINTS,
+            )
+        if len(msg.points) < 2:
+            raise _Invalid(f"a trajectory of two or more points is needed, got {len(msg.points)}")
+        if any(len(pt.positions) != len(names) for pt in msg.points):
+            raise _Invalid("every point needs one position per joint")
+        order = [names.index(n) for n in self.robot.joint_names]
+        t = np.array([pt.time_from_start.sec + 1e-9 * pt.time_from_start.nanosec for pt in msg.points])
+        q = np.array([list(pt.positions) for pt in msg.points])[:, order]
+        if not (np.all(np.isfinite(q)) and np.all(np.diff(t) > 0)):
+            raise _Invalid("non-finite positions, or times from start that do not increase")
+        v = np.gradient(q, t, axis=0)
+        # The stages are not in the message: the close is the last stretch of hand motion, the
+        # lift (the hand held, the arm rising) what follows it.
+        n_arm = len(self.robot.arm_joints)
+        moving = np.any(np.abs(np.diff(q[:, n_arm:], axis=0)) > 1e-6, axis=1)  # per interval
+        end = int(np.flatnonzero(moving)[-1]) + 1 if moving.any() else len(t) - 1
+        k = end - 1
+        while k > 0 and moving[k - 1]:
+            k -= 1
+        aperture = self.robot.hand.aperture_from_joints(q[k, n_arm:])  # the push's aperture, just before closing
+        stages = [("close", float(t[k]), float(t[end]))]
+        if end < len(t) - 1:
+            stages.append(("lift", float(t[end]), float(t[-1])))
+        return Traj(tuple(self.robot.joint_names), t, q, v, stages), aperture
+
+    # -- FollowJointTrajectory ---------------------------------------------------------
+    def _check_goal(self, goal) -> GoalResponse:
+        """Reject at once what ros2_control's controller rejects, and anything while another execution runs."""
+        try:
+            if self._busy.is_set():
+                raise _Invalid("another trajectory is executing")
+            if goal.multi_dof_trajectory.points or goal.multi_dof_trajectory.joint_names:
+                raise _Invalid("multi-DOF trajectories are not supported")
+            traj, _ = self._trajectory(goal.trajectory)
+            stamp = goal.trajectory.header.stamp
+            if stamp.sec or stamp.nanosec:
+                ends = stamp.sec + 1e-9 * stamp.nanosec + traj.duration
+                if ends < self.get_clock().now().nanoseconds * 1e-9:
+                    raise _Invalid("the trajectory's header stamp plus its duration is in the past", FollowJointTrajectory.Result.OLD_HEADER_TIMESTAMP)
+            for tol in (*goal.path_tolerance, *goal.goal_tolerance):
+                if tol.name not in self.robot.joint_names:
+                    raise _Invalid(f"a tolerance names the unknown joint {tol.name!r}", FollowJointTrajectory.Result.INVALID_JOINTS)
+        except _Invalid as exc:
+            self.get_logger().warning(f"follow_joint_trajectory goal rejected ({exc.code_name}): {exc}")
+            return GoalResponse.REJECT
+        self._busy.set()
+        return GoalResponse.ACCEPT
+
+    def _tolerances(self, given, default: float) -> np.ndarray:
+        """Per joint (the robot's order): the goal's position tolerance, else ``default`` for the arm
+        joints and none (0: unchecked) for the hand's; -1 erases one."""
+        n_arm = len(self.robot.arm_joints)
+        tol = np.array([default if i < n_arm else 0.0 for i in range(len(self.robot.joint_names))])
+        for t in given:
+            i = list(self.robot.joint_names).index(t.name)
+            if t.position > 0:
+                tol[i] = t.position
+            elif t.position < 0:
+                tol[i] = 0.0
+        return tol
+
+    def _follow(self, goal_handle) -> FollowJointTrajectory.Result:
+        Result = FollowJointTrajectory.Result
+        goal = goal_handle.request
+        res = Result()
+        names = list(self.robot.joint_names)
+        try:
+            traj, aperture = self._trajectory(goal.trajectory)
+            path_tol = self._tolerances(goal.path_tolerance, float(self.get_parameter("path_tolerance").value))
+            goal_tol = self._tolerances(goal.goal_tolerance, float(self.get_parameter("goal_tolerance").value))
+            frames = list(np.arange(0.0, traj.duration, 0.01))
+
+            def frame(t, world):  # every 10 ms of simulated time: joint_states, feedback, the path tolerance
+                with self._lock:
+                    self._q = self._read_q()
+                    actual = self._q.copy()
+                desired = np.array([np.interp(t, traj.times, traj.positions[:, j]) for j in range(len(names))])
+                err = desired - actual
+                if int(round(t / 0.01)) % 5 == 0:
+                    fb = FollowJointTrajectory.Feedback(joint_names=names)
+                    fb.header.stamp = self.get_clock().now().to_msg()
+                    fb.desired, fb.actual, fb.error = (JointTrajectoryPoint(positions=[float(v) for v in x]) for x in (desired, actual, err))
+                    goal_handle.publish_feedback(fb)
+                bad = np.flatnonzero((path_tol > 0) & (np.abs(err) > path_tol))
+                if bad.size:
+                    j = int(bad[0])
+                    raise _PathViolation(f"joint {names[j]} off its path by {abs(err[j]):.4f} (path tolerance {path_tol[j]:g}) at t = {t:.2f} s")
+
+            try:
+                e = execute(self.world, self.robot, traj, self.goal, aperture, on_frame=frame, frame_times=frames)
+            except _PathViolation as exc:
+                res.error_code, res.error_string = Result.PATH_TOLERANCE_VIOLATED, str(exc)
+                self._outcome(False, f"aborted: {exc}")
+                goal_handle.abort()
+                return res
+            with self._lock:
+                self._q = self._read_q()
+                final = self._q.copy()
+            off = np.abs(traj.positions[-1] - final)
+            bad = np.flatnonzero((goal_tol > 0) & (off > goal_tol))
+            self.executed += 1
+            self._outcome(e.success, e.reason, e)
+            if bad.size:
+                j = int(bad[0])
+                res.error_code = Result.GOAL_TOLERANCE_VIOLATED
+                res.error_string = f"joint {names[j]} ended {off[j]:.4f} from its goal (goal tolerance {goal_tol[j]:g})"
+                goal_handle.abort()
+                return res
+            res.error_code, res.error_string = Result.SUCCESSFUL, f"executed; the grasp: {e.reason}"
+            goal_handle.succeed()
+            return res
+        except Exception as exc:  # noqa: BLE001 - a failed execution is an outcome, not a dead simulator
+            self.get_logger().error(f"follow_joint_trajectory execution failed: {exc!r}")
+            res.error_code, res.error_string = Result.INVALID_GOAL, f"execution failed: {exc}"
+            goal_handle.abort()
+            return res
+        finally:
+            if self.get_parameter("redraw").value:
+                self._new_world()
+            self._busy.clear()
+
+    # -- planned_trajectory ------------------------------------------------------------
     def _execute(self, msg: JointTrajectory) -> None:
         try:
-            names = list(msg.joint_names)
-            if sorted(names) != sorted(self.robot.joint_names) or len(msg.points) < 2:
-                self._outcome(False, f"rejected: a trajectory of the joints {list(self.robot.joint_names)} with two or more points is needed")
+            try:
+                traj, aperture = self._trajectory(msg)
+            except _Invalid as exc:
+                self._outcome(False, f"rejected: {exc}")
                 return
-            order = [names.index(n) for n in self.robot.joint_names]
-            t = np.array([pt.time_from_start.sec + 1e-9 * pt.time_from_start.nanosec for pt in msg.points])
-            q = np.array([list(pt.positions) for pt in msg.points])[:, order]
-            if not (np.all(np.isfinite(q)) and np.all(np.diff(t) > 0)):
-                self._outcome(False, "rejected: non-finite positions or times that do not increase")
-                return
-            v = np.gradient(q, t, axis=0)
-            # The stages are not in the message: the close is the last stretch of hand motion, the
-            # lift (the hand held, the arm rising) what follows it.
-            n_arm = len(self.robot.arm_joints)
-            moving = np.any(np.abs(np.diff(q[:, n_arm:], axis=0)) > 1e-6, axis=1)  # per interval
-            end = int(np.flatnonzero(moving)[-1]) + 1 if moving.any() else len(t) - 1
-            k = end - 1
-            while k > 0 and moving[k - 1]:
-                k -= 1
-            aperture = self.robot.hand.aperture_from_joints(q[k, n_arm:])  # the push's aperture, just before closing
-            stages = [("close", float(t[k]), float(t[end]))]
-            if end < len(t) - 1:
-                stages.append(("lift", float(t[end]), float(t[-1])))
-            traj = Traj(tuple(self.robot.joint_names), t, q, v, stages)
 
             def frame(_t, world):  # every 10 ms of simulated time: what joint_states reports
                 with self._lock:
@@ -194,6 +330,23 @@ class SimNode(Node):
             out.goal_rise, out.obstacle_moved, out.max_tracking_error = float(e.goal_rise), float(e.obstacle_moved), float(e.max_tracking_error)
         self.get_logger().info(f"execution outcome: {'success' if success else 'failure'} ({reason})")
         self._out_pub.publish(out)
+
+
+class _Invalid(ValueError):
+    """A trajectory ros2_control's controller would refuse; ``code``: the FollowJointTrajectory result code."""
+
+    def __init__(self, why: str, code: int = FollowJointTrajectory.Result.INVALID_GOAL):
+        super().__init__(why)
+        self.code = code
+
+    @property
+    def code_name(self) -> str:
+        R = FollowJointTrajectory.Result
+        return {R.INVALID_GOAL: "INVALID_GOAL", R.INVALID_JOINTS: "INVALID_JOINTS", R.OLD_HEADER_TIMESTAMP: "OLD_HEADER_TIMESTAMP"}.get(self.code, str(self.code))
+
+
+class _PathViolation(RuntimeError):
+    """Raised from the execution's frame callback: the arm left its path tolerance, the goal aborts."""
 
 
 def main(scene_path: str, args: list[str] | None = None) -> int:

@@ -170,6 +170,34 @@ def publish_detections(msg, *, topic: str = "detections", duration: float = 2.0,
             rclpy.try_shutdown()
 
 
+FJT_CODES = {0: "SUCCESSFUL", -1: "INVALID_GOAL", -2: "INVALID_JOINTS", -3: "OLD_HEADER_TIMESTAMP", -4: "PATH_TOLERANCE_VIOLATED", -5: "GOAL_TOLERANCE_VIOLATED"}
+
+
+def follow_joint_trajectory(node, trajectory, *, action: str = "joint_trajectory_controller/follow_joint_trajectory", timeout: float = 180.0) -> tuple[str, str]:
+    """Send ``trajectory`` to an arm controller's FollowJointTrajectory action and wait for its end:
+    (the result code's name, or REJECTED / NO_SERVER / TIMEOUT; its error string or the reason)."""
+    from control_msgs.action import FollowJointTrajectory
+    from rclpy.action import ActionClient
+
+    client = ActionClient(node, FollowJointTrajectory, action)
+    try:
+        if not client.wait_for_server(timeout_sec=30.0):
+            return "NO_SERVER", f"no {action} action server within 30 s"
+        fut = client.send_goal_async(FollowJointTrajectory.Goal(trajectory=trajectory))
+        rclpy.spin_until_future_complete(node, fut, timeout_sec=30.0)
+        handle = fut.result()
+        if handle is None or not handle.accepted:
+            return "REJECTED", "the controller refused the goal (its log says why)"
+        done = handle.get_result_async()
+        rclpy.spin_until_future_complete(node, done, timeout_sec=timeout)
+        if not done.done():
+            return "TIMEOUT", f"no result within {timeout:g} s"
+        r = done.result().result
+        return FJT_CODES.get(r.error_code, str(r.error_code)), r.error_string
+    finally:
+        client.destroy()
+
+
 def run_demo(scene_path: str, out_dir: str, *, timeout: float = 120.0) -> int:
     """The full loop: start the node, publish the scene's detections, call, print, draw, stop."""
     scene = load_scene(scene_path)
@@ -180,7 +208,10 @@ def run_demo(scene_path: str, out_dir: str, *, timeout: float = 120.0) -> int:
     sim_log = open(out / "sim.log", "w")  # noqa: SIM115 - closed below
     proc = subprocess.Popen([sys.executable, "-m", "pushgrasp_ros.cli.main", "serve"], stdout=node_log, stderr=subprocess.STDOUT, env=env)
     # The simulated robot: joint states, detections (true poses plus noise), executes the plan.
-    sim = subprocess.Popen([sys.executable, "-m", "pushgrasp_ros.cli.main", "sim", "--scene", scene_path], stdout=sim_log, stderr=subprocess.STDOUT, env=env)
+    # It executes what a real arm's controller would be sent: the plan, through its follow_joint_trajectory action.
+    sim = subprocess.Popen(
+        [sys.executable, "-m", "pushgrasp_ros.cli.main", "sim", "--scene", scene_path, "--controller-only"], stdout=sim_log, stderr=subprocess.STDOUT, env=env
+    )  # fmt: skip
     rclpy.init()
     node = rclpy.create_node("pushgrasp_demo")
     outcomes, detections = [], []
@@ -238,7 +269,9 @@ def run_demo(scene_path: str, out_dir: str, *, timeout: float = 120.0) -> int:
         print(f"3-D view (open in a browser): {Path(view['html']).resolve()}")
         line = f"closed loop: detections -> plan {doc['status']} ({doc['planning_time_s']:.2f} s)"
         if doc["status"] == "success":
-            end = time.monotonic() + 180.0
+            code, why = follow_joint_trajectory(node, res.trajectory, timeout=180.0)
+            line += f" -> follow_joint_trajectory: {code} ({why})"
+            end = time.monotonic() + 30.0
             while not outcomes and time.monotonic() < end and sim.poll() is None:
                 rclpy.spin_once(node, timeout_sec=0.2)
             if outcomes:

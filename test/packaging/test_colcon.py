@@ -44,7 +44,7 @@ def workspace(tmp_path_factory):
     words = _readme_colcon_command().split()
     paths = words[words.index("--base-paths") : next((i for i, w in enumerate(words) if i > words.index("--base-paths") and w.startswith("--")), len(words))]
     listed = subprocess.run(["colcon", "list", "--names-only", *paths], cwd=ws, env=env, capture_output=True, text=True)
-    assert sorted(listed.stdout.split()) == ["pushgrasp_msgs", "pushgrasp_ros"], listed.stdout + listed.stderr
+    assert sorted(listed.stdout.split()) == ["control_msgs", "pushgrasp_msgs", "pushgrasp_ros", "vision_msgs"], listed.stdout + listed.stderr
     build = subprocess.run(["bash", "-c", _readme_colcon_command()], cwd=ws, env=env, capture_output=True, text=True, timeout=1800)
     assert build.returncode == 0, build.stdout[-4000:] + build.stderr[-4000:]
     return ws, env
@@ -67,7 +67,7 @@ def test_install_space_has_the_node_config_and_launch_file(workspace):
     for rel in ("config/pushgrasp.yaml", "config/planner.yaml", "config/robots/wam_barrett.yaml", "config/robots/panda.yaml", "config/scenes/default.yaml", "urdf/wam_barrett.urdf", "launch/pushgrasp.launch.xml"):
         assert (share / rel).is_file(), rel
     # The installed package, not the source tree, is what Python imports there.
-    where = _in_install_space(ws, env, f"{sys.executable} -c 'import pushgrasp_ros, pushgrasp_msgs; from pushgrasp_ros.config import CONFIG_DIR; print(pushgrasp_ros.__file__, pushgrasp_msgs.__file__, CONFIG_DIR)'")
+    where = _in_install_space(ws, env, f"{sys.executable} -c 'import pushgrasp_ros, pushgrasp_msgs, vision_msgs, control_msgs; from pushgrasp_ros.config import CONFIG_DIR; print(pushgrasp_ros.__file__, pushgrasp_msgs.__file__, vision_msgs.__file__, control_msgs.__file__, CONFIG_DIR)'")
     assert where.returncode == 0, where.stderr
     assert all(str(ws / "install") in p for p in where.stdout.split()), where.stdout
 

@@ -9,6 +9,8 @@ import time
 import numpy as np
 import pytest
 import rclpy
+from control_msgs.action import FollowJointTrajectory
+from control_msgs.msg import JointTolerance
 from pushgrasp_msgs.msg import DetectedObjectArray, ExecutionOutcome
 from sensor_msgs.msg import JointState
 
@@ -137,3 +139,60 @@ def test_a_trajectory_of_other_joints_is_rejected_with_a_reason(loop):
     pub.publish(bad)
     _spin_until(node, lambda: outcomes, 60, "an outcome for the bad trajectory")
     assert not outcomes[0].success and outcomes[0].reason.startswith("rejected")
+    # The controller's action refuses the same at once, as ros2_control's joint trajectory controller does.
+    client = _fjt_client(node)
+    handle = _send(node, client, FollowJointTrajectory.Goal(trajectory=bad))
+    assert not handle.accepted
+
+
+def _fjt_client(node):
+    from rclpy.action import ActionClient
+
+    client = ActionClient(node, FollowJointTrajectory, "joint_trajectory_controller/follow_joint_trajectory")
+    assert client.wait_for_server(timeout_sec=60.0), "no follow_joint_trajectory server within 60 s"
+    return client
+
+
+def _send(node, client, goal, feedback=None):
+    fut = client.send_goal_async(goal, feedback_callback=feedback)
+    _spin_until(node, fut.done, 60, "the goal's response")
+    return fut.result()
+
+
+@pytest.mark.parametrize("loop", [["--exact-detections"]], indirect=True)
+def test_follow_joint_trajectory_executes_a_plan_and_aborts_off_its_path(loop):
+    """A plan sent to the simulator's controller action: executed with feedback, SUCCESSFUL; the same
+    plan with a path tolerance no servo can keep aborts PATH_TOLERANCE_VIOLATED naming the joint."""
+    from action_msgs.msg import GoalStatus
+
+    node, procs, tmp = loop
+    states, detections, outcomes = _listen(node)
+    _spin_until(node, lambda: len(detections) >= 2, 120, "detections from the simulator")
+    res = call_service("bottle", "", timeout=120, node=node)
+    end = time.monotonic() + 60
+    while res.status == res.NO_DETECTIONS and time.monotonic() < end:
+        seen = len(detections)
+        _spin_until(node, lambda seen=seen: len(detections) > seen, 30, "the next detection set")
+        res = call_service("bottle", "", timeout=120, node=node)
+    assert res.status == res.SUCCESS, res.message
+    _spin_until(node, lambda: outcomes, 240, "the outcome of the published trajectory")  # the topic's execution first
+    client = _fjt_client(node)
+    fb = []
+    handle = _send(node, client, FollowJointTrajectory.Goal(trajectory=res.trajectory), feedback=lambda m: fb.append(m.feedback))
+    assert handle.accepted
+    done = handle.get_result_async()
+    _spin_until(node, done.done, 240, "the controller's result")
+    r = done.result()
+    assert r.status == GoalStatus.STATUS_SUCCEEDED and r.result.error_code == r.result.SUCCESSFUL, r.result.error_string
+    assert fb and list(fb[-1].joint_names) == list(RobotModel().joint_names)
+    last = fb[-1]
+    np.testing.assert_allclose(np.array(last.desired.positions) - np.array(last.actual.positions), last.error.positions, atol=1e-9)
+    tol = JointTolerance(name="wam_j2", position=1e-6)
+    handle = _send(node, client, FollowJointTrajectory.Goal(trajectory=res.trajectory, path_tolerance=[tol]))
+    assert handle.accepted
+    done = handle.get_result_async()
+    _spin_until(node, done.done, 240, "the controller's result")
+    r = done.result()
+    assert r.status == GoalStatus.STATUS_ABORTED and r.result.error_code == r.result.PATH_TOLERANCE_VIOLATED
+    assert "wam_j2" in r.result.error_string and "path tolerance 1e-06" in r.result.error_string, r.result.error_string
+    assert all(p.poll() is None for p in procs)

@@ -1,4 +1,4 @@
-"""vision_msgs input: our built interfaces hash as upstream's, and a Detection3DArray stream plans."""
+"""The interface packages built here hash as upstream's (vision_msgs, control_msgs), and a Detection3DArray stream plans."""
 
 import json
 import math
@@ -22,21 +22,43 @@ DOMAIN = str(40 + (os.getpid() + 113) % 150)
 UPSTREAM_DETECTION3DARRAY = "RIHS01_793f5eab9595ac1c0da07873cc859db42eae51f0ee76056db8562515d830e018"
 
 
+#: RIHS01 of FollowJointTrajectory's goal, result and feedback, computed once the same way from
+#: ros-controls/control_msgs at branch jazzy (5.8.0): control_msgs/action/FollowJointTrajectory.action
+#: and msg/JointTolerance.msg, msg/JointComponentTolerance.msg, with rosbags' ROS2_JAZZY store.
+UPSTREAM_FJT = {
+    "control_msgs/action/FollowJointTrajectory_Goal": "RIHS01_8a9060704b269608f5a340934cc26e66869dd14bdac29e2e7fd9ec8b9882d205",
+    "control_msgs/action/FollowJointTrajectory_Result": "RIHS01_8002e99ed2c14c6faa522f2a93c26d744c5982f254f9e98ff9c6f19789bdb220",
+    "control_msgs/action/FollowJointTrajectory_Feedback": "RIHS01_3fd0aaecf71725121ae1ff7f01098a5e0da581e672be18a6b2c286cb43d96b49",
+    "control_msgs/msg/JointTolerance": "RIHS01_c254f9cece0f3b733017b6990fd46d1326e25242d6b8844398c97d9a88e7d648",
+}
+
+
+def _hashes(module, rel: str) -> dict:
+    """The type hashes rosidl wrote for an interface of ``module``'s package (``<prefix>/share/<pkg>/<rel>.json``;
+    the Python module lives in ``<prefix>/lib/python3.X/site-packages/<pkg>``)."""
+    prefix = Path(module.__file__).resolve().parents[4]
+    desc = json.loads((prefix / "share" / module.__name__ / f"{rel}.json").read_text())
+    return {h["type_name"]: h["hash_string"] for h in desc["type_hashes"]}
+
+
 def test_our_detection3darray_hashes_as_the_jazzy_release():
     import vision_msgs
 
-    # The interface package the Python module was generated into: <prefix>/lib/python3.X/site-packages/vision_msgs.
-    prefix = Path(vision_msgs.__file__).resolve().parents[4]
-    desc = json.loads((prefix / "share" / "vision_msgs" / "msg" / "Detection3DArray.json").read_text())
-    ours = {h["type_name"]: h["hash_string"] for h in desc["type_hashes"]}
-    assert ours["vision_msgs/msg/Detection3DArray"] == UPSTREAM_DETECTION3DARRAY
+    assert _hashes(vision_msgs, "msg/Detection3DArray")["vision_msgs/msg/Detection3DArray"] == UPSTREAM_DETECTION3DARRAY
+
+
+def test_our_follow_joint_trajectory_hashes_as_the_jazzy_branch():
+    import control_msgs
+
+    ours = _hashes(control_msgs, "action/FollowJointTrajectory")
+    assert {k: ours.get(k) for k in UPSTREAM_FJT} == UPSTREAM_FJT
 
 
 def as_vision(scene, zero_covariance=True, classes=None, scores=None) -> Detection3DArray:
     """The scene's objects as a perception node would send them: no ids, a class and a score per hypothesis."""
     msg = Detection3DArray()
     msg.header.frame_id = "world"
-    for k, o in enumerate(scene.objects):
+    for o in scene.objects:
         d = Detection3D()
         h = ObjectHypothesisWithPose()
         h.hypothesis.class_id = (classes or {}).get(o.id, o.id)
