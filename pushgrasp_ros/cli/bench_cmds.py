@@ -58,6 +58,11 @@ def cmd_bench(args) -> int:
         from pushgrasp_ros.planning.factory import build_planner
 
         return 0 if run_clutter(build_planner(), tiers=tuple(args.tiers), scenes_per_cell=args.scenes_per_cell, seeds=tuple(args.seeds), trials=args.clutter_trials, out=args.out)["met"] else 1
+    if args.what == "closed-loop":
+        from pushgrasp_ros.bench.closed_loop import run_closed_loop
+        from pushgrasp_ros.planning.factory import build_planner
+
+        return 0 if run_closed_loop(build_planner(), scenes_per_cell=args.scenes_per_cell, seeds=tuple(args.seeds), attempts=args.attempts, out=args.out)["met"] else 1
     if args.what == "execution":
         from pushgrasp_ros.bench.execution import run_execution_bench
 
@@ -83,7 +88,7 @@ def cmd_bench(args) -> int:
 def register(sub) -> None:
     """Add this group's subcommands to ``sub`` (the top-level subparsers)."""
     p = sub.add_parser("bench", help="benchmarks that print figures")
-    p.add_argument("what", choices=["mechanics", "robot", "table1", "execution", "service", "startup", "clutter"])
+    p.add_argument("what", choices=["mechanics", "robot", "table1", "execution", "service", "startup", "clutter", "closed-loop"])
     p.add_argument("--scenes-per-cell", type=int_in("--scenes-per-cell", 1, 100_000), default=10, help="table1, execution: scenes per clutter level")
     p.add_argument("--out", type=writable("--out", directory=True), default=None, help="table1, execution: directory for the Markdown table and the CSV of every run")
     p.add_argument("--trials", type=int_in("--trials", 1, 100_000), default=40, help="execution: MuJoCo executions per plan (true poses drawn independently)")
@@ -112,7 +117,8 @@ def register(sub) -> None:
     p.add_argument("--robot", choices=robot_names(), default=None, help="table1: the robot (default wam_barrett; the paper's targets are the WAM's)")
     p.add_argument("--goal", default=None, help="table1: the goal, a catalog entry (default juice_bottle, the paper's)")
     p.add_argument("--tiers", nargs="+", choices=["high", "dense", "shelf"], default=["high", "dense", "shelf"], help="clutter: the tiers (default: all)")
-    p.add_argument("--seeds", nargs="+", type=SEED, default=[0, 1, 2], help="clutter: seeds, pooled (default: 0 1 2)")
+    p.add_argument("--seeds", nargs="+", type=SEED, default=[0, 1, 2], help="clutter, closed-loop: seeds, pooled (default: 0 1 2)")
     p.add_argument("--clutter-trials", type=int_in("--clutter-trials", 0, 100_000), default=20, help="clutter: MuJoCo executions of each rearrangement plan, every action in turn (0: plan only)")
+    p.add_argument("--attempts", type=int_in("--attempts", 1, 100), default=3, help="closed-loop: attempts per scene (perceive, plan, execute), the world kept between them")
     p.add_argument("--3d", dest="three_d", action="store_true", help="execution: execute in 3-D (arm, hand, lift) beside the planar check, push-grasp and TSR plans; 3-D trials per plan = --trials / 4")
     p.set_defaults(func=cmd_bench)

@@ -27,6 +27,10 @@ def cmd_sim(args) -> int:
         ros_args += ["-p", "noise:=false"]
     if args.controller_only:
         ros_args += ["-p", "execute_topics:=false"]
+    if args.keep_world:
+        ros_args += ["-p", "redraw:=false"]
+    if args.disturb:
+        ros_args += ["-p", f"disturb:={args.disturb}"]
     return sim_main(args.scene, [sys.argv[0], *ros_args])
 
 
@@ -37,6 +41,32 @@ def cmd_serve(args) -> int:
     if not Path(params).is_file():
         raise UsageError(f"parameter file {params} not found")
     return node_main(["--ros-args", "--params-file", params])
+
+
+def cmd_run(args) -> int:
+    from pushgrasp_ros.ros.executive import ExecutiveOptions, run_executive
+
+    if not args.goal:
+        raise UsageError("--goal must not be empty")
+    at_least("--time-budget", args.time_budget, 0.0)
+    at_least("--wait", args.wait, 0.0, strict=True)
+    at_least("--lift-check", args.lift_check, 0.0)
+    ros_name("--controller", args.controller, "action")
+    opts = ExecutiveOptions(
+        goal=args.goal, planner=args.planner or "", max_attempts=args.max_attempts, time_budget=args.time_budget, check=args.check,
+        lift_check=args.lift_check, controller_action=args.controller, wait=args.wait,
+    )  # fmt: skip
+    try:
+        run = run_executive(opts, log=lambda line: print(line, file=sys.stderr, flush=True))
+    except RuntimeError as exc:
+        print(f"pushgrasp run: error: {exc}", file=sys.stderr)
+        return 3
+    doc = run.to_json()
+    if args.json:
+        emit(doc, None)
+    else:
+        print(f"{'success' if run.success else 'failure'} after {len(run.attempts)} attempt(s)")
+    return 0 if run.success else 1
 
 
 def cmd_call(args) -> int:
@@ -138,6 +168,8 @@ def register(sub) -> None:
         "--controller-only", action="store_true",
         help="execute only what comes through the follow_joint_trajectory action (as a real arm's controller), not planned_trajectory or planned_sequence",
     )  # fmt: skip
+    p.add_argument("--keep-world", action="store_true", help="keep the world as each execution leaves it (default: new true poses after each), and detect the objects where they now stand")
+    p.add_argument("--disturb", type=finite_float("--disturb"), default=0.0, help="move the goal this far (m, +y) at the start of the next execution, once: a failure to re-plan from")
     p.set_defaults(func=cmd_sim)
 
 
@@ -145,6 +177,18 @@ def register(sub) -> None:
     p.add_argument("--params", type=readable("--params"), default=None, help="ROS parameter file (ros__parameters form; default config/pushgrasp.yaml)")
     p.set_defaults(func=cmd_serve)
 
+
+    p = sub.add_parser("run", help="the executive: detect, plan (the node's action), execute (follow_joint_trajectory), check; re-plan on failure")
+    p.add_argument("--goal", required=True, help="the object to grasp (its detection id)")
+    p.add_argument("--planner", choices=["pushgrasp", "tsr", "rearrange"], default=None, help="the node's planner (default: its default_planner)")
+    p.add_argument("--max-attempts", type=int_in("--max-attempts", 1, 100), default=3, help="attempts before giving up; a NO_PLAN counts")
+    p.add_argument("--time-budget", type=finite_float("--time-budget"), default=0.0, help="each plan's budget (s; 0: the node's)")
+    p.add_argument("--check", choices=["outcome", "detections"], default="outcome", help="how success is judged: the simulator's execution_outcome, or the next detections (the goal gone or lifted)")
+    p.add_argument("--lift-check", type=finite_float("--lift-check"), default=0.05, help="detections check: how much higher (m) the goal must be seen")
+    p.add_argument("--controller", default="joint_trajectory_controller/follow_joint_trajectory", help="the arm controller's FollowJointTrajectory action")
+    p.add_argument("--wait", type=finite_float("--wait"), default=60.0, help="seconds to wait for detections, a plan, an execution's outcome")
+    p.add_argument("--json", action="store_true", help="print every attempt as JSON")
+    p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("call", help="call the node's plan service and print the result")
     p.add_argument("--goal", required=True)

@@ -27,7 +27,12 @@ BarrettHand, the table and a scene's objects at true poses drawn from their cova
   (a one-action plan arrives on ``planned_trajectory`` too and runs from there);
 - publishes ``execution_outcome`` (``pushgrasp_msgs/ExecutionOutcome``):
   success, the reason, every object's final pose; then draws new true poses
-  for the next round (parameter ``redraw``).
+  for the next round (parameter ``redraw``; ``pushgrasp sim --keep-world``: the
+  world stays as the execution left it, and the detections report where the
+  objects are now);
+- ``disturb`` (m, ``--disturb``): at the start of the next execution, once,
+  the goal is moved that far sideways (+y), after it was detected and
+  planned for: a failure to re-plan from.
 
 The judging (what success means, the failure reasons) is
 :func:`pushgrasp_ros.validation.mujoco_arm.execute`'s.
@@ -48,6 +53,7 @@ from rclpy.action import ActionServer, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -64,7 +70,7 @@ class SimNode(Node):
         for name, default in (
             ("frame_id", "world"), ("goal", ""), ("seed", 0), ("detection_rate", 2.0), ("joint_state_rate", 100.0), ("redraw", True), ("noise", True),
             ("controller_action", "joint_trajectory_controller/follow_joint_trajectory"), ("path_tolerance", 0.1), ("goal_tolerance", 0.05),
-            ("execute_topics", True),
+            ("execute_topics", True), ("disturb", 0.0),
         ):  # fmt: skip
             self.declare_parameter(name, default)
         p = lambda n: self.get_parameter(n).value  # noqa: E731
@@ -141,6 +147,7 @@ class SimNode(Node):
         from pushgrasp_ros.ros.convert import action_json
         from pushgrasp_ros.validation.mujoco_sequence import execute_sequence
 
+        told = None
         try:
             plan = {"actions": [action_json(a) for a in msg.actions]}
             goal = plan["actions"][-1]["object"] or self.goal
@@ -149,14 +156,12 @@ class SimNode(Node):
                 self._q = self._read_q()
             self.executed += 1
             summary = SimpleNamespace(goal_rise=out["goal_rise"], obstacle_moved=out["others_moved"], max_tracking_error=out["max_tracking_error"])
-            self._outcome(out["success"], f"{out['reason']} ({len(msg.actions)} actions)", summary)
+            told = self._outcome(out["success"], f"{out['reason']} ({len(msg.actions)} actions)", summary, publish=False)
         except Exception as exc:  # noqa: BLE001 - a failed execution is an outcome, not a dead simulator
             self.get_logger().error(f"sequence execution failed: {exc!r}")
-            self._outcome(False, f"rejected: {exc}")
+            told = self._outcome(False, f"rejected: {exc}", publish=False)
         finally:
-            if self.get_parameter("redraw").value:
-                self._new_world()
-            self._busy.clear()
+            self._done(told)
 
     def _trajectory(self, msg: JointTrajectory) -> tuple[Traj, float]:
         """The message as the executor's trajectory (stages found from the hand's motion) and its
@@ -217,6 +222,31 @@ class SimNode(Node):
         self._busy.set()
         return GoalResponse.ACCEPT
 
+    def _disturb(self) -> None:
+        """Move the goal ``disturb`` metres along +y in the world, once (the parameter is then 0)."""
+        dy = float(self.get_parameter("disturb").value)
+        if dy == 0.0:
+            return
+        import mujoco
+
+        with self._lock:
+            a = self.world.object_qpos[self.goal]
+            self.world.data.qpos[a + 1] += dy
+            mujoco.mj_forward(self.world.model, self.world.data)
+        self.set_parameters([Parameter("disturb", value=0.0)])
+        self.get_logger().info(f"disturbed: the goal {self.goal!r} moved {dy:+.3f} m in y before this execution")
+
+    def _settled(self) -> None:
+        """After an execution: new true poses (``redraw``), or the world as it is, seen where the objects now stand."""
+        from pushgrasp_ros.validation.mujoco_sequence import _pose
+
+        if self.get_parameter("redraw").value:
+            self._new_world()
+            return
+        with self._lock:
+            self.true_poses = {oid: _pose(self.world, oid)[0] for oid in self.world.objects}
+            self._q = self._read_q()
+
     def _tolerances(self, given, default: float) -> np.ndarray:
         """Per joint (the robot's order): the goal's position tolerance, else ``default`` for the arm
         joints and none (0: unchecked) for the hand's; -1 erases one."""
@@ -235,6 +265,7 @@ class SimNode(Node):
         goal = goal_handle.request
         res = Result()
         names = list(self.robot.joint_names)
+        after = []  # said once the world has settled and the simulator is free: the outcome, the goal's end
         try:
             traj, aperture = self._trajectory(goal.trajectory)
             path_tol = self._tolerances(goal.path_tolerance, float(self.get_parameter("path_tolerance").value))
@@ -257,12 +288,13 @@ class SimNode(Node):
                     j = int(bad[0])
                     raise _PathViolation(f"joint {names[j]} off its path by {abs(err[j]):.4f} (path tolerance {path_tol[j]:g}) at t = {t:.2f} s")
 
+            self._disturb()
             try:
                 e = execute(self.world, self.robot, traj, self.goal, aperture, on_frame=frame, frame_times=frames)
             except _PathViolation as exc:
                 res.error_code, res.error_string = Result.PATH_TOLERANCE_VIOLATED, str(exc)
-                self._outcome(False, f"aborted: {exc}")
-                goal_handle.abort()
+                told = self._outcome(False, f"aborted: {res.error_string}", publish=False)
+                after += [lambda: self._out_pub.publish(told), goal_handle.abort]
                 return res
             with self._lock:
                 self._q = self._read_q()
@@ -270,51 +302,62 @@ class SimNode(Node):
             off = np.abs(traj.positions[-1] - final)
             bad = np.flatnonzero((goal_tol > 0) & (off > goal_tol))
             self.executed += 1
-            self._outcome(e.success, e.reason, e)
+            told = self._outcome(e.success, e.reason, e, publish=False)  # the objects as this execution left them
+            after.append(lambda: self._out_pub.publish(told))
             if bad.size:
                 j = int(bad[0])
                 res.error_code = Result.GOAL_TOLERANCE_VIOLATED
                 res.error_string = f"joint {names[j]} ended {off[j]:.4f} from its goal (goal tolerance {goal_tol[j]:g})"
-                goal_handle.abort()
+                after.append(goal_handle.abort)
                 return res
             res.error_code, res.error_string = Result.SUCCESSFUL, f"executed; the grasp: {e.reason}"
-            goal_handle.succeed()
+            after.append(goal_handle.succeed)
             return res
         except Exception as exc:  # noqa: BLE001 - a failed execution is an outcome, not a dead simulator
             self.get_logger().error(f"follow_joint_trajectory execution failed: {exc!r}")
             res.error_code, res.error_string = Result.INVALID_GOAL, f"execution failed: {exc}"
-            goal_handle.abort()
+            after.append(goal_handle.abort)
             return res
         finally:
-            if self.get_parameter("redraw").value:
-                self._new_world()
+            self._settled()
             self._busy.clear()
+            for say in after:
+                say()
 
     # -- planned_trajectory ------------------------------------------------------------
     def _execute(self, msg: JointTrajectory) -> None:
+        told = None
         try:
             try:
                 traj, aperture = self._trajectory(msg)
             except _Invalid as exc:
-                self._outcome(False, f"rejected: {exc}")
+                told = self._outcome(False, f"rejected: {exc}", publish=False)
                 return
 
             def frame(_t, world):  # every 10 ms of simulated time: what joint_states reports
                 with self._lock:
                     self._q = self._read_q()
 
+            self._disturb()
             e = execute(self.world, self.robot, traj, self.goal, aperture, on_frame=frame, frame_times=list(np.arange(0.0, traj.duration, 0.01)))
             self.executed += 1
-            self._outcome(e.success, e.reason, e)
+            told = self._outcome(e.success, e.reason, e, publish=False)
         except Exception as exc:  # noqa: BLE001 - a failed execution is an outcome, not a dead simulator
             self.get_logger().error(f"execution failed: {exc!r}")
-            self._outcome(False, f"rejected: {exc}")
+            told = self._outcome(False, f"rejected: {exc}", publish=False)
         finally:
-            if self.get_parameter("redraw").value:
-                self._new_world()
-            self._busy.clear()
+            self._done(told)
 
-    def _outcome(self, success: bool, reason: str, e=None) -> None:
+    def _done(self, told: ExecutionOutcome | None) -> None:
+        """An execution's end: the world settled (or drawn anew), the simulator free, then the outcome said
+        (so that whoever reacts to it finds the simulator ready for the next trajectory)."""
+        self._settled()
+        self._busy.clear()
+        if told is not None:
+            self._out_pub.publish(told)
+
+    def _outcome(self, success: bool, reason: str, e=None, publish: bool = True) -> ExecutionOutcome:
+        """The execution's outcome, the objects where the world holds them now; published unless ``publish`` is false."""
         out = ExecutionOutcome(success=success, reason=reason, goal_id=self.goal)
         out.header.frame_id = self.get_parameter("frame_id").value
         out.header.stamp = self.get_clock().now().to_msg()
@@ -329,7 +372,9 @@ class SimNode(Node):
                 out.final_poses.append(pose)
             out.goal_rise, out.obstacle_moved, out.max_tracking_error = float(e.goal_rise), float(e.obstacle_moved), float(e.max_tracking_error)
         self.get_logger().info(f"execution outcome: {'success' if success else 'failure'} ({reason})")
-        self._out_pub.publish(out)
+        if publish:
+            self._out_pub.publish(out)
+        return out
 
 
 class _Invalid(ValueError):
