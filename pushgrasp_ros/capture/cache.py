@@ -98,8 +98,44 @@ def load_matching(path: Path, meta: dict) -> dict[str, np.ndarray]:
         return {k: z[k] for k in z.files if k != "meta"}
 
 
+#: Most region files a cache directory keeps (``PUSHGRASP_CACHE_MAX_FILES``); past it the least recently
+#: used go.  A node that meets objects of ever new sizes (a peer may send any) keeps a bounded cache.
+MAX_CACHE_FILES = 2000
+
+
+def max_cache_files() -> int:
+    try:
+        return max(1, int(os.environ.get("PUSHGRASP_CACHE_MAX_FILES", MAX_CACHE_FILES)))
+    except ValueError:
+        return MAX_CACHE_FILES
+
+
+def prune_cache(cache_dir: Path, keep: int, spare: Path | None = None) -> int:
+    """Delete the least recently used region files of ``cache_dir`` beyond ``keep`` (never ``spare``); the count deleted."""
+    files = [f for f in Path(cache_dir).glob("capture-*.npz") if f != spare]
+    extra = len(files) + (spare is not None) - keep
+    if extra <= 0:
+        return 0
+
+    def used(f: Path) -> float:
+        try:
+            return f.stat().st_mtime
+        except OSError:
+            return 0.0
+
+    gone = 0
+    for f in sorted(files, key=used)[:extra]:
+        try:
+            f.unlink()
+            gone += 1
+        except OSError:
+            pass  # another process removed it, or may not: the bound is kept on the next write
+    return gone
+
+
 def save_region(region: CaptureRegion, path: Path, meta: dict) -> None:
     atomic_savez(path, meta, ys=region.ys, thetas=region.thetas, period=np.array(region.period), x_ref=region.x_ref, b=region.b, valid=region.valid)
+    prune_cache(path.parent, max_cache_files(), spare=path)
 
 
 def load_region(
@@ -158,7 +194,12 @@ def get_capture_region(
     path = region_path(Path(cache_dir) if cache_dir else default_cache_dir(), obj, aperture, key)
     if use_cache and path.exists():
         try:
-            return load_region(path, meta, obj, bounds, grid, hand), True
+            region = load_region(path, meta, obj, bounds, grid, hand)
+            try:
+                os.utime(path)  # recently used: the last to be pruned
+            except OSError:
+                pass  # a read-only cache is read as it is
+            return region, True
         except Exception as exc:  # noqa: BLE001 - any unreadable cache entry is recomputed
             log.warning("recomputing capture region: cache file %s unusable (%s)", path, exc)
     bar = None

@@ -57,3 +57,24 @@ def test_bounds_validate():
     with pytest.raises(ValueError, match="mu_max"):
         ParameterBounds(mu_max=math.nan)
     assert ParameterBounds(mu_max=0.6, mu_levels=3).mu_values == (0.0, 0.3, 0.6)
+
+
+def test_the_cache_keeps_its_most_recently_used_files_up_to_its_bound(tmp_path):
+    import os
+
+    from pushgrasp_ros.capture.cache import prune_cache
+
+    files = []
+    for k in range(6):
+        f = tmp_path / f"capture-box-a200.0-{k:016x}.npz"
+        f.write_bytes(b"x")
+        os.utime(f, (1000.0 + k, 1000.0 + k))  # written in order: 0 the least recently used
+        files.append(f)
+    (tmp_path / "ik-seeds.npz").write_bytes(b"not a region")
+    os.utime(files[0], (2000.0, 2000.0))  # 0 read again: now the most recently used
+    assert prune_cache(tmp_path, keep=3) == 3
+    assert sorted(f.name for f in tmp_path.glob("capture-*.npz")) == sorted(f.name for f in (files[0], files[4], files[5]))
+    assert (tmp_path / "ik-seeds.npz").exists()  # only region files are pruned
+    # The file just written is never the one to go, however old its clock says it is.
+    os.utime(files[4], (1.0, 1.0))
+    assert prune_cache(tmp_path, keep=1, spare=files[4]) == 2 and [f.name for f in tmp_path.glob("capture-*.npz")] == [files[4].name]
