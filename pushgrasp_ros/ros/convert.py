@@ -216,11 +216,12 @@ def _color(r, g, b, a=1.0) -> ColorRGBA:
 ACTION_KINDS = {"push_grasp": PushGraspAction.PUSH_GRASP, "sweep": PushGraspAction.SWEEP, "pick_and_place": PushGraspAction.PICK_AND_PLACE}
 
 
-def action_msg(action, frame_id: str, stamp, table_height: float) -> PushGraspAction:
-    """A plan's :class:`~pushgrasp_ros.planning.actions.Action` as a message."""
+def action_msg(action, frame_id: str, stamp, table_height: float, trajectory: JointTrajectory | None = None) -> PushGraspAction:
+    """A plan's :class:`~pushgrasp_ros.planning.actions.Action` as a message; ``trajectory``: its
+    trajectory's message when already built (a one-action plan's is the answer's own: built once)."""
     m = PushGraspAction(kind=ACTION_KINDS[action.kind.value], object_id=action.object_id)
     m.push_grasp = push_msg(action.push, action.capture_estimate, action.collision_estimate, None, frame_id, stamp)
-    m.trajectory = trajectory_msg(action.trajectory, frame_id, stamp)
+    m.trajectory = trajectory if trajectory is not None else trajectory_msg(action.trajectory, frame_id, stamp)
     m.stage_names = [n for n, _, _ in action.trajectory.stages]
     m.stage_starts = [float(a) for _, a, _ in action.trajectory.stages]
     m.stage_ends = [float(b) for _, _, b in action.trajectory.stages]

@@ -416,7 +416,7 @@ class PushGraspNode(Node):
             res.trajectory = trajectory_msg(result.trajectory, frame, stamp)
             hand = planar_hand(result.push.aperture, planner.robot.hand)
             table_h = planner.robot.config.table.height
-            res.actions = [action_msg(a, frame, stamp, table_h) for a in result.actions]
+            res.actions = [action_msg(a, frame, stamp, table_h, res.trajectory if a.trajectory is result.trajectory else None) for a in result.actions]
             res.success_estimate = float(result.success_estimate or 0.0)
             self._outbox.put((res, (result.scene or scene, result, req.goal_id, hand, result.region, frame, stamp, table_h)))
         return res
