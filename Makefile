@@ -22,57 +22,53 @@ $(STAMP): requirements.lock setup.py
 	$(BIN)/python -m pip install -q --no-deps -e .
 	touch $(STAMP)
 
-# The ROS interface package, built by rosidl with plain cmake into the venv (a ROS prefix).
-$(MSGS): $(STAMP) $(MSG_SRC)
-	rm -rf build/pushgrasp_msgs && mkdir -p build
-	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake -S pushgrasp_msgs_py -B build/pushgrasp_msgs -DCMAKE_PREFIX_PATH=$(CURDIR)/$(VENV) \
-	  -DCMAKE_INSTALL_PREFIX=$(CURDIR)/$(VENV) -DPython3_EXECUTABLE=$(CURDIR)/$(BIN)/python -DBUILD_TESTING=OFF > build/pushgrasp_msgs.log 2>&1 \
-	  || (cat build/pushgrasp_msgs.log; false)
-	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake --build build/pushgrasp_msgs -j2 >> build/pushgrasp_msgs.log 2>&1 || (tail -50 build/pushgrasp_msgs.log; false)
-	cmake --install build/pushgrasp_msgs >> build/pushgrasp_msgs.log 2>&1
-	$(BIN)/python -c "from pushgrasp_msgs.srv import PlanPushGrasp; from pushgrasp_msgs.action import PlanPushGrasp"
-	touch $(MSGS)
+# The ROS interface packages, each built by rosidl with plain cmake into the venv (a ROS prefix):
+# $(call build_interfaces,<source dir>,<package>,<python import that checks it>).
+define build_interfaces
+	rm -rf build/$(2) && mkdir -p build
+	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake -S $(1) -B build/$(2) -DCMAKE_PREFIX_PATH=$(CURDIR)/$(VENV) \
+	  -DCMAKE_INSTALL_PREFIX=$(CURDIR)/$(VENV) -DPython3_EXECUTABLE=$(CURDIR)/$(BIN)/python -DBUILD_TESTING=OFF > build/$(2).log 2>&1 \
+	  || (cat build/$(2).log; false)
+	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake --build build/$(2) -j2 >> build/$(2).log 2>&1 || (tail -50 build/$(2).log; false)
+	cmake --install build/$(2) >> build/$(2).log 2>&1
+	$(BIN)/python -c "$(3)"
+	touch $@
+endef
 
-# vision_msgs 4.1.1's interfaces (vision_msgs_py/), built the same way: no wheel of them is on the
-# index.  With a ROS 2 install that has vision_msgs sourced, `make VISION_MSGS=system` builds none.
+# $(call system_interfaces,<VARIABLE>,<package>,<python import>): a ROS install's package instead of ours.
+define system_interfaces
+	@$(BIN)/python -c "$(3)" || \
+	  { echo "$(1)=system: no $(2) on this Python's path; source a ROS 2 install that has it, or leave $(1) unset"; false; }
+	touch $@
+endef
+
+$(MSGS): $(STAMP) $(MSG_SRC)
+	$(call build_interfaces,pushgrasp_msgs_py,pushgrasp_msgs,from pushgrasp_msgs.srv import PlanPushGrasp; from pushgrasp_msgs.action import PlanPushGrasp)
+
+# vision_msgs 4.1.1's interfaces (vision_msgs_py/): no wheel of them is on the index.  With a ROS 2
+# install that has vision_msgs sourced, `make VISION_MSGS=system` builds none.
 VISION_MSGS ?= own
 VISION := $(VENV)/.vision_msgs-$(VISION_MSGS)
 VISION_SRC := $(wildcard vision_msgs_py/msg/*.msg) vision_msgs_py/CMakeLists.txt vision_msgs_py/package.xml
+VISION_CHECK := from vision_msgs.msg import Detection3DArray
 
 $(VENV)/.vision_msgs-own: $(STAMP) $(VISION_SRC)
-	rm -rf build/vision_msgs && mkdir -p build
-	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake -S vision_msgs_py -B build/vision_msgs -DCMAKE_PREFIX_PATH=$(CURDIR)/$(VENV) \
-	  -DCMAKE_INSTALL_PREFIX=$(CURDIR)/$(VENV) -DPython3_EXECUTABLE=$(CURDIR)/$(BIN)/python -DBUILD_TESTING=OFF > build/vision_msgs.log 2>&1 \
-	  || (cat build/vision_msgs.log; false)
-	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake --build build/vision_msgs -j2 >> build/vision_msgs.log 2>&1 || (tail -50 build/vision_msgs.log; false)
-	cmake --install build/vision_msgs >> build/vision_msgs.log 2>&1
-	$(BIN)/python -c "from vision_msgs.msg import Detection3DArray"
-	touch $@
+	$(call build_interfaces,vision_msgs_py,vision_msgs,$(VISION_CHECK))
 
 $(VENV)/.vision_msgs-system: $(STAMP)
-	@$(BIN)/python -c "from vision_msgs.msg import Detection3DArray" || \
-	  { echo "VISION_MSGS=system: no vision_msgs on this Python's path; source a ROS 2 install that has it, or leave VISION_MSGS unset"; false; }
-	touch $@
+	$(call system_interfaces,VISION_MSGS,vision_msgs,$(VISION_CHECK))
 
 # control_msgs' FollowJointTrajectory (control_msgs_py/), the same way; `make CONTROL_MSGS=system` builds none.
 CONTROL_MSGS ?= own
 CONTROL := $(VENV)/.control_msgs-$(CONTROL_MSGS)
 CONTROL_SRC := $(wildcard control_msgs_py/msg/*.msg control_msgs_py/action/*.action) control_msgs_py/CMakeLists.txt control_msgs_py/package.xml
+CONTROL_CHECK := from control_msgs.action import FollowJointTrajectory
 
 $(VENV)/.control_msgs-own: $(STAMP) $(CONTROL_SRC)
-	rm -rf build/control_msgs && mkdir -p build
-	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake -S control_msgs_py -B build/control_msgs -DCMAKE_PREFIX_PATH=$(CURDIR)/$(VENV) \
-	  -DCMAKE_INSTALL_PREFIX=$(CURDIR)/$(VENV) -DPython3_EXECUTABLE=$(CURDIR)/$(BIN)/python -DBUILD_TESTING=OFF > build/control_msgs.log 2>&1 \
-	  || (cat build/control_msgs.log; false)
-	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake --build build/control_msgs -j2 >> build/control_msgs.log 2>&1 || (tail -50 build/control_msgs.log; false)
-	cmake --install build/control_msgs >> build/control_msgs.log 2>&1
-	$(BIN)/python -c "from control_msgs.action import FollowJointTrajectory"
-	touch $@
+	$(call build_interfaces,control_msgs_py,control_msgs,$(CONTROL_CHECK))
 
 $(VENV)/.control_msgs-system: $(STAMP)
-	@$(BIN)/python -c "from control_msgs.action import FollowJointTrajectory" || \
-	  { echo "CONTROL_MSGS=system: no control_msgs on this Python's path; source a ROS 2 install that has it, or leave CONTROL_MSGS unset"; false; }
-	touch $@
+	$(call system_interfaces,CONTROL_MSGS,control_msgs,$(CONTROL_CHECK))
 
 INTERFACES := $(MSGS) $(VISION) $(CONTROL)
 

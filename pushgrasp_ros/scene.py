@@ -88,7 +88,7 @@ class SceneObject:
         return rng.multivariate_normal(np.asarray(self.pose, dtype=float), self.covariance, size=n, method="eigh")
 
 
-def possible_samples(scene: Scene, oid: str, n: int, rng: np.random.Generator, redraw: np.random.Generator, rounds: int = 30) -> np.ndarray:
+def possible_samples(scene: Scene, oid: str, n: int, rng: np.random.Generator, redraw: np.random.Generator, rounds: int = 10, deadline=None) -> np.ndarray:
     """``n`` pose samples [n, 3] of object ``oid``, none inside an object whose pose is exact.
 
     Two solids cannot stand in one place: where an object's pose is known, a sample of
@@ -96,7 +96,10 @@ def possible_samples(scene: Scene, oid: str, n: int, rng: np.random.Generator, r
     are the object's Gaussian conditioned on that (rejection sampling): the draws from
     ``rng`` are kept where they are possible and the rest drawn again from ``redraw``
     (so a scene where nothing overlaps gets exactly ``rng``'s draws).  After ``rounds``
-    redraws the samples still impossible are kept as drawn (a scene whose means overlap).
+    redraws the samples still impossible are kept as drawn.  Where more than half of the
+    first draws are impossible (the object's mean stands in a known object: the detections
+    contradict each other), they are all kept as drawn: conditioning would only redraw.
+    ``deadline``: checked every round (:class:`~pushgrasp_ros.deadline.Deadline`).
     """
     o = scene.object(oid)
     out = o.sample_poses(n, rng)
@@ -111,9 +114,13 @@ def possible_samples(scene: Scene, oid: str, n: int, rng: np.random.Generator, r
         return bad
 
     bad = impossible(out)
+    if bad.mean() > 0.5:
+        return out
     for _ in range(rounds):
         if not bad.any():
             break
+        if deadline is not None:
+            deadline.check(f"drawing the pose samples of {oid!r}")
         idx = np.flatnonzero(bad)
         new = o.sample_poses(len(idx), redraw)
         out[idx] = new

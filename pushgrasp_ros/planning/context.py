@@ -27,7 +27,7 @@ from pushgrasp_ros.planning.options import PlannerKind, PlannerOptions
 from pushgrasp_ros.planning.risk import CollisionRisk
 from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
 from pushgrasp_ros.robot.model import RobotModel
-from pushgrasp_ros.scene import Scene, SceneObject, possible_samples
+from pushgrasp_ros.scene import Scene, SceneObject
 
 #: Entries of :attr:`PlanResult.timing` that are not stages: waiting for regions, drawing samples,
 #: and the rest of the search (candidates, capture look-ups, request checks).
@@ -124,9 +124,11 @@ class PlanContext:
     @cached_property
     def risk(self) -> CollisionRisk:
         """Fresh joint draws of the non-goal objects' poses, independent of the planning samples."""
-        rng, redraw = np.random.default_rng(self.seed + 2_000_003), np.random.default_rng([self.seed, 2_000_003])
+        rng = np.random.default_rng(self.seed + 2_000_003)
         others = [o for o in self.scene.objects if o.id != self.goal.id]
-        return CollisionRisk(self.robot, self.scene.table, [(o.obstacle(), possible_samples(self.scene, o.id, self.options.collision_draws, rng, redraw)) for o in others])
+        # The plain Gaussian draws: conditioning thousands of draws of every obstacle on the known ones
+        # (as the planning samples are) took up to a second in crowded scenes, past the deadline.
+        return CollisionRisk(self.robot, self.scene.table, [(o.obstacle(), o.sample_poses(self.options.collision_draws, rng)) for o in others])
 
     @contextmanager
     def timed(self, key: str):

@@ -20,15 +20,23 @@ def goal_after_push(ctx: PlanContext, draft) -> tuple[float, float, float]:
     return tuple(float(v) for v in pushed_poses(ctx, draft, np.asarray(ctx.goal.pose, dtype=float)[None])[0])
 
 
-def pushed_poses(ctx: PlanContext, draft, poses: np.ndarray) -> np.ndarray:
+def pushed_poses(ctx: PlanContext, draft, poses: np.ndarray, until=None) -> np.ndarray:
     """Goal poses [n, 3] (x, y, yaw, world) after the draft's push (quasi-static, the planar hand):
-    where the fingers close on each; a pose the hand never touches stays where it was."""
+    where the fingers close on each; a pose the hand never touches stays where it was.
+
+    ``until``: a :class:`~pushgrasp_ros.deadline.Deadline`; once it has passed, the poses not yet
+    pushed are left out (the first is always pushed), so a plan found in time is answered in time."""
     v_hat, left = draft.v_hat, draft.left
     rel = np.asarray(poses[:, :2], dtype=float) - draft.h0
     p_HO = np.column_stack([rel @ v_hat, rel @ left, poses[:, 2] - draft.cand.v])  # in the hand frame at the start
     if draft.distance > 0:
         pusher = Pusher(draft.region.planar_hand, ctx.goal.spec.footprint())
-        p_HO = np.array([pusher.simulate(p, draft.distance).poses[-1] for p in p_HO])
+        ends = []
+        for p in p_HO:
+            if ends and until is not None and until.passed():
+                break
+            ends.append(pusher.simulate(p, draft.distance).poses[-1])
+        p_HO = np.array(ends)
     h1 = draft.h0 + draft.distance * v_hat
     xy = h1[None] + p_HO[:, :1] * v_hat[None] + p_HO[:, 1:2] * left[None]
     return np.column_stack([xy, p_HO[:, 2] + draft.cand.v])

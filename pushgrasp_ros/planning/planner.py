@@ -205,6 +205,8 @@ class Planner:
             return _finish(PlanResult(Outcome.INVALID_INPUT, str(exc), kind, 0.0), t0, timing)
         except RegionsNotReady as exc:
             return _finish(PlanResult(Outcome.TIMEOUT, deadline.why() if deadline.cancelled else str(exc), kind, 0.0), t0, timing)
+        except DeadlinePassed as exc:  # while drawing the samples
+            return _finish(PlanResult(Outcome.TIMEOUT, str(exc), kind, 0.0), t0, timing)
         ctx.task = task
         if start_hand is not None:
             ctx.start_hand = np.asarray(start_hand, dtype=float)
@@ -263,8 +265,8 @@ class Planner:
         t = time.perf_counter()
         rng = np.random.default_rng(seed)
         redraw = np.random.default_rng([seed, 31_337])
-        samples = {o.id: possible_samples(scene, o.id, n, rng, redraw) for o in scene.objects}  # [n, 3] each
-        fresh = possible_samples(scene, goal_id, options.fresh_samples, np.random.default_rng(seed + 1_000_003), redraw)
+        samples = {o.id: possible_samples(scene, o.id, n, rng, redraw, deadline=deadline) for o in scene.objects}  # [n, 3] each
+        fresh = possible_samples(scene, goal_id, options.fresh_samples, np.random.default_rng(seed + 1_000_003), redraw, deadline=deadline)
         timing["sampling"] = time.perf_counter() - t
         return PlanContext(self.robot, options, kind, scene, goal_obj, start, seed, deadline, samples, fresh, regions, timing, self.seeds, notes)
 
@@ -379,7 +381,7 @@ class Planner:
         after = draft.after
         if after is None:  # held in the hand: where the push leaves each of (a subset of) the samples
             held = ctx.distinct[ctx.goal.id]
-            after = PoseDistribution.of(pushed_poses(ctx, draft, held[: HELD_SAMPLES]))
+            after = PoseDistribution.of(pushed_poses(ctx, draft, held[: HELD_SAMPLES], until=ctx.deadline))
         res.actions = [
             Action(
                 ctx.task.action, ctx.goal.id, draft.trajectory, est, float(draft.collision_estimate), after, push,

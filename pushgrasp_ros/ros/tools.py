@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import copy
 import json
 import math
 import os
@@ -183,7 +184,12 @@ def follow_joint_trajectory(node, trajectory, *, action: str = "joint_trajectory
     try:
         if not client.wait_for_server(timeout_sec=30.0):
             return "NO_SERVER", f"no {action} action server within 30 s"
-        fut = client.send_goal_async(FollowJointTrajectory.Goal(trajectory=trajectory))
+        # A zero stamp: start on arrival.  The plan's stamp says when it was planned; a controller reads a
+        # stamp as the start time and would skip what lies before now.
+        start_now = copy.copy(trajectory)
+        start_now.header = copy.copy(trajectory.header)
+        start_now.header.stamp = type(trajectory.header.stamp)()
+        fut = client.send_goal_async(FollowJointTrajectory.Goal(trajectory=start_now))
         rclpy.spin_until_future_complete(node, fut, timeout_sec=30.0)
         handle = fut.result()
         if handle is None or not handle.accepted:

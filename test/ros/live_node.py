@@ -60,6 +60,19 @@ def serving(tmp: Path, params: str, domain: str, client_name: str, **env_extra):
             pytest.fail("node did not stop within 20 s of SIGTERM: " + log_path.read_text()[-6000:])
 
 
+def stop_all(procs, logs=()) -> None:
+    """SIGTERM every process, wait up to 20 s each, kill what is left; close the log files."""
+    for p in procs:
+        p.terminate()
+    for p in procs:
+        with contextlib.suppress(subprocess.TimeoutExpired):
+            p.wait(timeout=20)
+        if p.poll() is None:
+            p.kill()
+    for f in logs:
+        f.close()
+
+
 def call(node, client, timeout=60.0, **kw):
     fut = client.call_async(PlanPushGrasp.Request(**kw))
     rclpy.spin_until_future_complete(node, fut, timeout_sec=timeout)

@@ -1,10 +1,11 @@
 """The executive closes the loop: a grasp that fails because the goal moved after it was planned is re-planned."""
 
-import contextlib
 import json
 import os
 import subprocess
 import sys
+
+from live_node import stop_all
 
 DOMAIN = str(100 + (os.getpid() + 41) % 90)
 CLI = [sys.executable, "-m", "pushgrasp_ros.cli.main"]
@@ -32,12 +33,4 @@ def test_the_executive_replans_after_the_goal_is_moved_between_plan_and_executio
         assert run.returncode == 0 and doc["success"] and attempts[-1]["outcome"] == "outcome: success", detail
         assert all(p.poll() is None for p in procs)
     finally:
-        for p in procs:
-            p.terminate()
-        for p in procs:
-            with contextlib.suppress(subprocess.TimeoutExpired):
-                p.wait(timeout=20)
-            if p.poll() is None:
-                p.kill()
-        for f in logs:
-            f.close()
+        stop_all(procs, logs)

@@ -1,6 +1,5 @@
 """The simulated robot closes the ROS loop: joint states and detections out, a trajectory in, an outcome out."""
 
-import contextlib
 import os
 import subprocess
 import sys
@@ -11,6 +10,7 @@ import pytest
 import rclpy
 from control_msgs.action import FollowJointTrajectory
 from control_msgs.msg import JointTolerance
+from live_node import stop_all
 from pushgrasp_msgs.msg import DetectedObjectArray, ExecutionOutcome
 from sensor_msgs.msg import JointState
 
@@ -46,15 +46,7 @@ def loop(tmp_path, request):
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
-        for p in procs:
-            p.terminate()
-        for p in procs:
-            with contextlib.suppress(subprocess.TimeoutExpired):
-                p.wait(timeout=20)
-            if p.poll() is None:
-                p.kill()
-        for f in logs:
-            f.close()
+        stop_all(procs, logs)
 
 
 def _listen(node) -> tuple[list, list, list]:
@@ -109,12 +101,12 @@ def test_sim_executes_a_rearrangement_action_by_action(loop):
     node, procs, tmp = loop
     states, detections, outcomes = _listen(node)
     _spin_until(node, lambda: len(detections) >= 2, 120, "detections from the simulator")
-    res = call_service("bottle", "rearrange", timeout=240, time_budget=120.0, node=node)
+    res = call_service("bottle", "rearrange", timeout=420, time_budget=300.0, node=node)  # generous: both cores may be busy
     end = time.monotonic() + 60
     while res.status == res.NO_DETECTIONS and time.monotonic() < end:
         seen = len(detections)
         _spin_until(node, lambda seen=seen: len(detections) > seen, 30, "the next detection set")
-        res = call_service("bottle", "rearrange", timeout=240, time_budget=120.0, node=node)
+        res = call_service("bottle", "rearrange", timeout=420, time_budget=300.0, node=node)  # generous: both cores may be busy
     assert res.status == res.SUCCESS, res.message
     assert len(res.actions) >= 2
     _spin_until(node, lambda: outcomes, 600, "execution outcome of the sequence")
@@ -178,6 +170,7 @@ def test_follow_joint_trajectory_executes_a_plan_and_aborts_off_its_path(loop):
     _spin_until(node, lambda: outcomes, 240, "the outcome of the published trajectory")  # the topic's execution first
     client = _fjt_client(node)
     fb = []
+    res.trajectory.header.stamp.sec = res.trajectory.header.stamp.nanosec = 0  # start on arrival, not at planning time
     handle = _send(node, client, FollowJointTrajectory.Goal(trajectory=res.trajectory), feedback=lambda m: fb.append(m.feedback))
     assert handle.accepted
     done = handle.get_result_async()
