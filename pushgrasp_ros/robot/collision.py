@@ -72,7 +72,8 @@ def overlaps(a: Obstacle, b: Obstacle, poses: np.ndarray, table_height: float) -
     ga, gb = a.geometry(), b.geometry()
     ta = coal.Transform3s(pin.utils.rpyToMatrix(0.0, 0.0, float(a.pose[2])), np.array([a.pose[0], a.pose[1], table_height + a.height / 2]))
     req, res = coal.CollisionRequest(), coal.CollisionResult()
-    near = np.linalg.norm(poses[:, :2] - np.asarray(a.pose[:2]), axis=1) < a.bounding_radius + b.bounding_radius
+    # Both stand on the table: they can meet only where their footprints' bounding circles do.
+    near = np.linalg.norm(poses[:, :2] - np.asarray(a.pose[:2]), axis=1) < a.solid.planar_radius + b.solid.planar_radius + 1e-6
     out = np.zeros(len(poses), dtype=bool)
     for k in np.flatnonzero(near):
         x, y, yaw = poses[k]
