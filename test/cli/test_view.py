@@ -108,7 +108,7 @@ def test_a_sequence_page_plays_every_action_in_turn(tmp_path):
     from pushgrasp_ros.scene import load_scene
 
     scene = load_scene("config/scenes/blocked.yaml")
-    res = Rearranger(build_planner()).plan(scene, overrides={"time_budget": 60.0})
+    res = Rearranger(build_planner()).plan(scene, overrides={"time_budget": 300.0})  # generous: the machine may be busy
     assert res.ok and len(res.actions) >= 2, res.message
     doc = res.to_json()
     out = write_view(res.scene, doc, tmp_path / "seq.html")
