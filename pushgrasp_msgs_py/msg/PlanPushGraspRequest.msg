@@ -16,3 +16,7 @@ uint32 samples
 # Time budget of the whole request (s), capture regions included; 0: the configured
 # default.  Past it the answer is TIMEOUT, naming what was not done.
 float64 time_budget
+# Objects to plan among, in place of the latest set received on the detections topics:
+# an executive that fused several looks sends them here.  Empty objects: the latest set.
+# Checked as a received set is (frame, stamp age when stamped, finite values).
+pushgrasp_msgs/DetectedObjectArray detections

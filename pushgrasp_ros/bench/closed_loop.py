@@ -28,6 +28,7 @@ from tqdm import tqdm
 
 from pushgrasp_ros.bench.report import write_report
 from pushgrasp_ros.bench.table1 import make_scene, with_sigma
+from pushgrasp_ros.looks import LookFusion
 from pushgrasp_ros.scene import Scene, parse_scene, possible_truth
 
 CELLS = (("sigma3", "none"), ("sigma3", "medium"), ("sigma4", "none"), ("sigma4", "medium"))
@@ -56,23 +57,28 @@ def perceive(world, scene: Scene, rng: np.random.Generator) -> tuple[Scene | Non
     return dataclasses.replace(scene, objects=tuple(objs)), ""
 
 
-def closed_loop(planner, scene: Scene, rng: np.random.Generator, attempts: int = 3, seed: int = 0) -> dict:
-    """One scene: attempts until the goal is lifted (see the module); what each attempt did."""
+def closed_loop(planner, scene: Scene, rng: np.random.Generator, attempts: int = 3, seed: int = 0, fuse: bool = True) -> dict:
+    """One scene: attempts until the goal is lifted (see the module); what each attempt did.
+    ``fuse``: the looks since the last execution are fused (:class:`~pushgrasp_ros.looks.LookFusion`)."""
     from pushgrasp_ros.validation.mujoco_arm import build_world, execute, planned_trajectory
 
     robot = planner.robot
     world = build_world(robot, scene, possible_truth(scene, rng), rng)
     log: list[str] = []
+    looks = LookFusion()
     for k in range(attempts):
         seen, why = perceive(world, scene, rng)
         if seen is None:
             log.append(why)
             break
+        if fuse:
+            seen = looks.add(seen)
         res = planner.plan(seen, seed=seed * 100 + k)
         if not res.ok:
             log.append(res.outcome.value)
             continue
         traj, aperture = planned_trajectory(robot, res.to_json())
+        looks.reset()  # the robot acts on the world
         e = execute(world, robot, traj, scene.goal, aperture)
         log.append(e.reason)
         if e.success:
@@ -80,7 +86,7 @@ def closed_loop(planner, scene: Scene, rng: np.random.Generator, attempts: int =
     return {"success_at": None, "log": log}
 
 
-def run_closed_loop(planner, scenes_per_cell: int = 10, seeds=(0, 1, 2), attempts: int = 3, cells=CELLS, out=None) -> dict:
+def run_closed_loop(planner, scenes_per_cell: int = 10, seeds=(0, 1, 2), attempts: int = 3, cells=CELLS, out=None, fuse: bool = True) -> dict:
     """Every cell's scenes through :func:`closed_loop`; prints the table and the targets (met or MISSED)."""
     work = []
     for seed in seeds:
@@ -93,7 +99,7 @@ def run_closed_loop(planner, scenes_per_cell: int = 10, seeds=(0, 1, 2), attempt
         scene = parse_scene(with_sigma(lay, sigma, obstacles=True))
         for o in scene.objects:  # every object's regions beforehand, as the node warms its catalog
             planner.prepare_scene(scene, o.id)
-        out_ = closed_loop(planner, scene, np.random.default_rng([seed, i, 77]), attempts, seed=seed * 1000 + i)
+        out_ = closed_loop(planner, scene, np.random.default_rng([seed, i, 77]), attempts, seed=seed * 1000 + i, fuse=fuse)
         rows.append({"seed": seed, "sigma": sigma, "clutter": clutter, "scene": i, "success_at": out_["success_at"] or 0, "attempts": " | ".join(out_["log"])})
     lines = [f"| cell | scenes | success in 1 attempt | success within {attempts} |", "|---|---|---|---|"]
     targets = []

@@ -7,6 +7,9 @@ import os
 from pushgrasp_ros.cli.args import SEED, UsageError, finite_float, int_in, writable
 from pushgrasp_ros.robot.config import robot_names
 
+#: ``bench closed-loop --cells``: name -> (sigma, clutter), as in :data:`pushgrasp_ros.bench.closed_loop.CELLS`.
+CELL_NAMES = {f"{s}-{c}": (s, c) for s in ("sigma3", "sigma4") for c in ("none", "medium")}
+
 
 def cmd_bench(args) -> int:
     for opt in ("robot", "goal"):
@@ -62,7 +65,7 @@ def cmd_bench(args) -> int:
         from pushgrasp_ros.bench.closed_loop import run_closed_loop
         from pushgrasp_ros.planning.factory import build_planner
 
-        return 0 if run_closed_loop(build_planner(), scenes_per_cell=args.scenes_per_cell, seeds=tuple(args.seeds), attempts=args.attempts, out=args.out)["met"] else 1
+        return 0 if run_closed_loop(build_planner(), scenes_per_cell=args.scenes_per_cell, seeds=tuple(args.seeds), attempts=args.attempts, out=args.out, fuse=not args.no_fuse, cells=tuple(CELL_NAMES[c] for c in args.cells))["met"] else 1
     if args.what == "execution":
         from pushgrasp_ros.bench.execution import run_execution_bench
 
@@ -120,5 +123,7 @@ def register(sub) -> None:
     p.add_argument("--seeds", nargs="+", type=SEED, default=[0, 1, 2], help="clutter, closed-loop: seeds, pooled (default: 0 1 2)")
     p.add_argument("--clutter-trials", type=int_in("--clutter-trials", 0, 100_000), default=20, help="clutter: MuJoCo executions of each rearrangement plan, every action in turn (0: plan only)")
     p.add_argument("--attempts", type=int_in("--attempts", 1, 100), default=3, help="closed-loop: attempts per scene (perceive, plan, execute), the world kept between them")
+    p.add_argument("--no-fuse", action="store_true", help="closed-loop: plan each attempt on its own look, not on the looks since the last execution fused")
+    p.add_argument("--cells", nargs="+", choices=list(CELL_NAMES), default=list(CELL_NAMES), help="closed-loop: the cells (default: all)")
     p.add_argument("--3d", dest="three_d", action="store_true", help="execution: execute in 3-D (arm, hand, lift) beside the planar check, push-grasp and TSR plans; 3-D trials per plan = --trials / 4")
     p.set_defaults(func=cmd_bench)

@@ -4,7 +4,11 @@ Per attempt, up to ``max_attempts``:
 
 1. **Detect:** wait for a detection set that arrived after the last execution
    ended (the planning node holds the latest set; the executive waits for two
-   fresh ones, so that the node has one too).
+   fresh ones, so that the node has one too).  ``fuse`` (the default): where
+   the arm has not moved since the last attempt (a NO_PLAN), this look is fused
+   with the earlier ones (:class:`pushgrasp_ros.looks.LookFusion`: a still
+   object seen k times, with independent errors, is known k times better), and
+   the fused set goes with the goal (its ``detections``).
 2. **Plan:** the node's ``plan_push_grasp`` action (feedback logged).  A
    NO_PLAN or any other failure counts as an attempt.
 3. **Execute:** every action of the answer in order, each trajectory sent to
@@ -22,6 +26,8 @@ plans from what the last one left.
 
 from __future__ import annotations
 
+import copy
+import math
 import time
 from dataclasses import dataclass, field
 
@@ -30,7 +36,11 @@ from pushgrasp_msgs.action import PlanPushGrasp as PlanAction
 from pushgrasp_msgs.msg import DetectedObjectArray, ExecutionOutcome
 from rclpy.action import ActionClient
 
+from pushgrasp_ros.looks import LookFusion
+from pushgrasp_ros.robot.config import TableConfig
+from pushgrasp_ros.ros.convert import XY_YAW, detections_to_scene
 from pushgrasp_ros.ros.tools import STATUS_NAMES, follow_joint_trajectory
+from pushgrasp_ros.scene import SceneError
 
 
 @dataclass
@@ -44,6 +54,7 @@ class ExecutiveOptions:
     plan_action: str = "plan_push_grasp"
     controller_action: str = "joint_trajectory_controller/follow_joint_trajectory"
     detections_topic: str = "detections"
+    fuse: bool = True  # fuse the looks taken while the arm stood still (module docstring)
     wait: float = 60.0  # seconds to wait for detections, a plan's result, an execution's outcome
 
     def __post_init__(self) -> None:
@@ -96,9 +107,13 @@ def run_executive(opts: ExecutiveOptions, node=None, log=print) -> Run:
         if not planner.wait_for_server(timeout_sec=opts.wait):
             raise RuntimeError(f"no {opts.plan_action} action server within {opts.wait:g} s (is `pushgrasp serve` running?)")
         since = time.monotonic()
+        looks = LookFusion()
         for k in range(opts.max_attempts):
             before = _fresh(node, sets, since, opts.wait, n=2)
-            att = _attempt(node, planner, opts, log)
+            fused = _fused(looks, before, opts.goal, log) if opts.fuse else None
+            att = _attempt(node, planner, opts, log, fused)
+            if att.execution:
+                looks.reset()  # the arm moved: the world may have changed
             run.attempts.append(att)
             if att.plan == "SUCCESS" and att.execution == "SUCCESSFUL":
                 ended = time.monotonic()
@@ -127,8 +142,38 @@ def _fresh(node, sets: list, since: float, wait: float, n: int) -> DetectedObjec
     return [m for t, m in sets if t > since][n - 1]
 
 
-def _attempt(node, planner: ActionClient, opts: ExecutiveOptions, log) -> Attempt:
+def _fused(looks: LookFusion, msg: DetectedObjectArray, goal: str, log) -> DetectedObjectArray | None:
+    """``msg`` with each object's (x, y, yaw) and its covariance block fused with the looks
+    held (everything else as detected); ``None`` where no object was fused (or the set does not
+    read as a scene: the planning node says what is wrong with it)."""
+    try:
+        scene = detections_to_scene(list(msg.objects), goal, TableConfig(), None)
+    except (SceneError, ValueError):
+        looks.reset()
+        return None
+    seen = looks.add(scene)
+    if all(n == 1 for n in looks.looks.values()):
+        return None
+    out = copy.deepcopy(msg)
+    for d, o in zip(out.objects, seen.objects, strict=True):
+        pose = d.pose.pose
+        pose.position.x, pose.position.y = o.pose[0], o.pose[1]
+        pose.orientation.x = pose.orientation.y = 0.0
+        pose.orientation.z, pose.orientation.w = math.sin(o.pose[2] / 2), math.cos(o.pose[2] / 2)
+        cov = list(d.pose.covariance)
+        for i, a in enumerate(XY_YAW):
+            for j, b in enumerate(XY_YAW):
+                cov[6 * a + b] = float(o.covariance[i, j])
+        d.pose.covariance = cov
+    sd = math.sqrt(max(seen.object(goal).covariance[0, 0], 0.0))
+    log(f"planning on {looks.looks[goal]} fused looks of {goal!r} (x std {100 * sd:.1f} cm): the arm has not moved since")
+    return out
+
+
+def _attempt(node, planner: ActionClient, opts: ExecutiveOptions, log, detections: DetectedObjectArray | None = None) -> Attempt:
     goal = PlanAction.Goal(goal_id=opts.goal, planner=opts.planner, time_budget=float(opts.time_budget))
+    if detections is not None:
+        goal.detections = detections
     fut = planner.send_goal_async(goal)
     rclpy.spin_until_future_complete(node, fut, timeout_sec=opts.wait)
     handle = fut.result()

@@ -325,6 +325,8 @@ class PushGraspNode(Node):
         with self._data_lock:
             det = self._detections
             js = self._joint_state
+        if req.detections.objects:  # the request's own objects (an executive's fused looks)
+            det = (req.detections, time.monotonic())
         if det is None:
             res.status, res.message = Response.NO_DETECTIONS, f"no detections received on {p('detections_topic').value} or {p('detections_3d_topic').value}"
             return res

@@ -34,3 +34,29 @@ def test_the_executive_replans_after_the_goal_is_moved_between_plan_and_executio
         assert all(p.poll() is None for p in procs)
     finally:
         stop_all(procs, logs)
+
+
+def test_the_executive_fuses_the_looks_taken_while_the_arm_stood_still():
+    from pushgrasp_ros.looks import LookFusion
+    from pushgrasp_ros.ros.executive import _fused
+    from pushgrasp_ros.ros.tools import scene_to_detections
+    from pushgrasp_ros.scene import load_scene
+
+    scene = load_scene("config/scenes/default.yaml")
+    looks, lines = LookFusion(), []
+    first = scene_to_detections(scene)
+    assert _fused(looks, first, "bottle", lines.append) is None  # one look: the node's own set will do
+    second = scene_to_detections(scene)
+    second.objects[0].pose.pose.position.x += 0.01
+    second.objects[0].pose.pose.position.z = 0.9  # kept as detected
+    out = _fused(looks, second, "bottle", lines.append)
+    o, before = out.objects[0], first.objects[0]
+    assert o.id == "bottle"
+    assert abs(o.pose.pose.position.x - (before.pose.pose.position.x + 0.005)) < 1e-9
+    assert o.pose.pose.position.z == 0.9
+    for k in (0, 7, 35):
+        assert abs(o.pose.covariance[k] - before.pose.covariance[k] / 2) < 1e-12
+    assert "2 fused looks of 'bottle'" in lines[-1]
+    assert second.objects[0].pose.pose.position.x == first.objects[0].pose.pose.position.x + 0.01  # the input is untouched
+    looks.reset()
+    assert _fused(looks, second, "bottle", lines.append) is None

@@ -268,6 +268,24 @@ def test_bad_requests(node_process):
     assert proc.poll() is None
 
 
+def test_a_request_plans_on_its_own_detections_when_it_has_them(node_process):
+    node, client, proc = node_process
+    renamed = scene_to_detections(load_scene("config/scenes/default.yaml"))
+    for o in renamed.objects:
+        o.id = f"other_{o.id}"
+    publish(node, renamed)  # the latest set has no bottle
+    own = scene_to_detections(load_scene("config/scenes/default.yaml"))
+    res = call(node, client, goal_id="bottle", detections=own)
+    assert res.status == R.SUCCESS, res.message
+    bad = scene_to_detections(load_scene("config/scenes/default.yaml"))
+    bad.objects[0].pose.pose.position.x = math.nan
+    res = call(node, client, goal_id="bottle", detections=bad)
+    assert res.status == R.INVALID_INPUT and "non-finite" in res.message, res.message
+    res = call(node, client, goal_id="bottle")  # no detections of its own: the latest set
+    assert res.status == R.UNKNOWN_OBJECT and "other_bottle" in res.message
+    assert proc.poll() is None
+
+
 def test_staleness_is_judged_by_the_stamp(node_process):
     node, client, proc = node_process
     from pushgrasp_ros.ros.tools import publish_detections
