@@ -54,7 +54,7 @@ def cmd_run(args) -> int:
     ros_name("--controller", args.controller, "action")
     opts = ExecutiveOptions(
         goal=args.goal, planner=args.planner or "", max_attempts=args.max_attempts, time_budget=args.time_budget, check=args.check,
-        lift_check=args.lift_check, controller_action=args.controller, wait=args.wait, fuse=not args.no_fuse,
+        lift_check=args.lift_check, controller_action=args.controller, wait=args.wait, fuse=not args.no_fuse, retreat=not args.no_retreat,
     )  # fmt: skip
     try:
         run = run_executive(opts, log=lambda line: print(line, file=sys.stderr, flush=True))
@@ -188,6 +188,7 @@ def register(sub) -> None:
     p.add_argument("--controller", default="joint_trajectory_controller/follow_joint_trajectory", help="the arm controller's FollowJointTrajectory action")
     p.add_argument("--wait", type=finite_float("--wait"), default=60.0, help="seconds to wait for detections, a plan, an execution's outcome")
     p.add_argument("--no-fuse", action="store_true", help="plan each attempt on the node's latest detections alone, not on the looks fused while the arm stood still")
+    p.add_argument("--no-retreat", action="store_true", help="after a failed execution, plan the next attempt from where the arm stopped, not after backing out along the trajectory it ran")
     p.add_argument("--json", action="store_true", help="print every attempt as JSON")
     p.set_defaults(func=cmd_run)
 

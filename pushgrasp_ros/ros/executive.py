@@ -3,12 +3,11 @@
 Per attempt, up to ``max_attempts``:
 
 1. **Detect:** wait for a detection set that arrived after the last execution
-   ended (the planning node holds the latest set; the executive waits for two
-   fresh ones, so that the node has one too).  ``fuse`` (the default): where
-   the arm has not moved since the last attempt (a NO_PLAN), this look is fused
-   with the earlier ones (:class:`pushgrasp_ros.looks.LookFusion`: a still
-   object seen k times, with independent errors, is known k times better), and
-   the fused set goes with the goal (its ``detections``).
+   (and retreat) ended; it goes with the goal (its ``detections``), so the plan
+   is made on what the executive saw.  ``fuse`` (the default): where the arm
+   has not moved since the last attempt (a NO_PLAN), this look is fused with
+   the earlier ones (:class:`pushgrasp_ros.looks.LookFusion`: a still object
+   seen k times, with independent errors, is known k times better).
 2. **Plan:** the node's ``plan_push_grasp`` action (feedback logged).  A
    NO_PLAN or any other failure counts as an attempt.
 3. **Execute:** every action of the answer in order, each trajectory sent to
@@ -21,11 +20,15 @@ Per attempt, up to ``max_attempts``:
    the table or sees it at least ``lift_check`` metres higher than before.
 
 On failure it goes back to 1: the world is not reset, so the next attempt
-plans from what the last one left.
+plans from what the last one left.  Before it does, ``retreat`` (the default)
+backs the arm out along the trajectory it last ran (reversed from where the arm
+stopped: the fingers open, the hand leaves the way it came), so that the next
+plan does not start with the hand among the goal's pose samples.
 """
 
 from __future__ import annotations
 
+import collections
 import copy
 import math
 import time
@@ -35,11 +38,12 @@ import rclpy
 from pushgrasp_msgs.action import PlanPushGrasp as PlanAction
 from pushgrasp_msgs.msg import DetectedObjectArray, ExecutionOutcome
 from rclpy.action import ActionClient
+from sensor_msgs.msg import JointState
 
 from pushgrasp_ros.looks import LookFusion
 from pushgrasp_ros.robot.config import TableConfig
 from pushgrasp_ros.ros.convert import XY_YAW, detections_to_scene
-from pushgrasp_ros.ros.tools import STATUS_NAMES, follow_joint_trajectory
+from pushgrasp_ros.ros.tools import STATUS_NAMES, follow_joint_trajectory, reversed_trajectory
 from pushgrasp_ros.scene import SceneError
 
 
@@ -55,6 +59,7 @@ class ExecutiveOptions:
     controller_action: str = "joint_trajectory_controller/follow_joint_trajectory"
     detections_topic: str = "detections"
     fuse: bool = True  # fuse the looks taken while the arm stood still (module docstring)
+    retreat: bool = True  # after a failed execution, back out along the last trajectory run
     wait: float = 60.0  # seconds to wait for detections, a plan's result, an execution's outcome
 
     def __post_init__(self) -> None:
@@ -72,9 +77,11 @@ class Attempt:
     execution: str = ""  # the controller's result, per action, the last's
     outcome: str = ""
     success: bool = False
+    retreat: str = ""  # the controller's result for the way back, where there was one
+    ran: object = field(default=None, repr=False)  # the last trajectory sent (not in the JSON)
 
     def to_json(self) -> dict:
-        return dict(self.__dict__)
+        return {k: v for k, v in self.__dict__.items() if k != "ran"}
 
 
 @dataclass
@@ -97,7 +104,9 @@ def run_executive(opts: ExecutiveOptions, node=None, log=print) -> Run:
         node = rclpy.create_node("pushgrasp_executive")
     sets: list[tuple[float, DetectedObjectArray]] = []
     outcomes: list[tuple[float, ExecutionOutcome]] = []
+    joints: collections.deque[JointState] = collections.deque(maxlen=1)  # the latest
     subs = [
+        node.create_subscription(JointState, "joint_states", lambda m: joints.append(m), 10),
         node.create_subscription(DetectedObjectArray, opts.detections_topic, lambda m: sets.append((time.monotonic(), m)), 10),
         node.create_subscription(ExecutionOutcome, "execution_outcome", lambda m: outcomes.append((time.monotonic(), m)), 10),
     ]
@@ -109,19 +118,21 @@ def run_executive(opts: ExecutiveOptions, node=None, log=print) -> Run:
         since = time.monotonic()
         looks = LookFusion()
         for k in range(opts.max_attempts):
-            before = _fresh(node, sets, since, opts.wait, n=2)
+            before = _fresh(node, sets, since, opts.wait, n=1)
             fused = _fused(looks, before, opts.goal, log) if opts.fuse else None
-            att = _attempt(node, planner, opts, log, fused)
+            att = _attempt(node, planner, opts, log, fused or before)
             if att.execution:
                 looks.reset()  # the arm moved: the world may have changed
             run.attempts.append(att)
             if att.plan == "SUCCESS" and att.execution == "SUCCESSFUL":
                 ended = time.monotonic()
                 att.success, att.outcome = _check(node, opts, outcomes, sets, before, ended)
-            since = time.monotonic()
             log(f"attempt {k + 1}: plan {att.plan} ({att.actions} actions) -> execution {att.execution or '-'} -> {att.outcome or att.message}")
             if att.success:
                 break
+            if opts.retreat and att.ran is not None and k + 1 < opts.max_attempts:
+                att.retreat = _retreat(node, att.ran, joints, opts, log)
+            since = time.monotonic()
     finally:
         for s in subs:
             node.destroy_subscription(s)
@@ -145,7 +156,7 @@ def _fresh(node, sets: list, since: float, wait: float, n: int) -> DetectedObjec
 def _fused(looks: LookFusion, msg: DetectedObjectArray, goal: str, log) -> DetectedObjectArray | None:
     """``msg`` with each object's (x, y, yaw) and its covariance block fused with the looks
     held (everything else as detected); ``None`` where no object was fused (or the set does not
-    read as a scene: the planning node says what is wrong with it)."""
+    read as a scene: the planning node says what is wrong with it), so ``msg`` will do."""
     try:
         scene = detections_to_scene(list(msg.objects), goal, TableConfig(), None)
     except (SceneError, ValueError):
@@ -189,12 +200,29 @@ def _attempt(node, planner: ActionClient, opts: ExecutiveOptions, log, detection
     if res.status != res.SUCCESS:
         return att
     for a in res.actions or []:
+        att.ran = a.trajectory
         code, why = follow_joint_trajectory(node, a.trajectory, action=opts.controller_action, timeout=opts.wait + 120.0)
         att.execution = code
         if code != "SUCCESSFUL":
             att.message = why
             break
     return att
+
+
+def _retreat(node, trajectory, joints, opts: ExecutiveOptions, log) -> str:
+    """Back out along ``trajectory`` from where the arm stands (its latest joint_states); the controller's result."""
+    current = None
+    if joints:
+        js = joints[-1]
+        pos = dict(zip(js.name, js.position, strict=False))
+        if all(n in pos for n in trajectory.joint_names):
+            current = [pos[n] for n in trajectory.joint_names]
+    back = reversed_trajectory(trajectory, current)
+    if back is None:
+        return "NONE"
+    code, why = follow_joint_trajectory(node, back, action=opts.controller_action, timeout=opts.wait + 120.0)
+    log(f"retreat along the last trajectory ({len(back.points)} points): {code}{'' if code == 'SUCCESSFUL' else f' ({why})'}")
+    return code
 
 
 def _check(node, opts: ExecutiveOptions, outcomes: list, sets: list, before: DetectedObjectArray, ended: float) -> tuple[bool, str]:

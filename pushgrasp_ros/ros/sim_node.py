@@ -194,6 +194,8 @@ class SimNode(Node):
         while k > 0 and moving[k - 1]:
             k -= 1
         aperture = self.robot.hand.aperture_from_joints(q[k, n_arm:])  # the push's aperture, just before closing
+        if not moving.any() or self.robot.hand.aperture_from_joints(q[end, n_arm:]) >= aperture:
+            return Traj(tuple(self.robot.joint_names), t, q, v, []), aperture  # the hand does not close: a motion, not a grasp
         stages = [("close", float(t[k]), float(t[end]))]
         if end < len(t) - 1:
             stages.append(("lift", float(t[end]), float(t[-1])))
@@ -302,6 +304,8 @@ class SimNode(Node):
             off = np.abs(traj.positions[-1] - final)
             bad = np.flatnonzero((goal_tol > 0) & (off > goal_tol))
             self.executed += 1
+            if not traj.stages and e.reason in ("not captured", "dropped on lift"):
+                e = dataclasses.replace(e, reason="moved (the trajectory closes no fingers: no grasp to judge)")
             told = self._outcome(e.success, e.reason, e, publish=False)  # the objects as this execution left them
             after.append(lambda: self._out_pub.publish(told))
             if bad.size:

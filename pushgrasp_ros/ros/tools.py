@@ -174,6 +174,35 @@ def publish_detections(msg, *, topic: str = "detections", duration: float = 2.0,
 FJT_CODES = {0: "SUCCESSFUL", -1: "INVALID_GOAL", -2: "INVALID_JOINTS", -3: "OLD_HEADER_TIMESTAMP", -4: "PATH_TOLERANCE_VIOLATED", -5: "GOAL_TOLERANCE_VIOLATED"}
 
 
+def reversed_trajectory(trajectory, current=None):
+    """The way back along ``trajectory`` (a trajectory_msgs/JointTrajectory): its points in reverse
+    order, retimed (``t' = T - t``, velocities negated), from the point nearest ``current`` (joint
+    positions in the trajectory's joint order: where the arm stopped) back to its first point.
+    A retreat after a failed grasp: it opens the fingers the close closed and backs the hand out
+    the way it came.  ``None`` where fewer than two points are left."""
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+    pts = list(trajectory.points)
+    if current is not None and pts:
+        q = np.asarray(current, dtype=float)
+        dist = [float(np.max(np.abs(np.asarray(p.positions, dtype=float) - q))) if len(p.positions) == len(q) else math.inf for p in pts]
+        pts = pts[: int(np.argmin(dist)) + 1]
+    if len(pts) < 2:
+        return None
+
+    def secs(d):
+        return d.sec + 1e-9 * d.nanosec
+
+    end = secs(pts[-1].time_from_start)
+    out = JointTrajectory(header=copy.copy(trajectory.header), joint_names=list(trajectory.joint_names))
+    for p in reversed(pts):
+        t = end - secs(p.time_from_start)
+        back = JointTrajectoryPoint(positions=list(p.positions), velocities=[-v for v in p.velocities], accelerations=list(p.accelerations))
+        back.time_from_start.sec, back.time_from_start.nanosec = divmod(int(round(t * 1e9)), 1_000_000_000)
+        out.points.append(back)
+    return out
+
+
 def follow_joint_trajectory(node, trajectory, *, action: str = "joint_trajectory_controller/follow_joint_trajectory", timeout: float = 180.0) -> tuple[str, str]:
     """Send ``trajectory`` to an arm controller's FollowJointTrajectory action and wait for its end:
     (the result code's name, or REJECTED / NO_SERVER / TIMEOUT; its error string or the reason)."""

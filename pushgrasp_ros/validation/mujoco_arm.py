@@ -71,7 +71,7 @@ def execute(world: World, robot, trajectory, goal_id: str, aperture: float, opti
     times, P, V = trajectory.times, trajectory.positions, trajectory.velocities
     close_end = next((b for n, a, b in trajectory.stages if n == "close"), trajectory.duration)
     steps = int((trajectory.duration + opts.settle_time) / opts.timestep)
-    close_start = next((a for n, a, b in trajectory.stages if n == "close"), trajectory.duration)
+    close_start = next((a for n, a, b in trajectory.stages if n == "close"), math.inf)  # no close: the fingers follow the trajectory
     # From the close stage on, the fingers close as the BarrettHand's do: towards fully closed
     # until they stall on the object (their servos' force limit), not to the planned angle.
     closed = np.array([robot.model.upperPositionLimit[i] for i in robot.hand_q_idx[1:]])

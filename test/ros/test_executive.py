@@ -29,7 +29,9 @@ def test_the_executive_replans_after_the_goal_is_moved_between_plan_and_executio
         detail = run.stderr[-3000:] + (tmp_path / "sim.log").read_text()[-3000:]
         assert "disturbed" in (tmp_path / "sim.log").read_text(), detail
         assert len(attempts) >= 2 and not attempts[0]["success"], detail
-        assert attempts[0]["plan"] == "SUCCESS" and attempts[0]["execution"] == "SUCCESSFUL"  # planned and executed, then failed
+        assert attempts[0]["plan"] == "SUCCESS" and attempts[0]["execution"] == "SUCCESSFUL", detail  # planned and executed, then failed
+        assert attempts[0]["retreat"] == "SUCCESSFUL", detail  # backed out along the way it came before looking again
+        assert "closes no fingers" in (tmp_path / "sim.log").read_text()  # the way back is a motion, not a grasp
         assert run.returncode == 0 and doc["success"] and attempts[-1]["outcome"] == "outcome: success", detail
         assert all(p.poll() is None for p in procs)
     finally:
@@ -60,3 +62,24 @@ def test_the_executive_fuses_the_looks_taken_while_the_arm_stood_still():
     assert second.objects[0].pose.pose.position.x == first.objects[0].pose.pose.position.x + 0.01  # the input is untouched
     looks.reset()
     assert _fused(looks, second, "bottle", lines.append) is None
+
+
+def test_the_way_back_reverses_the_points_and_times_from_where_the_arm_stopped():
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+    from pushgrasp_ros.ros.tools import reversed_trajectory
+
+    traj = JointTrajectory(joint_names=["a", "b"])
+    for i, t in enumerate((0.0, 0.5, 1.25, 2.0)):
+        p = JointTrajectoryPoint(positions=[0.1 * i, -0.1 * i], velocities=[0.2, -0.2])
+        p.time_from_start.sec, p.time_from_start.nanosec = int(t), int(round((t % 1) * 1e9))
+        traj.points.append(p)
+    back = reversed_trajectory(traj)
+    times = [p.time_from_start.sec + 1e-9 * p.time_from_start.nanosec for p in back.points]
+    assert times == [0.0, 0.75, 1.5, 2.0]
+    assert [p.positions[0] for p in back.points] == [0.1 * i for i in (3, 2, 1, 0)]
+    assert all(list(p.velocities) == [-0.2, 0.2] for p in back.points)
+    stopped = reversed_trajectory(traj, current=[0.11, -0.1])  # the arm stopped near the second point
+    assert [p.positions[0] for p in stopped.points] == [0.1, 0.0]
+    assert stopped.points[-1].time_from_start.sec == 0 and stopped.points[-1].time_from_start.nanosec == 500_000_000
+    assert reversed_trajectory(traj, current=[0.0, 0.0]) is None  # it never left the start
