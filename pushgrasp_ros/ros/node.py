@@ -3,7 +3,8 @@
 Topics (names are parameters):
 - subscribes ``detections`` (pushgrasp_msgs/DetectedObjectArray) and
   ``detections_3d`` (vision_msgs/Detection3DArray): the latest set from either
-  wins; a set older than ``detection_timeout`` is ignored; and
+  wins (unless the request carries objects of its own, its ``detections``); a
+  set older than ``detection_timeout`` is ignored; and
   ``joint_states`` (sensor_msgs/JointState, the default start);
 - serves ``plan_push_grasp`` (pushgrasp_msgs/PlanPushGrasp), a service for quick
   calls, and the action of the same name (pushgrasp_msgs/action/PlanPushGrasp):
