@@ -170,11 +170,14 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
                 b_p = np.maximum(lo_r, np.max(np.where(ahead, front_r - ox0_r, -np.inf), axis=1, initial=-np.inf)) + opts.backoff_margin
                 d_p = np.maximum(0.0, np.max(gx0[J] + b_p[:, None] - b_line[J, K], axis=1))
                 p_chk = offset_checks(ox0_r, front_r, back_r, front0_r, b_p, d_p, side - b_p[:, None] * vh_r, vh_r, shoulder, z_push, *arm)
-            hit_by = []  # per candidate kind: [m, near discs] which discs reject each row (overlap or sweep)
+            hit_by = []  # per candidate kind: [m, obstacles] which obstacles' discs reject each row (overlap or sweep)
             for b, d in [(b_s, np.zeros(len(J)))] + ([(b_p, d_p)] if pushes else []):
                 ox = ox0_r + b[:, None]
-                hit_by.append(((ox < front_r) & (ox > back_r)) | ((d[:, None] > 0) & (ox >= front0_r) & (ox - d[:, None] < front0_r)))
+                by_disc = ((ox < front_r) & (ox > back_r)) | ((d[:, None] > 0) & (ox >= front0_r) & (ox - d[:, None] < front0_r))
+                hit_by.append(np.column_stack([by_disc[:, c_own == k].any(axis=1) for k in range(len(obstacles))]) if obstacles else np.zeros((len(J), 0), dtype=bool))
             for i in range(len(J)):
+                if i % 512 == 511:
+                    deadline.check(f"in the candidate search (aperture {metres(a)} m of {len(regions)})")
                 cands = []
                 if static_ok[i]:
                     cands.append((b_s[i], 0.0, True, s_chk, hit_by[0][i]))
@@ -188,7 +191,7 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
                 for b, d, static, (overlap, sweep, reach), by in cands:
                     if overlap[i] or sweep[i]:
                         rejects["overlap" if overlap[i] else "sweep"] += 1
-                        blocked[np.unique(c_own[by])] += 1
+                        blocked += by
                     elif reach[i]:
                         out.append(Candidate(float(vs[J[i]]), a_idx, float(off[i]), float(b), float(d), static))
                     else:

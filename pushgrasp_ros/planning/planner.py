@@ -109,6 +109,9 @@ class Planner:
         clearance = ClearanceCache()
         self.generators = {PlannerKind.PUSHGRASP: PushGraspCandidates(clearance), PlannerKind.TSR: StaticCandidates(clearance)}
         self.start_ik, self.push_stages, self.final_stages = default_stages()
+        #: The latest plan's context, kept until the next plan starts: freeing its collision
+        #: scenes takes tens of milliseconds, which a cancelled plan's answer should not wait for.
+        self._retained: PlanContext | None = None
 
     # -- what a request needs ready ------------------------------------------------
     def apertures(self, obj: ObjectSpec) -> list[float]:
@@ -207,6 +210,7 @@ class Planner:
             return _finish(PlanResult(Outcome.TIMEOUT, deadline.why() if deadline.cancelled else str(exc), kind, 0.0), t0, timing)
         except DeadlinePassed as exc:  # while drawing the samples
             return _finish(PlanResult(Outcome.TIMEOUT, str(exc), kind, 0.0), t0, timing)
+        self._retained = ctx  # the previous plan's context is freed here, not where that plan returned
         ctx.task = task
         if start_hand is not None:
             ctx.start_hand = np.asarray(start_hand, dtype=float)
