@@ -23,6 +23,8 @@ from pushgrasp_ros.robot.collision import Obstacle
 HAND_REACH = 0.17
 #: Height (m) above the table below which the tool's path counts for the planar outline.
 LOW = 0.30
+#: Joint step (rad) at which the later paths are checked (the collision estimate's).
+RESOLUTION = 0.01
 
 
 class NegativeRegion:
@@ -41,6 +43,36 @@ class NegativeRegion:
         self.points = np.array(pts).reshape(-1, 2)
         self.corridor = np.zeros((0, 2)) if corridor is None else np.asarray(corridor, dtype=float).reshape(-1, 2)
         self.corridor_radius = float(corridor_radius)
+        self._swept = None  # per path: its configurations, densified, and the robot's bounding spheres at each
+
+    def _spheres(self) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """Per path: (configurations [k, nq] densified as the collision estimate does, each robot
+        shape's bounding-sphere centre at each [k, g, 3] in the model's frame, their radii [g])."""
+        if self._swept is None:
+            import pinocchio as pin
+
+            from pushgrasp_ros.planning.risk import densify
+            from pushgrasp_ros.robot.collision import CollisionScene
+
+            scene = CollisionScene(self.robot, self.table, [], include_table=False)
+            gm, n = scene.gmodel, scene.n_robot
+            local = []
+            for r in range(n):
+                g = gm.geometryObjects[r].geometry
+                g.computeLocalAABB()
+                local.append((np.array(g.aabb_center, dtype=float), float(g.aabb_radius)))
+            radii = np.array([r for _, r in local])
+            data, gdata = self.robot.model.createData(), pin.GeometryData(gm)
+            self._swept = []
+            for P in self.paths:
+                Q = densify(P, RESOLUTION)
+                centres = np.empty((len(Q), n, 3))
+                for i, q in enumerate(Q):
+                    pin.updateGeometryPlacements(self.robot.model, data, gm, gdata, q)
+                    for r in range(n):
+                        centres[i, r] = gdata.oMg[r].act(local[r][0])
+                self._swept.append((Q, centres, radii))
+        return self._swept
 
     @classmethod
     def of_plans(cls, robot, table, plans) -> NegativeRegion:
@@ -79,7 +111,19 @@ class NegativeRegion:
             d = np.linalg.norm(poses[:, None, :2] - self.corridor[None], axis=2).min(axis=1)
             hit |= d < self.corridor_radius + obstacle.bounding_radius + 0.005
         if self.paths and len(poses):
-            risk = CollisionRisk(self.robot, self.table, [(obstacle, poses)])
-            for Q in self.paths:
-                hit |= risk.hits(Q)
+            # The configurations where some robot shape's bounding sphere reaches the sphere around
+            # every pose of the object: only those can touch it (most of an approach runs far above).
+            X_BW = self.robot.X_BW
+            z = self.table.height + obstacle.height / 2
+            c = np.column_stack([poses[:, :2], np.full(len(poses), z)]) @ X_BW.rotation.T + X_BW.translation
+            mid = c.mean(axis=0)
+            reach = float(np.max(np.linalg.norm(c - mid, axis=1))) + obstacle.bounding_radius
+            risk = None
+            for Q, centres, radii in self._spheres():
+                near = np.any(np.linalg.norm(centres - mid, axis=2) <= radii[None, :] + reach, axis=1)
+                if not near.any():
+                    continue
+                if risk is None:
+                    risk = CollisionRisk(self.robot, self.table, [(obstacle, poses)], resolution=RESOLUTION)
+                hit |= risk.hits(Q[near], dense=True)
         return hit

@@ -106,13 +106,14 @@ class CollisionRisk:
             self._draw_tf[obj] = [_tf(X_BW * _placement(x, y, z, yaw)) for x, y, yaw in np.asarray(draws, dtype=float).reshape(-1, 3)]
         return self._draw_tf[obj]
 
-    def hits(self, positions: np.ndarray, deadline: Deadline | None = None) -> np.ndarray:
+    def hits(self, positions: np.ndarray, deadline: Deadline | None = None, dense: bool = False) -> np.ndarray:
         """Per joint draw [n]: whether the robot along ``positions`` touches an object at that draw, or the table.
 
-        ``positions`` are densified to ``resolution`` rad per step first.
+        ``positions`` are densified to ``resolution`` rad per step first (``dense``: they already are,
+        and are checked as they are).
         ``deadline`` is checked every 16 configurations (:class:`~pushgrasp_ros.deadline.DeadlinePassed`).
         """
-        Q = densify(positions, self.resolution)
+        Q = np.asarray(positions, dtype=float) if dense else densify(positions, self.resolution)
         if np.any(self.table_scene.in_collision_batch(Q)):
             return np.ones(self.n, dtype=bool)
         hit = np.zeros(self.n, dtype=bool)
@@ -135,7 +136,8 @@ class CollisionRisk:
                 X_r = gdata.oMg[r]
                 centre, radius = self._robot_spheres[r]
                 c = X_r.act(centre)
-                gap = np.linalg.norm(self._centres[obj][cand] - c, axis=1) - radius - self._obj_radius[obj]
+                dc = self._centres[obj][cand] - c
+                gap = np.sqrt(np.einsum("ij,ij->i", dc, dc)) - radius - self._obj_radius[obj]
                 cand = cand[gap <= 0.0]  # separated bounding spheres cannot touch
                 if cand.size == 0:
                     continue
