@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from pushgrasp_ros.planning.risk import CollisionRisk
 from pushgrasp_ros.robot.collision import Obstacle
 
 #: Radius (m) around the tool's path within which the hand's parts may pass (palm to fingertips, sideways).
@@ -46,32 +45,35 @@ class NegativeRegion:
         self._swept = None  # per path: its configurations, densified, and the robot's bounding spheres at each
 
     def _spheres(self) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
-        """Per path: (configurations [k, nq] densified as the collision estimate does, each robot
-        shape's bounding-sphere centre at each [k, g, 3] in the model's frame, their radii [g])."""
+        """Per path, densified as the collision estimate densifies (``RESOLUTION``): each robot
+        shape's bounding-sphere centre at each configuration [k, g, 3] in the model's frame, and its
+        placement there (rotations [k, g, 3, 3], translations [k, g, 3]).  Made once per region."""
         if self._swept is None:
             import pinocchio as pin
 
             from pushgrasp_ros.planning.risk import densify
             from pushgrasp_ros.robot.collision import CollisionScene
 
-            scene = CollisionScene(self.robot, self.table, [], include_table=False)
+            scene = self._robot_scene = CollisionScene(self.robot, self.table, [], include_table=False)
             gm, n = scene.gmodel, scene.n_robot
             local = []
             for r in range(n):
                 g = gm.geometryObjects[r].geometry
                 g.computeLocalAABB()
                 local.append((np.array(g.aabb_center, dtype=float), float(g.aabb_radius)))
-            radii = np.array([r for _, r in local])
+            self._geoms = [gm.geometryObjects[r].geometry for r in range(n)]
+            self._radii = np.array([r for _, r in local])
             data, gdata = self.robot.model.createData(), pin.GeometryData(gm)
             self._swept = []
             for P in self.paths:
                 Q = densify(P, RESOLUTION)
-                centres = np.empty((len(Q), n, 3))
+                rot, trans = np.empty((len(Q), n, 3, 3)), np.empty((len(Q), n, 3))
                 for i, q in enumerate(Q):
                     pin.updateGeometryPlacements(self.robot.model, data, gm, gdata, q)
                     for r in range(n):
-                        centres[i, r] = gdata.oMg[r].act(local[r][0])
-                self._swept.append((Q, centres, radii))
+                        rot[i, r], trans[i, r] = gdata.oMg[r].rotation, gdata.oMg[r].translation
+                centres = np.einsum("kgij,gj->kgi", rot, np.array([c for c, _ in local])) + trans
+                self._swept.append((centres, rot, trans))
         return self._swept
 
     @classmethod
@@ -111,19 +113,32 @@ class NegativeRegion:
             d = np.linalg.norm(poses[:, None, :2] - self.corridor[None], axis=2).min(axis=1)
             hit |= d < self.corridor_radius + obstacle.bounding_radius + 0.005
         if self.paths and len(poses):
-            # The configurations where some robot shape's bounding sphere reaches the sphere around
-            # every pose of the object: only those can touch it (most of an approach runs far above).
+            # Bounding spheres first: each pose's against each robot shape's at each configuration;
+            # Coal only where they meet, until the pose is hit (most of an approach runs far above).
+            import coal
+
+            from pushgrasp_ros.robot.collision import _placement
+
             X_BW = self.robot.X_BW
             z = self.table.height + obstacle.height / 2
-            c = np.column_stack([poses[:, :2], np.full(len(poses), z)]) @ X_BW.rotation.T + X_BW.translation
-            mid = c.mean(axis=0)
-            reach = float(np.max(np.linalg.norm(c - mid, axis=1))) + obstacle.bounding_radius
-            risk = None
-            for Q, centres, radii in self._spheres():
-                near = np.any(np.linalg.norm(centres - mid, axis=2) <= radii[None, :] + reach, axis=1)
-                if not near.any():
-                    continue
-                if risk is None:
-                    risk = CollisionRisk(self.robot, self.table, [(obstacle, poses)], resolution=RESOLUTION)
-                hit |= risk.hits(Q[near], dense=True)
+            c = np.column_stack([poses[:, :2], np.full(len(poses), z)]) @ X_BW.rotation.T + X_BW.translation  # [n, 3]
+            geom = obstacle.geometry()
+            tfs: dict[int, coal.Transform3s] = {}
+            req, res = coal.CollisionRequest(), coal.CollisionResult()
+            for centres, rot, trans in self._spheres():
+                for k0 in range(0, len(centres), 256):  # [chunk, g, n] at a time
+                    d = centres[k0 : k0 + 256, :, None, :] - c[None, None]
+                    near = np.einsum("kgnj,kgnj->kgn", d, d) <= (self._radii[None, :, None] + obstacle.bounding_radius) ** 2
+                    near &= ~hit[None, None, :]
+                    for k, g, j in zip(*np.nonzero(near), strict=True):
+                        if hit[j]:
+                            continue
+                        if j not in tfs:
+                            X = X_BW * _placement(float(poses[j, 0]), float(poses[j, 1]), z, float(poses[j, 2]))
+                            tfs[j] = coal.Transform3s(X.rotation, X.translation)
+                        res.clear()
+                        if coal.collide(self._geoms[g], coal.Transform3s(rot[k0 + k, g], trans[k0 + k, g]), geom, tfs[j], req, res):
+                            hit[j] = True
+                    if hit.all():
+                        return hit
         return hit
