@@ -96,10 +96,20 @@ class NegativeRegion:
         (grown by the hand's reach) and to the goal's corridor; negative: inside."""
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
         gap = np.full(len(xy), np.inf)
-        for pts, r in ((self.points, HAND_REACH), (self.corridor, self.corridor_radius)):
-            if len(pts):
-                gap = np.minimum(gap, np.linalg.norm(xy[:, None, :] - pts[None, :, :], axis=2).min(axis=1) - r - radius)
+        for tree, r in ((self._tree("points"), HAND_REACH), (self._tree("corridor"), self.corridor_radius)):
+            if tree is not None and len(xy):
+                gap = np.minimum(gap, tree.query(xy)[0] - r - radius)
         return gap
+
+    def _tree(self, which: str):
+        """A k-d tree of ``self.points`` or ``self.corridor`` (the nearest of thousands of places at once); ``None``: empty."""
+        trees = self.__dict__.setdefault("_trees", {})
+        if which not in trees:
+            from scipy.spatial import cKDTree
+
+            pts = getattr(self, which)
+            trees[which] = cKDTree(pts) if len(pts) else None
+        return trees[which]
 
     def planar_clear(self, xy: np.ndarray, radius: float, margin: float = 0.01) -> np.ndarray:
         """Per position [n, 2] of an object of planar ``radius``: clear of the tool's low path and the goal's corridor."""

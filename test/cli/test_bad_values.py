@@ -125,6 +125,7 @@ CASES = {
     ("run", "--wait"): [["run", "--goal", "x", "--wait", "0"]],
     ("sim", "--disturb"): [["sim", "--disturb", "nan"]],
     ("bench", "--attempts"): [["bench", "closed-loop", "--attempts", "0"]],
+    ("bench", "--cells"): [["bench", "closed-loop", "--cells", "sigma5-none"]],
     ("call", "--goal"): [["call", "--goal", ""]],
     ("call", "--planner"): [["call", "--goal", "x", "--planner", "bogus"]],
     ("call", "--samples"): [["call", "--goal", "x", "--samples", "-5"], ["call", "--goal", "x", "--samples", "4294967296"]],
