@@ -29,6 +29,7 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import faulthandler
+import gc
 import math
 import queue
 import signal
@@ -495,6 +496,11 @@ def main(args: list[str] | None = None) -> int:
         except Exception as exc:  # noqa: BLE001 - a bad configuration ends the process with the reason
             print(f"pushgrasp serve: error: {exc}", flush=True)
             return 2
+        # What start-up built (the robot, the seed library, the kernels) lives as long as the node: out
+        # of the collector's sight, a full collection during a plan (measured 110-130 ms with the GIL
+        # held, a cancel request waiting meanwhile) scans only what planning allocates.
+        gc.collect()
+        gc.freeze()
         executor = MultiThreadedExecutor(num_threads=4)
         executor.add_node(node)
         inputs = SingleThreadedExecutor()
