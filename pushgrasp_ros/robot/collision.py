@@ -209,6 +209,14 @@ class CollisionScene:
             self._bp = (data, gdata, manager(self.robot.model, self.gmodel, gdata))
         return self._bp
 
+    def _robot_geometry(self):
+        """The robot's shapes alone and their data (no pairs: cheap to make, unlike :attr:`gdata`
+        of a scene of many samples), for their placements; the same indices as in ``gmodel``."""
+        if getattr(self, "_robot_gm", None) is None:
+            self._robot_gm = self.robot.collision_model()
+            self._robot_gd = pin.GeometryData(self._robot_gm)
+        return self._robot_gm, self._robot_gd
+
     @property
     def gdata(self):
         if self._gdata is None:
@@ -314,12 +322,13 @@ class CollisionScene:
         """
         m = self.robot.model
         pin.framesForwardKinematics(m, self.data, q)
-        pin.updateGeometryPlacements(m, self.data, self.gmodel, self.gdata)
+        gm, gd = self._robot_geometry()
+        pin.updateGeometryPlacements(m, self.data, gm, gd)
         X_WB = self.robot.X_WB
         pts_by_link: dict[str, list[np.ndarray]] = {}
         for i in self._hand_geoms:
-            go = self.gmodel.geometryObjects[i]
-            X = X_WB * self.gdata.oMg[i]
+            go = gm.geometryObjects[i]
+            X = X_WB * gd.oMg[i]
             p = geometry_points(go.geometry) @ X.rotation.T + X.translation
             pts_by_link.setdefault(self._parent_frame_names[i], []).append(p)
         hulls = []
