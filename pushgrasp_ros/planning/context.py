@@ -67,6 +67,11 @@ class SampleScenes:
         #: Per obstacle (the goal left out): its shape and its distinct samples [n, 3].
         self.obstacle_samples = [(o.obstacle(), ctx.distinct[o.id]) for o in scene.objects if o.id != goal.id]
 
+    def release(self) -> None:
+        """Free the scenes a piece at a time (:meth:`CollisionScene.release`)."""
+        for sc in (self.full, self.push, self.coarse):
+            sc.release()
+
     def _sample_obstacles(self, ctx: PlanContext, include_goal: bool) -> tuple[list[Obstacle], list[tuple[Obstacle, list[int]]]]:
         out, groups = [], []
         for o, hull in zip(ctx.scene.objects, self.hulls, strict=True):
@@ -129,6 +134,16 @@ class PlanContext:
         # The plain Gaussian draws: conditioning thousands of draws of every obstacle on the known ones
         # (as the planning samples are) took up to a second in crowded scenes, past the deadline.
         return CollisionRisk(self.robot, self.scene.table, [(o.obstacle(), o.sample_poses(self.options.collision_draws, rng)) for o in others])
+
+    def release(self) -> None:
+        """Free the collision scenes (a piece at a time); the context is spent after."""
+        scenes = self.__dict__.pop("scenes", None)
+        if scenes is not None:
+            scenes.release()
+        risk = self.__dict__.pop("risk", None)
+        if risk is not None:
+            risk.scene.release()
+            risk.table_scene.release()
 
     @contextmanager
     def timed(self, key: str):

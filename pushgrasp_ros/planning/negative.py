@@ -70,8 +70,8 @@ class NegativeRegion:
                 rot, trans = np.empty((len(Q), n, 3, 3)), np.empty((len(Q), n, 3))
                 for i, q in enumerate(Q):
                     pin.updateGeometryPlacements(self.robot.model, data, gm, gdata, q)
-                    for r in range(n):
-                        rot[i, r], trans[i, r] = gdata.oMg[r].rotation, gdata.oMg[r].translation
+                    for r, X in enumerate(gdata.oMg):
+                        rot[i, r], trans[i, r] = X.rotation, X.translation
                 centres = np.einsum("kgij,gj->kgi", rot, np.array([c for c, _ in local])) + trans
                 self._swept.append((centres, rot, trans))
         return self._swept

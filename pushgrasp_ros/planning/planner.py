@@ -210,7 +210,9 @@ class Planner:
             return _finish(PlanResult(Outcome.TIMEOUT, deadline.why() if deadline.cancelled else str(exc), kind, 0.0), t0, timing)
         except DeadlinePassed as exc:  # while drawing the samples
             return _finish(PlanResult(Outcome.TIMEOUT, str(exc), kind, 0.0), t0, timing)
-        self._retained = ctx  # the previous plan's context is freed here, not where that plan returned
+        spent, self._retained = self._retained, ctx  # the previous plan's context is freed here, a piece at a time
+        if spent is not None:
+            spent.release()
         ctx.task = task
         if start_hand is not None:
             ctx.start_hand = np.asarray(start_hand, dtype=float)

@@ -19,6 +19,7 @@
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 
 import coal
@@ -208,6 +209,17 @@ class CollisionScene:
             manager = pin.BroadPhaseManager_NaiveCollisionManager if self._n_world <= NAIVE_MAX_OBJECTS else pin.BroadPhaseManager_DynamicAABBTreeCollisionManager
             self._bp = (data, gdata, manager(self.robot.model, self.gmodel, gdata))
         return self._bp
+
+    def release(self) -> None:
+        """Free this scene's pinocchio and Coal data a piece at a time, yielding the GIL between:
+        freeing the pair data of a scene of many samples takes tens of milliseconds, with the GIL
+        held, while the node's other threads (a cancel request) wait.  The scene is unusable after."""
+        for _, inside in self._groups or []:
+            inside.release()
+        for attr in ("_pool", "_gdata", "_bp", "_groups", "gmodel"):
+            if getattr(self, attr, None) is not None:
+                setattr(self, attr, None)
+                time.sleep(1e-4)
 
     def _robot_geometry(self):
         """The robot's shapes alone and their data (no pairs: cheap to make, unlike :attr:`gdata`
