@@ -187,7 +187,7 @@ def register(sub) -> None:
     p.add_argument("--lift-check", type=finite_float("--lift-check"), default=0.05, help="detections check: how much higher (m) the goal must be seen")
     p.add_argument("--controller", default="joint_trajectory_controller/follow_joint_trajectory", help="the arm controller's FollowJointTrajectory action")
     p.add_argument("--wait", type=finite_float("--wait"), default=60.0, help="seconds to wait for detections, a plan, an execution's outcome")
-    p.add_argument("--no-fuse", action="store_true", help="plan each attempt on the node's latest detections alone, not on the looks fused while the arm stood still")
+    p.add_argument("--no-fuse", action="store_true", help="plan each attempt on its own look alone, not on the looks fused while the arm stood still")
     p.add_argument("--no-retreat", action="store_true", help="after a failed execution, plan the next attempt from where the arm stopped, not after backing out along the trajectory it ran")
     p.add_argument("--json", action="store_true", help="print every attempt as JSON")
     p.set_defaults(func=cmd_run)
