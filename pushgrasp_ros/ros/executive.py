@@ -153,12 +153,16 @@ def _fresh(node, sets: list, since: float, wait: float, n: int) -> DetectedObjec
     return [m for t, m in sets if t > since][n - 1]
 
 
+#: A table that holds every detection: the executive does not know the robot's.
+_ANY_TABLE = TableConfig(size=(1e3, 1e3), center=(0.0, 0.0))
+
+
 def _fused(looks: LookFusion, msg: DetectedObjectArray, goal: str, log) -> DetectedObjectArray | None:
     """``msg`` with each object's (x, y, yaw) and its covariance block fused with the looks
     held (everything else as detected); ``None`` where no object was fused (or the set does not
     read as a scene: the planning node says what is wrong with it), so ``msg`` will do."""
-    try:
-        scene = detections_to_scene(list(msg.objects), goal, TableConfig(), None)
+    try:  # read as a scene only for its poses and covariances: any table will do (the node checks against its own)
+        scene = detections_to_scene(list(msg.objects), goal, _ANY_TABLE, None)
     except (SceneError, ValueError):
         looks.reset()
         return None
