@@ -16,6 +16,7 @@ planned with its own :class:`~pushgrasp_ros.planning.context.PlanContext`:
 
 from __future__ import annotations
 
+import threading
 import time
 from dataclasses import dataclass, replace
 
@@ -109,9 +110,10 @@ class Planner:
         clearance = ClearanceCache()
         self.generators = {PlannerKind.PUSHGRASP: PushGraspCandidates(clearance), PlannerKind.TSR: StaticCandidates(clearance)}
         self.start_ik, self.push_stages, self.final_stages = default_stages()
-        #: The latest plan's context, kept until the next plan starts: freeing its collision
-        #: scenes takes tens of milliseconds, which a cancelled plan's answer should not wait for.
-        self._retained: PlanContext | None = None
+        #: Per thread, its latest plan's context, kept until that thread's next plan starts: freeing
+        #: its collision scenes takes tens of milliseconds, which a cancelled plan's answer should not
+        #: wait for.  Per thread, because another thread's plan may still be using its own.
+        self._retained = threading.local()
 
     # -- what a request needs ready ------------------------------------------------
     def apertures(self, obj: ObjectSpec) -> list[float]:
@@ -210,7 +212,7 @@ class Planner:
             return _finish(PlanResult(Outcome.TIMEOUT, deadline.why() if deadline.cancelled else str(exc), kind, 0.0), t0, timing)
         except DeadlinePassed as exc:  # while drawing the samples
             return _finish(PlanResult(Outcome.TIMEOUT, str(exc), kind, 0.0), t0, timing)
-        spent, self._retained = self._retained, ctx  # the previous plan's context is freed here, a piece at a time
+        spent, self._retained.ctx = getattr(self._retained, "ctx", None), ctx  # this thread's previous context: freed here, a piece at a time
         if spent is not None:
             spent.release()
         ctx.task = task
