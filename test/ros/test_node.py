@@ -298,10 +298,14 @@ def test_staleness_is_judged_by_the_stamp(node_process):
         now = node.get_clock().now().nanoseconds
         old = now - 3600 * 1_000_000_000  # an hour ago: older than detection_timeout (30 s here)
         msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(old, 1_000_000_000)
-        for _ in range(5):
-            pub.publish(msg)
-            rclpy.spin_once(node, timeout_sec=0.1)
-        res = call(node, client, goal_id="bottle")
+        end = time.monotonic() + 60.0
+        while True:  # until the node holds the stale set (under load it may take a while to arrive)
+            for _ in range(3):
+                pub.publish(msg)
+                rclpy.spin_once(node, timeout_sec=0.1)
+            res = call(node, client, goal_id="bottle")
+            if "stamped 3600" in res.message or time.monotonic() > end:
+                break
         assert res.status == R.NO_DETECTIONS and "stamped 3600" in res.message, res.message
     finally:
         node.destroy_publisher(pub)
