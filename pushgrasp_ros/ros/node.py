@@ -31,8 +31,10 @@ import ctypes.util
 import faulthandler
 import gc
 import math
+import os
 import queue
 import signal
+import sys
 import threading
 import time
 import traceback
@@ -479,6 +481,24 @@ def _spin_inputs(executor) -> None:
         pass
 
 
+#: Seconds the node may take to shut down once asked before it exits regardless (stacks printed first).
+SHUTDOWN_GRACE = 6.0
+
+
+def _exit_if_stuck(grace: float) -> None:
+    """Exit the process ``grace`` seconds from now unless it has ended by then: a stop request must
+    stop the node even where a thread hangs in shutdown (seen once in CI, under load: the plan had
+    stopped, the process had not).  Every thread's stack goes to stderr first, for the log."""
+
+    def watchdog() -> None:
+        time.sleep(grace)
+        print(f"pushgrasp serve: shutdown took more than {grace:g} s; exiting (every thread's stack follows)", file=sys.stderr, flush=True)
+        faulthandler.dump_traceback(all_threads=True)
+        os._exit(0)
+
+    threading.Thread(target=watchdog, name="pushgrasp_shutdown_watchdog", daemon=True).start()
+
+
 def main(args: list[str] | None = None) -> int:
     """Run the node until SIGINT or SIGTERM (``pushgrasp serve`` and the ament entry point).
 
@@ -514,6 +534,7 @@ def main(args: list[str] | None = None) -> int:
             pass
         finally:
             node.cancel_planning()  # a plan in progress ends at its next check point, not at its budget
+            _exit_if_stuck(SHUTDOWN_GRACE)
             executor.shutdown()
             inputs.shutdown()
             input_thread.join(timeout=5.0)
