@@ -52,10 +52,9 @@ class NegativeRegion:
             import pinocchio as pin
 
             from pushgrasp_ros.planning.risk import densify
-            from pushgrasp_ros.robot.collision import CollisionScene
 
-            scene = self._robot_scene = CollisionScene(self.robot, self.table, [], include_table=False)
-            gm, n = scene.gmodel, scene.n_robot
+            gm = self._robot_gm = self.robot.collision_model()  # the robot's shapes alone
+            n = len(gm.geometryObjects)
             local = []
             for r in range(n):
                 g = gm.geometryObjects[r].geometry

@@ -106,14 +106,13 @@ class CollisionRisk:
             self._draw_tf[obj] = [_tf(X_BW * _placement(x, y, z, yaw)) for x, y, yaw in np.asarray(draws, dtype=float).reshape(-1, 3)]
         return self._draw_tf[obj]
 
-    def hits(self, positions: np.ndarray, deadline: Deadline | None = None, dense: bool = False) -> np.ndarray:
+    def hits(self, positions: np.ndarray, deadline: Deadline | None = None) -> np.ndarray:
         """Per joint draw [n]: whether the robot along ``positions`` touches an object at that draw, or the table.
 
-        ``positions`` are densified to ``resolution`` rad per step first (``dense``: they already are,
-        and are checked as they are).
+        ``positions`` are densified to ``resolution`` rad per step first.
         ``deadline`` is checked every 16 configurations (:class:`~pushgrasp_ros.deadline.DeadlinePassed`).
         """
-        Q = np.asarray(positions, dtype=float) if dense else densify(positions, self.resolution)
+        Q = densify(positions, self.resolution)
         if np.any(self.table_scene.in_collision_batch(Q)):
             return np.ones(self.n, dtype=bool)
         hit = np.zeros(self.n, dtype=bool)
