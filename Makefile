@@ -90,13 +90,14 @@ test: $(STAMP) $(INTERFACES) browser
 	$(BIN)/ruff check pushgrasp_ros test
 	$(BIN)/python -m pytest -q test
 
+# Every benchmark runs, then `make bench` fails (exit 1) naming each one that missed a target or failed.
+BENCHES := "mechanics" "robot" "table1 --out $(OUT)/table1" "service" "startup" "execution --3d --scenes-per-cell 4 --trials 40 --out $(OUT)/execution3d"
 bench: $(STAMP) $(INTERFACES)
-	$(BIN)/pushgrasp bench mechanics
-	$(BIN)/pushgrasp bench robot
-	$(BIN)/pushgrasp bench table1 --out $(OUT)/table1
-	$(BIN)/pushgrasp bench service
-	$(BIN)/pushgrasp bench startup
-	$(BIN)/pushgrasp bench execution --3d --scenes-per-cell 4 --trials 40 --out $(OUT)/execution3d
+	@failed=""; for b in $(BENCHES); do \
+	  echo "== pushgrasp bench $$b"; $(BIN)/pushgrasp bench $$b || failed="$$failed\n  pushgrasp bench $$b"; \
+	done; \
+	if [ -n "$$failed" ]; then printf "make bench: these missed a target or failed:$$failed\n"; exit 1; fi; \
+	echo "make bench: every target met"
 
 clean:
 	rm -rf $(OUT) .cache .pytest_cache

@@ -22,6 +22,8 @@ from pushgrasp_ros.robot.motion import ApproachOptions, plan_approach
 from pushgrasp_ros.shapes import Box
 
 APERTURE = 0.2
+#: The approach's target: this many times roboplan's speed (its median time over ours).
+APPROACH_RATIO = 3.0
 
 
 def cluttered_obstacles(rng: np.random.Generator, n: int = 8) -> list[Obstacle]:
@@ -109,27 +111,31 @@ def run_robot_bench(problems: int = 100, seed: int = 0, compare_roboplan: bool =
         push_ok += p.ok
     rows["push-path IK (0.2 m, 1 cm waypoints): median time"] = f"{_median_ms(push_t):.2f} ms ({push_ok}/{len(push_t)} smooth)"
 
+    # The whole call is timed, as roboplan's plan() + shortcut() is: OMPL's set-up, the start and goal
+    # checks, the solve and the simplification.
     t_rrt, t_simp, t_total, n_ok, lengths = [], [], [], 0, []
     for k, g in enumerate(goals):
+        t = time.perf_counter()
         a = plan_approach(scene, home, g, hq, ApproachOptions(seed=seed + k))
+        wall = time.perf_counter() - t
         if a.ok:
             n_ok += 1
             t_rrt.append(a.solve_time)
             t_simp.append(a.simplify_time)
-            t_total.append(a.solve_time + a.simplify_time)
+            t_total.append(wall)
             lengths.append(_path_length(a.path))
     rows["approach problems (home -> pre-push)"] = f"{len(goals)}"
     rows["RRTConnect solve: median"] = f"{_median_ms(t_rrt):.2f} ms"
     rows["simplification: median"] = f"{_median_ms(t_simp):.2f} ms"
-    rows["RRTConnect + simplification: median"] = f"{_median_ms(t_total):.2f} ms"
+    rows["approach, whole call (set-up, checks, solve, simplification): median"] = f"{_median_ms(t_total):.2f} ms"
     rows["RRTConnect success rate"] = f"{n_ok / max(len(goals), 1):.1%}"
     rows["approach path length: median"] = f"{statistics.median(lengths):.3f} rad" if lengths else "-"
     result.update(ours_total_ms=_median_ms(t_total), ours_success=n_ok / max(len(goals), 1))
 
+    rp = _roboplan_runs(robot, obstacles, home, hq, goals, targets, seed) if compare_roboplan else None
     if compare_roboplan:
-        rp = _roboplan_runs(robot, obstacles, home, hq, goals, targets, seed)
         if rp is None:
-            rows["roboplan"] = "not installed (pip install roboplan)"
+            rows["roboplan"] = "not installed (pip install roboplan): its comparisons are MISSED"
         else:
             rp_t, rp_ok, rp_len, rp_ik_t, rp_ik_ok = rp
             rows["roboplan SimpleIk, same targets and tolerances: median time per pose"] = f"{_median_ms(rp_ik_t):.3f} ms ({rp_ik_ok / problems:.1%} reached)"
@@ -149,15 +155,20 @@ def run_robot_bench(problems: int = 100, seed: int = 0, compare_roboplan: bool =
         print(f"  {k:<{width}}  {v}")
     checks = [
         ("IK (batch) <= 0.2 ms per pose with >= 99 % reached", result["ik_batch_ms"] <= 0.2 and result["ik_batch_success"] >= 0.99),
-        ("RRTConnect + simplification < 50 ms with >= 99 % success", _median_ms(t_total) < 50 and result["ours_success"] >= 0.99),
+        ("approach (whole call) < 50 ms with >= 99 % success", _median_ms(t_total) < 50 and result["ours_success"] >= 0.99),
     ]
-    if "roboplan_total_ms" in result:
-        checks.append(("approach at least as fast as roboplan's (ratio >= 1.0)", result["approach_ratio"] >= 1.0))
-        checks.append(("approach success >= roboplan's", result["ours_success"] >= result["roboplan_success"]))
-        checks.append(("approach path no longer than roboplan's (medians)", result["ours_length"] <= result["roboplan_length"]))
+    if compare_roboplan:  # a comparison that could not run is MISSED, never left out
+        have = "roboplan_total_ms" in result
+        why = "" if have else " (roboplan not installed)"
+        checks.append((f"approach at least {APPROACH_RATIO:g}x as fast as roboplan's, both whole calls (median ratio){why}", have and result["approach_ratio"] >= APPROACH_RATIO))
+        checks.append((f"approach success >= roboplan's{why}", have and result["ours_success"] >= result["roboplan_success"]))
+        checks.append((f"approach path no longer than roboplan's (medians){why}", have and result["ours_length"] <= result["roboplan_length"]))
     print("targets:")
     for text, ok in checks:
         print(f"  {'met' if ok else 'MISSED'}: {text}")
+    if not compare_roboplan:
+        print("  not checked (--no-roboplan): the three comparisons with roboplan")
+    result["met"] = all(ok for _, ok in checks)
     return result
 
 

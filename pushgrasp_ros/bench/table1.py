@@ -209,7 +209,10 @@ def run_table1(
     print(table)
     if out:
         write_report(out, "table1", table, rows)
-    return {"rows": rows, "table": table, "targets": targets}
+    met = all(t.ok for ts in targets.values() for t in ts)
+    if targets:
+        print(f"\nTable I targets: {'met' if met else 'MISSED'} ({sum(not t.ok for ts in targets.values() for t in ts)} of {sum(map(len, targets.values()))} missed)")
+    return {"rows": rows, "table": table, "targets": targets, "met": met}
 
 
 def format_table(rows: list[dict], n: int) -> str:

@@ -23,8 +23,7 @@ def cmd_bench(args) -> int:
     if args.what == "robot":
         from pushgrasp_ros.bench.robot import run_robot_bench
 
-        run_robot_bench(problems=args.problems, seed=args.seed, compare_roboplan=not args.no_roboplan)
-        return 0
+        return 0 if run_robot_bench(problems=args.problems, seed=args.seed, compare_roboplan=not args.no_roboplan)["met"] else 1
     if args.what == "service":
         from pushgrasp_ros.bench.service import run_service_bench
 
@@ -51,11 +50,11 @@ def cmd_bench(args) -> int:
                 goal_from_catalog(args.goal)
             except ValueError as exc:
                 raise UsageError(f"--goal: {exc}") from None
-        run_table1(
+        out = run_table1(
             scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacles=args.obstacles or "both", high_gap=(lo, hi), planner=planner,
             goal=args.goal or "juice_bottle",
         )  # fmt: skip
-        return 0
+        return 0 if out["met"] else 1
     if args.what == "clutter":
         from pushgrasp_ros.bench.clutter import run_clutter
         from pushgrasp_ros.planning.factory import build_planner

@@ -34,18 +34,27 @@ def box_scene(x, y, z=0.12, sigma=(0.01, 0.01, 0.05)):
     )
 
 
-def test_a_never_seen_box_is_answered_within_its_budget(planner, tmp_path):
+def test_a_never_seen_box_is_planned_within_its_budget_its_regions_computed_in_it(planner, tmp_path):
+    """A lone box on a cold cache: the request computes the box's regions and plans it, all inside its budget.
+
+    The budget is one no loaded 2-core machine spends on this box's regions (about 5 s idle at the widest
+    aperture), so anything but SUCCESS is a fault; the speed itself is `pushgrasp bench`'s to judge."""
     store = fresh_store(planner, tmp_path)
     s = box_scene(0.0713, 0.0862)
-    budget = 5.0
-    res = planner.plan(replace(s), seed=0)
-    assert res.outcome in (Outcome.SUCCESS, Outcome.NO_PLAN, Outcome.TIMEOUT), res.message
-    assert res.planning_time <= budget + 0.5
+    budget = 60.0
+    planner.options = replace(planner.options, time_budget=budget)
+    try:
+        res = planner.plan(replace(s), seed=0)
+    finally:
+        planner.options = replace(planner.options, time_budget=5.0)
+    assert res.outcome is Outcome.SUCCESS, res.message
+    assert res.planning_time <= budget
     assert set(res.timing) == set(STAGES)
     assert sum(res.timing.values()) == pytest.approx(res.planning_time, abs=1e-6)
-    if res.outcome is not Outcome.TIMEOUT:
-        assert res.timing["regions"] > 0
-        assert s.object("goal").spec in store.known_specs()
+    assert res.timing["regions"] > 0.05  # computed in this request, not found
+    assert store.known_specs() == [s.object("goal").spec]
+    assert any(tmp_path.glob("capture-box-*.npz")), "the regions it computed are cached"
+    assert res.push is not None and res.trajectory is not None
 
 
 def test_a_budget_too_small_for_the_regions_answers_timeout_naming_them(planner, tmp_path):
@@ -77,7 +86,7 @@ def test_a_jittered_catalog_object_uses_the_catalog_regions(planner, tmp_path):
     planner.prepare(poptarts)  # what the node's catalog warm-up does at start
     s = box_scene(0.0945, 0.0958, 0.1425)  # the Pop-Tarts box, 1.5 mm off
     res = planner.plan(s, seed=0)
-    assert res.outcome in (Outcome.SUCCESS, Outcome.NO_PLAN), res.message
+    assert res.outcome is Outcome.SUCCESS, res.message  # a lone box at 1 cm: always planned
     assert res.timing["regions"] < 0.5
     assert "matched catalog entry 'poptarts'" in res.message
     assert store.known_specs() == [poptarts]
@@ -101,8 +110,14 @@ def test_the_largest_allowed_request_is_answered_within_its_budget(planner):
     s = crowd(15)  # 64 x 15 = 960 sample poses, under max_sample_poses = 1000
     planner.prepare_scene(s)
     res = planner.plan(s, seed=0)
-    assert res.outcome in (Outcome.SUCCESS, Outcome.NO_PLAN, Outcome.TIMEOUT), res.message
+    # The goal stands alone in front of the crowd: a plan exists, so the answer is that plan or, on a
+    # machine too loaded to find it in time, TIMEOUT naming the budget, never NO_PLAN; and it comes in time.
     assert res.planning_time <= planner.options.time_budget + 0.5
+    if res.outcome is Outcome.TIMEOUT:
+        assert "time budget 5 s spent" in res.message, res.message
+    else:
+        assert res.outcome is Outcome.SUCCESS, res.message
+        assert res.collision_estimate is not None and res.push is not None
     res = planner.plan(crowd(500), seed=0)
     assert res.outcome is Outcome.INVALID_INPUT
     assert "32000 sample poses, more than the limit of 1000 (max_sample_poses)" in res.message

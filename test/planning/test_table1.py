@@ -71,6 +71,8 @@ def test_one_scene_per_cell_runs_and_writes_the_table(tmp_path):
     assert "Where push-grasp planning time goes" in md and "| " + " | ".join(STAGES) + " | total |" in md
     assert all(f"t_{k}" in rows[0] for k in ("search", "ik", "approach", "risk"))
     assert (tmp_path / "table1_runs.csv").read_text().count("\n") == len(rows) + 1
+    # `bench table1` exits 1 on any MISSED target: its verdict is every target's.
+    assert out["met"] is all(t.ok for t in out["targets"]["uncertain"])
 
 
 def paper_rows(n=10, time_s=0.1):

@@ -78,16 +78,21 @@ def test_budget_too_small_answers_timeout_naming_the_regions(cold_node):
     assert proc.poll() is None
 
 
-def test_a_never_seen_box_is_answered_within_its_budget(cold_node):
+def test_a_never_seen_box_is_planned_within_its_budget_its_regions_computed_in_it(cold_node):
+    """A lone box the node has never seen: one request computes its regions and plans it inside its budget.
+
+    The budget is one that no loaded 2-core machine spends on one box's regions (about 5 s idle), so
+    anything but SUCCESS is a fault; how fast is `pushgrasp bench`'s to judge."""
     node, client, pub, *_ = cold_node
-    budget = 4.0
-    t = time.monotonic()
-    res = plan_when_seen(node, client, pub, box("new_box", 0.0688, 0.0791), "new_box", time_budget=budget)
-    assert res.status in (R.SUCCESS, R.NO_PLAN, R.TIMEOUT), res.message
-    assert res.planning_time <= budget + 0.5
+    budget = 50.0
+    res = plan_when_seen(node, client, pub, box("new_box", 0.0688, 0.0791), "new_box", time_budget=budget, timeout=budget + 30)
+    assert res.status == R.SUCCESS, res.message
+    assert res.planning_time <= budget
     parts = res.timing
-    assert parts.regions + parts.sampling + parts.search + parts.ik + parts.approach + parts.timing == pytest.approx(parts.total, abs=0.05)
-    assert time.monotonic() - t < 30
+    assert parts.regions > 0.05, "the regions were computed in this request"
+    stages = [f for f in parts.get_fields_and_field_types() if f != "total"]
+    assert sum(getattr(parts, f) for f in stages) == pytest.approx(parts.total, abs=0.05), "every stage's time is in its field"
+    assert len(res.trajectory.points) > 2 and len(res.actions) == 1 and res.success_estimate > 0
 
 
 def test_a_jittering_catalog_object_is_answered_on_time_from_the_catalog(cold_node):
@@ -95,8 +100,9 @@ def test_a_jittering_catalog_object_is_answered_on_time_from_the_catalog(cold_no
     for k, (dx, dy) in enumerate([(0.002, -0.0015), (-0.002, 0.001), (0.0005, 0.002)]):
         goal = f"jitter_{k}"
         res = plan_when_seen(node, client, pub, box(goal, 0.093 + dx, 0.097 + dy, 0.141), goal, time_budget=3.0)
-        assert res.status in (R.SUCCESS, R.NO_PLAN), res.message
+        assert res.status == R.SUCCESS, res.message  # a lone box at 1 cm: always planned
         assert "matched catalog entry 'poptarts'" in res.message
+        assert res.timing.regions < 0.5
         assert res.planning_time <= 3.0 + 0.5
 
 

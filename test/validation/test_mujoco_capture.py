@@ -44,9 +44,10 @@ def test_execution_bench_runs_plans_in_mujoco(tmp_path):
     (row,) = out["rows"]
     assert row["status"] == "success" and row["trials"] == 6  # a lone bottle at 5 mm always gets a plan
     s = out["summary"]["sigma2"]
-    assert s["plans"] == 1 and s["trials"] == 6 and 0 <= s["captured"] <= 6
-    assert s["rate"] == s["captured"] / 6 and s["worst_plan"] == s["rate"]
-    assert out["met"] == (s["rate"] >= 0.95) and "| sigma2 | 1 | 6 |" in (tmp_path / "execution.md").read_text()
+    # The plan's regions are conservative: every true pose drawn from the plan's own distribution is captured.
+    assert s["plans"] == 1 and s["trials"] == 6 and s["captured"] == 6
+    assert s["rate"] == 1.0 and s["worst_plan"] == 1.0 and out["met"] is True
+    assert "| sigma2 | 1 | 6 | 6 | 1.000 |" in (tmp_path / "execution.md").read_text()
     assert (tmp_path / "execution_runs.csv").read_text().count("\n") == 2
     with pytest.raises(ValueError, match="unknown uncertainty level"):
         run_execution_bench(sigmas=("sigma9",))
