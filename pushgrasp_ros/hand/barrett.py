@@ -43,6 +43,8 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from pushgrasp_ros.hand import bracketed_root
+
 
 @dataclass(frozen=True)
 class Capsule:
@@ -192,11 +194,7 @@ class BarrettHandGeometry:
             )
         if aperture == hi:
             return 0.0
-        from scipy.optimize import brentq  # here: importing scipy.optimize costs every process ~0.3 s
-
-        return float(
-            brentq(lambda q: self.aperture_from_q2(q) - aperture, 0.0, self.q2_max_aperture, xtol=1e-12)
-        )
+        return bracketed_root(lambda q: self.aperture_from_q2(q) - aperture, 0.0, self.q2_max_aperture, xtol=1e-12)
 
     def finger_joints(self, aperture: float) -> dict[str, float]:
         """Finger joint angles (rad) for an aperture: spread, proximal, distal."""

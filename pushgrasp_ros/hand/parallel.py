@@ -42,6 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from pushgrasp_ros.hand import bracketed_root
 from pushgrasp_ros.hand.barrett import Capsule, PlanarHand, shrink_convex_polygon
 from pushgrasp_ros.shapes import geometry_points
 
@@ -248,9 +249,7 @@ class ParallelGripper:
         f = (a - self.min_aperture) / (self.max_aperture - self.min_aperture)
         if self._linear:
             return self._q_lo + f * (self._q_hi - self._q_lo)
-        from scipy.optimize import brentq
-
-        return float(brentq(lambda q: self._aperture_at(q) - a, self._q_lo, self._q_hi, xtol=1e-13))
+        return bracketed_root(lambda q: self._aperture_at(q) - a, self._q_lo, self._q_hi, xtol=1e-13)
 
     def joint_positions(self, aperture: float | None) -> np.ndarray:
         """The hand joint [1] for an aperture (m); ``None``: closed (the joint's lower limit)."""

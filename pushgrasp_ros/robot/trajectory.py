@@ -11,13 +11,49 @@ fingers open and close with trapezoidal profiles at the hand's velocity limit.
 
 from __future__ import annotations
 
+import functools
 import math
+import sys
+import types
 from dataclasses import dataclass, field
 
 import numpy as np
-import toppra
-import toppra.algorithm as algo
-import toppra.constraint as constraint
+
+
+class _PyplotOnUse(types.ModuleType):
+    """Stands in for ``matplotlib.pyplot`` while toppra imports: the real one is imported at its first use.
+
+    toppra imports pyplot at module level only to draw its own diagnostic plots; importing it
+    (about 0.6 s with matplotlib's backends) on every plan's first trajectory is what this saves."""
+
+    def __getattr__(self, name):
+        import matplotlib.pyplot as plt
+
+        return getattr(plt, name)
+
+
+@functools.cache
+def _toppra():
+    """toppra's package, its algorithms and constraints, imported at first need (a plan's first trajectory)."""
+    # Where matplotlib is not loaded yet, its package too is held by a bare stand-in for the import:
+    # toppra's `import matplotlib.pyplot as plt` then binds the stand-in above without loading either.
+    held = {}
+    if "matplotlib.pyplot" not in sys.modules:
+        held["matplotlib.pyplot"] = _PyplotOnUse("matplotlib.pyplot")
+        if "matplotlib" not in sys.modules:
+            held["matplotlib"] = types.ModuleType("matplotlib")
+            held["matplotlib"].pyplot = held["matplotlib.pyplot"]
+    sys.modules.update(held)
+    try:
+        import toppra
+        import toppra.algorithm as algo
+        import toppra.constraint as constraint
+    finally:
+        for name, stand_in in held.items():
+            if sys.modules.get(name) is stand_in:
+                del sys.modules[name]  # a later import gets the real module
+    toppra.setup_logging("WARNING")
+    return toppra, algo, constraint
 
 
 @dataclass
@@ -82,7 +118,7 @@ def parameterize_joint_path(path: np.ndarray, vlim: np.ndarray, alim: np.ndarray
     a few milliradians of the polyline; falls back to rest-to-rest
     trapezoids along each segment if toppra fails.
     """
-    toppra.setup_logging("WARNING")
+    toppra, algo, constraint = _toppra()
     path = np.asarray(path, dtype=float)
     seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
     keep = np.concatenate([[True], seg > 1e-9])

@@ -47,3 +47,24 @@ def test_planar_hand_is_mirror_symmetric_and_polygon_convex():
     assert np.all(cross >= -1e-12)
     assert points_in_convex_polygon(np.array([[0.04, 0.0]]), poly)[0]
     assert not points_in_convex_polygon(np.array([[0.2, 0.0]]), poly)[0]
+
+
+def test_the_aperture_inversion_is_brents_method_to_the_last_bit():
+    """The hands' root finder takes scipy's brentq steps exactly (it replaced it to keep scipy.optimize out of start-up)."""
+    import numpy as np
+    from scipy.optimize import brentq
+
+    from pushgrasp_ros.hand import bracketed_root
+
+    g = BarrettHandGeometry()
+    for a in np.linspace(g.min_aperture, g.max_aperture, 101)[:-1]:
+        f = lambda q, a=a: g.aperture_from_q2(q) - a  # noqa: E731
+        assert g.q2_from_aperture(a) == brentq(f, 0.0, g.q2_max_aperture, xtol=1e-12)
+    rng = np.random.default_rng(0)
+    for _ in range(300):
+        c = rng.normal(size=4)
+        f = lambda x, c=c: c[0] * x**3 + c[1] * x + c[2] * np.sin(3 * x) + c[3]  # noqa: E731
+        if np.sign(f(-3.0)) != np.sign(f(3.0)):
+            assert bracketed_root(f, -3.0, 3.0, xtol=1e-13) == brentq(f, -3.0, 3.0, xtol=1e-13)
+    with pytest.raises(ValueError, match="no sign change"):
+        bracketed_root(lambda x: x * x + 1.0, -1.0, 1.0)
