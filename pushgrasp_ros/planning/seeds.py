@@ -23,8 +23,25 @@ from pushgrasp_ros.robot.ik import IKOptions, solve_ik, warm_up
 from pushgrasp_ros.robot.model import RobotModel, push_tool_pose
 
 log = logging.getLogger(__name__)
-#: Version of the library's contents (bump when its construction changes).
+#: Version of the library's construction here (bump when :meth:`SeedLibrary._build` changes); the IK
+#: it calls is keyed by its own source (:func:`ik_source_sha256`).
 SEED_LIBRARY_VERSION = 1
+#: The modules whose source decides every IK solution: the driver and the compiled kernel.
+IK_MODULES = ("pushgrasp_ros.robot.ik", "pushgrasp_ros.robot.ik_kernel")
+
+
+def ik_source_sha256(modules=IK_MODULES) -> str:
+    """SHA-256 of the IK's source files, read without importing them (the kernel would load numba):
+    any change to the IK gives the seed library a new key, whoever built the old one."""
+    import importlib.util
+
+    h = hashlib.sha256()
+    for name in modules:
+        spec = importlib.util.find_spec(name)
+        if spec is None or not spec.origin:
+            raise ImportError(f"the IK module {name} has no source file to key the seed library by")
+        h.update(name.encode() + b"\0" + Path(spec.origin).read_bytes())
+    return h.hexdigest()
 
 
 class SeedLibrary:
@@ -81,6 +98,7 @@ class SeedLibrary:
         xs, ys, yaws = self._grid()
         return {
             "version": SEED_LIBRARY_VERSION,
+            "ik_source_sha256": ik_source_sha256(),
             "urdf_sha256": hashlib.sha256(Path(c.urdf).read_bytes()).hexdigest(),
             "base": [float(v) for v in c.base],
             "table": {"height": c.table.height, "size": list(c.table.size), "center": list(c.table.center), "thickness": c.table.thickness},
