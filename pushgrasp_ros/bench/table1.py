@@ -134,12 +134,18 @@ def run_table1(
     high_gap: tuple[float, float] = HIGH_GAP,
     on_result=None,
     goal: str = GOAL["id"],
+    robot: str | None = None,
+    ray: str | None = None,
+    cpus: int | None = None,
 ) -> dict:
     """Run the experiment on seeded scenes; ``obstacles``: ``exact`` (the goal's pose alone uncertain), ``uncertain`` or ``both``.
 
     ``high_gap``: the high-clutter gap range (m), see :func:`make_scene`.
     ``on_result(scene, result)``: called with every plan (tests check its trajectory).
     ``goal``: a catalog entry to grasp (default the paper's juice bottle).
+    ``robot``: the robot's name where no ``planner`` is given (default the WAM).
+    ``ray``: ``None`` here, in this process; ``"local"`` or a cluster's address: one Ray task per
+    layout and reading (:mod:`pushgrasp_ros.bench.scale`), ``cpus`` workers for a local Ray.
 
     Returns ``{"rows": [...], "table": markdown, "targets": {reading: [Target]}}``;
     both readings use the same layouts and the same goal samples.
@@ -150,46 +156,29 @@ def run_table1(
     goal_obj = GOAL if goal == GOAL["id"] else goal_from_catalog(goal)
     rng = np.random.default_rng(seed)
     layouts = {c: [make_scene(c, rng, high_gap, goal_obj) for _ in range(scenes_per_cell)] for c in CLUTTER}
-    planner = planner or build_planner()
+    if ray is not None and (planner is not None or on_result is not None):
+        raise ValueError("--ray: the workers build their planners by robot name (pass robot=, not planner=) and call no on_result")
+    if planner is None:
+        planner = build_planner(robot=robot) if robot else build_planner()
     first = parse_scene(with_sigma(layouts["none"][0], "sigma1"))
     planner.prepare(first.object(goal_obj["id"]).spec)  # regions and IK seeds: loaded or computed before timing
     planner.seed_library()
-    rows = []
-    total = len(readings) * len(CLUTTER) * scenes_per_cell * len(SIGMAS) * 2
-    with tqdm(total=total, desc="table1", unit="plan", file=sys.stderr) as bar:
-        for obstacle_uncertainty, clutter in ((u, c) for u in readings for c in CLUTTER):
-            for i, layout in enumerate(layouts[clutter]):
-                for sigma in SIGMAS:
-                    scene = parse_scene(with_sigma(layout, sigma, bool(obstacle_uncertainty)))
-                    checks = {"checks": "risk"} if obstacle_uncertainty == "risk" else None
-                    for kind in (PlannerKind.TSR, PlannerKind.PUSHGRASP):
-                        res = planner.plan(scene, kind=kind, seed=seed * 1000 + i, overrides=checks)
-                        if on_result is not None:
-                            on_result(scene, res)
-                        rows.append(
-                            {
-                                "clutter": clutter,
-                                "scene": i,
-                                "sigma": sigma,
-                                "obstacles_uncertain": obstacle_uncertainty,
-                                "planner": "TSR" if kind is PlannerKind.TSR else "PG",
-                                "status": res.outcome.value,
-                                "time_s": round(res.planning_time, 4),
-                                "push_distance": None if res.push is None else round(res.push.distance, 4),
-                                "aperture": None if res.push is None else res.push.aperture,
-                                "capture_estimate": res.capture_estimate,
-                                "collision_estimate": res.collision_estimate,
-                                "start_overlap": res.start_overlap,
-                                **{f"t_{k}": round(res.timing.get(k, 0.0), 4) for k in STAGES},
-                                "message": res.message,
-                            }
-                        )
-                        bar.update(1)
+    work = [(u, c, i, layout) for u in readings for c in CLUTTER for i, layout in enumerate(layouts[c])]
+    if ray is None:
+        rows = []
+        with tqdm(total=len(work) * len(SIGMAS) * 2, desc="table1", unit="plan", file=sys.stderr) as bar:
+            for u, clutter, i, layout in work:
+                rows += layout_rows(planner, layout, goal_obj, clutter, i, u, seed, on_result, bar)
+    else:
+        from pushgrasp_ros.bench.scale import Task, run_tasks
+
+        tasks = [Task(f"table1 seed {seed} {_reading_name(u)} {clutter} scene {i}", "pushgrasp_ros.bench.table1:layout_task", (robot, layout, goal_obj, clutter, i, u, seed)) for u, clutter, i, layout in work]
+        rows = [r for part in run_tasks(tasks, ray=ray, cpus=cpus, desc="table1 on Ray") for r in part]
     parts, targets = [], {}
     robot = planner.robot.config.name
     wam = planner.robot.config.hand.kind == "barrett" and goal == GOAL["id"]
     for u in readings:
-        name = "risk" if u == "risk" else "uncertain" if u else "exact"
+        name = _reading_name(u)
         sel = [r for r in rows if r["obstacles_uncertain"] == u]
         title = {
             "risk": "every object has the level's uncertainty, risk-bounded checks (the collision estimate's 95 % upper end bounded)",
@@ -213,6 +202,53 @@ def run_table1(
     if targets:
         print(f"\nTable I targets: {'met' if met else 'MISSED'} ({sum(not t.ok for ts in targets.values() for t in ts)} of {sum(map(len, targets.values()))} missed)")
     return {"rows": rows, "table": table, "targets": targets, "met": met}
+
+
+def _reading_name(u) -> str:
+    return "risk" if u == "risk" else "uncertain" if u else "exact"
+
+
+def layout_rows(planner: Planner, layout: dict, goal_obj: dict, clutter: str, i: int, reading, seed: int, on_result=None, bar=None) -> list[dict]:
+    """One layout's rows: planned at every level with both planners (the serial run's and a Ray task's work)."""
+    rows = []
+    for sigma in SIGMAS:
+        scene = parse_scene(with_sigma(layout, sigma, bool(reading)))
+        checks = {"checks": "risk"} if reading == "risk" else None
+        for kind in (PlannerKind.TSR, PlannerKind.PUSHGRASP):
+            res = planner.plan(scene, kind=kind, seed=seed * 1000 + i, overrides=checks)
+            if on_result is not None:
+                on_result(scene, res)
+            rows.append(
+                {
+                    "clutter": clutter,
+                    "scene": i,
+                    "sigma": sigma,
+                    "obstacles_uncertain": reading,
+                    "planner": "TSR" if kind is PlannerKind.TSR else "PG",
+                    "status": res.outcome.value,
+                    "time_s": round(res.planning_time, 4),
+                    "push_distance": None if res.push is None else round(res.push.distance, 4),
+                    "aperture": None if res.push is None else res.push.aperture,
+                    "capture_estimate": res.capture_estimate,
+                    "collision_estimate": res.collision_estimate,
+                    "start_overlap": res.start_overlap,
+                    **{f"t_{k}": round(res.timing.get(k, 0.0), 4) for k in STAGES},
+                    "message": res.message,
+                }
+            )
+            if bar is not None:
+                bar.update(1)
+    return rows
+
+
+def layout_task(robot: str | None, layout: dict, goal_obj: dict, clutter: str, i: int, reading, seed: int) -> list[dict]:
+    """A Ray task: :func:`layout_rows` with this worker's planner, its regions and IK seeds ready before timing."""
+    from pushgrasp_ros.bench.scale import planner_for
+
+    planner = planner_for(robot)
+    planner.prepare(parse_scene(with_sigma(layout, "sigma1")).object(goal_obj["id"]).spec)
+    planner.seed_library()
+    return layout_rows(planner, layout, goal_obj, clutter, i, reading, seed)
 
 
 def format_table(rows: list[dict], n: int) -> str:

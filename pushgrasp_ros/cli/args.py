@@ -7,6 +7,7 @@ import argparse
 import json
 import math
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -254,3 +255,25 @@ def ros_name(option: str, name: str, kind: str) -> None:
         validate_topic_name(name, is_service=kind == "service")
     except (InvalidTopicNameException, InvalidServiceNameException) as exc:
         raise UsageError(f"{option} {name!r} is not a valid ROS {kind} name: {str(exc).splitlines()[0]}") from None
+
+
+#: A Ray cluster's address as ``--ray`` takes it (besides ``auto``).
+RAY_ADDRESS = re.compile(r"(ray://)?[A-Za-z0-9_.\-]+:[0-9]{1,5}")
+
+
+def add_ray(p, what: str) -> None:
+    """``--ray [ADDRESS]`` and ``--ray-cpus`` on a subcommand whose ``what`` runs as Ray tasks."""
+    p.add_argument(
+        "--ray", nargs="?", const="local", default=None, metavar="ADDRESS",
+        help=f"{what} as Ray tasks: a local Ray without ADDRESS, the cluster at ADDRESS (auto, HOST:PORT or ray://HOST:PORT) with one",
+    )  # fmt: skip
+    p.add_argument("--ray-cpus", type=int_in("--ray-cpus", 1, 4096), default=None, help="with --ray and no address: the local Ray's workers (default: every core)")
+
+
+def check_ray(args) -> None:
+    """UsageError for a ``--ray`` address that is none, or ``--ray-cpus`` without a local Ray."""
+    ray = getattr(args, "ray", None)
+    if ray not in (None, "local", "auto") and not RAY_ADDRESS.fullmatch(ray):
+        raise UsageError(f"--ray: {ray!r} is not a Ray address (auto, HOST:PORT or ray://HOST:PORT)")
+    if getattr(args, "ray_cpus", None) is not None and ray != "local":
+        raise UsageError("--ray-cpus sizes a local Ray: give it with --ray and no address")

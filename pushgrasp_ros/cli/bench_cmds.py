@@ -3,18 +3,24 @@
 from __future__ import annotations
 
 import os
+import sys
 
-from pushgrasp_ros.cli.args import SEED, UsageError, finite_float, int_in, writable
+from pushgrasp_ros.cli.args import SEED, UsageError, add_ray, check_ray, finite_float, int_in, writable
 from pushgrasp_ros.robot.config import robot_names
 
 #: ``bench closed-loop --cells``: name -> (sigma, clutter), as in :data:`pushgrasp_ros.bench.closed_loop.CELLS`.
 CELL_NAMES = {f"{s}-{c}": (s, c) for s in ("sigma3", "sigma4") for c in ("none", "medium")}
+#: The benchmarks that take ``--ray``.
+RAY_BENCHES = ("table1",)
 
 
 def cmd_bench(args) -> int:
     for opt in ("robot", "goal"):
         if getattr(args, opt) and args.what != "table1":
             raise UsageError(f"--{opt} applies to bench table1 only, not {args.what}")
+    if args.ray is not None and args.what not in RAY_BENCHES:
+        raise UsageError(f"--ray applies to bench {', '.join(RAY_BENCHES)}, not {args.what}")
+    check_ray(args)
     if args.what == "mechanics":
         from pushgrasp_ros.bench.mechanics import run_mechanics_bench
 
@@ -38,11 +44,6 @@ def cmd_bench(args) -> int:
         lo, hi = args.high_gap
         if not 0.0 <= lo <= hi <= 0.5:
             raise UsageError(f"--high-gap must be 0 <= LO <= HI <= 0.5 (m), got {lo} {hi}")
-        planner = None
-        if args.robot:
-            from pushgrasp_ros.planning.factory import build_planner
-
-            planner = build_planner(robot=args.robot)
         from pushgrasp_ros.bench.table1 import goal_from_catalog
 
         if args.goal:
@@ -50,10 +51,18 @@ def cmd_bench(args) -> int:
                 goal_from_catalog(args.goal)
             except ValueError as exc:
                 raise UsageError(f"--goal: {exc}") from None
-        out = run_table1(
-            scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacles=args.obstacles or "both", high_gap=(lo, hi), planner=planner,
-            goal=args.goal or "juice_bottle",
-        )  # fmt: skip
+        from pushgrasp_ros.bench.scale import RayUnavailable, TasksFailed
+
+        try:
+            out = run_table1(
+                scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacles=args.obstacles or "both", high_gap=(lo, hi), robot=args.robot,
+                goal=args.goal or "juice_bottle", ray=args.ray, cpus=args.ray_cpus,
+            )  # fmt: skip
+        except TasksFailed as exc:
+            print(f"pushgrasp bench table1: {exc}", file=sys.stderr)
+            return 1
+        except RayUnavailable as exc:
+            raise UsageError(str(exc)) from None
         return 0 if out["met"] else 1
     if args.what == "clutter":
         from pushgrasp_ros.bench.clutter import run_clutter
@@ -125,4 +134,5 @@ def register(sub) -> None:
     p.add_argument("--no-fuse", action="store_true", help="closed-loop: plan each attempt on its own look, not on the looks since the last execution fused")
     p.add_argument("--cells", nargs="+", choices=list(CELL_NAMES), default=list(CELL_NAMES), help="closed-loop: the cells (default: all)")
     p.add_argument("--3d", dest="three_d", action="store_true", help="execution: execute in 3-D (arm, hand, lift) beside the planar check, push-grasp and TSR plans; 3-D trials per plan = --trials / 4")
+    add_ray(p, "table1: the scenes")
     p.set_defaults(func=cmd_bench)

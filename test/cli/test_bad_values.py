@@ -164,6 +164,10 @@ CASES = {
     ("bench", "--requests"): [["bench", "service", "--requests", "0"]],
     ("bench", "--seed"): [["bench", "robot", "--seed", "-1"], ["bench", "table1", "--seed", "x"]],
     ("bench", "--goal"): [["bench", "table1", "--goal", "nope"], ["bench", "robot", "--goal", "juice_box"]],
+    ("bench", "--ray"): [["bench", "robot", "--ray"], ["bench", "table1", "--ray", "no such address"]],
+    ("bench", "--ray-cpus"): [["bench", "table1", "--ray-cpus", "0"], ["bench", "table1", "--ray-cpus", "2"]],
+    ("cache warm", "--ray"): [["cache", "warm", "--ray", "no such address"]],
+    ("cache warm", "--ray-cpus"): [["cache", "warm", "--ray-cpus", "0"], ["cache", "warm", "--ray-cpus", "2"]],
     ("bench", "--robot"): [["bench", "table1", "--robot", "nope"], ["bench", "mechanics", "--robot", "panda"]],
     # --robot: a name not in config/robots/, or given with --robot-config.
     **{
