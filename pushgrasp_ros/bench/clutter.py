@@ -111,33 +111,24 @@ class Target:
         return self.value >= self.bound if self.at_least else self.value <= self.bound
 
 
-def run_clutter(planner, tiers=TIERS, scenes_per_cell: int = 10, seeds=(0,), trials: int = 20, out=None) -> dict:
-    """Plan every scene three ways, execute the rearrangement plans in 3-D, print the table and the targets."""
-    from pushgrasp_ros.planning.rearrange import Rearranger
-    from pushgrasp_ros.validation.mujoco_sequence import simulate_sequence
+def run_clutter(planner, tiers=TIERS, scenes_per_cell: int = 10, seeds=(0,), trials: int = 20, out=None, ray: str | None = None, cpus: int | None = None) -> dict:
+    """Plan every scene three ways, execute the rearrangement plans in 3-D, print the table and the targets.
 
-    rearranger = Rearranger(planner)
+    ``planner``: the serial run's (``None`` with ``ray``); ``ray``: ``None`` here, ``"local"`` or a
+    cluster's address: one Ray task per scene (:mod:`pushgrasp_ros.bench.scale`)."""
     work = [(seed, cell, doc) for seed in seeds for cell, doc in scenes(tiers, scenes_per_cell, seed)]
-    rows = []
-    for k, (seed, cell, doc) in enumerate(tqdm(work, desc="clutter scenes", unit="scene", file=sys.stderr)):
-        scene = parse_scene(doc)
-        for o in scene.objects:  # every object's regions beforehand, as the node warms its catalog at start
-            planner.prepare_scene(scene, o.id)
-        for mode in MODES:
-            over = {"time_budget": BUDGET[mode]}
-            if mode == "rearrange":
-                res = rearranger.plan(scene, seed=seed, overrides=over)
-            else:
-                res = planner.plan(scene, seed=seed, overrides={**over, "checks": "risk" if mode == "risk" else "samples"})
-            row = {
-                "seed": seed, "cell": cell, "scene": k, "mode": mode, "status": res.outcome.value, "actions": len(res.actions),
-                "kinds": " ".join(a.kind.value for a in res.actions), "planning_time": round(res.planning_time, 4),
-                "success_estimate": res.success_estimate, "trials": 0, "executed": 0, "reasons": "",
-            }  # fmt: skip
-            if mode == "rearrange" and res.ok and trials:
-                sim = simulate_sequence(planner.robot, res.scene, res.to_json(), res.goal, trials, seed=seed * 1000 + k)
-                row.update(trials=sim["trials"], executed=sim["successes"], reasons=" ".join(f"{r}:{n}" for r, n in sorted(sim["reasons"].items())))
-            rows.append(row)
+    if ray is None:
+        from pushgrasp_ros.planning.rearrange import Rearranger
+
+        rearranger = Rearranger(planner)
+        rows = [r for k, (seed, cell, doc) in enumerate(tqdm(work, desc="clutter scenes", unit="scene", file=sys.stderr)) for r in scene_rows(planner, rearranger, seed, cell, doc, k, trials)]
+    else:
+        if planner is not None:
+            raise ValueError("--ray: the workers build their planners (the WAM's), pass no planner")
+        from pushgrasp_ros.bench.scale import Task, run_tasks
+
+        tasks = [Task(f"clutter seed {seed} {cell} scene {k}", f"{__name__}:scene_task", (seed, cell, doc, k, trials)) for k, (seed, cell, doc) in enumerate(work)]
+        rows = [r for part in run_tasks(tasks, ray=ray, cpus=cpus, desc="clutter on Ray") for r in part]
     table = format_table(rows)
     print(table)
     targets = check_targets(rows, trials)
@@ -147,6 +138,46 @@ def run_clutter(planner, tiers=TIERS, scenes_per_cell: int = 10, seeds=(0,), tri
     if out is not None and rows:
         write_report(out, "clutter", table, rows)
     return {"rows": rows, "targets": targets, "met": all(t.met for t in targets)}
+
+
+def scene_rows(planner, rearranger, seed: int, cell: str, doc: dict, k: int, trials: int) -> list[dict]:
+    """One scene planned the three ways, the rearrangement plan executed in 3-D (the serial run's and a Ray task's work)."""
+    from pushgrasp_ros.validation.mujoco_sequence import simulate_sequence
+
+    scene = parse_scene(doc)
+    for o in scene.objects:  # every object's regions beforehand, as the node warms its catalog at start
+        planner.prepare_scene(scene, o.id)
+    rows = []
+    for mode in MODES:
+        over = {"time_budget": BUDGET[mode]}
+        if mode == "rearrange":
+            res = rearranger.plan(scene, seed=seed, overrides=over)
+        else:
+            res = planner.plan(scene, seed=seed, overrides={**over, "checks": "risk" if mode == "risk" else "samples"})
+        row = {
+            "seed": seed, "cell": cell, "scene": k, "mode": mode, "status": res.outcome.value, "actions": len(res.actions),
+            "kinds": " ".join(a.kind.value for a in res.actions), "planning_time": round(res.planning_time, 4),
+            "success_estimate": res.success_estimate, "trials": 0, "executed": 0, "reasons": "",
+        }  # fmt: skip
+        if mode == "rearrange" and res.ok and trials:
+            sim = simulate_sequence(planner.robot, res.scene, res.to_json(), res.goal, trials, seed=seed * 1000 + k)
+            row.update(trials=sim["trials"], executed=sim["successes"], reasons=" ".join(f"{r}:{n}" for r, n in sorted(sim["reasons"].items())))
+        rows.append(row)
+    return rows
+
+
+_REARRANGERS: dict = {}
+
+
+def scene_task(seed: int, cell: str, doc: dict, k: int, trials: int) -> list[dict]:
+    """A Ray task: :func:`scene_rows` with this worker's planner and rearranger."""
+    from pushgrasp_ros.bench.scale import planner_for
+    from pushgrasp_ros.planning.rearrange import Rearranger
+
+    planner = planner_for(None)
+    if id(planner) not in _REARRANGERS:
+        _REARRANGERS[id(planner)] = Rearranger(planner)
+    return scene_rows(planner, _REARRANGERS[id(planner)], seed, cell, doc, k, trials)
 
 
 def _cells(rows):

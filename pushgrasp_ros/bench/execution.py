@@ -35,8 +35,13 @@ def run_execution_bench(
     obstacles_uncertain: bool = True,
     out: str | None = None,
     planner: Planner | None = None,
+    ray: str | None = None,
+    cpus: int | None = None,
 ) -> dict:
     """Plan every scene at every level, execute each plan ``trials`` times; print and return the rates.
+
+    ``ray``: ``None`` here; ``"local"`` or a cluster's address: one Ray task per scene
+    (:mod:`pushgrasp_ros.bench.scale`), ``cpus`` workers for a local Ray.
 
     Returns ``{"rows": [one per plan], "summary": {sigma: {...}}, "table": markdown, "met": bool}``
     (``met``: every level at or above :data:`TARGET_RATE`).
@@ -49,26 +54,20 @@ def run_execution_bench(
             raise ValueError(f"unknown clutter level {c!r}; one of {list(CLUTTER)}")
     if scenes_per_cell < 1 or trials < 1:
         raise ValueError("scenes_per_cell and trials must be >= 1")
-    from pushgrasp_ros.validation.mujoco_capture import validate_plan  # MuJoCo: imported only here
-
     rng = np.random.default_rng(seed)
     layouts = {c: [make_scene(c, rng) for _ in range(scenes_per_cell)] for c in CLUTTER}
-    planner = planner or build_planner()
-    planner.seed_library()
-    rows = []
-    with tqdm(total=len(sigmas) * len(clutters) * scenes_per_cell, desc="execution", unit="plan", file=sys.stderr) as bar:
-        for sigma in sigmas:
-            for clutter in clutters:
-                for i, layout in enumerate(layouts[clutter]):
-                    scene = parse_scene(with_sigma(layout, sigma, obstacles_uncertain))
-                    res = planner.plan(scene, kind=PlannerKind.PUSHGRASP, seed=seed * 1000 + i)
-                    row = {"sigma": sigma, "clutter": clutter, "scene": i, "status": res.outcome.value, "trials": 0, "captured": 0, "capture_estimate": res.capture_estimate, "collision_estimate": res.collision_estimate, "push_distance": None, "lead_in": None, "aperture": None}
-                    if res.ok:
-                        goal = scene.object(scene.goal)
-                        doc = validate_plan(res, goal, goal.spec, planner.robot.hand, planner.bounds.mu_max, trials, seed=seed * 1000 + i)
-                        row.update(trials=doc["trials"], captured=doc["captured"], push_distance=round(res.push.distance, 4), lead_in=round(res.push.lead_in, 4), aperture=res.push.aperture)
-                    rows.append(row)
-                    bar.update(1)
+    work = [(sigma, clutter, i, layout) for sigma in sigmas for clutter in clutters for i, layout in enumerate(layouts[clutter])]
+    if ray is None:
+        planner = planner or build_planner()
+        planner.seed_library()
+        rows = [scene_row(planner, layout, sigma, clutter, i, obstacles_uncertain, trials, seed) for sigma, clutter, i, layout in tqdm(work, desc="execution", unit="plan", file=sys.stderr)]
+    else:
+        if planner is not None:
+            raise ValueError("--ray: the workers build their planners (the WAM's), pass no planner")
+        from pushgrasp_ros.bench.scale import Task, run_tasks
+
+        tasks = [Task(f"execution seed {seed} {sigma} {clutter} scene {i}", f"{__name__}:scene_task", (layout, sigma, clutter, i, obstacles_uncertain, trials, seed)) for sigma, clutter, i, layout in work]
+        rows = run_tasks(tasks, ray=ray, cpus=cpus, desc="execution on Ray")
     summary = {}
     for sigma in sigmas:
         sel = [r for r in rows if r["sigma"] == sigma and r["trials"]]
@@ -88,6 +87,29 @@ def run_execution_bench(
     if out:
         write_report(out, "execution", table, rows)
     return {"rows": rows, "summary": summary, "table": table, "met": met}
+
+
+def scene_row(planner: Planner, layout: dict, sigma: str, clutter: str, i: int, obstacles_uncertain: bool, trials: int, seed: int) -> dict:
+    """One scene's plan and its executions (the serial run's and a Ray task's work)."""
+    from pushgrasp_ros.validation.mujoco_capture import validate_plan  # MuJoCo: imported only here
+
+    scene = parse_scene(with_sigma(layout, sigma, obstacles_uncertain))
+    res = planner.plan(scene, kind=PlannerKind.PUSHGRASP, seed=seed * 1000 + i)
+    row = {"sigma": sigma, "clutter": clutter, "scene": i, "status": res.outcome.value, "trials": 0, "captured": 0, "capture_estimate": res.capture_estimate, "collision_estimate": res.collision_estimate, "push_distance": None, "lead_in": None, "aperture": None}
+    if res.ok:
+        goal = scene.object(scene.goal)
+        doc = validate_plan(res, goal, goal.spec, planner.robot.hand, planner.bounds.mu_max, trials, seed=seed * 1000 + i)
+        row.update(trials=doc["trials"], captured=doc["captured"], push_distance=round(res.push.distance, 4), lead_in=round(res.push.lead_in, 4), aperture=res.push.aperture)
+    return row
+
+
+def scene_task(layout: dict, sigma: str, clutter: str, i: int, obstacles_uncertain: bool, trials: int, seed: int) -> dict:
+    """A Ray task: :func:`scene_row` with this worker's planner."""
+    from pushgrasp_ros.bench.scale import planner_for
+
+    planner = planner_for(None)
+    planner.seed_library()
+    return scene_row(planner, layout, sigma, clutter, i, obstacles_uncertain, trials, seed)
 
 
 def format_summary(summary: dict, obstacles_uncertain: bool, met: bool) -> str:

@@ -28,38 +28,32 @@ TARGET_RATE = 0.95
 
 
 def run_execution_3d_bench(
-    scenes_per_cell: int = 4, trials: int = 10, planar_trials: int = 40, seed: int = 0, obstacles_uncertain: bool = True, out: str | None = None, planner: Planner | None = None
-) -> dict:
+    scenes_per_cell: int = 4, trials: int = 10, planar_trials: int = 40, seed: int = 0, obstacles_uncertain: bool = True, out: str | None = None, planner: Planner | None = None,
+    ray: str | None = None, cpus: int | None = None,
+) -> dict:  # fmt: skip
+    """``ray``: ``None`` here; ``"local"`` or a cluster's address: one Ray task per scene (:mod:`pushgrasp_ros.bench.scale`)."""
     from pushgrasp_ros.drawing.plots import filmstrip
-    from pushgrasp_ros.validation.mujoco_arm import simulate_plan, wilson_interval
-    from pushgrasp_ros.validation.mujoco_capture import validate_plan
+    from pushgrasp_ros.validation.mujoco_arm import wilson_interval
 
     sigmas, clutters = ("sigma2", "sigma3"), ("none", "medium")
     rng = np.random.default_rng(seed)
     layouts = {c: [make_scene(c, rng) for _ in range(scenes_per_cell)] for c in ("none", "medium", "high")}
-    planner = planner or build_planner()
-    planner.seed_library()
-    rows, failure = [], None
-    total = len(sigmas) * len(clutters) * scenes_per_cell * 2
-    with tqdm(total=total, desc="execution 3-D", unit="plan", file=sys.stderr) as bar:
-        for sigma in sigmas:
-            for clutter in clutters:
-                for i, layout in enumerate(layouts[clutter]):
-                    scene = parse_scene(with_sigma(layout, sigma, obstacles_uncertain))
-                    for kind in (PlannerKind.PUSHGRASP, PlannerKind.TSR):
-                        res = planner.plan(scene, kind=kind, seed=seed * 1000 + i)
-                        row = {"planner": "PG" if kind is PlannerKind.PUSHGRASP else "TSR", "sigma": sigma, "clutter": clutter, "scene": i, "status": res.outcome.value,
-                               "capture_estimate": res.capture_estimate, "trials_3d": 0, "success_3d": 0, "trials_planar": 0, "captured_planar": 0, "reasons": {}}  # fmt: skip
-                        if res.ok:
-                            doc = res.to_json()
-                            sim = simulate_plan(planner.robot, scene, doc, scene.goal, trials, seed * 1000 + i)
-                            goal = scene.object(scene.goal)
-                            planar = validate_plan(res, goal, goal.spec, planner.robot.hand, planner.bounds.mu_max, planar_trials, seed=seed * 1000 + i)
-                            row.update(trials_3d=sim["trials"], success_3d=sim["successes"], reasons=sim["reasons"], trials_planar=planar["trials"], captured_planar=planar["captured"])
-                            if failure is None and sim["successes"] < sim["trials"] and out:
-                                failure = (scene, doc, f"{row['planner']} {sigma} {clutter} scene {i}")
-                        rows.append(row)
-                        bar.update(1)
+    work = [(sigma, clutter, i, layout) for sigma in sigmas for clutter in clutters for i, layout in enumerate(layouts[clutter])]
+    args = (obstacles_uncertain, trials, planar_trials, seed)
+    if ray is None:
+        planner = planner or build_planner()
+        planner.seed_library()
+        parts = [scene_rows(planner, layout, sigma, clutter, i, *args) for sigma, clutter, i, layout in tqdm(work, desc="execution 3-D", unit="scene", file=sys.stderr)]
+    else:
+        if planner is not None:
+            raise ValueError("--ray: the workers build their planners (the WAM's), pass no planner")
+        from pushgrasp_ros.bench.scale import Task, planner_for, run_tasks
+
+        tasks = [Task(f"execution 3-D seed {seed} {sigma} {clutter} scene {i}", f"{__name__}:scene_task", (layout, sigma, clutter, i, *args)) for sigma, clutter, i, layout in work]
+        parts = run_tasks(tasks, ray=ray, cpus=cpus, desc="execution 3-D on Ray")
+        planner = planner_for(None) if any(f is not None for _, f in parts) and out else None  # the filmstrip's robot
+    rows = [r for part, _ in parts for r in part]
+    failure = next((f for _, f in parts if f is not None), None) if out else None
     lines = [
         "3-D execution (MuJoCo: arm, hand, objects; approach, push, close, lift) beside the planar check and the planner's estimate, "
         + ("every object uncertain" if obstacles_uncertain else "obstacle poses exact"),
@@ -95,7 +89,8 @@ def run_execution_3d_bench(
     lines += ["", f"Target: push-grasp plans >= {TARGET_RATE:.0%} executed success in 3-D at sigma2 and sigma3: {'met' if met else 'MISSED'}"]
     table = "\n".join(lines)
     if failure is not None:
-        scene, doc, what = failure
+        doc, what = failure
+        scene = parse_scene(doc["scene_document"])
         png = Path(out) / "execution3d_failure.png"
         png.parent.mkdir(parents=True, exist_ok=True)
         table += f"\n\nA typical failure ({what}): " + filmstrip(planner.robot, scene, doc, scene.goal, png, seed=seed)
@@ -103,3 +98,37 @@ def run_execution_3d_bench(
     if out:
         write_report(out, "execution3d", table, [{k: v for k, v in r.items() if k != "reasons"} | {"reasons": ";".join(f"{k}={v}" for k, v in r["reasons"].items())} for r in rows])
     return {"rows": rows, "table": table, "met": met}
+
+
+def scene_rows(planner: Planner, layout: dict, sigma: str, clutter: str, i: int, obstacles_uncertain: bool, trials: int, planar_trials: int, seed: int):
+    """One scene planned by both planners, each plan executed in 3-D and in the planar check: (rows, the first
+    failure's (plan document with its scene, what) or ``None``); the serial run's and a Ray task's work."""
+    from pushgrasp_ros.validation.mujoco_arm import simulate_plan
+    from pushgrasp_ros.validation.mujoco_capture import validate_plan
+
+    doc_scene = with_sigma(layout, sigma, obstacles_uncertain)
+    scene = parse_scene(doc_scene)
+    rows, failure = [], None
+    for kind in (PlannerKind.PUSHGRASP, PlannerKind.TSR):
+        res = planner.plan(scene, kind=kind, seed=seed * 1000 + i)
+        row = {"planner": "PG" if kind is PlannerKind.PUSHGRASP else "TSR", "sigma": sigma, "clutter": clutter, "scene": i, "status": res.outcome.value,
+               "capture_estimate": res.capture_estimate, "trials_3d": 0, "success_3d": 0, "trials_planar": 0, "captured_planar": 0, "reasons": {}}  # fmt: skip
+        if res.ok:
+            doc = res.to_json()
+            sim = simulate_plan(planner.robot, scene, doc, scene.goal, trials, seed * 1000 + i)
+            goal = scene.object(scene.goal)
+            planar = validate_plan(res, goal, goal.spec, planner.robot.hand, planner.bounds.mu_max, planar_trials, seed=seed * 1000 + i)
+            row.update(trials_3d=sim["trials"], success_3d=sim["successes"], reasons=sim["reasons"], trials_planar=planar["trials"], captured_planar=planar["captured"])
+            if failure is None and sim["successes"] < sim["trials"]:
+                failure = ({**doc, "scene_document": doc_scene}, f"{row['planner']} {sigma} {clutter} scene {i}")
+        rows.append(row)
+    return rows, failure
+
+
+def scene_task(layout: dict, sigma: str, clutter: str, i: int, obstacles_uncertain: bool, trials: int, planar_trials: int, seed: int):
+    """A Ray task: :func:`scene_rows` with this worker's planner."""
+    from pushgrasp_ros.bench.scale import planner_for
+
+    planner = planner_for(None)
+    planner.seed_library()
+    return scene_rows(planner, layout, sigma, clutter, i, obstacles_uncertain, trials, planar_trials, seed)

@@ -11,7 +11,7 @@ from pushgrasp_ros.robot.config import robot_names
 #: ``bench closed-loop --cells``: name -> (sigma, clutter), as in :data:`pushgrasp_ros.bench.closed_loop.CELLS`.
 CELL_NAMES = {f"{s}-{c}": (s, c) for s in ("sigma3", "sigma4") for c in ("none", "medium")}
 #: The benchmarks that take ``--ray``.
-RAY_BENCHES = ("table1",)
+RAY_BENCHES = ("table1", "execution", "clutter")
 
 
 def cmd_bench(args) -> int:
@@ -51,24 +51,20 @@ def cmd_bench(args) -> int:
                 goal_from_catalog(args.goal)
             except ValueError as exc:
                 raise UsageError(f"--goal: {exc}") from None
-        from pushgrasp_ros.bench.scale import RayUnavailable, TasksFailed
-
-        try:
-            out = run_table1(
+        return _on_tasks(
+            "table1", lambda: run_table1(
                 scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacles=args.obstacles or "both", high_gap=(lo, hi), robot=args.robot,
                 goal=args.goal or "juice_bottle", ray=args.ray, cpus=args.ray_cpus,
-            )  # fmt: skip
-        except TasksFailed as exc:
-            print(f"pushgrasp bench table1: {exc}", file=sys.stderr)
-            return 1
-        except RayUnavailable as exc:
-            raise UsageError(str(exc)) from None
-        return 0 if out["met"] else 1
+            ),
+        )  # fmt: skip
     if args.what == "clutter":
         from pushgrasp_ros.bench.clutter import run_clutter
         from pushgrasp_ros.planning.factory import build_planner
 
-        return 0 if run_clutter(build_planner(), tiers=tuple(args.tiers), scenes_per_cell=args.scenes_per_cell, seeds=tuple(args.seeds), trials=args.clutter_trials, out=args.out)["met"] else 1
+        return _on_tasks(
+            "clutter", lambda: run_clutter(None if args.ray else build_planner(), tiers=tuple(args.tiers), scenes_per_cell=args.scenes_per_cell, seeds=tuple(args.seeds),
+                                           trials=args.clutter_trials, out=args.out, ray=args.ray, cpus=args.ray_cpus),
+        )  # fmt: skip
     if args.what == "closed-loop":
         from pushgrasp_ros.bench.closed_loop import run_closed_loop
         from pushgrasp_ros.planning.factory import build_planner
@@ -84,16 +80,33 @@ def cmd_bench(args) -> int:
             os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
             from pushgrasp_ros.bench.execution3d import run_execution_3d_bench
 
-            out = run_execution_3d_bench(
-                scenes_per_cell=args.scenes_per_cell, trials=max(1, args.trials // 4), planar_trials=args.trials, seed=args.seed,
-                obstacles_uncertain=args.obstacles != "exact", out=args.out,
+            return _on_tasks(
+                "execution", lambda: run_execution_3d_bench(
+                    scenes_per_cell=args.scenes_per_cell, trials=max(1, args.trials // 4), planar_trials=args.trials, seed=args.seed,
+                    obstacles_uncertain=args.obstacles != "exact", out=args.out, ray=args.ray, cpus=args.ray_cpus,
+                ),
             )  # fmt: skip
-            return 0 if out["met"] else 1
-        out = run_execution_bench(
-            scenes_per_cell=args.scenes_per_cell, trials=args.trials, seed=args.seed, obstacles_uncertain=args.obstacles != "exact", out=args.out
-        )
-        return 0 if out["met"] else 1
+        return _on_tasks(
+            "execution", lambda: run_execution_bench(
+                scenes_per_cell=args.scenes_per_cell, trials=args.trials, seed=args.seed, obstacles_uncertain=args.obstacles != "exact", out=args.out, ray=args.ray,
+                cpus=args.ray_cpus,
+            ),
+        )  # fmt: skip
     raise UsageError(f"unknown benchmark {args.what!r}")
+
+
+def _on_tasks(what: str, run) -> int:
+    """A benchmark's exit status: 0 every target met, 1 one missed or a task failed twice (named), 2 no Ray to run on."""
+    from pushgrasp_ros.bench.scale import RayUnavailable, TasksFailed
+
+    try:
+        out = run()
+    except TasksFailed as exc:
+        print(f"pushgrasp bench {what}: {exc}", file=sys.stderr)
+        return 1
+    except RayUnavailable as exc:
+        raise UsageError(str(exc)) from None
+    return 0 if out["met"] else 1
 
 
 def register(sub) -> None:
@@ -134,5 +147,5 @@ def register(sub) -> None:
     p.add_argument("--no-fuse", action="store_true", help="closed-loop: plan each attempt on its own look, not on the looks since the last execution fused")
     p.add_argument("--cells", nargs="+", choices=list(CELL_NAMES), default=list(CELL_NAMES), help="closed-loop: the cells (default: all)")
     p.add_argument("--3d", dest="three_d", action="store_true", help="execution: execute in 3-D (arm, hand, lift) beside the planar check, push-grasp and TSR plans; 3-D trials per plan = --trials / 4")
-    add_ray(p, "table1: the scenes")
+    add_ray(p, "table1, execution, clutter: the scenes")
     p.set_defaults(func=cmd_bench)

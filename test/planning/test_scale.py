@@ -60,3 +60,12 @@ def test_a_failed_task_is_retried_once_then_named_never_dropped(local_ray, tmp_p
     assert info.value.failures == [("scene 1 seed 1", "ValueError: scene 1 cannot be planned")]
     assert info.value.results == [10, None, 12]  # the flaky ones succeeded on their retry
     assert "scene 1 seed 1: ValueError: scene 1 cannot be planned" in str(info.value)
+
+
+def test_the_execution_bench_on_ray_gives_the_serial_rows(local_ray):
+    from pushgrasp_ros.bench.execution import run_execution_bench
+
+    kw = dict(scenes_per_cell=2, trials=4, sigmas=("sigma2",), clutters=("none", "medium"))
+    serial, on_ray = run_execution_bench(**kw), run_execution_bench(**kw, ray="local")
+    assert on_ray["rows"] == serial["rows"] and len(serial["rows"]) == 4
+    assert on_ray["summary"] == serial["summary"] and on_ray["met"] == serial["met"]
