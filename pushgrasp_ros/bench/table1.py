@@ -48,6 +48,8 @@ PAPER = {
 }  # fmt: skip
 #: Planning-time targets per cell (s): median and worst scene.
 TIME_MEDIAN, TIME_MAX = 0.5, 5.0
+#: The push-grasp planner's speed targets: median of all its plans, every cell's median, the worst plan (s).
+PG_MEDIAN, PG_CELL_MEDIAN, PG_WORST = 0.020, 0.040, 0.3
 #: Readings: obstacles exact (False), every object uncertain (True), and every object uncertain
 #: with risk-bounded checks ("risk": ``PlannerOptions.checks = "risk"``).
 READINGS = {"exact": (False,), "uncertain": (True,), "both": (False, True), "risk": ("risk",), "all": (False, True, "risk")}
@@ -329,7 +331,25 @@ def check_targets(rows: list[dict], n: int) -> list[Target]:
         Target("PG successes >= TSR's, every cell", not vs_tsr, tuple(vs_tsr)),
         Target("PG > TSR at sigma3 and sigma4 (each row)", not strict, tuple(strict)),
         Target(f"median < {TIME_MEDIAN} s and worst < {TIME_MAX} s, every cell and planner", not times, tuple(times)),
+        _pg_speed(rows),
     ]
+
+
+def _pg_speed(rows: list[dict]) -> Target:
+    """The push-grasp planner's speed: its median plan, its slowest cell's median and its worst plan."""
+    pg = [r["time_s"] for r in rows if r["planner"] == "PG"]
+    misses = []
+    if pg and statistics.median(pg) > PG_MEDIAN:
+        misses.append(f"median {1e3 * statistics.median(pg):.0f} ms")
+    for sigma in SIGMAS:
+        for clutter in CLUTTER:
+            t = [r["time_s"] for r in _cell(rows, sigma, clutter, "PG")]
+            if t and statistics.median(t) > PG_CELL_MEDIAN:
+                misses.append(f"{sigma}/{clutter} median {1e3 * statistics.median(t):.0f} ms")
+    if pg and max(pg) > PG_WORST:
+        misses.append(f"worst {max(pg):.2f} s")
+    name = f"PG speed: median <= {1e3 * PG_MEDIAN:.0f} ms, every cell's median <= {1e3 * PG_CELL_MEDIAN:.0f} ms, worst <= {PG_WORST} s"
+    return Target(name, not misses, tuple(misses))
 
 
 def format_targets(targets: list[Target]) -> str:

@@ -75,7 +75,7 @@ def test_one_scene_per_cell_runs_and_writes_the_table(tmp_path):
     assert out["met"] is all(t.ok for t in out["targets"]["uncertain"])
 
 
-def paper_rows(n=10, time_s=0.1):
+def paper_rows(n=10, time_s=0.01):
     """Rows that reproduce the paper's Table I counts (scaled to n scenes per cell)."""
     rows = []
     for (sigma, clutter), counts in PAPER.items():
@@ -101,7 +101,7 @@ def flip(rows, sigma, clutter, planner, status):
 def test_targets_name_the_cells_that_miss_them():
     t = check_targets(flip(paper_rows(), "sigma3", "high", "PG", "no_plan"), 10)
     assert not t[0].ok and t[0].misses == ("sigma3/high: PG 2/10 < paper 3/10",)
-    assert t[1].ok and t[2].ok and t[3].ok
+    assert t[1].ok and t[2].ok and t[3].ok and t[4].ok
     # 20 scenes: 5/20 is short of the paper's 3/10, 6/20 is not
     rows = flip(paper_rows(20), "sigma3", "high", "PG", "no_plan")
     assert check_targets(rows, 20)[0].misses == ("sigma3/high: PG 5/20 < paper 3/10",)
@@ -122,7 +122,13 @@ def test_times_over_the_targets_are_named():
     slow = [r for r in rows if (r["sigma"], r["clutter"], r["planner"]) == ("sigma2", "medium", "PG")]
     slow[0]["time_s"] = 5.2  # one worst scene over 5 s: the median is still fine
     t = check_targets(rows, 10)[3]
-    assert not t.ok and t.misses == ("sigma2/medium PG: median 0.10 s, worst 5.20 s",)
+    assert not t.ok and t.misses == ("sigma2/medium PG: median 0.01 s, worst 5.20 s",)
+    speed = check_targets(rows, 10)[4]
+    assert not speed.ok and speed.misses == ("worst 5.20 s",)
+    for r in rows:
+        if (r["sigma"], r["clutter"], r["planner"]) == ("sigma3", "high", "PG"):
+            r["time_s"] = 0.05  # a slow cell, and the overall median still fast
+    assert check_targets(rows, 10)[4].misses == ("sigma3/high median 50 ms", "worst 5.20 s")
 
 
 def test_high_clutter_gap_range_is_kept():
