@@ -114,8 +114,9 @@ def plan_approach(
     for name, q, status in (("start", start, ApproachStatus.START_INVALID), ("goal", goal, ApproachStatus.GOAL_INVALID)):
         if not robot.within_limits(q):
             return ApproachResult(status, np.zeros((0, 7)), 0.0, 0.0, f"{name} configuration is outside the joint limits")
-        hits = scene.collisions(robot.full_q(q, hq))
-        if hits:
+        full = robot.full_q(q, hq)
+        if scene.in_collision(full):  # the pair list (slower) only to name the collision
+            hits = scene.collisions(full) or [("robot", "an obstacle")]
             return ApproachResult(status, np.zeros((0, 7)), 0.0, 0.0, f"{name} configuration in collision: " + ", ".join(f"{a}-{b}" for a, b in hits))
 
     seed_ompl(opts.seed)
@@ -130,7 +131,7 @@ def plan_approach(
     idx = robot.arm_q_idx
 
     def valid(state) -> bool:
-        q_full[idx] = [state[i] for i in range(7)]
+        q_full[idx] = state[0:7]
         return not scene.in_collision(q_full)
 
     ss.setStateValidityChecker(valid)
