@@ -2,7 +2,7 @@
 
 - ``plan``: wall time of ``pushgrasp plan`` on the built-in default scene, a
   fresh process each run, caches warm (one untimed run first fills them).
-  Target: 2 s.
+  Target: 1 s.
 - ``node``: wall time from starting ``pushgrasp serve`` until its service
   answers a request (an empty goal, answered at once).  Target: 3 s.
 
@@ -22,7 +22,7 @@ from pathlib import Path
 
 from pushgrasp_ros.config import DEFAULT_SCENE
 
-PLAN_TARGET_S = 2.0
+PLAN_TARGET_S = 1.0
 NODE_TARGET_S = 3.0
 CLI = [sys.executable, "-m", "pushgrasp_ros.cli.main"]
 
