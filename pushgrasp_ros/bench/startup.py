@@ -5,6 +5,9 @@
   Target: 1 s.
 - ``node``: wall time from starting ``pushgrasp serve`` until its service
   answers a request (an empty goal, answered at once).  Target: 3 s.
+- ``node plan``: wall time from starting ``pushgrasp serve`` until it answers
+  its first real plan request (the default scene, its objects in the request)
+  with a plan.  Target: 1 s.
 
 Medians over ``runs`` fresh processes each; the load is whatever the machine
 carries (say which when you quote them).
@@ -24,6 +27,7 @@ from pushgrasp_ros.config import DEFAULT_SCENE
 
 PLAN_TARGET_S = 1.0
 NODE_TARGET_S = 3.0
+NODE_PLAN_TARGET_S = 1.0
 CLI = [sys.executable, "-m", "pushgrasp_ros.cli.main"]
 
 
@@ -36,12 +40,16 @@ def time_plan(out: Path) -> float:
     return wall
 
 
-def time_node(params: Path, domain: str) -> float:
-    """Seconds from ``Popen`` of the node until a request is answered."""
+def time_node(params: Path, domain: str) -> tuple[float, float]:
+    """Seconds from ``Popen`` of the node until a request is answered, and until its first plan (the default scene)."""
     import rclpy
     from pushgrasp_msgs.srv import PlanPushGrasp
 
-    from pushgrasp_ros.ros.tools import handshake
+    from pushgrasp_ros.ros.tools import handshake, scene_to_detections
+    from pushgrasp_ros.scene import load_scene
+
+    scene = load_scene(DEFAULT_SCENE)
+    request = PlanPushGrasp.Request(goal_id=scene.goal, detections=scene_to_detections(scene))
 
     env = dict(os.environ, ROS_DOMAIN_ID=domain)
     os.environ["ROS_DOMAIN_ID"] = domain
@@ -58,7 +66,12 @@ def time_node(params: Path, domain: str) -> float:
                     raise RuntimeError("the node never offered its service")
             if not handshake(node, client, timeout=60.0, retry=1.0):  # the first answer: ready
                 raise RuntimeError("the node never answered")
-            return time.perf_counter() - t
+            answered = time.perf_counter() - t
+            fut = client.call_async(request)
+            rclpy.spin_until_future_complete(node, fut, timeout_sec=120)
+            if not fut.done() or fut.result().status != PlanPushGrasp.Response.SUCCESS:
+                raise RuntimeError(f"the node's first plan of the default scene failed: {fut.result().message if fut.done() else 'no answer'}")
+            return answered, time.perf_counter() - t
         finally:
             proc.terminate()
             try:
@@ -79,9 +92,10 @@ def run_startup_bench(runs: int = 3) -> dict:
         params = tmp / "params.yaml"
         params.write_text("pushgrasp:\n  ros__parameters:\n    warm_catalog: false\n")
         domain = str(150 + os.getpid() % 80)
-        nodes = [time_node(params, domain) for _ in range(runs)]
-    plan_s, node_s = statistics.median(plans), statistics.median(nodes)
-    met = plan_s <= PLAN_TARGET_S and node_s <= NODE_TARGET_S
+        both = [time_node(params, domain) for _ in range(runs)]
+    nodes, node_plans = [a for a, _ in both], [b for _, b in both]
+    plan_s, node_s, node_plan_s = statistics.median(plans), statistics.median(nodes), statistics.median(node_plans)
+    met = plan_s <= PLAN_TARGET_S and node_s <= NODE_TARGET_S and node_plan_s <= NODE_PLAN_TARGET_S
     load = os.getloadavg()[0]
     lines = [
         f"Start-up, warm caches, median of {runs} fresh processes (load average {load:.2f} on {os.cpu_count()} cores):",
@@ -90,6 +104,8 @@ def run_startup_bench(runs: int = 3) -> dict:
         "|---|---|---|---|---|",
         f"| `pushgrasp plan` (default scene), shell to JSON | {plan_s:.2f} | {', '.join(f'{v:.2f}' for v in plans)} | {PLAN_TARGET_S} | {'met' if plan_s <= PLAN_TARGET_S else 'MISSED'} |",
         f"| `pushgrasp serve`, start to first answer | {node_s:.2f} | {', '.join(f'{v:.2f}' for v in nodes)} | {NODE_TARGET_S} | {'met' if node_s <= NODE_TARGET_S else 'MISSED'} |",
+        f"| `pushgrasp serve`, start to first plan (default scene) | {node_plan_s:.2f} | {', '.join(f'{v:.2f}' for v in node_plans)} | {NODE_PLAN_TARGET_S} | "
+        f"{'met' if node_plan_s <= NODE_PLAN_TARGET_S else 'MISSED'} |",
     ]
     print("\n".join(lines))
-    return {"plan_s": plans, "node_s": nodes, "met": met}
+    return {"plan_s": plans, "node_s": nodes, "node_plan_s": node_plans, "met": met}
