@@ -212,6 +212,17 @@ class RegionStore:
         for key in [k for k, j in self._jobs.items() if j.done.is_set()][:extra]:
             del self._jobs[key]
 
+    def at_hand(self, obj: ObjectSpec, aperture: float) -> bool:
+        """Whether the region is in memory or in the disk cache (a load, not a computation)."""
+        from pushgrasp_ros.capture.cache import default_cache_dir, region_key, region_path
+
+        with self._cv:
+            job = self._jobs.get((obj, float(aperture)))
+            if job is not None and job.done.is_set() and job.error is None:
+                return True
+        key, _ = region_key(obj, float(aperture), self.bounds, self.grid, self.hand)
+        return region_path(Path(self.cache_dir) if self.cache_dir else default_cache_dir(), obj, float(aperture), key).exists()
+
     def known_specs(self) -> list[ObjectSpec]:
         """Objects whose regions this store has computed or loaded (for near-duplicate matching)."""
         with self._cv:

@@ -120,12 +120,13 @@ class Planner:
         """The search's apertures that can hold ``obj``."""
         return apertures_for(obj, self.options.apertures, self.robot.hand)
 
-    def regions(self, obj: ObjectSpec, deadline: Deadline | None = None) -> list[tuple[float, CaptureRegion]]:
+    def regions(self, obj: ObjectSpec, deadline: Deadline | None = None, apertures=None) -> list[tuple[float, CaptureRegion]]:
         """Capture regions of ``obj`` for the apertures that can hold it (empty ones skipped).
 
         ``deadline``: wait no longer, else :class:`RegionsNotReady`; ``None``: compute what is missing now.
+        ``apertures``: only these of them (a progressive plan's first ones).
         """
-        aps = self.apertures(obj)
+        aps = self.apertures(obj) if apertures is None else list(apertures)
         got = self.store.regions(obj, aps, deadline)
         # A hand opened too wide holds nothing: skip it.
         return [(a, got[a]) for a in aps if got[a].valid.any()]
@@ -204,14 +205,45 @@ class Planner:
         deadline = deadline or Deadline.after(options.time_budget, cancel, start=t0, progress=progress)
         if deadline.passed():  # cancelled, or a shared deadline spent: nothing to start
             return _finish(PlanResult(Outcome.TIMEOUT, f"{deadline.why()} before planning {goal or scene.goal!r}", kind, 0.0), t0, timing)
+        steps = self._progressive(scene, goal) if own and task.needs_regions else [None]
+        for k, apertures in enumerate(steps):
+            result = self._plan_with(scene, goal, kind, seed, start_joints, options, deadline, timing, task, start_hand, apertures)
+            if result.ok or result.outcome is not Outcome.NO_PLAN or k == len(steps) - 1:
+                break
+        if apertures is not None and result.ok:
+            result.message += (
+                f"; planned on the regions of the first {len(apertures)} of {len(steps)} apertures, computed for this request "
+                "(the others are being computed in the background and cached)"
+            )
+        if own and result.ok and deadline.progress is not None:  # a whole plan, not a step of a sequence
+            deadline.progress.best = max(deadline.progress.best, float(result.success_estimate or 0.0))
+        return _finish(result, t0, timing)
+
+    def _progressive(self, scene: Scene, goal: str | None) -> list:
+        """The aperture sets to plan on in turn: ``[None]`` (all at once) unless some of the goal's regions must be
+        computed; then the search starts as soon as the first one is ready and stops at the first plan found, each
+        step adding one aperture in the search's order (its regions queued at once, computed one after another)."""
         try:
-            ctx = self.context(scene, goal, kind, seed, start_joints, options, deadline, timing, needs_regions=task.needs_regions)
+            gid = goal or scene.goal
+            spec = self.snap(scene, gid)[0].object(gid).spec
+            aps = self.apertures(spec)
+        except (SceneError, KeyError, ValueError, TypeError):
+            return [None]  # the context names the problem
+        if len(aps) < 2 or all(self.store.at_hand(spec, a) for a in aps):
+            return [None]
+        self.store.submit(spec, aps)
+        return [aps[: k + 1] for k in range(len(aps))]
+
+    def _plan_with(self, scene, goal, kind, seed, start_joints, options, deadline, timing, task, start_hand, apertures) -> PlanResult:
+        """One plan on the goal's regions at ``apertures`` (``None``: all), its context built first."""
+        try:
+            ctx = self.context(scene, goal, kind, seed, start_joints, options, deadline, timing, needs_regions=task.needs_regions, apertures=apertures)
         except SceneError as exc:
-            return _finish(PlanResult(Outcome.INVALID_INPUT, str(exc), kind, 0.0), t0, timing)
+            return PlanResult(Outcome.INVALID_INPUT, str(exc), kind, 0.0)
         except RegionsNotReady as exc:
-            return _finish(PlanResult(Outcome.TIMEOUT, deadline.why() if deadline.cancelled else str(exc), kind, 0.0), t0, timing)
+            return PlanResult(Outcome.TIMEOUT, deadline.why() if deadline.cancelled else str(exc), kind, 0.0)
         except DeadlinePassed as exc:  # while drawing the samples
-            return _finish(PlanResult(Outcome.TIMEOUT, str(exc), kind, 0.0), t0, timing)
+            return PlanResult(Outcome.TIMEOUT, str(exc), kind, 0.0)
         spent, self._retained.ctx = getattr(self._retained, "ctx", None), ctx  # this thread's previous context: freed here, a piece at a time
         if spent is not None:
             spent.release()
@@ -232,12 +264,12 @@ class Planner:
             result = PlanResult(Outcome.TIMEOUT, f"{exc}{where}", kind, 0.0, candidates=progress["candidates"], full_checks=progress["checked"])
         if ctx.notes:
             result.message += "; " + "; ".join(ctx.notes)
-        if own and result.ok and deadline.progress is not None:  # a whole plan, not a step of a sequence
-            deadline.progress.best = max(deadline.progress.best, float(result.success_estimate or 0.0))
         result.samples, result.scene, result.goal = ctx.samples, ctx.scene, ctx.goal.id
-        return _finish(result, t0, timing)
+        return result
 
-    def context(self, scene, goal, kind, seed, start_joints, options: PlannerOptions, deadline: Deadline, timing: dict, needs_regions: bool = True) -> PlanContext:
+    def context(
+        self, scene, goal, kind, seed, start_joints, options: PlannerOptions, deadline: Deadline, timing: dict, needs_regions: bool = True, apertures=None
+    ) -> PlanContext:  # fmt: skip
         """The request's context: the goal checked, the scene snapped to the catalog, the regions and the samples.
 
         Raises :class:`SceneError` for bad input and :class:`RegionsNotReady` when the goal's regions miss the deadline.
@@ -263,19 +295,19 @@ class Planner:
         t = time.perf_counter()
         try:
             deadline.at_stage("regions")
-            regions = self.regions(goal_obj.spec, deadline) if needs_regions else []
+            regions = self.regions(goal_obj.spec, deadline, apertures) if needs_regions else []
         except ValueError as exc:
             raise SceneError(f"goal {goal_id!r}: {exc}") from None
         except RegionsNotReady as exc:
             raise RegionsNotReady(exc.missing, exc.ready, "; ".join([str(exc), *notes])) from None
         finally:
-            timing["regions"] = time.perf_counter() - t
+            timing["regions"] += time.perf_counter() - t
         t = time.perf_counter()
         rng = np.random.default_rng(seed)
         redraw = np.random.default_rng([seed, 31_337])
         samples = {o.id: possible_samples(scene, o.id, n, rng, redraw, deadline=deadline) for o in scene.objects}  # [n, 3] each
         fresh = possible_samples(scene, goal_id, options.fresh_samples, np.random.default_rng(seed + 1_000_003), redraw, deadline=deadline)
-        timing["sampling"] = time.perf_counter() - t
+        timing["sampling"] += time.perf_counter() - t
         return PlanContext(self.robot, options, kind, scene, goal_obj, start, seed, deadline, samples, fresh, regions, timing, self.seeds, notes)
 
     def _search(self, ctx: PlanContext, generator, progress: dict, stages: tuple) -> PlanResult:

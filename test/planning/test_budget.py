@@ -1,5 +1,6 @@
 """The time budget covers the whole request, capture regions included; the catalog saves their computation."""
 
+import math
 import time
 from dataclasses import replace
 
@@ -55,6 +56,37 @@ def test_a_never_seen_box_is_planned_within_its_budget_its_regions_computed_in_i
     assert store.known_specs() == [s.object("goal").spec]
     assert any(tmp_path.glob("capture-box-*.npz")), "the regions it computed are cached"
     assert res.push is not None and res.trajectory is not None
+    # It planned as soon as a region held a plan; the rest are computed behind it and cached.
+    assert "computed for this request (the others are being computed in the background and cached)" in res.message
+    n = len(planner.apertures(s.object("goal").spec))
+    assert store.wait_idle(timeout=120) and len(list(tmp_path.glob("capture-box-*.npz"))) == n
+
+
+def test_a_cold_request_plans_on_its_first_regions_and_a_warm_one_on_all(planner, tmp_path):
+    """The progressive plan is for regions that must be computed: once they are all at hand the search uses
+    every aperture (the plain planner's answer), and a cold plan that found nothing goes on to the last one."""
+    store = fresh_store(planner, tmp_path)
+    s = box_scene(0.0702, 0.0933)
+    planner.options = replace(planner.options, time_budget=60.0)
+    try:
+        cold = planner.plan(replace(s), seed=0)
+        assert store.wait_idle(timeout=120)
+        warm = planner.plan(replace(s), seed=0)
+        # A goal boxed in by a wall of boxes in front: no plan at any aperture, every step tried.
+        walled = fresh_store(planner, tmp_path / "walled")
+        blocked = parse_scene(
+            {"objects": [{"id": "goal", "shape": "box", "dims": {"x": 0.0702, "y": 0.0933, "z": 0.12}, "pose": [0.6, 0.0, 0.2], "sigma": [0.01, 0.01, 0.05]}]
+             + [{"id": f"w{i}", "shape": "box", "dims": {"x": 0.05, "y": 0.12, "z": 0.3}, "pose": [0.6 + 0.13 * math.cos(a), 0.13 * math.sin(a), a]}
+                for i, a in enumerate(np.linspace(0.0, 2 * math.pi, 9)[:-1])], "goal": "goal", "samples": 20}
+        )  # fmt: skip
+        res = planner.plan(blocked, seed=0)
+    finally:
+        planner.options = replace(planner.options, time_budget=5.0)
+    assert cold.outcome is Outcome.SUCCESS and "computed for this request" in cold.message
+    assert warm.outcome is Outcome.SUCCESS and "computed for this request" not in warm.message
+    assert warm.timing["regions"] < 0.5
+    assert res.outcome is Outcome.NO_PLAN, res.message
+    assert walled.wait_idle(timeout=120) and len(list((tmp_path / "walled").glob("capture-box-*.npz"))) == len(planner.apertures(blocked.object("goal").spec))
 
 
 def test_a_budget_too_small_for_the_regions_answers_timeout_naming_them(planner, tmp_path):

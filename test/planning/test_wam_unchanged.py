@@ -32,8 +32,12 @@ from pushgrasp_ros.scene import load_scene, parse_scene
 
 FIELDS = ("status", "message", "push", "capture_estimate", "collision_estimate", "start_overlap", "candidates", "full_checks", "rejects", "joint_names", "stages", "trajectory")
 planner = Planner(cache_dir=sys.argv[1])
-pg = planner.plan(load_scene(DEFAULT_SCENE), kind=PlannerKind.PUSHGRASP, seed=0)
-tsr = planner.plan(parse_scene(json.loads(sys.argv[2])), kind=PlannerKind.TSR, seed=3)
+# Every region first, as `pushgrasp plan` does (a request on a cold cache plans progressively instead).
+default, static = load_scene(DEFAULT_SCENE), parse_scene(json.loads(sys.argv[2]))
+planner.prepare_scene(default)
+planner.prepare_scene(static)
+pg = planner.plan(default, kind=PlannerKind.PUSHGRASP, seed=0)
+tsr = planner.plan(static, kind=PlannerKind.TSR, seed=3)
 print(json.dumps({name: {k: v for k, v in r.to_json().items() if k in FIELDS} for name, r in (("pg", pg), ("tsr", tsr))}))
 """
 STATIC_SCENE = {
