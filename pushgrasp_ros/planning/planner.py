@@ -205,8 +205,10 @@ class Planner:
         deadline = deadline or Deadline.after(options.time_budget, cancel, start=t0, progress=progress)
         if deadline.passed():  # cancelled, or a shared deadline spent: nothing to start
             return _finish(PlanResult(Outcome.TIMEOUT, f"{deadline.why()} before planning {goal or scene.goal!r}", kind, 0.0), t0, timing)
-        steps = self._progressive(scene, goal) if own and task.needs_regions else [None]
+        spec, steps = self._progressive(scene, goal) if own and task.needs_regions else (None, [None])
         for k, apertures in enumerate(steps):
+            if apertures is not None and k < len(steps) - 1 and self._holds_nothing(spec, apertures[-1], deadline, timing):
+                continue  # this step's new region is empty: the step before's answer again
             result = self._plan_with(scene, goal, kind, seed, start_joints, options, deadline, timing, task, start_hand, apertures)
             if result.ok or result.outcome is not Outcome.NO_PLAN or k == len(steps) - 1:
                 break
@@ -228,11 +230,22 @@ class Planner:
             spec = self.snap(scene, gid)[0].object(gid).spec
             aps = self.apertures(spec)
         except (SceneError, KeyError, ValueError, TypeError):
-            return [None]  # the context names the problem
+            return None, [None]  # the context names the problem
         if len(aps) < 2 or all(self.store.at_hand(spec, a) for a in aps):
-            return [None]
+            return None, [None]
         self.store.submit(spec, aps)
-        return [aps[: k + 1] for k in range(len(aps))]
+        return spec, [aps[: k + 1] for k in range(len(aps))]
+
+    def _holds_nothing(self, spec: ObjectSpec, aperture: float, deadline: Deadline, timing: dict) -> bool:
+        """Whether the region at ``aperture`` (waited for until ``deadline``) captures no pose at all.
+        A region that is not ready in time is left to the plan to report."""
+        t = time.perf_counter()
+        try:
+            return not self.store.regions(spec, [aperture], deadline)[float(aperture)].valid.any()
+        except (RegionsNotReady, ValueError):
+            return False
+        finally:
+            timing["regions"] += time.perf_counter() - t
 
     def _plan_with(self, scene, goal, kind, seed, start_joints, options, deadline, timing, task, start_hand, apertures) -> PlanResult:
         """One plan on the goal's regions at ``apertures`` (``None``: all), its context built first."""

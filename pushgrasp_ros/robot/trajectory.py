@@ -14,6 +14,7 @@ from __future__ import annotations
 import functools
 import math
 import sys
+import time
 import types
 from dataclasses import dataclass, field
 
@@ -104,6 +105,13 @@ def _trapezoid(length: float, vmax: float, amax: float, dt: float) -> tuple[np.n
     )
     v = np.where(t < t_acc, amax * t, np.where(t < t_acc + t_flat, vmax, amax * (T - t)))
     return t, np.clip(s, 0.0, length), np.maximum(v, 0.0)
+
+
+def warm_up() -> float:
+    """Import toppra now (seconds spent): a node does it at start, not inside its first plan's budget."""
+    t = time.perf_counter()
+    _toppra()
+    return time.perf_counter() - t
 
 
 def _along_polyline(points: np.ndarray, s_query: np.ndarray, s_knots: np.ndarray) -> np.ndarray:
