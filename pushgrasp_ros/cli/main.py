@@ -11,11 +11,11 @@ import logging
 import os
 import sys
 
-from pushgrasp_ros.cli import bench_cmds, capture_cmds, plan_cmds, robot_cmds, ros_cmds
+from pushgrasp_ros.cli import bench_cmds, cache_cmds, capture_cmds, plan_cmds, robot_cmds, ros_cmds
 from pushgrasp_ros.cli.args import UsageError
 from pushgrasp_ros.cli.help import document
 
-GROUPS = (capture_cmds, robot_cmds, plan_cmds, ros_cmds, bench_cmds)
+GROUPS = (capture_cmds, cache_cmds, robot_cmds, plan_cmds, ros_cmds, bench_cmds)
 
 
 def build_parser() -> argparse.ArgumentParser:

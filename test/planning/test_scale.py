@@ -69,3 +69,17 @@ def test_the_execution_bench_on_ray_gives_the_serial_rows(local_ray):
     serial, on_ray = run_execution_bench(**kw), run_execution_bench(**kw, ray="local")
     assert on_ray["rows"] == serial["rows"] and len(serial["rows"]) == 4
     assert on_ray["summary"] == serial["summary"] and on_ray["met"] == serial["met"]
+
+
+def test_cache_warm_on_ray_caches_every_region_here(local_ray, tmp_path):
+    import json
+
+    from pushgrasp_ros.cli.main import main
+
+    args = ["cache", "warm", "--object", "juice_bottle", "--cache-dir", str(tmp_path / "cache")]
+    assert main([*args, "--ray", "--json", str(tmp_path / "ray.json")]) == 0
+    doc = json.loads((tmp_path / "ray.json").read_text())
+    assert doc["regions"] == doc["computed"] == len(list((tmp_path / "cache").glob("capture-*.npz"))) > 0
+    assert main([*args, "--json", str(tmp_path / "here.json")]) == 0  # the serial warm-up finds them all
+    here = json.loads((tmp_path / "here.json").read_text())
+    assert here["loaded"] == doc["regions"] and [d["capturable_lines"] for d in here["details"]] == [d["capturable_lines"] for d in doc["details"]]
