@@ -221,8 +221,8 @@ class Planner:
             deadline.progress.best = max(deadline.progress.best, float(result.success_estimate or 0.0))
         return _finish(result, t0, timing)
 
-    def _progressive(self, scene: Scene, goal: str | None) -> list:
-        """The aperture sets to plan on in turn: ``[None]`` (all at once) unless some of the goal's regions must be
+    def _progressive(self, scene: Scene, goal: str | None) -> tuple[ObjectSpec | None, list]:
+        """The goal's spec and the aperture sets to plan on in turn: ``[None]`` (all at once) unless some of its regions must be
         computed; then the search starts as soon as the first one is ready and stops at the first plan found, each
         step adding one aperture in the search's order (its regions queued at once, computed one after another)."""
         try:
