@@ -19,6 +19,7 @@ MuJoCo, every action in turn, on true poses drawn from the scene's covariances
 
 from __future__ import annotations
 
+import functools
 import math
 import statistics
 import sys
@@ -166,18 +167,19 @@ def scene_rows(planner, rearranger, seed: int, cell: str, doc: dict, k: int, tri
     return rows
 
 
-_REARRANGERS: dict = {}
+@functools.cache
+def _rearranger():
+    """This worker's rearranger, over its planner (:func:`~pushgrasp_ros.bench.scale.planner_for`)."""
+    from pushgrasp_ros.bench.scale import planner_for
+    from pushgrasp_ros.planning.rearrange import Rearranger
+
+    return Rearranger(planner_for(None))
 
 
 def scene_task(seed: int, cell: str, doc: dict, k: int, trials: int) -> list[dict]:
     """A Ray task: :func:`scene_rows` with this worker's planner and rearranger."""
-    from pushgrasp_ros.bench.scale import planner_for
-    from pushgrasp_ros.planning.rearrange import Rearranger
-
-    planner = planner_for(None)
-    if id(planner) not in _REARRANGERS:
-        _REARRANGERS[id(planner)] = Rearranger(planner)
-    return scene_rows(planner, _REARRANGERS[id(planner)], seed, cell, doc, k, trials)
+    rearranger = _rearranger()
+    return scene_rows(rearranger.planner, rearranger, seed, cell, doc, k, trials)
 
 
 def _cells(rows):

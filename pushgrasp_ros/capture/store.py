@@ -19,7 +19,7 @@ from collections import OrderedDict
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from pushgrasp_ros.capture.cache import get_capture_region
+from pushgrasp_ros.capture.cache import default_cache_dir, get_capture_region, region_key, region_path
 from pushgrasp_ros.capture.region import CaptureRegion, GridOptions, ParameterBounds
 from pushgrasp_ros.deadline import Deadline
 from pushgrasp_ros.hand import metres
@@ -214,8 +214,6 @@ class RegionStore:
 
     def at_hand(self, obj: ObjectSpec, aperture: float) -> bool:
         """Whether the region is in memory or in the disk cache (a load, not a computation)."""
-        from pushgrasp_ros.capture.cache import default_cache_dir, region_key, region_path
-
         with self._cv:
             job = self._jobs.get((obj, float(aperture)))
             if job is not None and job.done.is_set() and job.error is None:
