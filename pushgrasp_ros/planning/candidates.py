@@ -170,32 +170,32 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
                 b_p = np.maximum(lo_r, np.max(np.where(ahead, front_r - ox0_r, -np.inf), axis=1, initial=-np.inf)) + opts.backoff_margin
                 d_p = np.maximum(0.0, np.max(gx0[J] + b_p[:, None] - b_line[J, K], axis=1))
                 p_chk = offset_checks(ox0_r, front_r, back_r, front0_r, b_p, d_p, side - b_p[:, None] * vh_r, vh_r, shoulder, z_push, *arm)
-            hit_by = []  # per candidate kind: [m, obstacles] which obstacles' discs reject each row (overlap or sweep)
-            for b, d in [(b_s, np.zeros(len(J)))] + ([(b_p, d_p)] if pushes else []):
-                ox = ox0_r + b[:, None]
-                by_disc = ((ox < front_r) & (ox > back_r)) | ((d[:, None] > 0) & (ox >= front0_r) & (ox - d[:, None] < front0_r))
-                hit_by.append(np.column_stack([by_disc[:, c_own == k].any(axis=1) for k in range(len(obstacles))]) if obstacles else np.zeros((len(J), 0), dtype=bool))
-            for i in range(len(J)):
-                if i % 512 == 511:
-                    deadline.check(f"in the candidate search (aperture {metres(a)} m of {len(regions)})")
-                cands = []
-                if static_ok[i]:
-                    cands.append((b_s[i], 0.0, True, s_chk, hit_by[0][i]))
-                elif not pushes:
-                    rejects["capture"] += 1
-                if pushes:
-                    if d_p[i] <= region.dmax and not (static_ok[i] and d_p[i] == 0.0):
-                        cands.append((b_p[i], d_p[i], bool(d_p[i] == 0.0), p_chk, hit_by[1][i]))
-                    elif d_p[i] > region.dmax:
-                        rejects["capture"] += 1
-                for b, d, static, (overlap, sweep, reach), by in cands:
-                    if overlap[i] or sweep[i]:
-                        rejects["overlap" if overlap[i] else "sweep"] += 1
-                        blocked += by
-                    elif reach[i]:
-                        out.append(Candidate(float(vs[J[i]]), a_idx, float(off[i]), float(b), float(d), static))
-                    else:
-                        rejects["reach"] += 1
+            # Per row and kind (static, then push): is it a candidate of that kind, its back-up,
+            # push, checks and the obstacles that reject it; rows in order, static before push.
+            kinds = [(static_ok, b_s, np.zeros(len(J)), np.ones(len(J), dtype=bool), s_chk)]
+            if pushes:
+                rejects["capture"] += int(np.sum(d_p > region.dmax))
+                p_valid = (d_p <= region.dmax) & ~(static_ok & (d_p == 0.0))
+                kinds.append((p_valid, b_p, d_p, d_p == 0.0, p_chk))
+            else:
+                rejects["capture"] += int(np.sum(~static_ok))
+            valid = np.column_stack([k[0] for k in kinds])  # [m, kinds]
+            overlap = np.column_stack([k[4][0] for k in kinds]) & valid
+            swept = np.column_stack([k[4][1] for k in kinds]) & valid & ~overlap
+            reached = np.column_stack([k[4][2] for k in kinds]) & valid & ~overlap & ~swept
+            rejects["overlap"] += int(overlap.sum())
+            rejects["sweep"] += int(swept.sum())
+            rejects["reach"] += int(np.sum(valid & ~overlap & ~swept & ~reached))
+            for kind, (_, b, d, _, _) in enumerate(kinds):
+                rejected = overlap[:, kind] | swept[:, kind]
+                if obstacles and rejected.any():
+                    ox = ox0_r[rejected] + b[rejected, None]
+                    dd = d[rejected, None]
+                    by_disc = ((ox < front_r[rejected]) & (ox > back_r[rejected])) | ((dd > 0) & (ox >= front0_r[rejected]) & (ox - dd < front0_r[rejected]))
+                    blocked += np.array([by_disc[:, c_own == k].any(axis=1).sum() for k in range(len(obstacles))], dtype=int)
+            for i, kind in zip(*np.nonzero(reached), strict=True):
+                _, b, d, static, _ = kinds[kind]
+                out.append(Candidate(float(vs[J[i]]), a_idx, float(off[i]), float(b[i]), float(d[i]), bool(static[i])))
     # Static grasps first, then by push distance; widest aperture and centred offset break ties.
     out.sort(key=lambda k: (not k.static, round(k.distance, 3), k.a_idx, abs(k.offset)))
     rejects["blockers"] = {o.id: int(n) for (o, _), n in zip(obstacles, blocked, strict=True) if n}

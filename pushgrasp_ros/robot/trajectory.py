@@ -118,6 +118,31 @@ def _along_polyline(points: np.ndarray, s_query: np.ndarray, s_knots: np.ndarray
     return np.stack([np.interp(s_query, s_knots, points[:, j]) for j in range(points.shape[1])], axis=1)
 
 
+def _gridpoints(spline, max_err: float = 1e-3, max_seg: float = 0.05, min_points: int = 100, max_iter: int = 100) -> np.ndarray:
+    """toppra's own choice of grid points along ``spline`` (``interpolator.propose_gridpoints`` with
+    the thresholds TOPPRA passes it), the same points, found a whole pass at a time with numpy.
+
+    Each pass halves every segment longer than ``max_seg`` or whose mid-point error estimate
+    ``0.5 |p''(mid)| ds^2`` exceeds ``max_err``; then the grid is halved until it has ``min_points``.
+    toppra makes one Python call per segment per pass, 15-20 ms a path here.
+    """
+    lo, hi = spline.path_interval
+    grid = np.array([lo, hi], dtype=float)
+    for _ in range(max_iter):
+        mid = 0.5 * (grid[:-1] + grid[1:])
+        ds = np.diff(grid)
+        err = np.max(np.abs(0.5 * np.asarray(spline(mid, 2)).reshape(len(mid), -1) * (ds**2)[:, None]), axis=1)
+        split = (ds > max_seg) | (err > max_err)
+        if not split.any():
+            break
+        grid = np.sort(np.concatenate([grid, mid[split]]))
+    else:
+        raise ValueError("Unable to find a good gridpoint for this path.")
+    while len(grid) < min_points:
+        grid = np.sort(np.concatenate([grid, 0.5 * (grid[:-1] + grid[1:])]))
+    return grid
+
+
 def parameterize_joint_path(path: np.ndarray, vlim: np.ndarray, alim: np.ndarray, dt: float = 0.02) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Time-optimal parameterization of a joint path with toppra: (t, q, qd).
 
@@ -146,7 +171,7 @@ def parameterize_joint_path(path: np.ndarray, vlim: np.ndarray, alim: np.ndarray
             constraint.JointVelocityConstraint(np.column_stack([-vlim, vlim])),
             constraint.JointAccelerationConstraint(np.column_stack([-alim, alim])),
         ]
-        inst = algo.TOPPRA(cons, spline, parametrizer="ParametrizeConstAccel")
+        inst = algo.TOPPRA(cons, spline, gridpoints=_gridpoints(spline), parametrizer="ParametrizeConstAccel")
         traj = inst.compute_trajectory(0.0, 0.0)
         if traj is None:
             raise RuntimeError("toppra found no parameterization")
