@@ -23,6 +23,10 @@ hand:
   # m between the fingertips' centre lines: the rubber pads are 15.2 mm thick, so the jaws' gap
   # is 0.0152 m less (0.08 m wide open at 0.0952).  Objects up to 7.98 cm wide fit at 0.095.
   apertures: [0.095, 0.088, 0.080, 0.072]
+  # 3-D execution: Franka Hand's continuous grasping force is 70 N; its servo reaches it 5 mm
+  # short of closed (stiffness 14 kN/m).
+  stall_force: 70.0
+  stall_error: 0.005
 table:
   height: 0.74
   size: [1.2, 0.8]

@@ -19,6 +19,22 @@ hand:
   links: [bh_base, bh_f1_proximal_link, bh_f1_distal_link, bh_f2_proximal_link, bh_f2_distal_link, bh_f3_proximal_link, bh_f3_distal_link]
   # m between the fingertips' centre lines; capture regions are precomputed for each
   apertures: [0.30, 0.26, 0.22, 0.18, 0.14, 0.12]
+  # 3-D execution: the finger servos stall at the BH8-280's 5 N m (the URDF's effort), which
+  # they reach 0.25 rad short of closed (stiffness 20 N m / rad).
+  stall_force: 5.0
+  stall_error: 0.25
+grasp:
+  # Measured in MuJoCo (README, "Robots"): at a = 0.26 m a box pushed by the wide hand rests
+  # 6-9 mm further out than the quasi-static model puts it, so a push must leave the object's
+  # centre 10 mm inside the hand polygon; a static grasp wants the same depth, and 5 mm between
+  # the palm and every goal sample.
+  palm_clearance: 0.005
+  centre_depth: 0.010
+  capture_margin: 0.010
+sim:
+  # The arm's servo stiffness (N m / rad), tuned on the WAM's 3-D executions: 4-42 Hz against
+  # its inertia at home.  Another robot may leave this out: then M_ii (2 pi servo_frequency)^2.
+  arm_kp: [800.0, 800.0, 400.0, 400.0, 200.0, 200.0, 100.0]
 table:
   height: 0.74                     # top surface above the floor
   size: [1.2, 0.8]                 # x, y extent of the top

@@ -8,6 +8,10 @@ frictions drawn afresh) and ``planar_trials`` times in the planar check
 (:func:`pushgrasp_ros.validation.mujoco_capture.validate_plan`), and the
 planner's own ``capture_estimate`` is printed beside both.  Target: push-grasp
 plans at least 95 % executed success in 3-D at sigma2 and sigma3.
+
+Any robot of ``config/robots/`` (``robot``: the world is built from its URDF,
+:mod:`pushgrasp_ros.validation.mujoco_world`), any catalog goals (``goals``,
+each on its own layouts) and several seeds, pooled.
 """
 
 from __future__ import annotations
@@ -19,7 +23,7 @@ import numpy as np
 from tqdm import tqdm
 
 from pushgrasp_ros.bench.report import write_report
-from pushgrasp_ros.bench.table1 import make_scene, with_sigma
+from pushgrasp_ros.bench.table1 import GOAL, goal_from_catalog, make_scene, with_sigma
 from pushgrasp_ros.planning.factory import build_planner
 from pushgrasp_ros.planning.planner import Planner, PlannerKind
 from pushgrasp_ros.scene import parse_scene
@@ -29,34 +33,47 @@ TARGET_RATE = 0.95
 
 def run_execution_3d_bench(
     scenes_per_cell: int = 4, trials: int = 10, planar_trials: int = 40, seed: int = 0, obstacles_uncertain: bool = True, out: str | None = None, planner: Planner | None = None,
-    ray: str | None = None, cpus: int | None = None,
+    ray: str | None = None, cpus: int | None = None, seeds: tuple[int, ...] | None = None, robot: str | None = None, goals: tuple[str, ...] = (GOAL["id"],),
 ) -> dict:  # fmt: skip
-    """``ray``: ``None`` here; ``"local"`` or a cluster's address: one Ray task per scene (:mod:`pushgrasp_ros.bench.scale`)."""
+    """``ray``: ``None`` here; ``"local"`` or a cluster's address: one Ray task per scene (:mod:`pushgrasp_ros.bench.scale`).
+
+    ``seeds``: the layouts' seeds, pooled (default ``(seed,)``); ``robot``: a robot's name where
+    no ``planner`` is given (default the WAM); ``goals``: catalog entries, each the goal of its own
+    layouts (a ValueError names an unknown one)."""
     from pushgrasp_ros.drawing.plots import filmstrip
     from pushgrasp_ros.validation.mujoco_arm import wilson_interval
 
     sigmas, clutters = ("sigma2", "sigma3"), ("none", "medium")
-    rng = np.random.default_rng(seed)
-    layouts = {c: [make_scene(c, rng) for _ in range(scenes_per_cell)] for c in ("none", "medium", "high")}
-    work = [(sigma, clutter, i, layout) for sigma in sigmas for clutter in clutters for i, layout in enumerate(layouts[clutter])]
-    args = (obstacles_uncertain, trials, planar_trials, seed)
+    seeds = tuple(seeds) if seeds else (seed,)
+    goal_objs = [GOAL if g == GOAL["id"] else goal_from_catalog(g) for g in goals]
+    work = []
+    for sd in seeds:
+        for goal_obj in goal_objs:
+            rng = np.random.default_rng(sd)
+            layouts = {c: [make_scene(c, rng, goal=goal_obj) for _ in range(scenes_per_cell)] for c in ("none", "medium", "high")}
+            work += [(sd, sigma, clutter, i, layouts[clutter][i]) for sigma in sigmas for clutter in clutters for i in range(scenes_per_cell)]
+    args = (obstacles_uncertain, trials, planar_trials)
     if ray is None:
-        planner = planner or build_planner()
+        planner = planner or (build_planner(robot=robot) if robot else build_planner())
         planner.seed_library()
-        parts = [scene_rows(planner, layout, sigma, clutter, i, *args) for sigma, clutter, i, layout in tqdm(work, desc="execution 3-D", unit="scene", file=sys.stderr)]
+        parts = [scene_rows(planner, layout, sigma, clutter, i, *args, sd) for sd, sigma, clutter, i, layout in tqdm(work, desc="execution 3-D", unit="scene", file=sys.stderr)]
     else:
         if planner is not None:
-            raise ValueError("--ray: the workers build their planners (the WAM's), pass no planner")
+            raise ValueError("--ray: the workers build their planners (by robot name), pass no planner")
         from pushgrasp_ros.bench.scale import Task, planner_for, run_tasks
 
-        tasks = [Task(f"execution 3-D seed {seed} {sigma} {clutter} scene {i}", f"{__name__}:scene_task", (layout, sigma, clutter, i, *args)) for sigma, clutter, i, layout in work]
+        tasks = [
+            Task(f"execution 3-D seed {sd} {layout['goal']} {sigma} {clutter} scene {i}", f"{__name__}:scene_task", (robot, layout, sigma, clutter, i, *args, sd))
+            for sd, sigma, clutter, i, layout in work
+        ]
         parts = run_tasks(tasks, ray=ray, cpus=cpus, desc="execution 3-D on Ray")
-        planner = planner_for(None) if any(f is not None for _, f in parts) and out else None  # the filmstrip's robot
+        planner = planner_for(robot) if any(f is not None for _, f in parts) and out else None  # the filmstrip's robot
     rows = [r for part, _ in parts for r in part]
     failure = next((f for _, f in parts if f is not None), None) if out else None
+    name = planner.robot.config.name if planner is not None else (robot or "wam_barrett")
     lines = [
-        "3-D execution (MuJoCo: arm, hand, objects; approach, push, close, lift) beside the planar check and the planner's estimate, "
-        + ("every object uncertain" if obstacles_uncertain else "obstacle poses exact"),
+        f"3-D execution (MuJoCo: arm, hand, objects; approach, push, close, lift) beside the planar check and the planner's estimate, "
+        f"{'every object uncertain' if obstacles_uncertain else 'obstacle poses exact'}; robot {name}, goals {', '.join(goals)}, seeds {', '.join(map(str, seeds))} pooled",
         "",
         "| planner | level | clutter | plans | 3-D success | 95 % CI | planar capture | planner estimate | 3-D failures |",
         "|---|---|---|---|---|---|---|---|---|",
@@ -111,7 +128,7 @@ def scene_rows(planner: Planner, layout: dict, sigma: str, clutter: str, i: int,
     rows, failure = [], None
     for kind in (PlannerKind.PUSHGRASP, PlannerKind.TSR):
         res = planner.plan(scene, kind=kind, seed=seed * 1000 + i)
-        row = {"planner": "PG" if kind is PlannerKind.PUSHGRASP else "TSR", "sigma": sigma, "clutter": clutter, "scene": i, "status": res.outcome.value,
+        row = {"planner": "PG" if kind is PlannerKind.PUSHGRASP else "TSR", "seed": seed, "goal": scene.goal, "sigma": sigma, "clutter": clutter, "scene": i, "status": res.outcome.value,
                "capture_estimate": res.capture_estimate, "trials_3d": 0, "success_3d": 0, "trials_planar": 0, "captured_planar": 0, "reasons": {}}  # fmt: skip
         if res.ok:
             doc = res.to_json()
@@ -125,10 +142,10 @@ def scene_rows(planner: Planner, layout: dict, sigma: str, clutter: str, i: int,
     return rows, failure
 
 
-def scene_task(layout: dict, sigma: str, clutter: str, i: int, obstacles_uncertain: bool, trials: int, planar_trials: int, seed: int):
-    """A Ray task: :func:`scene_rows` with this worker's planner."""
+def scene_task(robot: str | None, layout: dict, sigma: str, clutter: str, i: int, obstacles_uncertain: bool, trials: int, planar_trials: int, seed: int):
+    """A Ray task: :func:`scene_rows` with this worker's planner of ``robot``."""
     from pushgrasp_ros.bench.scale import planner_for
 
-    planner = planner_for(None)
+    planner = planner_for(robot)
     planner.seed_library()
     return scene_rows(planner, layout, sigma, clutter, i, obstacles_uncertain, trials, planar_trials, seed)

@@ -16,8 +16,21 @@ RAY_BENCHES = ("table1", "execution", "clutter")
 
 def cmd_bench(args) -> int:
     for opt in ("robot", "goal"):
-        if getattr(args, opt) and args.what != "table1":
-            raise UsageError(f"--{opt} applies to bench table1 only, not {args.what}")
+        if getattr(args, opt) and args.what != "table1" and not (args.what == "execution" and args.three_d):
+            raise UsageError(f"--{opt} applies to bench table1 and execution --3d only, not {args.what}")
+    goals = [g.strip() for g in (args.goal or "").split(",") if g.strip()]
+    if args.what == "table1" and len(goals) > 1:
+        raise UsageError("--goal: bench table1 takes one goal (execution --3d takes a comma-separated list)")
+    for g in goals:
+        from pushgrasp_ros.bench.table1 import goal_from_catalog
+
+        try:
+            goal_from_catalog(g)
+        except ValueError as exc:
+            raise UsageError(f"--goal: {exc}") from None
+    if args.seeds is not None and args.what not in ("clutter", "closed-loop") and not (args.what == "execution" and args.three_d):
+        raise UsageError(f"--seeds applies to bench clutter, closed-loop and execution --3d, not {args.what} (it takes --seed)")
+    seeds = args.seeds or [0, 1, 2]
     if args.ray is not None and args.what not in RAY_BENCHES:
         raise UsageError(f"--ray applies to bench {', '.join(RAY_BENCHES)}, not {args.what}")
     check_ray(args)
@@ -44,13 +57,6 @@ def cmd_bench(args) -> int:
         lo, hi = args.high_gap
         if not 0.0 <= lo <= hi <= 0.5:
             raise UsageError(f"--high-gap must be 0 <= LO <= HI <= 0.5 (m), got {lo} {hi}")
-        from pushgrasp_ros.bench.table1 import goal_from_catalog
-
-        if args.goal:
-            try:
-                goal_from_catalog(args.goal)
-            except ValueError as exc:
-                raise UsageError(f"--goal: {exc}") from None
         return _on_tasks(
             "table1", lambda: run_table1(
                 scenes_per_cell=args.scenes_per_cell, seed=args.seed, out=args.out, obstacles=args.obstacles or "both", high_gap=(lo, hi), robot=args.robot,
@@ -62,14 +68,14 @@ def cmd_bench(args) -> int:
         from pushgrasp_ros.planning.factory import build_planner
 
         return _on_tasks(
-            "clutter", lambda: run_clutter(None if args.ray else build_planner(), tiers=tuple(args.tiers), scenes_per_cell=args.scenes_per_cell, seeds=tuple(args.seeds),
+            "clutter", lambda: run_clutter(None if args.ray else build_planner(), tiers=tuple(args.tiers), scenes_per_cell=args.scenes_per_cell, seeds=tuple(seeds),
                                            trials=args.clutter_trials, out=args.out, ray=args.ray, cpus=args.ray_cpus),
         )  # fmt: skip
     if args.what == "closed-loop":
         from pushgrasp_ros.bench.closed_loop import run_closed_loop
         from pushgrasp_ros.planning.factory import build_planner
 
-        return 0 if run_closed_loop(build_planner(), scenes_per_cell=args.scenes_per_cell, seeds=tuple(args.seeds), attempts=args.attempts, out=args.out, fuse=not args.no_fuse, cells=tuple(CELL_NAMES[c] for c in args.cells))["met"] else 1
+        return 0 if run_closed_loop(build_planner(), scenes_per_cell=args.scenes_per_cell, seeds=tuple(seeds), attempts=args.attempts, out=args.out, fuse=not args.no_fuse, cells=tuple(CELL_NAMES[c] for c in args.cells))["met"] else 1
     if args.what == "execution":
         from pushgrasp_ros.bench.execution import run_execution_bench
 
@@ -83,7 +89,8 @@ def cmd_bench(args) -> int:
             return _on_tasks(
                 "execution", lambda: run_execution_3d_bench(
                     scenes_per_cell=args.scenes_per_cell, trials=max(1, args.trials // 4), planar_trials=args.trials, seed=args.seed,
-                    obstacles_uncertain=args.obstacles != "exact", out=args.out, ray=args.ray, cpus=args.ray_cpus,
+                    obstacles_uncertain=args.obstacles != "exact", out=args.out, ray=args.ray, cpus=args.ray_cpus, seeds=tuple(args.seeds or [args.seed]),
+                    robot=args.robot, goals=tuple(goals or ["juice_bottle"]),
                 ),
             )  # fmt: skip
         return _on_tasks(
@@ -138,10 +145,10 @@ def register(sub) -> None:
     p.add_argument("--requests", type=int_in("--requests", 1, 100_000), default=30, help="service: back-to-back requests")
     p.add_argument("--seed", type=SEED, default=0)
     p.add_argument("--no-roboplan", action="store_true", help="robot: skip the roboplan comparison")
-    p.add_argument("--robot", choices=robot_names(), default=None, help="table1: the robot (default wam_barrett; the paper's targets are the WAM's)")
-    p.add_argument("--goal", default=None, help="table1: the goal, a catalog entry (default juice_bottle, the paper's)")
+    p.add_argument("--robot", choices=robot_names(), default=None, help="table1, execution --3d: the robot (default wam_barrett; the paper's targets are the WAM's)")
+    p.add_argument("--goal", default=None, help="table1: the goal, a catalog entry (default juice_bottle, the paper's); execution --3d: one or more, comma-separated")
     p.add_argument("--tiers", nargs="+", choices=["high", "dense", "shelf"], default=["high", "dense", "shelf"], help="clutter: the tiers (default: all)")
-    p.add_argument("--seeds", nargs="+", type=SEED, default=[0, 1, 2], help="clutter, closed-loop: seeds, pooled (default: 0 1 2)")
+    p.add_argument("--seeds", nargs="+", type=SEED, default=None, help="clutter, closed-loop: seeds, pooled (default: 0 1 2); execution --3d: seeds pooled (default: --seed)")
     p.add_argument("--clutter-trials", type=int_in("--clutter-trials", 0, 100_000), default=20, help="clutter: MuJoCo executions of each rearrangement plan, every action in turn (0: plan only)")
     p.add_argument("--attempts", type=int_in("--attempts", 1, 100), default=3, help="closed-loop: attempts per scene (perceive, plan, execute), the world kept between them")
     p.add_argument("--no-fuse", action="store_true", help="closed-loop: plan each attempt on its own look, not on the looks since the last execution fused")

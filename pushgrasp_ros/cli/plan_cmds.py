@@ -19,7 +19,6 @@ from pushgrasp_ros.cli.args import (
     planner_for,
     read_plan,
     readable,
-    robot_config,
     robot_model,
     writable,
 )
@@ -98,8 +97,6 @@ def cmd_simulate(args) -> int:
     from pushgrasp_ros.scene import SceneError
     from pushgrasp_ros.validation.mujoco_arm import simulate_plan
 
-    if robot_config(args).example_robot_data:
-        raise UsageError("simulate builds its MuJoCo world from our own URDFs (wam_barrett); example-robot-data robots (panda) are not simulated in 3-D yet")
     scene = load_scene_arg(args.scene)
     if args.plan:
         plan = read_plan(args.plan)

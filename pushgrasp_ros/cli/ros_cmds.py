@@ -10,6 +10,7 @@ from pathlib import Path
 
 from pushgrasp_ros.cli.args import SEED, UsageError, at_least, emit, finite_float, int_in, load_scene_arg, readable, ros_name, writable
 from pushgrasp_ros.config import DEFAULT_PARAMS, DEFAULT_SCENE
+from pushgrasp_ros.robot.config import robot_names
 
 
 def cmd_sim(args) -> int:
@@ -31,6 +32,8 @@ def cmd_sim(args) -> int:
         ros_args += ["-p", "redraw:=false"]
     if args.disturb:
         ros_args += ["-p", f"disturb:={args.disturb}"]
+    if args.robot:
+        ros_args += ["-p", f"robot:={args.robot}"]
     return sim_main(args.scene, [sys.argv[0], *ros_args])
 
 
@@ -170,6 +173,7 @@ def register(sub) -> None:
     )  # fmt: skip
     p.add_argument("--keep-world", action="store_true", help="keep the world as each execution leaves it (default: new true poses after each), and detect the objects where they now stand")
     p.add_argument("--disturb", type=finite_float("--disturb"), default=0.0, help="move the goal this far (m, +y) at the start of the next execution, once: a failure to re-plan from")
+    p.add_argument("--robot", choices=robot_names(), default=None, help="the simulated robot, its world built from its URDF (default wam_barrett; run the planning node with the same robot parameter)")
     p.set_defaults(func=cmd_sim)
 
 

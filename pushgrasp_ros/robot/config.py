@@ -16,6 +16,8 @@ DEFAULT_ROBOT_CONFIG = ROBOTS_DIR / f"{DEFAULT_ROBOT}.yaml"
 
 WAM_ARM_JOINTS = ("wam_j1", "wam_j2", "wam_j3", "wam_j4", "wam_j5", "wam_j6", "wam_j7")
 BARRETT_JOINTS = ("bh_f1_spread", "bh_f1_proximal", "bh_f2_proximal", "bh_f3_proximal")
+#: The WAM's arm servo stiffness in MuJoCo (N m / rad), tuned on its 3-D executions.
+WAM_ARM_KP = (800.0, 800.0, 400.0, 400.0, 200.0, 200.0, 100.0)
 BARRETT_LINKS = ("bh_base", "bh_f1_proximal_link", "bh_f1_distal_link", "bh_f2_proximal_link", "bh_f2_distal_link", "bh_f3_proximal_link", "bh_f3_distal_link")
 
 
@@ -66,6 +68,10 @@ class HandConfig:
     clearance: the hand pushes just above the table).  palm, fingers: a
     parallel gripper's palm link and (left, right) finger links.
     apertures: the planner's search apertures (m, fingertip centre lines), widest first.
+    stall_force, stall_error: the finger servos of a 3-D execution stall on the object at
+    ``stall_force`` (N m on a revolute finger joint, N on a prismatic one), which they reach
+    ``stall_error`` (rad or m) short of their set point (stiffness = force / error).
+    ``stall_force`` 0: each finger joint's URDF ``effort``.
     """
 
     kind: str = "barrett"
@@ -74,8 +80,14 @@ class HandConfig:
     palm: str = ""
     fingers: tuple[str, ...] = ()
     apertures: tuple[float, ...] = (0.30, 0.26, 0.22, 0.18, 0.14, 0.12)
+    stall_force: float = 0.0
+    stall_error: float = 0.25
 
     def __post_init__(self) -> None:
+        if not (math.isfinite(self.stall_force) and self.stall_force >= 0.0):
+            raise ValueError(f"hand.stall_force must be a force >= 0 (0: the URDF's effort), got {self.stall_force!r}")
+        if not (math.isfinite(self.stall_error) and self.stall_error > 0.0):
+            raise ValueError(f"hand.stall_error must be > 0, got {self.stall_error!r}")
         if self.kind not in ("barrett", "parallel"):
             raise ValueError(f"hand.kind must be barrett or parallel, got {self.kind!r}")
         if self.kind == "parallel" and (not self.palm or len(self.fingers) != 2):
@@ -83,6 +95,47 @@ class HandConfig:
         aps = _finite("hand.apertures", self.apertures)
         if not aps or any(not 0 < a < 0.5 for a in aps):
             raise ValueError(f"hand.apertures must be a non-empty list of widths in (0, 0.5) m, got {self.apertures!r}")
+
+
+@dataclass(frozen=True)
+class GraspMargins:
+    """How much room a grasp needs in this hand (m), each measured in MuJoCo (README, "Robots").
+
+    palm_clearance: the gap kept between the hand and every goal sample at a static grasp
+    and at a push's start (the goal's discs are inflated by it).
+    centre_depth: how far inside the fingertip line the goal's centre must be for a static
+    grasp (no push): closing fingers then carry the object into the hand.
+    capture_margin: how far inside the hand polygon a push must leave the object's centre
+    to count it captured (the capture regions' model; part of their cache key).
+    """
+
+    palm_clearance: float = 0.005
+    centre_depth: float = 0.010
+    capture_margin: float = 0.010
+
+    def __post_init__(self) -> None:
+        for name in ("palm_clearance", "centre_depth", "capture_margin"):
+            v = getattr(self, name)
+            if not (isinstance(v, float) and math.isfinite(v) and 0.0 <= v <= 0.05):
+                raise ValueError(f"grasp.{name} must be a distance in [0, 0.05] m, got {v!r}")
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """Servo gains of a 3-D execution (MuJoCo).
+
+    arm_kp: the arm's position-servo stiffness per joint (N m / rad); empty: from the arm's
+    inertia at home, ``M_ii (2 pi servo_frequency)^2``, so every joint answers at that frequency.
+    """
+
+    arm_kp: tuple[float, ...] = ()
+    servo_frequency: float = 6.0
+
+    def __post_init__(self) -> None:
+        if any(not (math.isfinite(k) and k > 0) for k in self.arm_kp):
+            raise ValueError(f"sim.arm_kp must be positive stiffnesses, got {self.arm_kp!r}")
+        if not (math.isfinite(self.servo_frequency) and 0.5 <= self.servo_frequency <= 100.0):
+            raise ValueError(f"sim.servo_frequency must be in [0.5, 100] Hz, got {self.servo_frequency!r}")
 
 
 @dataclass(frozen=True)
@@ -110,9 +163,13 @@ class RobotConfig:
     tool_frame: str = "bh_tool"
     tool_parent: str = ""
     hand: HandConfig = field(default_factory=HandConfig)
+    grasp: GraspMargins = field(default_factory=GraspMargins)
+    sim: SimConfig = field(default_factory=lambda: SimConfig(arm_kp=WAM_ARM_KP))
 
     def __post_init__(self) -> None:
         _finite("robot.base", self.base, 4)
+        if self.sim.arm_kp and len(self.sim.arm_kp) != len(self.arm_joints):
+            raise ValueError(f"sim.arm_kp must have one stiffness per arm joint ({len(self.arm_joints)}), got {len(self.sim.arm_kp)}")
         _finite("robot.home_joints", self.home_joints, len(self.arm_joints))
         if not (0.0 < self.push_height < 0.3):
             raise ValueError(f"push.height must be in (0, 0.3) m, got {self.push_height!r}")
@@ -177,12 +234,14 @@ def load_robot_config(path: str | Path | None = None, robot: str | None = None) 
     path = Path(path) if path else robot_config_path(robot) if robot else DEFAULT_ROBOT_CONFIG
     schema = {
         "robot": {"name", "urdf", "example_robot_data", "base", "home_joints", "arm_joints", "tool_frame", "tool_parent"},
-        "hand": {"kind", "joints", "links", "palm", "fingers", "apertures"},
+        "hand": {"kind", "joints", "links", "palm", "fingers", "apertures", "stall_force", "stall_error"},
         "table": {"height", "size", "center", "thickness"},
         "push": {"height"},
+        "grasp": {"palm_clearance", "centre_depth", "capture_margin"},
+        "sim": {"arm_kp", "servo_frequency"},
     }
     secs = check_sections(str(path), read_yaml_mapping(path), schema)
-    r, h, t, p = secs["robot"], secs["hand"], secs["table"], secs["push"]
+    r, h, t, p, g, sm = secs["robot"], secs["hand"], secs["table"], secs["push"], secs["grasp"], secs["sim"]
     try:
         table = TableConfig(
             height=float(t.get("height", TableConfig.height)),
@@ -207,6 +266,14 @@ def load_robot_config(path: str | Path | None = None, robot: str | None = None) 
             palm=str(h.get("palm", hd.palm)),
             fingers=_strings("hand.fingers", h["fingers"], 2) if "fingers" in h else hd.fingers,
             apertures=_finite("hand.apertures", h.get("apertures", hd.apertures)),
+            stall_force=_finite("hand.stall_force", [h.get("stall_force", hd.stall_force)])[0],
+            stall_error=_finite("hand.stall_error", [h.get("stall_error", hd.stall_error)])[0],
+        )
+        gd = GraspMargins()
+        grasp = GraspMargins(**{k: _finite(f"grasp.{k}", [g.get(k, getattr(gd, k))])[0] for k in ("palm_clearance", "centre_depth", "capture_margin")})
+        sim = SimConfig(
+            arm_kp=_finite("sim.arm_kp", sm.get("arm_kp", ())),
+            servo_frequency=_finite("sim.servo_frequency", [sm.get("servo_frequency", SimConfig.servo_frequency)])[0],
         )
         arm = _strings("robot.arm_joints", r.get("arm_joints", RobotConfig.arm_joints))
         return RobotConfig(
@@ -217,6 +284,8 @@ def load_robot_config(path: str | Path | None = None, robot: str | None = None) 
             tool_frame=str(r.get("tool_frame", RobotConfig.tool_frame)),
             tool_parent=str(r.get("tool_parent", "")),
             hand=hand,
+            grasp=grasp,
+            sim=sim,
             table=table,
             push_height=float(p.get("height", RobotConfig.push_height)),
             **kwargs,

@@ -1,5 +1,6 @@
-"""A simulated robot for the ROS loop (`pushgrasp sim`): a MuJoCo world of the WAM, the
-BarrettHand, the table and a scene's objects at true poses drawn from their covariances.
+"""A simulated robot for the ROS loop (`pushgrasp sim`): a MuJoCo world of the robot
+(parameter ``robot``, default the WAM with its BarrettHand; ``panda``: built from its URDF), the
+table and a scene's objects at true poses drawn from their covariances.
 
 - publishes ``joint_states`` (100 Hz) from the simulation;
 - publishes ``detections`` (2 Hz): each object's true pose plus fresh noise
@@ -57,6 +58,7 @@ from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
+from pushgrasp_ros.robot.config import load_robot_config
 from pushgrasp_ros.robot.model import RobotModel
 from pushgrasp_ros.robot.trajectory import JointTrajectory as Traj
 from pushgrasp_ros.ros.tools import rclpy_until_signal, scene_to_detections
@@ -70,7 +72,7 @@ class SimNode(Node):
         for name, default in (
             ("frame_id", "world"), ("goal", ""), ("seed", 0), ("detection_rate", 2.0), ("joint_state_rate", 100.0), ("redraw", True), ("noise", True),
             ("controller_action", "joint_trajectory_controller/follow_joint_trajectory"), ("path_tolerance", 0.1), ("goal_tolerance", 0.05),
-            ("execute_topics", True), ("disturb", 0.0),
+            ("execute_topics", True), ("disturb", 0.0), ("robot", "wam_barrett"),
         ):  # fmt: skip
             self.declare_parameter(name, default)
         p = lambda n: self.get_parameter(n).value  # noqa: E731
@@ -78,7 +80,7 @@ class SimNode(Node):
         self.goal = p("goal") or self.scene.goal
         if self.goal not in {o.id for o in self.scene.objects}:
             raise ValueError(f"goal {self.goal!r} is not an object of {scene_path}")
-        self.robot = RobotModel()
+        self.robot = RobotModel(load_robot_config(robot=str(p("robot"))))
         self.rng = np.random.default_rng([int(p("seed")), 2_718_281])
         self._lock = threading.Lock()
         self._busy = threading.Event()

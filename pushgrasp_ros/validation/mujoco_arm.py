@@ -58,11 +58,12 @@ def execute(world: World, robot, trajectory, goal_id: str, aperture: float, opti
     opts = options or SimOptions()
     m, d = world.model, world.data
     t_start = time.perf_counter()
+    n = world.n_arm
     q0 = trajectory.positions[0]
-    set_configuration(world, robot.full_q(q0[:7], q0[7:]), robot)
+    set_configuration(world, robot.full_q(q0[:n], q0[n:]), robot)
     # Let the objects settle on the table with the robot held still.
     for _ in range(int(opts.settle_time / opts.timestep)):
-        servo(world, q0[:7], np.zeros(7), q0[7:])
+        servo(world, q0[:n], np.zeros(n), q0[n:])
         mujoco.mj_step(m, d)
     rest = {k: d.xpos[b].copy() for k, b in world.objects.items()}
     goal_body = world.objects[goal_id]
@@ -74,25 +75,26 @@ def execute(world: World, robot, trajectory, goal_id: str, aperture: float, opti
     close_start = next((a for n, a, b in trajectory.stages if n == "close"), math.inf)  # no close: the fingers follow the trajectory
     # From the close stage on, the fingers close as the BarrettHand's do: towards fully closed
     # until they stall on the object (their servos' force limit), not to the planned angle.
-    closed = np.array([robot.model.upperPositionLimit[i] for i in robot.hand_q_idx[1:]])
+    fingers = n + np.array(robot.hand.finger_slots)  # columns of the closing finger joints
+    closed = robot.hand.closed_positions(q0[n:])[list(robot.hand.finger_slots)]
     worst_err, hits, captured, first_hits = 0.0, set(), None, []
     frames_at, next_frame = (sorted(frame_times) if on_frame is not None else []), 0
     for i in range(steps):
         t = i * opts.timestep
         target = np.array([np.interp(t, times, P[:, j]) for j in range(P.shape[1])])
-        speed = np.array([np.interp(t, times, V[:, j]) for j in range(7)]) if t < times[-1] else np.zeros(7)
+        speed = np.array([np.interp(t, times, V[:, j]) for j in range(n)]) if t < times[-1] else np.zeros(n)
         if t >= close_start:
             frac = min(1.0, (t - close_start) / max(close_end - close_start, 1e-6))
-            target[8:] = target[8:] + frac * (closed - target[8:])
-        servo(world, target[:7], speed, target[7:])
+            target[fingers] = target[fingers] + frac * (closed - target[fingers])
+        servo(world, target[:n], speed, target[n:])
         mujoco.mj_step(m, d)
-        worst_err = max(worst_err, float(np.max(np.abs(d.qpos[world.arm_qpos] - target[:7]))))
+        worst_err = max(worst_err, float(np.max(np.abs(d.qpos[world.arm_qpos] - target[:n]))))
         for g1, g2 in contact_pairs(world):
             a, b = (g1, g2) if g1 in robot_geoms else (g2, g1)
             if a in robot_geoms and (b == world.table_geom or b in others):
                 hit = f"{m.geom(a).name}-{'table' if b == world.table_geom else others[b]}"
                 if hit not in hits:
-                    first_hits.append((round(t, 3), hit, round(float(np.max(np.abs(d.qpos[world.arm_qpos] - target[:7]))), 4)))
+                    first_hits.append((round(t, 3), hit, round(float(np.max(np.abs(d.qpos[world.arm_qpos] - target[:n]))), 4)))
                 hits.add(hit)
         if captured is None and t >= close_end:
             captured = _in_hand(world, goal_id, aperture)
@@ -164,11 +166,12 @@ def simulate_plan(robot, scene, plan: dict, goal: str, trials: int, seed: int, o
     opts = options or SimOptions()
     traj, aperture = planned_trajectory(robot, plan)
     rng = np.random.default_rng([seed, 3_141_592])
-    runs = []
+    runs, gains = [], {}
     for k in range(trials):
         poses = possible_truth(scene, rng)
         world = build_world(robot, scene, poses, rng, opts)
         e = execute(world, robot, traj, goal, aperture, opts)
+        gains = world.settings()
         runs.append({"trial": k, **e.to_json(), "true_poses": {i: [float(v) for v in p] for i, p in poses.items()}, "frictions": world.frictions, "masses": world.masses})
         if on_trial is not None:
             on_trial(k, world, e)
@@ -188,7 +191,7 @@ def simulate_plan(robot, scene, plan: dict, goal: str, trials: int, seed: int, o
         "capture_estimate": plan.get("capture_estimate"),
         "settings": {
             "object_mass": list(opts.object_mass), "table_friction": list(opts.table_friction), "finger_friction": list(opts.finger_friction),
-            "arm_kp": list(opts.arm_kp), "hand_kp": opts.hand_kp, "timestep": opts.timestep, "tracking_bound": opts.tracking_bound,
+            **gains, "timestep": opts.timestep, "tracking_bound": opts.tracking_bound,
         },  # fmt: skip
         "runs": runs,
     }

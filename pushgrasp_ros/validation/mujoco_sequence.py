@@ -48,11 +48,13 @@ def _run(world: World, robot, traj, opts: SimOptions) -> float:
     stage = {n: (a, b) for n, a, b in traj.stages}
     grip_from = stage.get("close", (np.inf, np.inf))
     grip_to = stage.get("release", (traj.duration + opts.settle_time, None))[0]
-    closed = np.array([robot.model.upperPositionLimit[i] for i in robot.hand_q_idx[1:]])
+    n_arm = len(robot.arm_q_idx)
+    slots = list(robot.hand.finger_slots)
+    fingers = n_arm + np.array(slots)  # columns of the closing finger joints
+    closed = robot.hand.closed_positions(P[0, n_arm:])[slots]
     release = stage.get("release")
     stalled = None  # the fingers where they stalled, when the release begins
     worst = 0.0
-    n_arm = len(robot.arm_q_idx)
     steps = int((traj.duration + opts.settle_time) / opts.timestep)
     for i in range(steps):
         t = i * opts.timestep
@@ -60,14 +62,14 @@ def _run(world: World, robot, traj, opts: SimOptions) -> float:
         speed = np.array([np.interp(t, times, V[:, j]) for j in range(n_arm)]) if t < times[-1] else np.zeros(n_arm)
         if grip_from[0] <= t < grip_to:
             frac = min(1.0, (t - grip_from[0]) / max(grip_from[1] - grip_from[0], 1e-6))
-            target[n_arm + 1 :] = target[n_arm + 1 :] + frac * (closed - target[n_arm + 1 :])
+            target[fingers] = target[fingers] + frac * (closed - target[fingers])
         elif release is not None and release[0] <= t < release[1]:
             # The fingers open from where they stalled, at the planned pace, not from the planned contact.
             if stalled is None:
-                stalled = d.qpos[world.hand_qpos][1:].copy()
+                stalled = d.qpos[world.hand_qpos][slots].copy()
             frac = (t - release[0]) / max(release[1] - release[0], 1e-6)
-            goal = np.array([np.interp(release[1], times, P[:, j]) for j in range(n_arm + 1, P.shape[1])])
-            target[n_arm + 1 :] = stalled + frac * (goal - stalled)
+            goal = np.array([np.interp(release[1], times, P[:, j]) for j in fingers])
+            target[fingers] = stalled + frac * (goal - stalled)
         servo(world, target[:n_arm], speed, target[n_arm:])
         mujoco.mj_step(m, d)
         worst = max(worst, float(np.max(np.abs(d.qpos[world.arm_qpos] - target[:n_arm]))))

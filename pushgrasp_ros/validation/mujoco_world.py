@@ -1,23 +1,28 @@
-"""The WAM and BarrettHand in MuJoCo, built from ``urdf/wam_barrett.urdf`` at run time: the world
-that :mod:`pushgrasp_ros.validation.mujoco_arm` executes plans in.
+"""A robot, its hand, the table and a scene's objects in MuJoCo, built from the robot's URDF at
+run time: the world that :mod:`pushgrasp_ros.validation.mujoco_arm` executes plans in.
 
-The model (:func:`build_world`) is MuJoCo's own import of our URDF through
-``MjSpec`` (no second copy of the kinematics), completed with what a URDF
-does not say:
+The model (:func:`build_world`) is MuJoCo's own import of the robot's URDF through
+``MjSpec`` (no second copy of the kinematics): our primitive URDF for the WAM, or an
+example-robot-data URDF with meshes (:func:`mujoco_urdf`: its ``package://`` meshes resolved,
+its visual shapes dropped; MuJoCo collides the convex hull of each collision mesh).  Completed
+with what a URDF does not say:
 
 - **Mimic joints**: each distal joint follows its proximal at the URDF's
   ratio (1/3) and F2's spread follows F1's, as joint equality constraints.
-- **Masses**: the URDF has none (the planner never needed them).  Bodies with
+- **Masses**: our URDF has none (the planner never needed them).  Bodies with
   shapes get MuJoCo's inertia from their shapes at ``link_density``; bodies
-  without (joint frames) get ``frame_mass``.  Every robot body is gravity
+  without (joint frames) get ``frame_mass``.  A URDF's own inertials are kept.  Every robot body is gravity
   compensated (``gravcomp``), as the WAM's controller is.
-- **Actuators**: position servos with damping on the 7 arm joints, their set
+- **Actuators**: position servos with damping on the arm joints, their set
   point offset by the trajectory's velocity (:func:`servo`: PD with velocity
-  feed-forward; stiffness in :class:`SimOptions`, damping critical for each
-  joint's inertia at home, integrated implicitly),
-  position servos on the spread and the three proximal joints that stall on
-  the object at their force limit; force limits from the URDF's ``effort``,
-  gains chosen here (robot-facts gives none).
+  feed-forward; stiffness from the robot file's ``sim`` section, its
+  ``arm_kp`` or ``M_ii (2 pi servo_frequency)^2`` from the arm's inertia at
+  home; damping critical for each joint's inertia at home, integrated
+  implicitly), and position servos on the hand joints that stall on the object
+  at the robot file's ``hand.stall_force`` (default the URDF's ``effort``); the
+  arm's force limits are the URDF's ``effort``.
+- **The tool frame**: a body at the planner's tool frame when the URDF has none
+  (the Panda's is made on its hand link: :class:`~pushgrasp_ros.robot.model.RobotModel`).
 - **The world**: the table (a box), each scene object a free body (its shape,
   a mass drawn in ``object_mass``), frictions drawn per trial: object-table
   in ``table_friction``, object-finger in ``finger_friction`` (the latter
@@ -36,8 +41,6 @@ import numpy as np
 
 from pushgrasp_ros.shapes import Cylinder
 
-ARM_KP = (800.0, 800.0, 400.0, 400.0, 200.0, 200.0, 100.0)  # N m / rad
-HAND_KP = 20.0  # N m / rad, spread and proximal joints
 ROBOT_CONTYPE, ROBOT_CONAFFINITY = 1, 0
 WORLD_CONTYPE, WORLD_CONAFFINITY = 2, 3
 
@@ -49,9 +52,9 @@ class SimOptions:
     timestep: float = 0.002
     link_density: float = 500.0  # kg / m^3 of the robot's collision shapes
     frame_mass: float = 0.05  # kg, bodies without shapes
-    arm_kp: tuple[float, ...] = ARM_KP
+    arm_kp: tuple[float, ...] | None = None  # N m / rad per arm joint; None: the robot file's (``sim``)
     arm_damping_ratio: float = 1.0
-    hand_kp: float = HAND_KP
+    hand_kp: float | None = None  # the finger servos' stiffness; None: the robot file's stall force / stall error
     object_mass: tuple[float, float] = (0.3, 0.5)  # kg, uniform per object and trial
     table_friction: tuple[float, float] = (0.2, 0.6)
     finger_friction: tuple[float, float] = (0.3, 0.8)
@@ -75,10 +78,10 @@ class World:
 
     model: object  # mujoco.MjModel
     data: object  # mujoco.MjData
-    arm_qpos: np.ndarray  # [7] qpos addresses of the arm joints
-    hand_qpos: np.ndarray  # [4] spread, F1/F2/F3 proximal
-    arm_dof: np.ndarray  # [7] dof addresses
-    actuators: np.ndarray  # [11] arm then hand actuator ids
+    arm_qpos: np.ndarray  # [n_arm] qpos addresses of the arm joints
+    hand_qpos: np.ndarray  # [n_hand] the hand joints (the WAM: spread, F1/F2/F3 proximal)
+    arm_dof: np.ndarray  # [n_arm] dof addresses
+    actuators: np.ndarray  # [n_arm + n_hand] arm then hand actuator ids
     objects: dict[str, int]  # object id -> body id
     object_qpos: dict[str, int]  # object id -> qpos address of its free joint
     robot_geoms: np.ndarray  # geom ids of the robot
@@ -87,8 +90,18 @@ class World:
     tool_body: int
     frictions: dict[str, float] = field(default_factory=dict)
     masses: dict[str, float] = field(default_factory=dict)
-    arm_kp: np.ndarray = field(default_factory=lambda: np.zeros(7))
-    arm_kd: np.ndarray = field(default_factory=lambda: np.zeros(7))
+    arm_kp: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    arm_kd: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    hand_kp: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    hand_force: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    @property
+    def n_arm(self) -> int:
+        return len(self.arm_qpos)
+
+    def settings(self) -> dict:
+        """The servo gains this world was built with (for a report)."""
+        return {"arm_kp": [round(float(k), 3) for k in self.arm_kp], "arm_kd": [round(float(k), 4) for k in self.arm_kd], "hand_kp": [float(k) for k in self.hand_kp], "hand_force": [float(f) for f in self.hand_force]}
 
 
 def servo(world: World, arm_q: np.ndarray, arm_v: np.ndarray, hand_q: np.ndarray) -> None:
@@ -97,9 +110,9 @@ def servo(world: World, arm_q: np.ndarray, arm_v: np.ndarray, hand_q: np.ndarray
     The arm's servos exert kp (q_set - q) - kd qdot; with q_set = arm_q + kd / kp arm_v that is
     kp (arm_q - q) + kd (arm_v - qdot), within the joints' effort.
     """
-    d = world.data
-    d.ctrl[world.actuators[:7]] = arm_q + world.arm_kd / world.arm_kp * arm_v
-    d.ctrl[world.actuators[7:]] = hand_q
+    d, n = world.data, world.n_arm
+    d.ctrl[world.actuators[:n]] = arm_q + world.arm_kd / world.arm_kp * arm_v
+    d.ctrl[world.actuators[n:]] = hand_q
 
 
 def _quat_yaw(yaw: float) -> list[float]:
@@ -112,17 +125,77 @@ def _root_link(robot) -> str:
     return m.frames[m.frames[m.getFrameId(m.names[1])].parentFrame].name
 
 
+def mujoco_urdf(urdf_path, package_dirs) -> str:
+    """The URDF's text as MuJoCo's importer should read it: each mesh's ``package://`` (or
+    relative) path made absolute through ``package_dirs``, the visual shapes dropped (only the
+    collision shapes are simulated, and MuJoCo reads no COLLADA), the tool body kept.
+
+    Raises ``ValueError`` naming a mesh that is in none of the package directories.
+    """
+    import os
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(urdf_path).getroot()
+    for link in root.findall("link"):
+        for visual in link.findall("visual"):
+            link.remove(visual)
+    base = os.path.dirname(os.path.abspath(urdf_path))
+    for mesh in root.iter("mesh"):
+        name = mesh.get("filename", "")
+        rel = name[len("package://") :] if name.startswith("package://") else name
+        found = [p for p in ([os.path.join(d, rel) for d in package_dirs] + [os.path.join(base, rel)]) if os.path.isfile(p)]
+        if not found:
+            raise ValueError(f"{urdf_path}: mesh {name!r} is in none of {', '.join(package_dirs) or base}")
+        mesh.set("filename", os.path.abspath(found[0]))
+    ext = ET.SubElement(root, "mujoco")
+    ET.SubElement(ext, "compiler", {"strippath": "false", "discardvisual": "true", "fusestatic": "false"})
+    return ET.tostring(root, encoding="unicode")
+
+
+def _robot_spec(robot):
+    """The robot's ``MjSpec``: our primitive URDF as it is, a URDF with meshes through :func:`mujoco_urdf`."""
+    import mujoco
+
+    if not robot.config.example_robot_data:
+        return mujoco.MjSpec.from_file(str(robot.urdf_path))
+    return mujoco.MjSpec.from_string(mujoco_urdf(robot.urdf_path, robot.config.package_dirs))
+
+
+def _tool_body(spec, robot) -> str:
+    """The name of the body at the planner's tool frame: the URDF's link of that name, else a body
+    added on the tool frame's parent link where the planner's model puts the frame."""
+    import pinocchio as pin
+
+    name = robot.model.frames[robot.tool_id].name
+    if spec.body(name) is not None:
+        return name
+    m = robot.model
+    parent = m.frames[m.frames[robot.tool_id].parentFrame]
+    data = m.createData()
+    pin.framesForwardKinematics(m, data, pin.neutral(m))
+    X = data.oMf[m.getFrameId(parent.name)].actInv(data.oMf[robot.tool_id])
+    body = spec.body(parent.name)
+    if body is None:
+        raise ValueError(f"robot {robot.config.name!r}: the tool frame's parent {parent.name!r} is not a body of MuJoCo's model")
+    tool = body.add_body()
+    tool.name = name
+    tool.pos = X.translation.tolist()
+    q = pin.Quaternion(X.rotation)
+    tool.quat = [q.w, q.x, q.y, q.z]
+    return name
+
+
 def build_world(robot, scene, poses: dict[str, np.ndarray] | None = None, rng: np.random.Generator | None = None, options: SimOptions | None = None) -> World:
     """The robot, the table and the scene's objects (at ``poses``: id -> (x, y, yaw), default their means)."""
     import mujoco
 
     ARM_JOINTS, HAND_JOINTS, HAND_LINKS = robot.arm_joints, robot.hand_joints, set(robot.hand_links)  # noqa: N806
-    if robot.config.example_robot_data:
-        raise ValueError(f"3-D execution models our own URDFs (their shapes are primitives); {robot.config.name!r} comes from example-robot-data")
     opts = options or SimOptions()
     rng = rng if rng is not None else np.random.default_rng(0)
-    spec = mujoco.MjSpec.from_file(str(robot.urdf_path))
+    spec = _robot_spec(robot)
     spec.compiler.fusestatic = False  # keep the tool frame's body
+    tool_name = _tool_body(spec, robot)
+    n_arm = len(ARM_JOINTS)
     spec.option.timestep = opts.timestep
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
@@ -136,7 +209,7 @@ def build_world(robot, scene, poses: dict[str, np.ndarray] | None = None, rng: n
         if body.name == "world":
             continue
         body.gravcomp = 1.0
-        if not body.geoms:
+        if not body.geoms and not body.explicitinertial:
             body.mass = opts.frame_mass
             body.inertia = [1e-5, 1e-5, 1e-5]
             body.explicitinertial = True
@@ -165,24 +238,33 @@ def build_world(robot, scene, poses: dict[str, np.ndarray] | None = None, rng: n
         if eq.type == mujoco.mjtEq.mjEQ_JOINT:
             eq.solref = [2 * opts.timestep, 1.0]
             eq.solimp = [0.95, 0.99, 0.001, 0.5, 2.0]
-    # Position servos, force limits from the URDF's effort.
+    # Position servos, the arm's force limits from the URDF's effort, the hand's from the robot file.
     efforts = {j.name: float(robot.model.effortLimit[robot.model.joints[robot.model.getJointId(j.name)].idx_v]) for j in spec.joints if robot.model.existJointName(j.name)}
+    hc = robot.config.hand
+    hand_force = {n: hc.stall_force or efforts.get(n, 10.0) for n in HAND_JOINTS}
+    hand_kp = {n: opts.hand_kp if opts.hand_kp is not None else hand_force[n] / hc.stall_error for n in HAND_JOINTS}
+    sim = robot.config.sim
+    file_kp = opts.arm_kp if opts.arm_kp is not None else sim.arm_kp or None  # None: from the inertia, below
+    if file_kp is not None and len(file_kp) != n_arm:
+        raise ValueError(f"arm_kp has {len(file_kp)} stiffnesses for {n_arm} arm joints")
     names = list(ARM_JOINTS) + list(HAND_JOINTS)
     for k, name in enumerate(names):
         act = spec.add_actuator()
         act.name = f"servo_{name}"
         act.target = name
         act.trntype = mujoco.mjtTrn.mjTRN_JOINT
-        if k < 7:
+        if k < n_arm:
             # Arm: position servos with damping (set below, once the inertia is known); :func:`servo`
             # offsets the set point by the trajectory's velocity: PD with velocity feed-forward,
             # its damping integrated implicitly by MuJoCo (stable with stiff gains).
-            act.set_to_position(kp=opts.arm_kp[k], kv=1.0)
+            act.set_to_position(kp=float(file_kp[k]) if file_kp is not None else 1.0, kv=1.0)  # damping set once the inertia is known
+            force = efforts.get(name, 10.0)
         else:
             # Hand: position servos that stall on the object at their force limit, as the BarrettHand's do.
-            act.set_to_position(kp=opts.hand_kp, kv=0.0)
+            act.set_to_position(kp=hand_kp[name], kv=0.0)
+            force = hand_force[name]
         act.forcelimited = True
-        act.forcerange = [-efforts.get(name, 10.0), efforts.get(name, 10.0)]
+        act.forcerange = [-force, force]
         act.ctrllimited = False
     # The table and the objects.
     t = scene.table
@@ -227,14 +309,27 @@ def build_world(robot, scene, poses: dict[str, np.ndarray] | None = None, rng: n
     model = spec.compile()
     data = mujoco.MjData(model)
     jid = lambda n: model.joint(n).id  # noqa: E731
-    # Damping gains: critically damped (times arm_damping_ratio) for each joint's own inertia at home.
+    # Gains: stiffness from the options, the robot file, or each joint's own inertia at home;
+    # damping critical (times arm_damping_ratio) for that inertia.
     arm_dof = np.array([model.jnt_dofadr[jid(n)] for n in ARM_JOINTS])
     data.qpos[[model.jnt_qposadr[jid(n)] for n in ARM_JOINTS]] = robot.config.home_joints
     mujoco.mj_forward(model, data)
     M = np.zeros((model.nv, model.nv))
     mujoco.mj_fullM(model, data, M)
-    kp = np.asarray(opts.arm_kp, dtype=float)
-    kd = 2.0 * opts.arm_damping_ratio * np.sqrt(kp * np.diag(M)[arm_dof])
+    inertia = np.diag(M)[arm_dof]
+    if file_kp is not None:
+        kp = np.asarray(file_kp, dtype=float)
+    else:
+        kp = inertia * (2.0 * math.pi * sim.servo_frequency) ** 2
+        for k, name in enumerate(ARM_JOINTS):
+            a = model.actuator(f"servo_{name}").id
+            model.actuator_gainprm[a, 0] = kp[k]
+            model.actuator_biasprm[a, 1] = -kp[k]
+        # The state as if compiled with these gains (the solver's warm start included).
+        mujoco.mj_resetData(model, data)
+        data.qpos[[model.jnt_qposadr[jid(n)] for n in ARM_JOINTS]] = robot.config.home_joints
+        mujoco.mj_forward(model, data)
+    kd = 2.0 * opts.arm_damping_ratio * np.sqrt(kp * inertia)
     for k, name in enumerate(ARM_JOINTS):
         model.actuator_biasprm[model.actuator(f"servo_{name}").id, 2] = -kd[k]
     robot_bodies = {model.body(b.name).id for b in spec.bodies if b.name != "world" and not b.name.startswith("obj_")}
@@ -252,11 +347,13 @@ def build_world(robot, scene, poses: dict[str, np.ndarray] | None = None, rng: n
         robot_geoms=robot_geoms,
         hand_geoms=np.array([i for i in robot_geoms if model.geom_bodyid[i] in hand_bodies]),
         table_geom=model.geom("table").id,
-        tool_body=model.body("bh_tool").id,
+        tool_body=model.body(tool_name).id,
         frictions={"finger": finger_mu, "table": table_mu},
         masses=masses,
         arm_kp=kp,
         arm_kd=kd,
+        hand_kp=np.array([hand_kp[n] for n in HAND_JOINTS], dtype=float),
+        hand_force=np.array([hand_force[n] for n in HAND_JOINTS], dtype=float),
     )
 
 
@@ -287,8 +384,8 @@ def set_configuration(world: World, q_full_pin: np.ndarray, robot) -> None:
     for follower, leader, ratio in _mimics(robot.urdf_path):
         d.qpos[m.jnt_qposadr[m.joint(follower).id]] = ratio * d.qpos[m.jnt_qposadr[m.joint(leader).id]]
     d.qvel[:] = 0.0
-    d.ctrl[world.actuators[:7]] = arm
-    d.ctrl[world.actuators[7:]] = hand
+    d.ctrl[world.actuators[: world.n_arm]] = arm
+    d.ctrl[world.actuators[world.n_arm :]] = hand
     mujoco.mj_forward(m, d)
 
 

@@ -103,7 +103,7 @@ CASES = {
     ("plan", "--png"): [["plan", "--png", BADDIR]],
     ("plan", "--checks"): [["plan", "--checks", "all"]],
     ("bench", "--tiers"): [["bench", "clutter", "--tiers", "attic"]],
-    ("bench", "--seeds"): [["bench", "clutter", "--seeds", "-1"]],
+    ("bench", "--seeds"): [["bench", "clutter", "--seeds", "-1"], ["bench", "table1", "--seeds", "1"]],
     ("bench", "--clutter-trials"): [["bench", "clutter", "--clutter-trials", "-1"]],
     ("plan", "--time-budget"): [["plan", "--time-budget", "0"], ["plan", "--time-budget", "nan"]],
     ("validate-plan", "--scene"): [["validate-plan", "--scene", NOPE]],
@@ -124,6 +124,7 @@ CASES = {
     ("run", "--controller"): [["run", "--goal", "x", "--controller", "bad name!"]],
     ("run", "--wait"): [["run", "--goal", "x", "--wait", "0"]],
     ("sim", "--disturb"): [["sim", "--disturb", "nan"]],
+    ("sim", "--robot"): [["sim", "--robot", "nope"]],
     ("bench", "--attempts"): [["bench", "closed-loop", "--attempts", "0"]],
     ("bench", "--cells"): [["bench", "closed-loop", "--cells", "sigma5-none"]],
     ("call", "--goal"): [["call", "--goal", ""]],
@@ -163,12 +164,15 @@ CASES = {
     ("bench", "--problems"): [["bench", "robot", "--problems", "0"]],
     ("bench", "--requests"): [["bench", "service", "--requests", "0"]],
     ("bench", "--seed"): [["bench", "robot", "--seed", "-1"], ["bench", "table1", "--seed", "x"]],
-    ("bench", "--goal"): [["bench", "table1", "--goal", "nope"], ["bench", "robot", "--goal", "juice_box"]],
+    ("bench", "--goal"): [
+        ["bench", "table1", "--goal", "nope"], ["bench", "robot", "--goal", "juice_box"], ["bench", "table1", "--goal", "juice_box,juice_bottle"],
+        ["bench", "execution", "--3d", "--goal", "juice_box,nope"],
+    ],  # fmt: skip
     ("bench", "--ray"): [["bench", "robot", "--ray"], ["bench", "table1", "--ray", "no such address"]],
     ("bench", "--ray-cpus"): [["bench", "table1", "--ray-cpus", "0"], ["bench", "table1", "--ray-cpus", "2"]],
     ("cache warm", "--ray"): [["cache", "warm", "--ray", "no such address"]],
     ("cache warm", "--ray-cpus"): [["cache", "warm", "--ray-cpus", "0"], ["cache", "warm", "--ray-cpus", "2"]],
-    ("bench", "--robot"): [["bench", "table1", "--robot", "nope"], ["bench", "mechanics", "--robot", "panda"]],
+    ("bench", "--robot"): [["bench", "table1", "--robot", "nope"], ["bench", "mechanics", "--robot", "panda"], ["bench", "execution", "--robot", "panda"]],
     # --robot: a name not in config/robots/, or given with --robot-config.
     **{
         (cmd, "--robot"): [[*cmd.split(), *extra, "--robot", "nope"], [*cmd.split(), *extra, "--robot", "panda", "--robot-config", "config/robots/panda.yaml"]]

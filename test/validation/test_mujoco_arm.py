@@ -116,3 +116,41 @@ def test_wilson_interval():
     lo, hi = wilson_interval(95, 100)
     assert lo == pytest.approx(0.888, abs=0.002) and hi == pytest.approx(0.978, abs=0.002)
     assert dataclasses.is_dataclass(__import__("pushgrasp_ros.validation.mujoco_arm", fromlist=["SimOptions"]).SimOptions)
+
+
+@pytest.fixture(scope="module")
+def panda():
+    from pushgrasp_ros.robot.config import load_robot_config
+
+    return RobotModel(load_robot_config(robot="panda"))
+
+
+def test_panda_world_from_its_urdf_matches_pinocchio(panda):
+    """The Panda's MuJoCo world comes from example-robot-data's URDF (meshes as convex hulls): its
+    tool body (made by the planner on panda_hand) and fingers sit where Pinocchio puts them."""
+    world = build_world(panda, load_scene("config/scenes/panda.yaml"))
+    assert world.model.nmesh >= 8 and world.n_arm == 7 and len(world.hand_qpos) == 1
+    rng = np.random.default_rng(1)
+    for _ in range(10):
+        q = panda.full_q(panda.random_arm_q(rng), float(rng.uniform(0.072, 0.095)))
+        set_configuration(world, q, panda)
+        X = panda.tool_pose(q).homogeneous
+        T = tool_pose(world)
+        assert np.linalg.norm(T[:3, 3] - X[:3, 3]) < 1e-6
+        np.testing.assert_allclose(T[:3, :3], X[:3, :3], atol=1e-6)
+    # Gains from the arm's inertia (no arm_kp in panda.yaml) and the gripper's stall force from its file.
+    assert np.all(world.arm_kp > 0) and len(set(np.round(world.arm_kp, 3))) > 1
+    assert world.hand_force.tolist() == [panda.config.hand.stall_force] == [70.0]
+
+
+def test_panda_plan_executes_in_3d(panda):
+    scene = load_scene("config/scenes/panda.yaml")
+    planner = Planner(panda)
+    planner.prepare_scene(scene, None)
+    res = planner.plan(scene, kind=PlannerKind.PUSHGRASP, seed=0)
+    assert res.ok, res.message
+    doc = simulate_plan(panda, scene, res.to_json(), scene.goal, trials=3, seed=1)
+    assert doc["successes"] >= 2, doc["reasons"]
+    ok = [r for r in doc["runs"] if r["success"]]
+    assert all(r["goal_rise"] > 0.05 and r["max_tracking_error"] < 0.05 and not r["hits"] for r in ok)
+    assert doc["settings"]["hand_force"] == [70.0]
