@@ -23,7 +23,7 @@ trajectory:
   push_speed: 0.05             # m/s
   push_accel: 0.25             # m/s^2
 safety:
-  clearance: 0.005             # m between the hand at a static grasp or push start and every pose sample
+  clearance: 0.005             # m between the hand at a static grasp or push start and every obstacle sample (the goal: grasp.palm_clearance of config/robots/)
   arm_table_clearance: 0.005   # m between the arm's links (not the hand's) and the table top, every stage
   max_collision_risk: 0.05     # reject candidates whose trajectory touches other objects in more of the fresh draws
   collision_draws: 1000        # fresh joint draws of the objects' poses for that collision estimate

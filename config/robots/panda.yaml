@@ -27,6 +27,19 @@ hand:
   # short of closed (stiffness 14 kN/m).
   stall_force: 70.0
   stall_error: 0.005
+grasp:
+  # Measured in MuJoCo (python -m pushgrasp_ros.validation.grasp_margins --robot panda --object
+  # tomato_soup_can | juice_box; README, "Robots"): a static grasp lifted every trial with the
+  # object touching the palm, and with its centre 2 mm (the soup can) or 6 mm (the juice box)
+  # inside the fingertip line; none at 0 and 4 mm.  So: 2 mm from the palm, 8 mm deep.
+  palm_clearance: 0.002
+  centre_depth: 0.008
+  # The capture margin stays 10 mm (deeper leaves the bottle, 3.4 cm in radius, no room in
+  # 4.7 cm deep fingers).  A juice box at 0.095 still turning flush against the palm when the
+  # quasi-static push ended (validate-capture: 1 false positive in 1800 pushes) was in after
+  # 3 cm more: every push goes 4 cm further (0 false positives in the same 1800).
+  capture_margin: 0.010
+  settle_push: 0.04
 table:
   height: 0.74
   size: [1.2, 0.8]

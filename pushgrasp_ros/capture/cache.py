@@ -60,7 +60,7 @@ def region_key(
         "aperture": round(float(aperture), 9),
         "bounds": bounds.to_json(),
         "c_max": conservative_limit_ratio(obj.footprint()),
-        "capture_margin": CAPTURE_MARGIN,
+        "capture_margin": float(getattr(hand, "capture_margin", CAPTURE_MARGIN)),
         "grid": {k: float(v) for k, v in asdict(grid).items()},
         "hand": hand.to_json(),
     }

@@ -14,7 +14,7 @@ from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
 
-from pushgrasp_ros.capture.region import CAPTURE_MARGIN, CaptureRegion, GridOptions, ParameterBounds, region_grid
+from pushgrasp_ros.capture.region import CaptureRegion, GridOptions, ParameterBounds, region_grid
 from pushgrasp_ros.hand.barrett import BarrettHandGeometry, PlanarHand, planar_hand, points_in_convex_polygon, shrink_convex_polygon
 from pushgrasp_ros.mechanics.push import Pusher, PushOptions, Stop, conservative_limit_ratio
 from pushgrasp_ros.objects import ObjectSpec, parse_object_spec
@@ -50,7 +50,7 @@ def _simulate_line(pusher: Pusher, polygon: np.ndarray, x_ref: float, y: float, 
 def _line_worker(args: tuple) -> list[tuple[float, float, bool]]:
     hand, footprint, options, dmax, lines = args
     pushers = [Pusher(hand, footprint, o) for o in options]
-    polygon = shrink_convex_polygon(hand.captured_polygon, CAPTURE_MARGIN)
+    polygon = shrink_convex_polygon(hand.captured_polygon, hand.capture_margin)
     x_far = pushers[0].model.x_max + footprint.bounding_radius + 0.01
     out = []
     for y, th in lines:
@@ -108,7 +108,7 @@ def kernel_arrays(hand: PlanarHand, footprint, options: list[PushOptions]) -> di
         "ux": np.ascontiguousarray(ux),
         "uy": np.ascontiguousarray(uy),
         "elen": np.ascontiguousarray(elen),
-        "poly": np.ascontiguousarray(shrink_convex_polygon(hand.captured_polygon, CAPTURE_MARGIN)),
+        "poly": np.ascontiguousarray(shrink_convex_polygon(hand.captured_polygon, hand.capture_margin)),
         "y_span": float(np.max(np.abs(hand.captured_polygon[:, 1]))),
         "rb": rb,
         "x_min": x_min,
@@ -117,7 +117,7 @@ def kernel_arrays(hand: PlanarHand, footprint, options: list[PushOptions]) -> di
 
 
 def holds_nothing(hand: PlanarHand, footprint) -> bool:
-    """True if no object centre can end ``CAPTURE_MARGIN`` inside the hand polygon.
+    """True if no object centre can end the hand's ``capture_margin`` inside the hand polygon.
 
     The object cannot pass the palm, so its centre stays at least its inradius
     (the smallest distance from the centre to its boundary) in front of the
@@ -127,7 +127,7 @@ def holds_nothing(hand: PlanarHand, footprint) -> bool:
     simulation gives there too (the bottle and the Pop-Tarts box at 0.30 m),
     only without pushing each line the whole ``D_max`` first.
     """
-    poly = shrink_convex_polygon(hand.captured_polygon, CAPTURE_MARGIN)
+    poly = shrink_convex_polygon(hand.captured_polygon, hand.capture_margin)
     p0, p1, r = hand.segments()
     palm = hand.finger_sides == 0
     palm_front = float(np.max(np.maximum(p0[palm, 0], p1[palm, 0]) + r[palm]))

@@ -6,8 +6,10 @@ Definitions
 polygon bounded by the palm, the inner sides of both fingers and the segment
 joining the fingertips (:attr:`PlanarHand.captured_polygon`), the paper's
 conservative stand-in for the closing fingers.  The model asks for more: the
-centre must end at least :data:`CAPTURE_MARGIN` (10 mm) inside that polygon, so
-that an object pushed "just to the fingertip line" is not counted on a knife edge.
+centre must end at least the hand's capture margin inside that polygon (the robot
+file's ``grasp.capture_margin``; :data:`CAPTURE_MARGIN`, 10 mm, for both hands so
+far), so that an object pushed "just to the fingertip line" is not counted on a
+knife edge.
 
 *Minimum push distance* ``d(p)`` of an object pose ``p = (x, y, theta)`` in
 the hand frame: the shortest push after which the object is captured and
@@ -57,7 +59,7 @@ from pushgrasp_ros.objects import ObjectSpec
 MODEL_VERSION = 6
 
 #: How far inside the hand polygon the model requires the object's centre to
-#: end (m).  Validation (MuJoCo) uses the polygon itself.  In MuJoCo a box
+#: end (m), unless the robot file says otherwise (``grasp.capture_margin``).  Validation (MuJoCo) uses the polygon itself.  In MuJoCo a box
 #: pushed by a wide-open hand rests 6-9 mm further out than the quasi-static
 #: model puts it (it has not finished turning flush when the push ends); with
 #: 5 mm that gave false positives at a = 0.26 m, where the hand polygon is
@@ -172,12 +174,18 @@ class CaptureRegion:
     # ------------------------------------------------------------------
     @cached_property
     def _cell_bounds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Per grid cell [nt * (ny - 1)]: the worst of its four corners (max x_ref, min b, all valid)."""
+        """Per grid cell [nt * (ny - 1)]: the worst of its four corners (max x_ref, min b, all valid).
+
+        Where a cell's objects need a push (``b < x_ref``), ``b`` moves back by the hand's
+        ``settle_push``: every push goes that much further than the quasi-static model needs."""
         nt = self.thetas.shape[0]
         k1 = (np.arange(nt) + 1) % nt if nt > 1 else np.zeros(1, dtype=np.int64)
         corners = lambda a: (a[:, :-1], a[:, 1:], a[k1, :-1], a[k1, 1:])  # noqa: E731
         x_ref = np.maximum.reduce(corners(self.x_ref)).ravel()
         b = np.minimum.reduce(corners(self.b)).ravel()
+        settle = float(getattr(self.hand, "settle_push", 0.0))
+        if settle:
+            b = np.where(b < x_ref, b - settle, b)
         valid = np.logical_and.reduce(corners(self.valid)).ravel()
         return x_ref, b, valid
 

@@ -115,11 +115,17 @@ class BarrettHandGeometry:
     #: body and wrist seen from above while pushing: the clearance-only capsule behind the palm.
     wrist_length: float = 0.06
     body_radius: float = 0.047
+    #: How far inside the captured polygon a push must leave the object's centre (m): the robot
+    #: file's ``grasp.capture_margin`` (:class:`~pushgrasp_ros.robot.config.GraspMargins`); a
+    #: region's cache key holds it apart from the geometry.
+    capture_margin: float = 0.010
+    #: How much further than a region's minimum every push goes (m): ``grasp.settle_push``.
+    settle_push: float = 0.0
 
     name = "barrett"
 
     def to_json(self) -> dict:
-        return {k: float(v) for k, v in asdict(self).items() if k not in ("wrist_length", "body_radius")}
+        return {k: float(v) for k, v in asdict(self).items() if k not in ("wrist_length", "body_radius", "capture_margin", "settle_push")}
 
     # --- the hand interface (see :class:`pushgrasp_ros.hand.parallel.ParallelGripper`) --------
     def planar(self, aperture: float) -> PlanarHand:
@@ -224,6 +230,9 @@ class PlanarHand:
     #: The parts' true sections (convex polygons [m, 2], CCW) where the capsules only trace
     #: them (a parallel gripper's boxes and meshes); empty: the capsules are the parts.
     outlines: tuple[np.ndarray, ...] = ()
+    #: How far inside ``captured_polygon`` a push must leave the object's centre (m): its hand's
+    #: ``capture_margin`` (the robot file's ``grasp.capture_margin``).
+    capture_margin: float = 0.010
 
     @property
     def finger_sides(self) -> np.ndarray:
@@ -279,7 +288,7 @@ def planar_hand(aperture: float, geometry=None) -> PlanarHand:
         ]
     )
     body = (Capsule("body", (-(g.palm_height + g.wrist_length), 0.0), (-0.02, 0.0), g.body_radius),)
-    return PlanarHand(aperture=float(aperture), capsules=tuple(capsules), captured_polygon=polygon, geometry=g, body=body)
+    return PlanarHand(aperture=float(aperture), capsules=tuple(capsules), captured_polygon=polygon, geometry=g, body=body, capture_margin=g.capture_margin)
 
 
 def shrink_convex_polygon(polygon: np.ndarray, margin: float) -> np.ndarray:

@@ -137,8 +137,12 @@ class ParallelGripper:
 
     name = "parallel"
 
-    def __init__(self, shapes: GripperShapes, palm: str, fingers: tuple[str, str]):
+    def __init__(self, shapes: GripperShapes, palm: str, fingers: tuple[str, str], capture_margin: float = 0.010, settle_push: float = 0.0):
         m = shapes.model
+        #: How far inside the captured polygon a push must leave the object's centre (m).
+        self.capture_margin = float(capture_margin)
+        #: How much further than a region's minimum every push goes (m).
+        self.settle_push = float(settle_push)
         for link in (palm, *fingers):
             if not m.existFrame(link):
                 raise ValueError(f"hand link {link!r} is not in {shapes.source}")
@@ -285,7 +289,8 @@ class ParallelGripper:
             corners += [(float(o[:, 0].max()), y), (float(o[:, 0].min()), y), (palm_front, y)]
         polygon = convex_outline(np.array(corners))
         return PlanarHand(
-            aperture=float(aperture), capsules=tuple(parts), captured_polygon=polygon, geometry=self, body=tuple(body), outlines=tuple(o for _, o in outlines)
+            aperture=float(aperture), capsules=tuple(parts), captured_polygon=polygon, geometry=self, body=tuple(body), outlines=tuple(o for _, o in outlines),
+            capture_margin=self.capture_margin,
         )
 
     def to_json(self) -> dict:

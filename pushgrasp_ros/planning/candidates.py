@@ -101,7 +101,11 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
     obs_r0 = np.concatenate([d[1] for d in discs]) if discs else np.zeros(0)  # [m]
     obs_r = obs_r0 + opts.clearance
     goal_xy, goal_r = covering_discs(goal_obj, g)
-    goal_r = goal_r + opts.clearance
+    margins = robot.config.grasp  # the hand's own: palm clearance, static centre depth, capture margin
+    goal_r = goal_r + margins.palm_clearance
+    # A static grasp's far bound: where a line holds its object on contact (b >= x_ref), b is the
+    # capture polygon's far edge less the capture margin; a static grasp wants the centre depth.
+    static_shift = margins.capture_margin - margins.centre_depth
     X_WB = robot.X_WB
     shoulder = X_WB.act(robot.shoulder)
     arm = (robot.tool_to_wrist, robot.arm_reach)
@@ -151,6 +155,8 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
             gfront, _ = clearance(gdy0[:, None, :] - offsets[None, :, None], goal_r)  # [nd, no, goal discs]
             lo = np.maximum(lo, np.max(gfront - gdx0[:, None, :], axis=2))
             hi = np.min(b_line - gx0[:, None, :], axis=2)  # largest back-up with every sample in the hand
+            if static_shift != 0.0:
+                hi = np.min(np.where(b_line >= x_ref, b_line + static_shift, -np.inf) - gx0[:, None, :], axis=2)
             oy = oy0[:, None, :] - offsets[None, :, None]  # [nd, no, near discs]
             front, back = clearance(oy, c_r)
             front0 = clearance(oy, c_r0)[0]  # sweep: no clearance
@@ -163,7 +169,7 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
             lo_r, hi_r, off, vh_r = lo[J, K], hi[J, K], offsets[K], VH[J]
             side = mean[None, :] + off[:, None] * PH[J]  # hand origin before the back-up
             static_ok = lo_r <= hi_r
-            b_s = (lo_r + hi_r) / 2
+            b_s = np.where(static_ok, (lo_r + hi_r) / 2, lo_r)  # no static grasp where not static_ok (and no inf - inf)
             s_chk = offset_checks(ox0_r, front_r, back_r, front0_r, b_s, np.zeros(len(J)), side - b_s[:, None] * vh_r, vh_r, shoulder, z_push, *arm)
             if pushes:
                 ahead = np.isfinite(front_r) & (ox0_r + lo_r[:, None] > back_r)

@@ -43,7 +43,9 @@ class PlannerOptions:
     fallback_time: time bound (s) of the approach planned against every
         sample, used when the quick route through the per-object hulls fails.
     clearance: the smallest distance (m) between the hand at a static grasp
-        or a push start and any pose sample, goal or obstacle.
+        or a push start and any obstacle's pose sample.  From the goal's
+        samples the hand keeps its own ``grasp.palm_clearance`` (the robot
+        file's, measured for that hand).
     extend_step, extend_steps: where the closing fingers would hit an obstacle
         sample, the push-grasp planner tries pushes longer by up to
         ``extend_steps`` steps of ``extend_step`` (m), within D_max.

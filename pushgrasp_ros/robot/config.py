@@ -107,14 +107,18 @@ class GraspMargins:
     grasp (no push): closing fingers then carry the object into the hand.
     capture_margin: how far inside the hand polygon a push must leave the object's centre
     to count it captured (the capture regions' model; part of their cache key).
+    settle_push: how much further (m) than the capture region's minimum every push-grasp
+    pushes (a push that captures stays captured for any longer push up to D_max): an object
+    still turning flush against the palm when the quasi-static model has it in.
     """
 
     palm_clearance: float = 0.005
     centre_depth: float = 0.010
     capture_margin: float = 0.010
+    settle_push: float = 0.0
 
     def __post_init__(self) -> None:
-        for name in ("palm_clearance", "centre_depth", "capture_margin"):
+        for name in ("palm_clearance", "centre_depth", "capture_margin", "settle_push"):
             v = getattr(self, name)
             if not (isinstance(v, float) and math.isfinite(v) and 0.0 <= v <= 0.05):
                 raise ValueError(f"grasp.{name} must be a distance in [0, 0.05] m, got {v!r}")
@@ -237,7 +241,7 @@ def load_robot_config(path: str | Path | None = None, robot: str | None = None) 
         "hand": {"kind", "joints", "links", "palm", "fingers", "apertures", "stall_force", "stall_error"},
         "table": {"height", "size", "center", "thickness"},
         "push": {"height"},
-        "grasp": {"palm_clearance", "centre_depth", "capture_margin"},
+        "grasp": {"palm_clearance", "centre_depth", "capture_margin", "settle_push"},
         "sim": {"arm_kp", "servo_frequency"},
     }
     secs = check_sections(str(path), read_yaml_mapping(path), schema)
@@ -270,7 +274,7 @@ def load_robot_config(path: str | Path | None = None, robot: str | None = None) 
             stall_error=_finite("hand.stall_error", [h.get("stall_error", hd.stall_error)])[0],
         )
         gd = GraspMargins()
-        grasp = GraspMargins(**{k: _finite(f"grasp.{k}", [g.get(k, getattr(gd, k))])[0] for k in ("palm_clearance", "centre_depth", "capture_margin")})
+        grasp = GraspMargins(**{k: _finite(f"grasp.{k}", [g.get(k, getattr(gd, k))])[0] for k in ("palm_clearance", "centre_depth", "capture_margin", "settle_push")})
         sim = SimConfig(
             arm_kp=_finite("sim.arm_kp", sm.get("arm_kp", ())),
             servo_frequency=_finite("sim.servo_frequency", [sm.get("servo_frequency", SimConfig.servo_frequency)])[0],

@@ -96,14 +96,14 @@ class RobotModel:
         self.tool_id = self.model.getFrameId(c.tool_frame)
         self.data = self.model.createData()
         if c.hand.kind == "barrett":
-            self.hand = hand or BarrettHandGeometry()
+            self.hand = hand or BarrettHandGeometry(capture_margin=c.grasp.capture_margin, settle_push=c.grasp.settle_push)
         else:
             if len(self.hand_q_idx) != 1:
                 raise ValueError(f"a parallel gripper has one actuated finger joint, got {len(self.hand_q_idx)}")
             shapes = GripperShapes(
                 self.model, self.collision_model(), self.tool_id, int(self.hand_q_idx[0]), self.hand_joints[0], str(self.urdf_path), (_gripper_of, (c,)),
             )  # fmt: skip
-            self.hand = ParallelGripper(shapes, c.hand.palm, tuple(c.hand.fingers))
+            self.hand = ParallelGripper(shapes, c.hand.palm, tuple(c.hand.fingers), capture_margin=c.grasp.capture_margin, settle_push=c.grasp.settle_push)
         lo = self.model.lowerPositionLimit[self.arm_q_idx].copy()
         hi = self.model.upperPositionLimit[self.arm_q_idx].copy()
         vel = self.model.velocityLimit[self.arm_q_idx].copy()

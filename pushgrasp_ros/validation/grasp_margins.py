@@ -1,0 +1,98 @@
+"""How much room a static grasp needs in a hand, measured in 3-D in MuJoCo: the robot file's
+``grasp.palm_clearance`` and ``grasp.centre_depth`` (:class:`~pushgrasp_ros.robot.config.GraspMargins`).
+
+One static grasp of a lone upright object is planned with no margins at all (the TSR
+planner, the object's pose exact); then the object's true pose is moved along the hand's
+push axis, so that its centre stands ``x`` in front of the palm, from touching the palm to
+past the fingertip line, and the plan is executed as planned (approach, close to stall,
+lift) ``trials`` times at each ``x`` with masses and frictions drawn afresh
+(:func:`~pushgrasp_ros.validation.mujoco_arm.simulate_plan`).  A hand needs:
+
+- ``palm_clearance``: the smallest gap between the palm and the object at which every
+  trial succeeded (nearer, the approach brushes the object);
+- ``centre_depth``: the smallest depth of the object's centre inside the fingertip line at
+  which every trial succeeded (shallower, the closing fingers squeeze it out).
+
+``python -m pushgrasp_ros.validation.grasp_margins --robot panda --object tomato_soup_can``
+prints the table (README, "Robots").
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+
+import numpy as np
+
+
+def measure(robot_name: str, object_name: str, step: float = 0.002, trials: int = 10, seed: int = 0) -> dict:
+    """Per centre position ``x`` (m in front of the palm): the executed successes of a static grasp."""
+    from pushgrasp_ros.catalog import load_catalog
+    from pushgrasp_ros.planning.factory import build_planner
+    from pushgrasp_ros.planning.options import PlannerKind
+    from pushgrasp_ros.robot.config import GraspMargins, load_robot_config
+    from pushgrasp_ros.robot.model import RobotModel
+    from pushgrasp_ros.scene import parse_scene
+    from pushgrasp_ros.validation.mujoco_arm import simulate_plan
+
+    config = load_robot_config(robot=robot_name)
+    free = dataclasses.replace(config, grasp=GraspMargins(palm_clearance=0.0, centre_depth=0.0, capture_margin=config.grasp.capture_margin))
+    robot = RobotModel(free)
+    planner = build_planner(robot_model=robot)
+    entry = load_catalog().by_name(object_name)
+    if entry is None:
+        raise ValueError(f"{object_name!r} is not a catalog entry")
+    t = config.table
+    x0 = t.center[0] - t.size[0] / 2 + 0.5
+    doc = {"table": {"height": t.height, "size": list(t.size), "center": list(t.center)}, "goal": "goal", "samples": 1,
+           "objects": [{"id": "goal", "shape": entry.spec.shape, "dims": dict(entry.spec.dims), "pose": [x0, 0.0, 0.0], "sigma": [0.0, 0.0, 0.0]}]}  # fmt: skip
+    scene = parse_scene(doc)
+    planner.prepare_scene(scene, "goal")
+    res = planner.plan(scene, "goal", kind=PlannerKind.TSR, seed=seed)
+    if not res.ok:
+        raise RuntimeError(f"no static grasp of {object_name} with the {robot_name}'s hand even without margins: {res.message}")
+    plan = res.to_json()
+    hand = robot.hand.planar(plan["push"]["aperture"])
+    tip = float(hand.captured_polygon[:, 0].max())  # the fingertip line, m in front of the palm
+    v = np.asarray(plan["push"]["direction"], dtype=float)  # the palm's normal on the table: the hand's x axis
+    palm = np.asarray(plan["push"]["hand_end"][:2], dtype=float)  # a static grasp: start = end
+    solid = scene.object("goal").solid
+    # The object's half depth along the push (a box keeps its planned yaw, 0).
+    half = float(solid.radius) if hasattr(solid, "radius") else float(abs(solid.x / 2 * v[0]) + abs(solid.y / 2 * v[1]))
+    rows = []
+    for x in np.arange(half, tip + 2 * step, step):
+        xy = palm + x * v
+        moved = parse_scene({**doc, "objects": [{**doc["objects"][0], "pose": [float(xy[0]), float(xy[1]), 0.0]}]})
+        sim = simulate_plan(robot, moved, plan, "goal", trials, seed)
+        rows.append({"x": float(x), "palm_gap": float(x - half), "depth": float(tip - x), "successes": sim["successes"], "trials": trials, "reasons": sim["reasons"]})
+    ok = [r for r in rows if r["successes"] == r["trials"]]
+    return {
+        "robot": robot_name, "object": object_name, "aperture": plan["push"]["aperture"], "tip": tip, "half_width": half, "rows": rows,
+        "palm_clearance": min((r["palm_gap"] for r in ok), default=None), "centre_depth": min((r["depth"] for r in ok), default=None),
+    }  # fmt: skip
+
+
+def main(argv: list[str] | None = None) -> int:
+    from pushgrasp_ros.robot.config import robot_names
+
+    p = argparse.ArgumentParser(prog="python -m pushgrasp_ros.validation.grasp_margins", description=__doc__.split("\n\n")[0])
+    p.add_argument("--robot", choices=robot_names(), default="panda")
+    p.add_argument("--object", default="tomato_soup_can", help="a catalog entry, upright on the table")
+    p.add_argument("--trials", type=int, default=10)
+    p.add_argument("--step", type=float, default=0.002, help="m between the tried centre positions")
+    p.add_argument("--seed", type=int, default=0)
+    a = p.parse_args(argv)
+    out = measure(a.robot, a.object, a.step, a.trials, a.seed)
+    print(f"{a.robot}, {a.object}: static grasp at aperture {out['aperture']:.3f} m, fingertip line {out['tip'] * 100:.1f} cm in front of the palm")
+    print("| centre (cm from palm) | palm gap (cm) | depth inside fingertips (cm) | lifted | failures |")
+    print("|---|---|---|---|---|")
+    for r in out["rows"]:
+        why = ", ".join(f"{k} {v}" for k, v in r["reasons"].items() if k != "success") or "-"
+        print(f"| {r['x'] * 100:.1f} | {r['palm_gap'] * 100:.1f} | {r['depth'] * 100:.1f} | {r['successes']}/{r['trials']} | {why} |")
+    print(f"every trial lifted from palm gap {out['palm_clearance']} m and depth {out['centre_depth']} m")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
