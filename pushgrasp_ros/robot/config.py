@@ -107,9 +107,10 @@ class GraspMargins:
     grasp (no push): closing fingers then carry the object into the hand.
     capture_margin: how far inside the hand polygon a push must leave the object's centre
     to count it captured (the capture regions' model; part of their cache key).
-    settle_push: how much further (m) than the capture region's minimum every push-grasp
-    pushes (a push that captures stays captured for any longer push up to D_max): an object
-    still turning flush against the palm when the quasi-static model has it in.
+    settle_push: how much further (m) than the capture region's minimum a push goes where the
+    object enters the hand only after the hand meets it (a push that captures stays captured
+    for any longer push up to D_max): an object still turning flush against the palm when the
+    quasi-static model has it in.  A line whose object is in the hand on contact needs none.
     """
 
     palm_clearance: float = 0.005

@@ -159,3 +159,69 @@ def test_a_robot_file_with_a_typo_is_a_clear_usage_error(tmp_path):
     bad.write_text((ROBOTS_DIR / "panda.yaml").read_text().replace("kind: parallel", "kind: suction"))
     p = subprocess.run([sys.executable, "-m", "pushgrasp_ros.cli.main", "hand", "--robot-config", str(bad)], capture_output=True, text=True, timeout=120)
     assert p.returncode == 2 and "hand.kind must be barrett or parallel" in p.stderr, p.stderr
+
+
+def test_grasp_margins_live_in_the_robot_file(tmp_path):
+    """Each hand's margins are its robot file's; the WAM's are the values it always had; a bad one is named."""
+    from pushgrasp_ros.robot.config import ROBOTS_DIR, GraspMargins
+
+    wam, panda = load_robot_config(), load_robot_config(robot="panda")
+    assert wam.grasp == GraspMargins(palm_clearance=0.005, centre_depth=0.010, capture_margin=0.010, settle_push=0.0)
+    assert panda.grasp == GraspMargins(palm_clearance=0.002, centre_depth=0.008, capture_margin=0.010, settle_push=0.04)
+    m = RobotModel(panda)
+    assert m.hand.capture_margin == 0.010 and m.hand.settle_push == 0.04 and m.hand.planar(0.095).capture_margin == 0.010
+    bad = tmp_path / "panda_bad.yaml"
+    bad.write_text((ROBOTS_DIR / "panda.yaml").read_text().replace("centre_depth: 0.008", "centre_depth: -0.008"))
+    with pytest.raises(ConfigError, match=r"grasp.centre_depth must be a distance in \[0, 0.05\] m"):
+        load_robot_config(bad)
+    bad.write_text((ROBOTS_DIR / "panda.yaml").read_text().replace("settle_push: 0.04", "settle_pushh: 0.04"))
+    with pytest.raises(ConfigError, match="unknown key.*'grasp': settle_pushh"):
+        load_robot_config(bad)
+
+
+def test_settle_push_lengthens_every_push_not_a_static_grasp(panda, tmp_path):
+    """A region looked up through a hand with ``settle_push`` asks that much more push of every pose
+    that enters the hand only after the hand meets it (the regions' arrays, and so their cache
+    files, are the same); on a line whose object is in the hand on contact nothing changes."""
+    import dataclasses
+
+    from pushgrasp_ros.capture.store import RegionStore
+    from pushgrasp_ros.catalog import load_catalog
+    from pushgrasp_ros.robot.config import GraspMargins
+
+    spec = load_catalog().by_name("tomato_soup_can").spec
+    plain = RobotModel(dataclasses.replace(panda.config, grasp=GraspMargins(0.002, 0.008, 0.010, 0.0)))
+    from pushgrasp_ros.config import load_capture_config
+
+    bounds, grid = load_capture_config()
+    r0 = RegionStore(bounds, grid, plain.hand, tmp_path).regions(spec, [0.095])[0.095]
+    r1 = RegionStore(bounds, grid, panda.hand, tmp_path).regions(spec, [0.095])[0.095]  # loaded: the same file
+    np.testing.assert_array_equal(r0.b, r1.b)
+    x_ref, b, ok = r0.line_bounds_at(np.array([0.0, 0.03]), np.zeros(2))
+    assert ok.all() and b[0] >= x_ref[0] and b[1] < x_ref[1]  # the centre line holds the can on contact, 3 cm off it does not
+    poses = np.array([[0.2, 0.0, 0.0], [0.036, 0.0, 0.0], [0.2, 0.03, 0.0], [0.5, 0.03, 0.0]])
+    d0, d1 = r0.min_push_distance(poses), r1.min_push_distance(poses)
+    np.testing.assert_array_equal(d1[:2], d0[:2])
+    assert d0[1] == 0.0  # in the hand where it stands: a static grasp
+    np.testing.assert_allclose(d1[2:], d0[2:] + 0.04, atol=1e-12)
+
+
+def test_the_pandas_static_grasp_holds_a_lone_soup_can(panda, tmp_path):
+    """With the Panda's own margins the TSR baseline grasps a soup can whose pose is known: the
+    can's centre 2 mm from the palm (plus the clearance table's) to 8 mm inside the fingertips."""
+    from pushgrasp_ros.planning.planner import Outcome, Planner, PlannerKind
+    from pushgrasp_ros.scene import parse_scene
+
+    planner = Planner(panda, cache_dir=tmp_path)
+    for k, (x, y) in enumerate([(0.5, 0.0), (0.55, 0.15), (0.45, -0.2)]):
+        doc = {"objects": [{"id": "soup", "shape": "cylinder", "dims": {"radius": 0.033, "height": 0.101}, "pose": [x, y, 0.0], "sigma": [0.0, 0.0, 0.0]}], "goal": "soup", "samples": 1}
+        scene = parse_scene(doc)
+        planner.prepare(scene.object("soup").spec)
+        res = planner.plan(scene, kind=PlannerKind.TSR, seed=k)
+        assert res.outcome is Outcome.SUCCESS, res.message
+        assert res.push.distance == 0.0
+        # The can's centre in the hand: between the palm clearance and the centre depth.
+        v = np.asarray(res.push.direction)
+        depth = float(np.dot(np.array([x, y]) - np.asarray(res.push.hand_start[:2]), v))
+        tip = float(panda.hand.planar(res.push.aperture).captured_polygon[:, 0].max())
+        assert 0.033 + 0.002 <= depth <= tip - 0.008 + 1e-9

@@ -189,3 +189,38 @@ def test_follow_joint_trajectory_executes_a_plan_and_aborts_off_its_path(loop):
     assert r.status == GoalStatus.STATUS_ABORTED and r.result.error_code == r.result.PATH_TOLERANCE_VIOLATED
     assert "wam_j2" in r.result.error_string and "path tolerance 1e-06" in r.result.error_string, r.result.error_string
     assert all(p.poll() is None for p in procs)
+
+
+def test_the_panda_loop_plans_and_executes_in_its_own_world(tmp_path):
+    """`pushgrasp sim --robot panda` (its MuJoCo world from the Panda's URDF) beside a planning
+    node with robot: panda: the plan comes back executed, the bottle lifted."""
+    env = dict(os.environ, ROS_DOMAIN_ID=DOMAIN)
+    (tmp_path / "params.yaml").write_text("pushgrasp:\n  ros__parameters:\n    warm_catalog: false\n    time_budget: 20.0\n    robot: panda\n")
+    logs = [open(tmp_path / n, "w") for n in ("sim.log", "node.log")]  # noqa: SIM115 - closed below
+    procs = [
+        subprocess.Popen([*CLI, "sim", "--robot", "panda", "--seed", "1", "--exact-detections", "--scene", "config/scenes/panda.yaml"], stdout=logs[0], stderr=subprocess.STDOUT, env=env),
+        subprocess.Popen([*CLI, "serve", "--params", str(tmp_path / "params.yaml")], stdout=logs[1], stderr=subprocess.STDOUT, env=env),
+    ]  # fmt: skip
+    os.environ["ROS_DOMAIN_ID"] = DOMAIN
+    rclpy.init()
+    node = rclpy.create_node("pushgrasp_sim_panda_test")
+    try:
+        states, detections, outcomes = _listen(node)
+        _spin_until(node, lambda: len(states) >= 5 and len(detections) >= 1, 120, "joint states and detections from the Panda's simulator")
+        from pushgrasp_ros.robot.config import load_robot_config
+
+        panda = RobotModel(load_robot_config(robot="panda"))
+        assert list(states[-1].name) == list(panda.joint_names)
+        res = call_service("bottle", "", timeout=120, node=node)
+        end = time.monotonic() + 60
+        while res.status == res.NO_DETECTIONS and time.monotonic() < end:
+            seen = len(detections)
+            _spin_until(node, lambda seen=seen: len(detections) > seen, 30, "the next detection set")
+            res = call_service("bottle", "", timeout=120, node=node)
+        assert res.status == res.SUCCESS, res.message
+        _spin_until(node, lambda: outcomes, 240, "execution outcome")
+        assert outcomes[0].success and outcomes[0].goal_rise > 0.05, f"{outcomes[0].reason}; " + (tmp_path / "sim.log").read_text()[-2000:]
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        stop_all(procs, logs)
