@@ -15,7 +15,7 @@ that cross-section from the model at the aperture asked for, nothing typed in:
    (:attr:`PlanarHand.outlines`);
 3. the mechanics see a section as capsules of :data:`EDGE_RADIUS` along its
    edges, moved inward by that radius: flat faces stay flat and corners are
-   rounded by 1 mm only (one capsule around a whole fingertip box rounded its
+   rounded by 0.3 mm only (one capsule around a whole fingertip box rounded its
    face into a funnel the real box is not: false positives in MuJoCo);
 4. the fingertip of each finger is its front-most section; the aperture is the
    distance between the two fingertips' centre lines, as for the BarrettHand,
@@ -48,8 +48,10 @@ from pushgrasp_ros.shapes import geometry_points
 
 #: Radius of the capsules along a hand part's section edges (m).  MuJoCo pushes against the
 #: true (sharp-cornered) boxes: 2 mm gave 5 false positives in 900 pushes of the juice box at
-#: aperture 0.08, 1 mm none (README, "Robots").
-EDGE_RADIUS = 0.001
+#: aperture 0.08, 1 mm none there but 28 in 1800 of the soup can at 0.088 (a can whose centre
+#: meets a fingertip's face within 1 mm of its inner edge: the rounded corner turns it in, the
+#: sharp one holds it where it is), 0.3 mm none (README, "Robots").
+EDGE_RADIUS = 0.0003
 
 
 def edge_capsules(ring: np.ndarray, radius: float) -> list[tuple[np.ndarray, np.ndarray, float]]:

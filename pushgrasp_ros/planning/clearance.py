@@ -12,20 +12,25 @@ from pushgrasp_ros.hand.barrett import PlanarHand
 from pushgrasp_ros.scene import SceneObject
 
 
+#: The closest two clearance discs along a capsule (m): :func:`clearance_points`.
+MIN_STEP = 0.002
+
+
 def clearance_points(hand: PlanarHand, spacing: float = 0.01) -> np.ndarray:
     """Discs covering the planar hand and the body behind its palm: [m, 3] (x, y, r).
 
-    Discs every ``s = min(spacing, 2 r)`` along each capsule with radius
-    ``hypot(r, s / 2)``: the smallest for which the chain of discs covers the
-    whole capsule of radius ``r``, and at most ``(sqrt 2 - 1) r`` wider than it
-    (a parallel gripper's 1 mm edge capsules would otherwise grow by 4 mm on a
-    finger's inner face, closing a 7.98 cm gap to 7.2 cm).
+    Discs every ``s = min(spacing, max(2 r, MIN_STEP))`` along each capsule
+    with radius ``hypot(r, s / 2)``: the smallest for which the chain of discs
+    covers the whole capsule of radius ``r``.  A capsule of 1 mm or more is at
+    most ``(sqrt 2 - 1) r`` wider than itself, a thinner one at most 0.75 mm (a
+    parallel gripper's 0.3 mm edge capsules would otherwise grow by 4.7 mm on a
+    finger's inner face, closing a 7.98 cm gap to 7.0 cm).
     """
     pts = []
     segs = [(c.p0, c.p1, c.radius) for c in hand.capsules + hand.body]
     for p0, p1, r in segs:
         p0, p1 = np.asarray(p0), np.asarray(p1)
-        step = min(spacing, 2.0 * r) if r > 0 else spacing
+        step = min(spacing, max(2.0 * r, MIN_STEP))
         n = max(2, int(math.ceil(np.linalg.norm(p1 - p0) / step)) + 1)
         for t in np.linspace(0, 1, n):
             q = p0 + t * (p1 - p0)
