@@ -23,10 +23,11 @@ hand:
   # m between the fingertips' centre lines: the rubber pads are 15.2 mm thick, so the jaws' gap
   # is 0.0152 m less (0.08 m wide open at 0.0952).  Objects up to 7.98 cm wide fit at 0.095.
   apertures: [0.095, 0.088, 0.080, 0.072]
-  # 3-D execution: Franka Hand's continuous grasping force is 70 N; its servo reaches it 5 mm
-  # short of closed (stiffness 14 kN/m).
+  # 3-D execution: Franka Hand's continuous grasping force is 70 N; its servo reaches it 2 cm
+  # short of closed (stiffness 3.5 kN/m: 14 kN/m on the 15 g jaws was at the edge of stability at
+  # MuJoCo's 2 ms step, and a closing jaw sent a world flying).
   stall_force: 70.0
-  stall_error: 0.005
+  stall_error: 0.02
 grasp:
   # Measured in MuJoCo (python -m pushgrasp_ros.validation.grasp_margins --robot panda --object
   # tomato_soup_can | juice_box; README, "Robots"): a static grasp lifted every trial with the

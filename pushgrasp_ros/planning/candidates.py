@@ -55,7 +55,7 @@ class Candidate:
         return self.v if self.travel is None else self.travel
 
 
-def offset_checks(ox0, front, back, front0, b, d, hand0, vh, shoulder, z_push, tool_to_wrist, reach):
+def offset_checks(ox0, front, back, front0, b, d, hand0, vh, shoulder, z_push, tool_to_wrist, reach, held=None, table_box=None):
     """Per row (one direction and lateral offset each): (overlap, sweep, reach ok) of a hand backed up by ``b`` pushing ``d``.
 
     ``ox0`` [r, nobs]: obstacle discs along the push with the hand at the goal's
@@ -64,6 +64,9 @@ def offset_checks(ox0, front, back, front0, b, d, hand0, vh, shoulder, z_push, t
     the sweep; ``hand0`` [r, 2]: the hand origin at the start of the push;
     ``vh`` [r, 2]: the push direction; ``tool_to_wrist``, ``reach``: the robot's
     (:class:`RobotModel`: the wrist lies that far behind the tool, at most ``reach`` from the shoulder).
+    ``held`` [k, 2]: the corners of where the goal's centre ends (the captured polygon, hand
+    frame) and ``table_box`` (x_lo, x_hi, y_lo, y_hi): the table top less the goal's radius;
+    a row whose push leaves a corner off it is not ok either (the goal would go over the edge).
     """
     ox = ox0 + b[:, None]
     overlap = np.any((ox < front) & (ox > back), axis=1)
@@ -72,6 +75,13 @@ def offset_checks(ox0, front, back, front0, b, d, hand0, vh, shoulder, z_push, t
     for p in (hand0, hand0 + d[:, None] * vh):
         wrist = np.column_stack([p[:, 0] - tool_to_wrist * vh[:, 0], p[:, 1] - tool_to_wrist * vh[:, 1], np.full(len(b), z_push)])
         ok &= ~(np.linalg.norm(wrist - shoulder, axis=1) > reach - 0.005)
+    if held is not None:
+        end = hand0 + d[:, None] * vh
+        ph = np.column_stack([-vh[:, 1], vh[:, 0]])
+        x_lo, x_hi, y_lo, y_hi = table_box
+        for cx, cy in held:
+            c = end + cx * vh + cy * ph
+            ok &= (c[:, 0] >= x_lo) & (c[:, 0] <= x_hi) & (c[:, 1] >= y_lo) & (c[:, 1] <= y_hi)
     return overlap, sweep, ok
 
 
@@ -110,6 +120,9 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
     shoulder = X_WB.act(robot.shoulder)
     arm = (robot.tool_to_wrist, robot.arm_reach)
     z_push = robot.config.table.height + robot.config.push_height
+    t = ctx.scene.table  # the scene's table top: the goal is pushed along it
+    r_goal = float(goal_obj.solid.planar_radius)
+    table_box = (t.center[0] - t.size[0] / 2 + r_goal, t.center[0] + t.size[0] / 2 - r_goal, t.center[1] - t.size[1] / 2 + r_goal, t.center[1] + t.size[1] / 2 - r_goal)
     out: list[Candidate] = []
     rejects = {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0}
     blocked = np.zeros(len(obstacles), dtype=int)  # per obstacle: candidates its discs rejected
@@ -118,6 +131,7 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
     ng, nobs = len(g), len(obs_xy)
     for a_idx, (a, region) in enumerate(regions):
         points, cache = clearance_cache.get(a, region.planar_hand)
+        held = (region.planar_hand.captured_polygon, table_box)  # where the goal's centre ends: kept on the table
         clearance = ClearanceTable(points, np.concatenate([obs_r0, obs_r, goal_r]), cache=cache)
         offsets = np.arange(-a / 2, a / 2 + 1e-9, opts.offset_step)
         no = len(offsets)
@@ -170,12 +184,12 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
             side = mean[None, :] + off[:, None] * PH[J]  # hand origin before the back-up
             static_ok = lo_r <= hi_r
             b_s = np.where(static_ok, (lo_r + hi_r) / 2, lo_r)  # no static grasp where not static_ok (and no inf - inf)
-            s_chk = offset_checks(ox0_r, front_r, back_r, front0_r, b_s, np.zeros(len(J)), side - b_s[:, None] * vh_r, vh_r, shoulder, z_push, *arm)
+            s_chk = offset_checks(ox0_r, front_r, back_r, front0_r, b_s, np.zeros(len(J)), side - b_s[:, None] * vh_r, vh_r, shoulder, z_push, *arm, *held)
             if pushes:
                 ahead = np.isfinite(front_r) & (ox0_r + lo_r[:, None] > back_r)
                 b_p = np.maximum(lo_r, np.max(np.where(ahead, front_r - ox0_r, -np.inf), axis=1, initial=-np.inf)) + opts.backoff_margin
                 d_p = np.maximum(0.0, np.max(gx0[J] + b_p[:, None] - b_line[J, K], axis=1))
-                p_chk = offset_checks(ox0_r, front_r, back_r, front0_r, b_p, d_p, side - b_p[:, None] * vh_r, vh_r, shoulder, z_push, *arm)
+                p_chk = offset_checks(ox0_r, front_r, back_r, front0_r, b_p, d_p, side - b_p[:, None] * vh_r, vh_r, shoulder, z_push, *arm, *held)
             # Per row and kind (static, then push): is it a candidate of that kind, its back-up,
             # push, checks and the obstacles that reject it; rows in order, static before push.
             kinds = [(static_ok, b_s, np.zeros(len(J)), np.ones(len(J), dtype=bool), s_chk)]

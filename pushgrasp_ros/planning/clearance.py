@@ -11,7 +11,6 @@ import numpy as np
 from pushgrasp_ros.hand.barrett import PlanarHand
 from pushgrasp_ros.scene import SceneObject
 
-
 #: The closest two clearance discs along a capsule (m): :func:`clearance_points`.
 MIN_STEP = 0.002
 

@@ -333,7 +333,7 @@ class Planner:
         if not cands:
             why = (
                 f"rejected: {counts['capture']} (direction, aperture, offset) choices miss goal samples, "
-                f"{counts['overlap']} overlap obstacle samples, {counts['sweep']} sweep into them, {counts['reach']} are out of the arm's reach"
+                f"{counts['overlap']} overlap obstacle samples, {counts['sweep']} sweep into them, {counts['reach']} are out of the arm's reach or push the goal off the table"
             )
             return PlanResult(
                 Outcome.NO_PLAN, f"no {generator.describes} clear of the obstacle samples within reach ({why})", kind, 0.0, planar_blockers=counts.get("blockers", {})

@@ -97,3 +97,23 @@ def test_bad_requests_are_invalid_input(planner):
     too_wide = scene([{"id": "bottle", "shape": "cylinder", "dims": {"radius": 0.2, "height": 0.2}, "pose": [0.55, 0, 0]}])
     res = planner.plan(too_wide)
     assert res.outcome is Outcome.NO_PLAN and "too wide" in res.message
+
+
+def test_no_push_leaves_the_goal_off_the_table():
+    """A goal near the table's side edge, uncertain: whatever push the planner picks ends with the
+    goal's centre (anywhere in the hand) on the table top, clear of its edge by the goal's radius."""
+    planner = Planner()
+    for k, (x, y) in enumerate([(0.55, 0.33), (0.7, -0.33), (0.95, 0.1)]):
+        doc = {"objects": [{"id": "bottle", "shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}, "pose": [x, y, 0.0], "sigma": [0.02, 0.02, 0.0]}], "goal": "bottle", "samples": 30}
+        scene = parse_scene(doc)
+        planner.prepare(scene.object("bottle").spec)
+        res = planner.plan(scene, seed=k)
+        if not res.ok:
+            continue
+        t, p = scene.table, res.push
+        v = np.asarray(p.direction)
+        hand = planner.robot.hand.planar(p.aperture)
+        ph = np.array([-v[1], v[0]])
+        for cx, cy in hand.captured_polygon:
+            c = np.asarray(p.hand_end[:2]) + cx * v + cy * ph
+            assert abs(c[0] - t.center[0]) <= t.size[0] / 2 - 0.034 + 1e-9 and abs(c[1] - t.center[1]) <= t.size[1] / 2 - 0.034 + 1e-9, (k, c)
