@@ -79,11 +79,18 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m pushgrasp_ros.validation.grasp_margins", description=__doc__.split("\n\n")[0])
     p.add_argument("--robot", choices=robot_names(), default="panda")
     p.add_argument("--object", default="tomato_soup_can", help="a catalog entry, upright on the table")
-    p.add_argument("--trials", type=int, default=10)
-    p.add_argument("--step", type=float, default=0.002, help="m between the tried centre positions")
+    p.add_argument("--trials", type=int, default=10, help="3-D executions per centre position (>= 1)")
+    p.add_argument("--step", type=float, default=0.002, help="m between the tried centre positions, in [0.0005, 0.02]")
     p.add_argument("--seed", type=int, default=0)
     a = p.parse_args(argv)
-    out = measure(a.robot, a.object, a.step, a.trials, a.seed)
+    if a.trials < 1:
+        p.error(f"--trials must be at least 1, got {a.trials}")
+    if not 0.0005 <= a.step <= 0.02:  # also false for NaN
+        p.error(f"--step must be in [0.0005, 0.02] m, got {a.step}")
+    try:
+        out = measure(a.robot, a.object, a.step, a.trials, a.seed)
+    except (ValueError, RuntimeError) as exc:
+        p.exit(2, f"{p.prog}: {exc}\n")
     print(f"{a.robot}, {a.object}: static grasp at aperture {out['aperture']:.3f} m, fingertip line {out['tip'] * 100:.1f} cm in front of the palm")
     print("| centre (cm from palm) | palm gap (cm) | depth inside fingertips (cm) | lifted | failures |")
     print("|---|---|---|---|---|")

@@ -154,3 +154,17 @@ def test_panda_plan_executes_in_3d(panda):
     ok = [r for r in doc["runs"] if r["success"]]
     assert all(r["goal_rise"] > 0.05 and r["max_tracking_error"] < 0.05 and not r["hits"] for r in ok)
     assert doc["settings"]["hand_force"] == [70.0]
+
+
+def test_grasp_margin_measurement_finds_the_pandas_window():
+    """The measurement the Panda's grasp margins come from: a static grasp of a soup can holds with
+    the can touching the palm and fails with its centre on the fingertip line or beyond."""
+    from pushgrasp_ros.validation.grasp_margins import measure
+
+    out = measure("panda", "tomato_soup_can", step=0.007, trials=1)
+    rows = {round(r["palm_gap"], 3): r for r in out["rows"]}
+    assert rows[0.0]["successes"] == 1, rows[0.0]
+    assert all(r["successes"] == 0 for r in out["rows"] if r["depth"] <= 0.0), out["rows"]
+    assert out["palm_clearance"] == 0.0 and 0.0 < out["centre_depth"] <= 0.015
+    bad = subprocess.run([sys.executable, "-m", "pushgrasp_ros.validation.grasp_margins", "--object", "nope"], capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "'nope' is not a catalog entry" in bad.stderr, bad.stderr
