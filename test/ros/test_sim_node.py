@@ -49,6 +49,18 @@ def loop(tmp_path, request):
         stop_all(procs, logs)
 
 
+def _plan_once_detected(node, detections):
+    """The node's answer for the bottle, asked again after each new detection set while it has none
+    (its subscription matches on its own time)."""
+    res = call_service("bottle", "", timeout=120, node=node)
+    end = time.monotonic() + 60
+    while res.status == res.NO_DETECTIONS and time.monotonic() < end:
+        seen = len(detections)
+        _spin_until(node, lambda seen=seen: len(detections) > seen, 30, "the next detection set")
+        res = call_service("bottle", "", timeout=120, node=node)
+    return res
+
+
 def _listen(node) -> tuple[list, list, list]:
     """What the simulator publishes, collected: joint states, detection sets, execution outcomes."""
     states, detections, outcomes = [], [], []
@@ -76,12 +88,7 @@ def test_sim_publishes_states_and_detections_and_executes_a_plan(loop):
     cov = np.array(d0[0].pose.covariance).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
     np.testing.assert_allclose(cov, scene.objects[0].covariance, atol=1e-12)
     # Plan through the node: it publishes the trajectory, the simulator executes it.
-    res = call_service("bottle", "", timeout=120, node=node)
-    end = time.monotonic() + 60
-    while res.status == res.NO_DETECTIONS and time.monotonic() < end:  # the node's subscription matches on its own time
-        seen = len(detections)
-        _spin_until(node, lambda seen=seen: len(detections) > seen, 30, "the next detection set")
-        res = call_service("bottle", "", timeout=120, node=node)
+    res = _plan_once_detected(node, detections)
     assert res.status == res.SUCCESS, res.message
     _spin_until(node, lambda: outcomes, 240, "execution outcome")
     o = outcomes[0]
@@ -160,12 +167,7 @@ def test_follow_joint_trajectory_executes_a_plan_and_aborts_off_its_path(loop):
     node, procs, tmp = loop
     states, detections, outcomes = _listen(node)
     _spin_until(node, lambda: len(detections) >= 2, 120, "detections from the simulator")
-    res = call_service("bottle", "", timeout=120, node=node)
-    end = time.monotonic() + 60
-    while res.status == res.NO_DETECTIONS and time.monotonic() < end:
-        seen = len(detections)
-        _spin_until(node, lambda seen=seen: len(detections) > seen, 30, "the next detection set")
-        res = call_service("bottle", "", timeout=120, node=node)
+    res = _plan_once_detected(node, detections)
     assert res.status == res.SUCCESS, res.message
     _spin_until(node, lambda: outcomes, 240, "the outcome of the published trajectory")  # the topic's execution first
     client = _fjt_client(node)
@@ -211,12 +213,7 @@ def test_the_panda_loop_plans_and_executes_in_its_own_world(tmp_path):
 
         panda = RobotModel(load_robot_config(robot="panda"))
         assert list(states[-1].name) == list(panda.joint_names)
-        res = call_service("bottle", "", timeout=120, node=node)
-        end = time.monotonic() + 60
-        while res.status == res.NO_DETECTIONS and time.monotonic() < end:
-            seen = len(detections)
-            _spin_until(node, lambda seen=seen: len(detections) > seen, 30, "the next detection set")
-            res = call_service("bottle", "", timeout=120, node=node)
+        res = _plan_once_detected(node, detections)
         assert res.status == res.SUCCESS, res.message
         _spin_until(node, lambda: outcomes, 240, "execution outcome")
         assert outcomes[0].success and outcomes[0].goal_rise > 0.05, f"{outcomes[0].reason}; " + (tmp_path / "sim.log").read_text()[-2000:]
