@@ -223,7 +223,7 @@ def parse_scene(doc, where: str = "scene", limits: Limits | None = None) -> Scen
         raise SceneError(f"{where}: {exc}") from None
     r = _keys(f"{where}: robot", doc.get("robot", {}) or {}, {"base", "start_joints"})
     base = tuple(_numbers(f"{where}: robot.base", r["base"], 4)) if "base" in r else None
-    start = tuple(_numbers(f"{where}: robot.start_joints", r["start_joints"], 7)) if "start_joints" in r else None
+    start = tuple(_numbers(f"{where}: robot.start_joints", r["start_joints"])) if "start_joints" in r else None  # the planner checks the count against its arm
     objs = doc["objects"]
     if not isinstance(objs, list):
         raise SceneError(f"{where}: objects must be a list")

@@ -208,7 +208,7 @@ def _roboplan_runs(robot: RobotModel, obstacles, home, hq, goals, targets, seed)
     # Environment bodies touch each other (objects stand on the table): not a robot collision.
     env = ["table"] + [o.name for o in obstacles]
     sc.setCollisions([(a, b) for i, a in enumerate(env) for b in env[i + 1 :]], False)
-    sc.addGroup("arm", list(robot.joint_names[:7]))
+    sc.addGroup("arm", list(robot.arm_joints))
     opts = rr.RRTOptions()
     opts.group_name = "arm"
     opts.rrt_connect = True
@@ -217,7 +217,7 @@ def _roboplan_runs(robot: RobotModel, obstacles, home, hq, goals, targets, seed)
     planner = rr.RRT(sc, opts)
     planner.setRngSeed(seed)
     shortcut = rc.PathShortcutter(sc, rc.PathShortcuttingOptions(group_name="arm", seed=seed))
-    names = list(robot.joint_names[:7])
+    names = list(robot.arm_joints)
     sc.setJointPositions(robot.full_q(home, hq))
     times, ok, lengths = [], 0, []
     for g in goals:

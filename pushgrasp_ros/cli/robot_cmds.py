@@ -31,7 +31,7 @@ def cmd_ik(args) -> int:
         target = se3_from_pose(args.pose)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
-    seed = joints(args.seed_joints, 7, "--seed-joints")
+    seed = joints(args.seed_joints, robot.n_arm, "--seed-joints")
     if seed is None:
         seed = np.array(robot.config.home_joints)
     try:
@@ -42,7 +42,7 @@ def cmd_ik(args) -> int:
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     res = solve_ik(robot, target, seed, hand_q=hand, rng=np.random.default_rng(args.seed), options=opts)
-    doc = res.to_json(robot.joint_names[:7])
+    doc = res.to_json(list(robot.arm_joints))
     doc["target"] = list(map(float, args.pose))
     doc["reached_pose"] = pose_from_se3(robot.tool_pose(robot.full_q(res.arm_q, hand)))
     doc["frame"] = f"world (the robot file's mounting), tool frame {robot.config.tool_frame}; pose x y z qx qy qz qw"
@@ -73,7 +73,7 @@ def cmd_check(args) -> int:
     scene = load_scene_arg(args.scene)
     base = robot_model(args)
     robot = RobotModel(scene.robot_config(base.config))
-    q = joints(args.joints, 7, "--joints")
+    q = joints(args.joints, robot.n_arm, "--joints")
     if not robot.within_limits(q):
         bad = [f"{n}={v:.3f} not in [{lo}, {hi}]" for n, v, lo, hi in zip(robot.joint_names, q, robot.limits.lower, robot.limits.upper, strict=False) if not lo <= v <= hi]
         raise UsageError("joints outside the limits: " + "; ".join(bad))
@@ -94,7 +94,7 @@ def register(sub) -> None:
     """Add this group's subcommands to ``sub`` (the top-level subparsers)."""
     p = sub.add_parser("ik", help="inverse kinematics of the tool frame (world frame)")
     p.add_argument("--pose", nargs=7, type=finite_float("--pose"), required=True, metavar=("X", "Y", "Z", "QX", "QY", "QZ", "QW"))
-    p.add_argument("--seed-joints", nargs="+", type=finite_float("--seed-joints"), default=None, help="7 arm joints to start from (default: home)")
+    p.add_argument("--seed-joints", nargs="+", type=finite_float("--seed-joints"), default=None, help="the arm joints to start from (default: home)")
     p.add_argument("--aperture", type=finite_float("--aperture"), default=None, help="hand aperture (m); default fingers at 0")
     p.add_argument("--restarts", type=int_in("--restarts", 1, 10_000), default=20)
     p.add_argument("--seed", type=SEED, default=0, help="seed of the random restarts")
@@ -112,7 +112,7 @@ def register(sub) -> None:
 
     p = sub.add_parser("check", help="collisions of one configuration in a scene, by link")
     p.add_argument("--scene", required=True, help="scene YAML")
-    p.add_argument("--joints", nargs="+", type=finite_float("--joints"), required=True, help="7 arm joints")
+    p.add_argument("--joints", nargs="+", type=finite_float("--joints"), required=True, help="the arm joints (7 for the WAM and the Panda)")
     p.add_argument("--aperture", type=finite_float("--aperture"), default=None)
     add_robot(p)
     p.add_argument("--out", type=writable("--out"), default=None)

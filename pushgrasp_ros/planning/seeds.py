@@ -56,7 +56,7 @@ class SeedLibrary:
         self._lock = threading.Lock()
 
     def load(self) -> tuple[np.ndarray, np.ndarray]:
-        """(poses [k, 3] (x, y, yaw), joints [k, 7]); the first call also loads the compiled IK
+        """(poses [k, 3] (x, y, yaw), joints [k, n_arm]); the first call also loads the compiled IK
         (compiling it once per install, about 7 s)."""
         with self._lock:
             if self._seeds is None:
@@ -65,7 +65,7 @@ class SeedLibrary:
                 path = Path(self.cache_dir or default_cache_dir()) / f"ik-seeds-{cache_key(meta)}.npz"
                 try:
                     z = load_matching(path, meta)
-                    self._seeds = (z["poses"].reshape(-1, 3), z["joints"].reshape(-1, 7))
+                    self._seeds = (z["poses"].reshape(-1, 3), z["joints"].reshape(-1, self.robot.n_arm))
                 except FileNotFoundError:
                     pass
                 except Exception as exc:  # noqa: BLE001 - an unreadable entry is rebuilt
@@ -125,4 +125,4 @@ class SeedLibrary:
                     if res.reached:
                         poses.append((x, y, yaw))
                         joints.append(res.arm_q)
-        return np.array(poses).reshape(-1, 3), np.array(joints).reshape(-1, 7)
+        return np.array(poses).reshape(-1, 3), np.array(joints).reshape(-1, robot.n_arm)

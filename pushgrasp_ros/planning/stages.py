@@ -63,7 +63,7 @@ class Reject:
 
 @dataclass(frozen=True)
 class Segment:
-    """What a stage adds to the plan: its arm path [n, 7] with tool waypoints [n, 3], and the hand [k] it holds."""
+    """What a stage adds to the plan: its arm path [n, n_arm] with tool waypoints [n, 3], and the hand [k] it holds."""
 
     stage: str
     path: np.ndarray | None = None
@@ -370,7 +370,7 @@ class Approach(Stage):
             if appr.ok:
                 return replace(appr, path=np.concatenate([appr.path, line.path[::-1][1:]])), lead_in
         if ctx.deadline.passed():
-            return ApproachResult(ApproachStatus.NO_PATH, np.zeros((0, 7)), 0.0, 0.0, "time budget spent"), 0.0
+            return ApproachResult(ApproachStatus.NO_PATH, np.zeros((0, ctx.robot.n_arm)), 0.0, 0.0, "time budget spent"), 0.0
         fallback = replace(opts.approach, time_limit=min(opts.approach.time_limit, opts.fallback_time))
         return plan_approach(full, ctx.start, q_pre, hq, fallback, deadline=ctx.deadline), 0.0
 

@@ -57,7 +57,7 @@ class IKStatus(enum.Enum):
 @dataclass(frozen=True)
 class IKResult:
     status: IKStatus
-    arm_q: np.ndarray  # [7], the best configuration found
+    arm_q: np.ndarray  # [n_arm], the best configuration found
     position_error: float  # m
     rotation_error: float  # rad
     iterations: int
@@ -138,7 +138,7 @@ def _dls_python(robot: RobotModel, X_BT_target: pin.SE3, arm_q: np.ndarray, hand
         err = pin.log6(iMd).vector  # [6] in the tool frame: (linear, angular)
         if np.linalg.norm(err[:3]) < opts.pos_tol and np.linalg.norm(err[3:]) < opts.rot_tol:
             return q[idx].copy(), err, it, True
-        J = pin.computeFrameJacobian(model, data, q, fid, pin.ReferenceFrame.LOCAL)[:, idx]  # [6, 7]
+        J = pin.computeFrameJacobian(model, data, q, fid, pin.ReferenceFrame.LOCAL)[:, idx]  # [6, n_arm]
         J = pin.Jlog6(iMd.inverse()) @ J
         dq = J.T @ np.linalg.solve(J @ J.T + opts.damping * np.eye(6), err)
         n = np.max(np.abs(dq))
@@ -161,7 +161,7 @@ def solve_ik(
 ) -> IKResult:
     """Arm joints that put the tool frame at ``X_WT_target`` (world frame).
 
-    Starts from ``seed`` (7 arm joints), then up to ``options.restarts``
+    Starts from ``seed`` (the arm's joints), then up to ``options.restarts``
     random configurations drawn from ``rng`` (``default_rng(0)`` if omitted,
     so results are repeatable).  ``accept(arm_q) -> bool``, if given, must
     also hold for a solution (e.g. collision-free); rejected solutions count
@@ -172,7 +172,7 @@ def solve_ik(
     opts = options or IKOptions()
     rng = rng if rng is not None else np.random.default_rng(0)
     X_BT = robot.X_BW * X_WT_target
-    hq = robot.full_q(np.zeros(7), hand_q)[robot.hand_q_idx]
+    hq = robot.full_q(np.zeros(robot.n_arm), hand_q)[robot.hand_q_idx]
     seed = np.clip(np.asarray(seed, dtype=float), robot.limits.lower, robot.limits.upper)
     best = None
     total_it = 0
@@ -205,7 +205,7 @@ def solve_ik(
 
 @dataclass(frozen=True)
 class BatchIKResult:
-    """Per target: arm joints [n, 7], whether reached [n], position (m) and rotation (rad) errors [n], attempts [n]."""
+    """Per target: arm joints [n, n_arm], whether reached [n], position (m) and rotation (rad) errors [n], attempts [n]."""
 
     arm_q: np.ndarray
     reached: np.ndarray
@@ -225,7 +225,7 @@ def solve_ik_batch(
     """Arm joints for many tool targets (world frame) at once, compiled.
 
     ``X_WT_targets``: a sequence of ``pin.SE3`` (n of them); ``seeds``: one
-    arm configuration [7] for all, or one per target [n, 7].  Each target
+    arm configuration [n_arm] for all, or one per target [n, n_arm].  Each target
     runs :func:`solve_ik`'s iteration from its seed, then from up to
     ``options.restarts`` random configurations drawn from ``rng``
     (``default_rng(0)`` if omitted) until it is reached, all inside the numba
@@ -258,7 +258,7 @@ def solve_ik_batch(
 @dataclass(frozen=True)
 class PathIKResult:
     ok: bool
-    path: np.ndarray  # [n, 7] arm joints at the waypoints (empty when not ok)
+    path: np.ndarray  # [n, n_arm] arm joints at the waypoints (empty when not ok)
     waypoints: np.ndarray  # [n, 3] tool positions in the world
     max_joint_step: float  # rad, largest change between consecutive configurations
     message: str
@@ -297,13 +297,13 @@ def cartesian_path_ik(
         X = X_WT_start * pin.exp6(delta * (i / (n - 1)))
         res = solve_ik(robot, X, q, hand_q=hand_q, options=local, accept=accept)
         if not res.reached:
-            return PathIKResult(False, np.zeros((0, 7)), np.zeros((0, 3)), worst, f"push path waypoint {i} of {n} not reachable: {res.message}")
+            return PathIKResult(False, np.zeros((0, robot.n_arm)), np.zeros((0, 3)), worst, f"push path waypoint {i} of {n} not reachable: {res.message}")
         if path:
             step = float(np.max(np.abs(res.arm_q - path[-1])))
             worst = max(worst, step)
             if step > max_joint_step:
                 return PathIKResult(
-                    False, np.zeros((0, 7)), np.zeros((0, 3)), worst,
+                    False, np.zeros((0, robot.n_arm)), np.zeros((0, 3)), worst,
                     f"push path not smooth: joint step {step:.3f} rad at waypoint {i} of {n} exceeds {max_joint_step} rad (IK branch change)",
                 )
         path.append(res.arm_q)

@@ -24,7 +24,7 @@ from numba import njit
 
 @njit(cache=True, nogil=True)
 def _fk_jacobian(q, placements, axes, qidx, tool, p, R, J, origins, zs):
-    """Tool position p [3], rotation R [3, 3] and Jacobian J [6, 7] (LOCAL_WORLD_ALIGNED) at arm q.
+    """Tool position p [3], rotation R [3, 3] and Jacobian J [6, dof] (LOCAL_WORLD_ALIGNED) at arm q.
 
     ``origins``, ``zs`` [m, 3]: scratch for the joints' origins and axes in the base frame.
     """
@@ -301,9 +301,9 @@ def dls_attempt(p_goal, R_goal, q, placements, axes, qidx, tool, lo, hi, pos_tol
 
 @njit(cache=True, nogil=True)
 def dls_batch(p_goal, R_goal, seeds, restarts_q, placements, axes, qidx, tool, lo, hi, pos_tol, rot_tol, max_iterations, damping, max_step):
-    """Every target from its seed, then from its rows of ``restarts_q`` [n, r, 7] until reached.
+    """Every target from its seed, then from its rows of ``restarts_q`` [n, r, dof] until reached.
 
-    Returns arm q [n, 7], reached [n], position and rotation errors [n] (of the
+    Returns arm q [n, dof], reached [n], position and rotation errors [n] (of the
     best configuration found, as ``solve_ik`` ranks them), attempts [n].
     """
     n = p_goal.shape[0]

@@ -62,9 +62,9 @@ def push_tool_pose(x: float, y: float, yaw: float, z: float) -> pin.SE3:
 
 @dataclass(frozen=True)
 class JointLimits:
-    lower: np.ndarray  # [7]
-    upper: np.ndarray  # [7]
-    velocity: np.ndarray  # [7] rad/s
+    lower: np.ndarray  # [n_arm]
+    upper: np.ndarray  # [n_arm]
+    velocity: np.ndarray  # [n_arm] rad/s
 
 
 class RobotModel:
@@ -81,13 +81,15 @@ class RobotModel:
         self.arm_joints = tuple(c.arm_joints)
         self.hand_joints = tuple(c.hand.joints)
         self.hand_links = tuple(c.hand.links)
-        if len(self.arm_joints) != 7:
-            raise ValueError(f"robot {c.name!r}: {len(self.arm_joints)} arm joints; the planner's trajectories and IK seeds take 7-DoF arms")
+        if len(self.arm_joints) < 6:
+            raise ValueError(f"robot {c.name!r}: {len(self.arm_joints)} arm joints; a push-grasp needs a 6-DoF arm at least (the tool's pose)")
         self.model = pin.buildModelFromUrdf(self.urdf_path, mimic=True)
         for n in self.arm_joints + self.hand_joints:
             if not self.model.existJointName(n):
                 raise ValueError(f"robot {c.name!r}: no joint {n!r} in {self.urdf_path}")
         self.arm_q_idx = np.array([self.model.joints[self.model.getJointId(n)].idx_q for n in self.arm_joints])
+        #: The arm's joint count: every arm path is [k, n_arm].
+        self.n_arm = len(self.arm_q_idx)
         self.hand_q_idx = np.array([self.model.joints[self.model.getJointId(n)].idx_q for n in self.hand_joints])
         if c.tool_parent:
             self._add_tool_frame(c.tool_frame, c.tool_parent)
@@ -218,35 +220,38 @@ class RobotModel:
         return self._collision_model.copy()
 
     def tool_chain(self) -> tuple[list[tuple[np.ndarray, np.ndarray, int]], np.ndarray] | None:
-        """The joints from the root to the tool frame as (placement [4, 4], unit axis [3], arm
-        index) each, and the tool's placement on the last one [4, 4]; ``None`` unless every one
-        is a revolute arm joint (what :func:`~pushgrasp_ros.robot.ik.solve_ik_batch` handles)."""
+        """The joints from the root to the tool frame (:func:`revolute_chain`), once."""
         if not hasattr(self, "_tool_chain"):
-            m = self.model
-            frame = m.frames[self.tool_id]
-            axes = {"JointModelRX": (1.0, 0.0, 0.0), "JointModelRY": (0.0, 1.0, 0.0), "JointModelRZ": (0.0, 0.0, 1.0)}
-            arm = {int(q): k for k, q in enumerate(self.arm_q_idx)}
-            chain, j, ok = [], frame.parentJoint, True
-            while j > 0:
-                jm = m.joints[j]
-                kind = jm.shortname()
-                if kind in axes:
-                    axis = np.array(axes[kind])
-                elif kind == "JointModelRevoluteUnaligned":
-                    axis = np.asarray(jm.axis, dtype=float)
-                else:
-                    ok = False
-                    break
-                if jm.idx_q not in arm:
-                    ok = False
-                    break
-                chain.append((m.jointPlacements[j].homogeneous, axis / np.linalg.norm(axis), arm[jm.idx_q]))
-                j = m.parents[j]
-            self._tool_chain = (chain[::-1], frame.placement.homogeneous) if ok else None
+            self._tool_chain = revolute_chain(self.model, self.tool_id, self.arm_q_idx)
         return self._tool_chain
 
     def random_arm_q(self, rng: np.random.Generator) -> np.ndarray:
         return rng.uniform(self.limits.lower, self.limits.upper)
+
+
+def revolute_chain(model: pin.Model, frame_id: int, arm_q_idx) -> tuple[list[tuple[np.ndarray, np.ndarray, int]], np.ndarray] | None:
+    """The joints from the root to frame ``frame_id`` as (placement [4, 4], unit axis [3], arm
+    index) each, and the frame's placement on the last one [4, 4]; ``None`` unless every one is a
+    revolute joint of ``arm_q_idx`` (what :func:`~pushgrasp_ros.robot.ik.solve_ik_batch` handles).
+    The chain is as long as the arm: 7 joints for the WAM and the Panda, 6 for a 6-DoF arm."""
+    frame = model.frames[frame_id]
+    axes = {"JointModelRX": (1.0, 0.0, 0.0), "JointModelRY": (0.0, 1.0, 0.0), "JointModelRZ": (0.0, 0.0, 1.0)}
+    arm = {int(q): k for k, q in enumerate(arm_q_idx)}
+    chain, j = [], frame.parentJoint
+    while j > 0:
+        jm = model.joints[j]
+        kind = jm.shortname()
+        if kind in axes:
+            axis = np.array(axes[kind])
+        elif kind == "JointModelRevoluteUnaligned":
+            axis = np.asarray(jm.axis, dtype=float)
+        else:
+            return None
+        if jm.idx_q not in arm:
+            return None
+        chain.append((model.jointPlacements[j].homogeneous, axis / np.linalg.norm(axis), arm[jm.idx_q]))
+        j = model.parents[j]
+    return chain[::-1], frame.placement.homogeneous
 
 
 @functools.lru_cache(maxsize=4)

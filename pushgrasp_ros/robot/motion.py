@@ -77,7 +77,7 @@ class ApproachOptions:
 @dataclass(frozen=True)
 class ApproachResult:
     status: ApproachStatus
-    path: np.ndarray  # [n, 7] arm waypoints, start to goal (empty if none)
+    path: np.ndarray  # [n, n_arm] arm waypoints, start to goal (empty if none)
     solve_time: float  # s
     simplify_time: float  # s
     message: str
@@ -109,30 +109,30 @@ def plan_approach(
     """
     opts = options or ApproachOptions()
     robot = scene.robot
-    hq = robot.full_q(np.zeros(7), hand_q)[robot.hand_q_idx]
+    hq = robot.full_q(np.zeros(robot.n_arm), hand_q)[robot.hand_q_idx]
     start = np.asarray(start, dtype=float)
     goal = np.asarray(goal, dtype=float)
     for name, q, status in (("start", start, ApproachStatus.START_INVALID), ("goal", goal, ApproachStatus.GOAL_INVALID)):
         if not robot.within_limits(q):
-            return ApproachResult(status, np.zeros((0, 7)), 0.0, 0.0, f"{name} configuration is outside the joint limits")
+            return ApproachResult(status, np.zeros((0, robot.n_arm)), 0.0, 0.0, f"{name} configuration is outside the joint limits")
         full = robot.full_q(q, hq)
         if scene.in_collision(full):  # the pair list (slower) only to name the collision
             hits = scene.collisions(full) or [("robot", "an obstacle")]
-            return ApproachResult(status, np.zeros((0, 7)), 0.0, 0.0, f"{name} configuration in collision: " + ", ".join(f"{a}-{b}" for a, b in hits))
+            return ApproachResult(status, np.zeros((0, robot.n_arm)), 0.0, 0.0, f"{name} configuration in collision: " + ", ".join(f"{a}-{b}" for a, b in hits))
 
     seed_ompl(opts.seed)
-    space = ob.RealVectorStateSpace(7)
-    bounds = ob.RealVectorBounds(7)
-    for i in range(7):
+    space = ob.RealVectorStateSpace(robot.n_arm)
+    bounds = ob.RealVectorBounds(robot.n_arm)
+    for i in range(robot.n_arm):
         bounds.setLow(i, float(robot.limits.lower[i]))
         bounds.setHigh(i, float(robot.limits.upper[i]))
     space.setBounds(bounds)
     ss = og.SimpleSetup(space)
-    q_full = robot.full_q(np.zeros(7), hq)
+    q_full = robot.full_q(np.zeros(robot.n_arm), hq)
     idx = robot.arm_q_idx
 
     def valid(state) -> bool:
-        q_full[idx] = state[0:7]
+        q_full[idx] = state[0 : robot.n_arm]
         return not scene.in_collision(q_full)
 
     ss.setStateValidityChecker(valid)
@@ -142,7 +142,7 @@ def plan_approach(
         planner.setRange(opts.range)
     ss.setPlanner(planner)
     s0, s1 = space.allocState(), space.allocState()
-    for i in range(7):
+    for i in range(robot.n_arm):
         s0[i] = float(start[i])
         s1[i] = float(goal[i])
     ss.setStartAndGoalStates(s0, s1)
@@ -159,7 +159,7 @@ def plan_approach(
     solved = ss.solve(ob.PlannerTerminationCondition(stop))
     t_solve = time.perf_counter() - t0
     if not solved or not ss.haveExactSolutionPath():
-        return ApproachResult(ApproachStatus.NO_PATH, np.zeros((0, 7)), t_solve, 0.0, f"RRTConnect found no path within {limit:.3g} s / {opts.max_iterations} iterations")
+        return ApproachResult(ApproachStatus.NO_PATH, np.zeros((0, robot.n_arm)), t_solve, 0.0, f"RRTConnect found no path within {limit:.3g} s / {opts.max_iterations} iterations")
     t1 = time.perf_counter()
     path = ss.getSolutionPath()
     if opts.simplify:
@@ -169,5 +169,5 @@ def plan_approach(
         ps = og.PathSimplifier(ss.getSpaceInformation())
         ps.ropeShortcutPath(path)
     t_simp = time.perf_counter() - t1
-    pts = np.array([[path.getState(k)[i] for i in range(7)] for k in range(path.getStateCount())])
+    pts = np.array([[path.getState(k)[i] for i in range(robot.n_arm)] for k in range(path.getStateCount())])
     return ApproachResult(ApproachStatus.SUCCESS, pts, t_solve, t_simp, f"{len(pts)} waypoints")

@@ -238,8 +238,8 @@ def build_trajectory(
 ) -> JointTrajectory:
     """One trajectory: open the hand at the start, approach, push, close, lift, then ``after``.
 
-    approach_path: [n, 7] from the start to the pre-push configuration.
-    push_path / push_points: [m, 7] joints and [m, 3] tool positions along
+    approach_path: [n, n_arm] from the start to the pre-push configuration.
+    push_path / push_points: [m, n_arm] joints and [m, 3] tool positions along
     the push (from :func:`~pushgrasp_ros.robot.ik.cartesian_path_ik`); the
     lift's likewise, from the end of the push up (``None``: no lift stage).
     close_hand_q: the hand joints where the close ends; ``None``: no close (a sweep: the
@@ -275,7 +275,7 @@ def build_trajectory(
         # Trapezoidal speed along the Cartesian arc length, slowed to respect the joints' limits.
         s_knots = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
         length = float(s_knots[-1])
-        dq_ds = np.max(np.abs(np.diff(path, axis=0)) / np.maximum(np.diff(s_knots), 1e-12)[:, None], axis=0) if length > 0 else np.zeros(7)
+        dq_ds = np.max(np.abs(np.diff(path, axis=0)) / np.maximum(np.diff(s_knots), 1e-12)[:, None], axis=0) if length > 0 else np.zeros(path.shape[1])
         speed = min(speed, float(np.min(vlim / np.maximum(dq_ds, 1e-9))))
         t, s, _ = _trapezoid(length, speed, opts.push_accel, dt)
         q = _along_polyline(path, s, s_knots) if length > 0 else np.repeat(path[:1], len(t), 0)
@@ -283,8 +283,9 @@ def build_trajectory(
         add(name, t, q, qd, np.repeat(hand[None], len(t), 0), np.zeros((len(t), len(hand))))
 
     a0 = approach_path[0]
+    n_arm = len(a0)
     t, hq, hv = hand_move(np.asarray(start_hand_q, dtype=float), hand_open)
-    add("open", t, np.repeat(a0[None], len(t), 0), np.zeros((len(t), 7)), hq, hv)
+    add("open", t, np.repeat(a0[None], len(t), 0), np.zeros((len(t), n_arm)), hq, hv)
     t, q, qd = parameterize_joint_path(approach_path, vlim, alim, dt)
     add("approach", t, q, qd, np.repeat(hand_open[None], len(t), 0), np.zeros((len(t), len(hand_open))))
     line("push", push_path, push_points, opts.push_speed, hand_open)
@@ -293,7 +294,7 @@ def build_trajectory(
         held = np.asarray(close_hand_q, dtype=float)
         t, hq, hv = hand_move(hand_open, held)
         a1 = push_path[-1]
-        add("close", t, np.repeat(a1[None], len(t), 0), np.zeros((len(t), 7)), hq, hv)
+        add("close", t, np.repeat(a1[None], len(t), 0), np.zeros((len(t), n_arm)), hq, hv)
     if lift_path is not None:
         line("lift", lift_path, lift_points, opts.lift_speed, held)
     for seg in after:
@@ -301,7 +302,7 @@ def build_trajectory(
             line(seg.name, seg.path, seg.points, opts.lift_speed, np.asarray(seg.hand, dtype=float))
         else:
             t, hq, hv = hand_move(np.asarray(seg.hand, dtype=float), np.asarray(seg.hand_to, dtype=float))
-            add(seg.name, t, np.repeat(seg.path[-1][None], len(t), 0), np.zeros((len(t), 7)), hq, hv)
+            add(seg.name, t, np.repeat(seg.path[-1][None], len(t), 0), np.zeros((len(t), n_arm)), hq, hv)
     positions, velocities = clamp_to_limits(robot, np.concatenate(P), np.concatenate(V))
     return JointTrajectory(names, np.concatenate(T), positions, velocities, stages)
 

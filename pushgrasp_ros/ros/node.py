@@ -233,8 +233,8 @@ class PushGraspNode(Node):
 
     # ------------------------------------------------------------------
     def _start_joints(self, state: JointState) -> np.ndarray | None:
-        """7 arm joints from a JointState by name; raises SceneError naming what is missing."""
-        names = list(self._planner.robot.joint_names[:7])
+        """The arm joints from a JointState by name; raises SceneError naming what is missing."""
+        names = list(self._planner.robot.arm_joints)
         if len(state.name) != len(state.position):
             raise SceneError(f"start state has {len(state.name)} names but {len(state.position)} positions")
         twice = sorted({n for n in state.name if list(state.name).count(n) > 1})

@@ -103,3 +103,50 @@ def test_kernel_log6_and_jlog6_match_pinocchio(robot):
         np.testing.assert_allclose(out, pin.log6(M).vector, atol=1e-12)
         # Pinocchio's closed forms lose digits between about 1e-4 and 1e-2 rad (ours: Taylor there).
         np.testing.assert_allclose(J, pin.Jlog6(M), atol=1e-12 if not 1e-4 < angle < 1e-2 else 1e-6)
+
+
+def test_the_kernel_takes_the_chains_length_from_the_model_a_6_dof_arm():
+    """The Unitree Z1 (6 arm joints, example-robot-data): the compiled kinematics match Pinocchio's,
+    and the batch IK reaches poses of random configurations with 6 joints."""
+    import example_robot_data as erd
+
+    from pushgrasp_ros.robot.ik_kernel import dls_batch
+    from pushgrasp_ros.robot.model import revolute_chain
+
+    z1 = erd.load("z1")
+    m, d = z1.model, z1.model.createData()
+    arm_q_idx = np.array([m.joints[m.getJointId(f"joint{k}")].idx_q for k in range(1, 7)])
+    tool_id = m.getFrameId("gripperStator", pin.FrameType.BODY)
+    joints, tool = revolute_chain(m, tool_id, arm_q_idx)
+    assert len(joints) == 6
+    placements = np.array([j[0] for j in joints])
+    axes = np.array([j[1] for j in joints])
+    qidx = np.array([j[2] for j in joints], dtype=np.int64)
+    lo, hi = m.lowerPositionLimit[arm_q_idx], m.upperPositionLimit[arm_q_idx]
+    rng = np.random.default_rng(5)
+    p, R, J = np.empty(3), np.empty((3, 3)), np.empty((6, 6))
+    scratch = np.empty((6, 3)), np.empty((6, 3))
+    targets_p, targets_R = [], []
+    for _ in range(30):
+        q = rng.uniform(lo, hi)
+        _fk_jacobian(q, placements, axes, qidx, tool, p, R, J, *scratch)
+        qf = pin.neutral(m)
+        qf[arm_q_idx] = q
+        J_ref = pin.computeFrameJacobian(m, d, qf, tool_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:, arm_q_idx]
+        np.testing.assert_allclose(p, d.oMf[tool_id].translation, atol=1e-12)
+        np.testing.assert_allclose(R, d.oMf[tool_id].rotation, atol=1e-12)
+        np.testing.assert_allclose(J, J_ref, atol=1e-12)
+        targets_p.append(p.copy())
+        targets_R.append(R.copy())
+    n = len(targets_p)
+    seeds = np.tile(0.5 * (lo + hi), (n, 1))
+    restarts = rng.uniform(lo, hi, size=(n, 20, 6))
+    q, reached, pe, re, _ = dls_batch(np.array(targets_p), np.array(targets_R), seeds, restarts, placements, axes, qidx, tool, lo, hi, 1e-4, 1e-3, 200, 1e-3, 0.2)
+    assert q.shape == (n, 6)
+    assert reached.mean() >= 0.9, f"reached {reached.sum()} of {n}"
+    assert np.all(q >= lo - 1e-12) and np.all(q <= hi + 1e-12)
+    for k in np.flatnonzero(reached):
+        qf = pin.neutral(m)
+        qf[arm_q_idx] = q[k]
+        pin.framesForwardKinematics(m, d, qf)
+        assert np.linalg.norm(d.oMf[tool_id].translation - targets_p[k]) < 1e-4
