@@ -106,11 +106,11 @@ def run_execution_3d_bench(
     lines += ["", f"Target: push-grasp plans >= {TARGET_RATE:.0%} executed success in 3-D at sigma2 and sigma3: {'met' if met else 'MISSED'}"]
     table = "\n".join(lines)
     if failure is not None:
-        doc, what = failure
+        doc, what, sim_seed, trial = failure
         scene = parse_scene(doc["scene_document"])
         png = Path(out) / "execution3d_failure.png"
         png.parent.mkdir(parents=True, exist_ok=True)
-        table += f"\n\nA typical failure ({what}): " + filmstrip(planner.robot, scene, doc, scene.goal, png, seed=seed)
+        table += f"\n\nA typical failure ({what}): " + filmstrip(planner.robot, scene, doc, scene.goal, png, seed=sim_seed, trial=trial)
     print(table)
     if out:
         write_report(out, "execution3d", table, [{k: v for k, v in r.items() if k != "reasons"} | {"reasons": ";".join(f"{k}={v}" for k, v in r["reasons"].items())} for r in rows])
@@ -119,7 +119,7 @@ def run_execution_3d_bench(
 
 def scene_rows(planner: Planner, layout: dict, sigma: str, clutter: str, i: int, obstacles_uncertain: bool, trials: int, planar_trials: int, seed: int):
     """One scene planned by both planners, each plan executed in 3-D and in the planar check: (rows, the first
-    failure's (plan document with its scene, what) or ``None``); the serial run's and a Ray task's work."""
+    failure's (plan document with its scene, what, the simulation's seed, the trial) or ``None``); the serial run's and a Ray task's work."""
     from pushgrasp_ros.validation.mujoco_arm import simulate_plan
     from pushgrasp_ros.validation.mujoco_capture import validate_plan
 
@@ -136,8 +136,9 @@ def scene_rows(planner: Planner, layout: dict, sigma: str, clutter: str, i: int,
             goal = scene.object(scene.goal)
             planar = validate_plan(res, goal, goal.spec, planner.robot.hand, planner.bounds.mu_max, planar_trials, seed=seed * 1000 + i)
             row.update(trials_3d=sim["trials"], success_3d=sim["successes"], reasons=sim["reasons"], trials_planar=planar["trials"], captured_planar=planar["captured"])
-            if failure is None and sim["successes"] < sim["trials"]:
-                failure = ({**doc, "scene_document": doc_scene}, f"{row['planner']} {sigma} {clutter} scene {i}")
+            if failure is None and sim["successes"] < sim["trials"]:  # its first failed trial, drawn again for the filmstrip
+                trial = next(r["trial"] for r in sim["runs"] if not r["success"])
+                failure = ({**doc, "scene_document": doc_scene}, f"{row['planner']} {sigma} {clutter} scene {i}, trial {trial}", seed * 1000 + i, trial)
         rows.append(row)
     return rows, failure
 

@@ -257,12 +257,13 @@ def plot_plan(scene, result, path: str, hand: PlanarHand | None = None, goal: st
     plt.close(fig)
 
 
-def filmstrip(robot, scene, plan: dict, goal: str, path, seed: int = 0) -> str:
-    """A PNG of one 3-D execution at the end of each stage; returns what was written, or why nothing was."""
+def filmstrip(robot, scene, plan: dict, goal: str, path, seed: int = 0, trial: int = 0) -> str:
+    """A PNG of one 3-D execution (trial ``trial`` of ``simulate_plan`` with ``seed``) at the end of each stage;
+    returns what was written, or why nothing was."""
     from pushgrasp_ros.validation.mujoco_arm import NoRenderer, render_stages
 
     try:
-        frames, e = render_stages(robot, scene, plan, goal, seed)
+        frames, e = render_stages(robot, scene, plan, goal, seed, trial=trial)
     except NoRenderer as exc:
         return f"no filmstrip: {exc}"
     fig, axes = plt.subplots(1, len(frames), figsize=(2.6 * len(frames), 2.4))
@@ -270,7 +271,7 @@ def filmstrip(robot, scene, plan: dict, goal: str, path, seed: int = 0) -> str:
         ax.imshow(img)
         ax.set_title(f"{name}: t = {t:.1f} s", fontsize=8)
         ax.axis("off")
-    fig.suptitle(f"one 3-D execution (seed {seed}): {e.reason}; goal rose {e.goal_rise * 100:.1f} cm", fontsize=9)
+    fig.suptitle(f"one 3-D execution (seed {seed}, trial {trial}): {e.reason}; goal rose {e.goal_rise * 100:.1f} cm", fontsize=9)
     fig.savefig(path, dpi=100, bbox_inches="tight")
     plt.close(fig)
     return f"wrote {path} ({len(frames)} frames: {e.reason})"

@@ -7,6 +7,7 @@ trials on true poses drawn afresh, :func:`render_stages` films one.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -16,7 +17,7 @@ from pushgrasp_ros.robot.trajectory import JointTrajectory
 from pushgrasp_ros.scene import possible_truth
 from pushgrasp_ros.validation.mujoco_world import SimOptions, World, build_world, contact_pairs, servo, set_configuration, tool_pose
 
-__all__ = ["Execution", "NoRenderer", "SimOptions", "World", "build_world", "execute", "planned_trajectory", "render_stages", "set_configuration", "simulate_plan", "trajectory_from_json", "wilson_interval"]
+__all__ = ["Execution", "NoRenderer", "SimOptions", "World", "build_world", "execute", "planned_trajectory", "render_stages", "set_configuration", "simulate_plan", "trajectory_from_json", "trial_worlds", "wilson_interval"]
 
 
 def _in_hand(world: World, goal_id: str, aperture: float) -> bool:
@@ -154,6 +155,15 @@ def planned_trajectory(robot, plan: dict) -> tuple[JointTrajectory, float]:
     return traj, float(plan["push"]["aperture"])
 
 
+def trial_worlds(robot, scene, seed: int, options: SimOptions):
+    """(true poses, world) of trial 0, 1, ... of :func:`simulate_plan` with ``seed``: poses, masses and
+    frictions drawn from ``seed`` alone (so one trial can be built again, as :func:`render_stages` does)."""
+    rng = np.random.default_rng([seed, 3_141_592])
+    while True:
+        poses = possible_truth(scene, rng)
+        yield poses, build_world(robot, scene, poses, rng, options)
+
+
 def simulate_plan(robot, scene, plan: dict, goal: str, trials: int, seed: int, options: SimOptions | None = None, on_trial=None) -> dict:
     """Execute ``plan`` (its JSON) ``trials`` times on true poses drawn from the scene's covariances.
 
@@ -165,11 +175,8 @@ def simulate_plan(robot, scene, plan: dict, goal: str, trials: int, seed: int, o
     """
     opts = options or SimOptions()
     traj, aperture = planned_trajectory(robot, plan)
-    rng = np.random.default_rng([seed, 3_141_592])
     runs, gains = [], {}
-    for k in range(trials):
-        poses = possible_truth(scene, rng)
-        world = build_world(robot, scene, poses, rng, opts)
+    for k, (poses, world) in zip(range(trials), trial_worlds(robot, scene, seed, opts)):
         e = execute(world, robot, traj, goal, aperture, opts)
         gains = world.settings()
         runs.append({"trial": k, **e.to_json(), "true_poses": {i: [float(v) for v in p] for i, p in poses.items()}, "frictions": world.frictions, "masses": world.masses})
@@ -201,8 +208,8 @@ class NoRenderer(RuntimeError):
     """MuJoCo's offscreen renderer does not work in this process."""
 
 
-def render_stages(robot, scene, plan: dict, goal: str, seed: int = 0, options: SimOptions | None = None, size: tuple[int, int] = (240, 320)):
-    """Images of trial 0 of :func:`simulate_plan` (same seed) at the start and the end of each stage.
+def render_stages(robot, scene, plan: dict, goal: str, seed: int = 0, options: SimOptions | None = None, size: tuple[int, int] = (240, 320), trial: int = 0):
+    """Images of trial ``trial`` of :func:`simulate_plan` (same seed) at the start and the end of each stage.
 
     Returns ([(stage, time, image [h, w, 3])], the trial's :class:`Execution`).
     Raises :class:`NoRenderer` where no offscreen OpenGL works (EGL or OSMesa:
@@ -221,9 +228,7 @@ def render_stages(robot, scene, plan: dict, goal: str, seed: int = 0, options: S
         raise NoRenderer(f"MuJoCo's offscreen renderer does not work here ({exc}); install libegl1 or libosmesa6 (MUJOCO_GL=osmesa)") from None
     opts = options or SimOptions()
     traj, aperture = planned_trajectory(robot, plan)
-    rng = np.random.default_rng([seed, 3_141_592])
-    poses = possible_truth(scene, rng)
-    world = build_world(robot, scene, poses, rng, opts)
+    _, world = next(itertools.islice(trial_worlds(robot, scene, seed, opts), trial, None))
     renderer = mujoco.Renderer(world.model, *size)
     names = ["start"] + [n for n, _, _ in traj.stages]
     times = [0.0] + [min(b, traj.duration - 1e-3) for _, _, b in traj.stages]

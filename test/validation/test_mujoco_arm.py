@@ -13,6 +13,7 @@ from pushgrasp_ros.planning.planner import Planner, PlannerKind
 from pushgrasp_ros.robot.model import RobotModel
 from pushgrasp_ros.scene import load_scene, parse_scene
 from pushgrasp_ros.validation.mujoco_arm import (
+    SimOptions,
     build_world,
     execute,
     servo,
@@ -20,6 +21,7 @@ from pushgrasp_ros.validation.mujoco_arm import (
     simulate_plan,
     tool_pose,
     trajectory_from_json,
+    trial_worlds,
     wilson_interval,
 )
 
@@ -74,6 +76,18 @@ def test_a_lone_bottle_without_uncertainty_is_grasped_and_lifted(robot):
     doc = simulate_plan(robot, scene, res.to_json(), "bottle", trials=2, seed=0)
     assert doc["successes"] == 2, doc["runs"]
     assert all(r["goal_rise"] > 0.05 for r in doc["runs"])
+
+
+def test_any_trial_is_built_again_as_it_was_simulated(robot, default_plan):
+    """The failure filmstrip films the trial that failed: trial k of trial_worlds is simulate_plan's run k
+    (its true poses, frictions and masses), not trial 0."""
+    scene, plan = default_plan
+    doc = simulate_plan(robot, scene, plan, scene.goal, trials=3, seed=7)
+    worlds = trial_worlds(robot, scene, 7, SimOptions())
+    for run, (poses, world) in zip(doc["runs"], worlds, strict=False):
+        assert {k: [float(v) for v in p] for k, p in poses.items()} == run["true_poses"]
+        assert world.frictions == run["frictions"] and world.masses == run["masses"]
+    assert doc["runs"][1]["true_poses"] != doc["runs"][0]["true_poses"]
 
 
 def test_plan_into_an_unseen_obstacle_is_reported(robot, default_plan):
