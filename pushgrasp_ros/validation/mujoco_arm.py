@@ -176,7 +176,7 @@ def simulate_plan(robot, scene, plan: dict, goal: str, trials: int, seed: int, o
     opts = options or SimOptions()
     traj, aperture = planned_trajectory(robot, plan)
     runs, gains = [], {}
-    for k, (poses, world) in zip(range(trials), trial_worlds(robot, scene, seed, opts)):
+    for k, (poses, world) in zip(range(trials), trial_worlds(robot, scene, seed, opts), strict=False):  # the worlds never end
         e = execute(world, robot, traj, goal, aperture, opts)
         gains = world.settings()
         runs.append({"trial": k, **e.to_json(), "true_poses": {i: [float(v) for v in p] for i, p in poses.items()}, "frictions": world.frictions, "masses": world.masses})
