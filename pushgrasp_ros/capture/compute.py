@@ -15,7 +15,7 @@ from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 import numpy as np
 
 from pushgrasp_ros.capture.region import CaptureRegion, GridOptions, ParameterBounds, region_grid
-from pushgrasp_ros.hand.barrett import BarrettHandGeometry, PlanarHand, planar_hand, points_in_convex_polygon, shrink_convex_polygon
+from pushgrasp_ros.hand.barrett import BarrettHandGeometry, PlanarHand, jaw_hold_angle, planar_hand, points_in_convex_polygon, shrink_convex_polygon
 from pushgrasp_ros.mechanics.push import Pusher, PushOptions, Stop, conservative_limit_ratio
 from pushgrasp_ros.objects import ObjectSpec, parse_object_spec
 
@@ -36,10 +36,14 @@ def _polygon_far_x(polygon: np.ndarray, y: float) -> float:
 
 
 def _simulate_line(pusher: Pusher, polygon: np.ndarray, x_ref: float, y: float, th: float, dmax: float) -> float:
-    """``b`` of one line for one parameter set, NaN if the line does not capture."""
+    """``b`` of one line for one parameter set, NaN if the line does not capture (nor, for a hinged
+    jaw, hold: the jaw closing on where the push leaves it within the wedge angle friction holds)."""
     traj = pusher.simulate(np.array([x_ref, y, th]), dmax, reject_rolling_out=True, settled_in=polygon)
     inside = points_in_convex_polygon(traj.poses[:, :2], polygon)
     if traj.stop not in (Stop.DISTANCE, Stop.STABLE) or not inside[-1]:
+        return math.nan
+    hold = pusher.hand.hold
+    if hold and jaw_hold_angle(traj.poses[-1], pusher.footprint, hold) > hold[3]:
         return math.nan
     outside = np.flatnonzero(~inside)
     if outside.size == 0:
@@ -113,6 +117,7 @@ def kernel_arrays(hand: PlanarHand, footprint, options: list[PushOptions]) -> di
         "rb": rb,
         "x_min": x_min,
         "x_max": x_max,
+        "hold": np.array(hand.hold, dtype=float),
     }
 
 
@@ -164,7 +169,7 @@ def _compiled_lines(
         kernel.region_lines(
             np.ascontiguousarray(ys[i0:i1]), np.ascontiguousarray(ths[i0:i1]), float(dmax), k["params"], k["step"], k["max_step_factor"],
             k["cap"], k["sides"], k["verts"], k["radius_disk"], k["ux"], k["uy"], k["elen"], k["poly"], k["y_span"], k["rb"],
-            k["x_min"], k["x_max"], res,
+            k["x_min"], k["x_max"], k["hold"], res,
         )  # fmt: skip
         out[i0:i1] = res
         return i1 - i0

@@ -208,6 +208,31 @@ class BarrettHandGeometry:
         return {"spread": 0.0, "proximal": q2, "distal": self.distal_angle(q2)}
 
 
+def jaw_hold_angle(pose, footprint, hold) -> float:
+    """The angle (rad) a hinged jaw is open at when, closing, it first touches the object at ``pose``
+    (x, y, theta, hand frame): the object's point that meets the jaw's inner face first.
+
+    ``hold`` = (hx, hy, delta, _): the hinge and the closed inner face's offset from it; the face
+    at rotation phi is n(phi).(p - h) = delta with n = (-sin phi, cos phi).  A point at distance rho
+    and direction beta from the hinge meets it at phi = beta - asin(delta / rho); a disk's centre at
+    phi = beta - asin((delta - r) / rho).  The face is taken as the straight line of the jaw's tip
+    and closed position: a blade that bulges away from the object meets it later (at a smaller
+    angle), so the angle found errs on the side of too large.
+    """
+    hx, hy, delta = hold[0], hold[1], hold[2]
+    x, y, th = float(pose[0]), float(pose[1]), float(pose[2])
+    if footprint.is_round:
+        pts, off = np.array([[x, y]]), delta - footprint.radius
+    else:
+        c, s = math.cos(th), math.sin(th)
+        v = footprint.vertex_array
+        pts, off = np.column_stack([x + c * v[:, 0] - s * v[:, 1], y + s * v[:, 0] + c * v[:, 1]]), delta
+    d = pts - np.array([hx, hy])
+    rho = np.hypot(d[:, 0], d[:, 1])
+    beta = np.arctan2(d[:, 1], d[:, 0])
+    return float(np.max(beta - np.arcsin(np.clip(off / np.maximum(rho, 1e-12), -1.0, 1.0))))
+
+
 @dataclass(frozen=True)
 class PlanarHand:
     """The hand's cross-section at the pushing height for one aperture.
@@ -233,6 +258,9 @@ class PlanarHand:
     #: How far inside ``captured_polygon`` a push must leave the object's centre (m): its hand's
     #: ``capture_margin`` (the robot file's ``grasp.capture_margin``).
     capture_margin: float = 0.010
+    #: A hinged jaw's hold (:func:`jaw_hold_angle`): (hinge x, hinge y, the closed jaw face's offset
+    #: from the hinge, the largest wedge angle friction holds), hand frame, m and rad; empty: none.
+    hold: tuple[float, ...] = ()
 
     @property
     def finger_sides(self) -> np.ndarray:

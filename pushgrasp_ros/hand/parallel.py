@@ -128,18 +128,95 @@ class GripperShapes:
     rebuild: tuple
 
 
+def split_points(points: np.ndarray, triangles: np.ndarray | None, at: float) -> tuple[np.ndarray, np.ndarray]:
+    """A shape's points [n, 3] (its own frame) behind and ahead of the plane x = ``at``, each side with
+    the points where the mesh's edges (``triangles`` [t, 3] vertex indices) cross the plane, so that
+    the two convex sections meet there with no gap between them."""
+    x = points[:, 0]
+    extra = np.zeros((0, 3))
+    if triangles is not None and len(triangles):
+        e = np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
+        a, b = points[e[:, 0]], points[e[:, 1]]
+        cross = (a[:, 0] - at) * (b[:, 0] - at) < 0
+        if cross.any():
+            a, b = a[cross], b[cross]
+            t = (at - a[:, 0]) / (b[:, 0] - a[:, 0])
+            extra = a + t[:, None] * (b - a)
+    back, front = points[x <= at], points[x > at]
+    return np.concatenate([back, extra]), np.concatenate([front, extra])
+
+
+def supporting_polygon(ring: np.ndarray, keep: int = 12, fixed: int = 8) -> np.ndarray:
+    """A convex polygon of at most ``keep + fixed`` vertices that contains the convex ``ring`` [m, 2] (CCW):
+    the intersection of its supporting half-planes along its ``keep`` longest edges (exact there) and
+    along ``fixed`` evenly spaced directions (bounding its rounded corners).  A mesh section's hull has
+    hundreds of edges; the mechanics' cost grows with every one."""
+    nxt = np.roll(ring, -1, axis=0)
+    e = nxt - ring
+    length = np.hypot(e[:, 0], e[:, 1])
+    ok = length > 1e-9
+    normals = np.column_stack([e[ok, 1], -e[ok, 0]]) / length[ok, None]  # outward for CCW
+    longest = normals[np.argsort(-length[ok])[:keep]]
+    t = np.arange(fixed) * (2 * math.pi / fixed)
+    normals = np.concatenate([longest, np.column_stack([np.cos(t), np.sin(t)])])
+    ang = np.arctan2(normals[:, 1], normals[:, 0])
+    normals = normals[np.argsort(ang)]
+    ang = np.sort(ang)
+    keep_ = np.concatenate([[True], np.diff(ang) > 1e-9])  # one half-plane per direction
+    normals = normals[keep_]
+    c = (ring @ normals.T).max(axis=0)
+    out = []
+    for i in range(len(normals)):
+        j = (i + 1) % len(normals)
+        A = np.array([normals[i], normals[j]])
+        if abs(np.linalg.det(A)) < 1e-12:
+            continue
+        out.append(np.linalg.solve(A, np.array([c[i], c[j]])))
+    return convex_outline(np.array(out))
+
+
+def _front(section: np.ndarray, band: float = 0.01) -> np.ndarray:
+    """The part of the convex ``section`` [m, 2] within ``band`` (m) of its front (largest x): its vertices there
+    and where its edges cross x = front - band."""
+    x0 = float(section[:, 0].max()) - band
+    out = [section[section[:, 0] >= x0]]
+    nxt = np.roll(section, -1, axis=0)
+    for a, b in zip(section, nxt, strict=True):
+        if (a[0] - x0) * (b[0] - x0) < 0:
+            out.append((a + (x0 - a[0]) / (b[0] - a[0]) * (b - a))[None])
+    return np.concatenate(out)
+
+
+def _triangles(geom) -> np.ndarray | None:
+    """A mesh's triangles [t, 3] (vertex indices); ``None`` for a primitive."""
+    n = int(getattr(geom, "num_tris", 0) or 0)
+    if not n:
+        return None
+    return np.array([[t[0], t[1], t[2]] for t in (geom.tri_indices(i) for i in range(n))], dtype=np.int64)
+
+
 class ParallelGripper:
-    """A parallel gripper's hand model for the planner, from a robot's :class:`GripperShapes`.
+    """A two-jaw gripper's hand model for the planner, from a robot's :class:`GripperShapes`.
 
     ``shapes`` provides the Pinocchio model, its collision shapes, the tool frame
-    and the hand's one actuated finger joint (a mimic finger follows).
-    ``palm``: the link whose front face the object is pushed against;
+    and the hand's one actuated finger joint (a mimic finger follows, or the other
+    jaw is fixed).  ``palm``: the link whose front face the object is pushed against;
     ``fingers``: (left, right) finger links, left towards the tool's +y.
+
+    ``split`` (link: x in the link's frame): the shapes of such a link are cut at that
+    plane into a section behind it and one ahead, each convex.  A link that is the palm and
+    a finger at once (a fixed jaw of one piece with the palm, the Unitree Z1's stator) is the
+    palm behind its plane and the finger ahead; a hinged jaw's hub behind the plane stays part
+    of its finger.  The joint may open the jaws at either of its limits (the Z1's hinge
+    opens towards its lower limit), and the aperture may follow it non-linearly (a hinge).
     """
 
     name = "parallel"
 
-    def __init__(self, shapes: GripperShapes, palm: str, fingers: tuple[str, str], capture_margin: float = 0.010, settle_push: float = 0.0):
+    def __init__(
+        self, shapes: GripperShapes, palm: str, fingers: tuple[str, str], capture_margin: float = 0.010, settle_push: float = 0.0,
+        split: dict | None = None, open_limit: float | None = None, hold_friction: float | None = None,
+    ):  # fmt: skip
         m = shapes.model
         #: How far inside the captured polygon a push must leave the object's centre (m).
         self.capture_margin = float(capture_margin)
@@ -150,18 +227,39 @@ class ParallelGripper:
                 raise ValueError(f"hand link {link!r} is not in {shapes.source}")
         self._shapes = shapes
         self.palm, self.fingers = palm, tuple(fingers)
+        self.split = dict(split or {})
+        #: A hinged jaw's finger friction that holds what it closes on (None: no hold check).
+        self.hold_friction = None if hold_friction is None else float(hold_friction)
+        for link in self.split:
+            if link not in (palm, *fingers):
+                raise ValueError(f"hand.split names {link!r}, which is neither the palm nor a finger")
+        if palm in fingers and palm not in self.split:
+            raise ValueError(f"the palm {palm!r} is also a finger: hand.split must say where along it the palm ends")
         self._q_index = int(shapes.q_index)
         self._q_lo = float(m.lowerPositionLimit[self._q_index])
         self._q_hi = float(m.upperPositionLimit[self._q_index])
         gm = shapes.collision_model
         tool_joint = m.frames[shapes.tool_id].parentJoint
-        self._parts: list[tuple[str, int, np.ndarray]] = []  # (side, geometry index, vertices in its frame)
+        self._parts: list[tuple[str, int, np.ndarray]] = []  # (side, geometry index, points in its frame)
         self._body: list[tuple[int, np.ndarray]] = []
+        finger_side = {fingers[0]: "left", fingers[1]: "right"}
         for i, go in enumerate(gm.geometryObjects):
             link = m.frames[go.parentFrame].name
-            side = {palm: "palm", fingers[0]: "left", fingers[1]: "right"}.get(link)
-            if side is not None:
-                self._parts.append((side, i, geometry_points(go.geometry)))
+            if link in (palm, *fingers):
+                pts = geometry_points(go.geometry)
+                if link in self.split:
+                    # The cut is in the link's frame: the shape's points moved there first (a shape's
+                    # placement is on its parent joint, the link's frame too).
+                    X = m.frames[go.parentFrame].placement.actInv(go.placement)
+                    tris = _triangles(go.geometry)
+                    in_link = pts @ X.rotation.T + X.translation
+                    back, front = split_points(in_link, tris, float(self.split[link]))
+                    behind = "palm" if link == palm else finger_side[link]
+                    for side, q in ((behind, back), (finger_side.get(link, "palm"), front)):
+                        if len(q) >= 3:
+                            self._parts.append((side, i, (q - X.translation) @ X.rotation))  # back in the shape's frame
+                else:
+                    self._parts.append(({palm: "palm", **finger_side}[link], i, pts))
             elif go.parentJoint == tool_joint:
                 self._body.append((i, geometry_points(go.geometry)))
         for side in ("palm", "left", "right"):
@@ -170,14 +268,30 @@ class ParallelGripper:
         self._gm = gm
         self._gd = pin.GeometryData(gm)
         self._data = m.createData()
+        if self.split:  # a hinged jaw's tip is slanted: the thinner tip's front centimetre, at both ends of the joint
+            ends = [q for q in (self._q_lo, self._q_hi, open_limit) if q is not None]
+            self.finger_radius = float(min(0.5 * np.ptp(_front(t)[:, 1]) for q in ends for t in self._tip_sections(q)))
+        if open_limit is not None:  # the widest opening used (a hinged jaw's wedge: see the robot file)
+            if not min(self._q_lo, self._q_hi) < open_limit < max(self._q_lo, self._q_hi):
+                raise ValueError(f"hand.open_limit {open_limit!r} is not inside the range of {shapes.joint_name} [{self._q_lo}, {self._q_hi}]")
+            # The closed end: the limit from which the aperture grows steadily to open_limit.
+            grows = [q for q in (self._q_lo, self._q_hi) if np.all(np.diff([self._aperture_at(v) for v in np.linspace(q, open_limit, 9)]) > 0)]
+            if len(grows) != 1:
+                raise ValueError(f"hand.open_limit {open_limit!r}: the jaws do not open steadily from exactly one end of {shapes.joint_name} to it")
+            self._q_lo, self._q_hi = grows[0], float(open_limit)
         a_lo, a_hi = self._aperture_at(self._q_lo), self._aperture_at(self._q_hi)
+        if a_lo > a_hi:  # the jaws open towards the joint's lower limit: "lo" is then closed, "hi" open
+            self._q_lo, self._q_hi = self._q_hi, self._q_lo
+            a_lo, a_hi = a_hi, a_lo
         if not a_hi > a_lo:
-            raise ValueError(f"the fingers of {shapes.source} do not open as {shapes.joint_name} grows")
+            raise ValueError(f"the fingers of {shapes.source} do not open as {shapes.joint_name} moves")
         self.min_aperture, self.max_aperture = a_lo, a_hi
         mid = 0.5 * (self._q_lo + self._q_hi)
         #: The fingers move linearly with the joint (prismatic jaws): the map inverts exactly.
         self._linear = abs(self._aperture_at(mid) - 0.5 * (a_lo + a_hi)) < 1e-12
-        self.finger_radius = float(min(0.5 * np.ptp(t[:, 1]) for t in self._tip_sections(self._q_hi)))
+        if not self.split:
+            self.finger_radius = float(min(0.5 * np.ptp(t[:, 1]) for t in self._tip_sections(self._q_hi)))
+        self.hold = self._hold() if self.hold_friction is not None else ()
 
     def __reduce__(self):
         # Pinocchio's data do not pickle: a worker process builds the gripper from the robot's config.
@@ -208,6 +322,8 @@ class ParallelGripper:
         parts = []
         for side, i, v in self._parts:
             ring = convex_outline(planar(i, v))
+            if self.split and len(ring) > 20:  # a mesh's section: a few edges that contain it
+                ring = supporting_polygon(ring)
             k = counts[side] = counts.get(side, -1) + 1
             if outlines is not None:
                 outlines.append((f"{side}_{k}", ring))
@@ -218,6 +334,38 @@ class ParallelGripper:
             p0, p1, rad = fit_capsule(planar(i, v))
             body.append(Capsule(f"body_{k}", tuple(map(float, p0)), tuple(map(float, p1)), rad))
         return parts, body
+
+    def _hold(self) -> tuple[float, float, float, float]:
+        """(hinge x, hinge y, the closed moving jaw's inner face offset from the hinge, the largest wedge
+        angle that ``hold_friction`` holds: 2 atan(mu)), hand frame (:attr:`PlanarHand.hold`).
+
+        A wedge of angle phi squeezes what it holds out unless tan(phi / 2) <= mu at both faces."""
+        m = self._shapes.model
+        q = pin.neutral(m)
+        q[self._q_index] = self._q_lo
+        pin.framesForwardKinematics(m, self._data, q)
+        j = next(j for j in range(1, m.njoints) if m.joints[j].idx_q == self._q_index)
+        h = self._data.oMf[self._shapes.tool_id].actInv(self._data.oMi[j]).translation  # the hinge in the tool frame
+        hx, hy = float(h[2]), float(h[1])
+        moving = self.fingers[0] if self._moves(self.fingers[0]) else self.fingers[1]
+        left, right = self._tip_sections(self._q_lo)
+        tip = left if moving == self.fingers[0] else right
+        face = float(_front(tip)[:, 1].min()) if moving == self.fingers[0] else float(_front(tip)[:, 1].max())
+        sign = 1.0 if moving == self.fingers[0] else -1.0
+        if sign < 0:
+            raise ValueError("hand.hold_friction: the moving jaw must be the left finger (towards the tool's +y)")
+        return (hx, hy, face - hy, 2.0 * math.atan(self.hold_friction))
+
+    def _moves(self, link: str) -> bool:
+        """Whether ``link`` moves with the finger joint."""
+        m = self._shapes.model
+        j = next(j for j in range(1, m.njoints) if m.joints[j].idx_q == self._q_index)
+        f = m.frames[m.getFrameId(link, pin.FrameType.BODY)].parentJoint
+        while f > 0:
+            if f == j:
+                return True
+            f = m.parents[f]
+        return False
 
     @staticmethod
     def _tips(outlines: list) -> tuple[np.ndarray, np.ndarray]:
@@ -235,9 +383,17 @@ class ParallelGripper:
     def _mid(section: np.ndarray) -> float:
         return 0.5 * float(section[:, 1].min() + section[:, 1].max())
 
+    def _centre_lines(self, left: np.ndarray, right: np.ndarray) -> tuple[float, float]:
+        """The fingertips' centre lines (y, m): a parallel jaw's tip section's middle; a split (hinged)
+        jaw's inner edge at its front centimetre, less the finger radius (the middle, for a parallel tip)."""
+        if not self.split:
+            return self._mid(left), self._mid(right)
+        r = self.finger_radius
+        return float(_front(left)[:, 1].min()) + r, float(_front(right)[:, 1].max()) - r
+
     def _aperture_at(self, q_finger: float) -> float:
-        left, right = self._tip_sections(q_finger)
-        return self._mid(left) - self._mid(right)
+        y_left, y_right = self._centre_lines(*self._tip_sections(q_finger))
+        return y_left - y_right
 
     # --- the hand interface ------------------------------------------------------
     def check_aperture(self, aperture: float) -> None:
@@ -255,10 +411,11 @@ class ParallelGripper:
         f = (a - self.min_aperture) / (self.max_aperture - self.min_aperture)
         if self._linear:
             return self._q_lo + f * (self._q_hi - self._q_lo)
-        return bracketed_root(lambda q: self._aperture_at(q) - a, self._q_lo, self._q_hi, xtol=1e-13)
+        lo, hi = sorted((self._q_lo, self._q_hi))
+        return bracketed_root(lambda q: self._aperture_at(q) - a, lo, hi, xtol=1e-13)
 
     def joint_positions(self, aperture: float | None) -> np.ndarray:
-        """The hand joint [1] for an aperture (m); ``None``: closed (the joint's lower limit)."""
+        """The hand joint [1] for an aperture (m); ``None``: closed (the joint's limit where the jaws meet)."""
         return np.array([self._q_lo if aperture is None else self.joint_value(aperture)])
 
     def aperture_from_joints(self, hand_q) -> float:
@@ -286,13 +443,13 @@ class ParallelGripper:
         left, right = self._tips(outlines)
         palm_front = max(float(o[:, 0].max()) for n, o in outlines if n.startswith("palm"))
         corners = []
-        for o in (left, right):
-            y = self._mid(o)
-            corners += [(float(o[:, 0].max()), y), (float(o[:, 0].min()), y), (palm_front, y)]
+        for o, y in zip((left, right), self._centre_lines(left, right), strict=True):
+            # (A hinged jaw's blade reaches back past the palm's front to its hub: the polygon does not.)
+            corners += [(float(o[:, 0].max()), y), (max(float(o[:, 0].min()), palm_front), y), (palm_front, y)]
         polygon = convex_outline(np.array(corners))
         return PlanarHand(
             aperture=float(aperture), capsules=tuple(parts), captured_polygon=polygon, geometry=self, body=tuple(body), outlines=tuple(o for _, o in outlines),
-            capture_margin=self.capture_margin,
+            capture_margin=self.capture_margin, hold=self.hold,
         )
 
     def to_json(self) -> dict:
@@ -308,4 +465,5 @@ class ParallelGripper:
             "apertures": [round(self.min_aperture, 9), round(self.max_aperture, 9)],
             "capsules_closed": caps(self.min_aperture),
             "capsules_open": caps(self.max_aperture),
+            **({"hold": [round(v, 9) for v in self.hold], "split": {k: round(v, 9) for k, v in sorted(self.split.items())}} if self.hold or self.split else {}),
         }

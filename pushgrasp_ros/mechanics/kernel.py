@@ -504,10 +504,34 @@ def _polygon_far_x(poly, y):
 
 
 @njit(cache=True, nogil=True)
+def hold_angle(x, y, th, verts, radius_disk, hold):
+    """:func:`pushgrasp_ros.hand.barrett.jaw_hold_angle`, compiled: the angle a hinged jaw first touches the object at."""
+    hx, hy, delta = hold[0], hold[1], hold[2]
+    best = -np.inf
+    if radius_disk > 0.0:
+        dx, dy = x - hx, y - hy
+        rho = max(math.hypot(dx, dy), 1e-12)
+        return math.atan2(dy, dx) - math.asin(min(1.0, max(-1.0, (delta - radius_disk) / rho)))
+    c, s = math.cos(th), math.sin(th)
+    for i in range(verts.shape[0]):
+        px = x + c * verts[i, 0] - s * verts[i, 1]
+        py = y + s * verts[i, 0] + c * verts[i, 1]
+        dx, dy = px - hx, py - hy
+        rho = max(math.hypot(dx, dy), 1e-12)
+        a = math.atan2(dy, dx) - math.asin(min(1.0, max(-1.0, delta / rho)))
+        if a > best:
+            best = a
+    return best
+
+
+@njit(cache=True, nogil=True)
 def region_lines(
-    ys, ths, dmax, params, step, max_step_factor, cap, sides, verts, radius_disk, ux, uy, elen, poly, y_span, rb, x_min, x_max, out
+    ys, ths, dmax, params, step, max_step_factor, cap, sides, verts, radius_disk, ux, uy, elen, poly, y_span, rb, x_min, x_max, hold, out
 ):
-    """``(x_ref, b, valid)`` into ``out`` [n, 3] for the lines ``(ys[i], ths[i])``: worst case over ``params``."""
+    """``(x_ref, b, valid)`` into ``out`` [n, 3] for the lines ``(ys[i], ths[i])``: worst case over ``params``.
+
+    ``hold`` [4] (a hinged jaw's, :attr:`PlanarHand.hold`) or [0]: where given, a line also fails
+    where the jaw, closing on where a push leaves the object, first touches it wider than ``hold[3]``."""
     x_end = x_min - rb
     x_far = x_max + rb + 0.01
     m = verts.shape[0]
@@ -549,6 +573,11 @@ def region_lines(
                 if stop == RUNNING:
                     running += 1
                 elif (stop != DISTANCE and stop != STABLE) or row[_PREV_IN] == 0.0:
+                    failed = True
+                    break
+        if not failed and hold.shape[0] == 4:
+            for pi in range(q):
+                if hold_angle(st[pi, _X], st[pi, _Y], st[pi, _TH], verts, radius_disk, hold) > hold[3]:
                     failed = True
                     break
         b = np.inf

@@ -327,7 +327,8 @@ class Planner:
         """Algorithm 1: the generator's candidates, best first, each through the stages until one passes."""
         opts, kind = ctx.options, ctx.kind
         if not ctx.regions and ctx.task.needs_regions:
-            return PlanResult(Outcome.NO_PLAN, f"goal {ctx.goal.id!r} is too wide for every aperture in {opts.apertures}", kind, 0.0)
+            why = "too wide for every aperture" + (", or no push leaves it where the hinged jaw holds it" if getattr(ctx.robot.hand, "hold", ()) else "")
+            return PlanResult(Outcome.NO_PLAN, f"goal {ctx.goal.id!r} is {why} in {opts.apertures}", kind, 0.0)
         ctx.deadline.at_stage("search")
         cands, counts = generator.candidates(ctx)
         if not cands:

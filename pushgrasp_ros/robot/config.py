@@ -76,6 +76,13 @@ class HandConfig:
 
     kind: str = "barrett"
     joints: tuple[str, ...] = BARRETT_JOINTS
+    #: ``jaw``: (link, x) pairs: where along each link's x its shapes are cut (:class:`~pushgrasp_ros.hand.parallel.ParallelGripper`).
+    split: tuple[tuple[str, float], ...] = ()
+    #: ``jaw``: the finger joint's value at the widest opening used (``None``: its limit).
+    open_limit: float | None = None
+    #: ``jaw``: the finger friction (lowest) that must hold what the hinged jaw closes on: a capture
+    #: also needs the jaw to meet the object within 2 atan(hold_friction) of closed.
+    hold_friction: float | None = None
     links: tuple[str, ...] = BARRETT_LINKS
     palm: str = ""
     fingers: tuple[str, ...] = ()
@@ -88,10 +95,12 @@ class HandConfig:
             raise ValueError(f"hand.stall_force must be a force >= 0 (0: the URDF's effort), got {self.stall_force!r}")
         if not (math.isfinite(self.stall_error) and self.stall_error > 0.0):
             raise ValueError(f"hand.stall_error must be > 0, got {self.stall_error!r}")
-        if self.kind not in ("barrett", "parallel"):
-            raise ValueError(f"hand.kind must be barrett or parallel, got {self.kind!r}")
-        if self.kind == "parallel" and (not self.palm or len(self.fingers) != 2):
-            raise ValueError("a parallel hand needs hand.palm (a link) and hand.fingers: [left, right]")
+        if self.kind not in ("barrett", "parallel", "jaw"):
+            raise ValueError(f"hand.kind must be barrett, parallel or jaw, got {self.kind!r}")
+        if self.kind in ("parallel", "jaw") and (not self.palm or len(self.fingers) != 2):
+            raise ValueError(f"a {self.kind} hand needs hand.palm (a link) and hand.fingers: [left, right]")
+        if self.kind == "jaw" and not self.split:
+            raise ValueError("a jaw hand needs hand.split: {link: x} (where along the fixed jaw's link its palm ends)")
         aps = _finite("hand.apertures", self.apertures)
         if not aps or any(not 0 < a < 0.5 for a in aps):
             raise ValueError(f"hand.apertures must be a non-empty list of widths in (0, 0.5) m, got {self.apertures!r}")
@@ -151,7 +160,9 @@ class RobotConfig:
     urdf: the model (ours, or example-robot-data's for ``example_robot_data``, the loader's name).
     arm_joints: the arm's joints, base to tool.
     tool_frame: the tool frame (palm centre on the palm surface, z out of the palm, y towards
-    the left finger); with ``tool_parent`` it is made on that frame's z axis, on the palm's front.
+    the left finger); with ``tool_parent`` it is made on that frame's z axis, on the palm's front,
+    or at ``tool_origin`` (x, y, z, roll, pitch, yaw on ``tool_parent``: m, rad) where that is given
+    (a hand whose palm does not face along its link's z, the Z1's).
     base: (x, y, z, yaw) of the robot's base link.
     home_joints: the arm joints of the home configuration.
     push_height: tool-frame height above the table top during a push (m).
@@ -167,6 +178,7 @@ class RobotConfig:
     arm_joints: tuple[str, ...] = WAM_ARM_JOINTS
     tool_frame: str = "bh_tool"
     tool_parent: str = ""
+    tool_origin: tuple[float, ...] = ()
     hand: HandConfig = field(default_factory=HandConfig)
     grasp: GraspMargins = field(default_factory=GraspMargins)
     sim: SimConfig = field(default_factory=lambda: SimConfig(arm_kp=WAM_ARM_KP))
@@ -226,6 +238,12 @@ def _example_robot_data_urdf(name: str) -> Path:
     return Path(root) / loader.path / loader.urdf_subpath / loader.urdf_filename
 
 
+def _split(value) -> tuple[tuple[str, float], ...]:
+    if not isinstance(value, dict) or not value:
+        raise ValueError(f"hand.split must be a mapping link: x (m), got {value!r}")
+    return tuple((str(k), _finite(f"hand.split.{k}", [v])[0]) for k, v in value.items())
+
+
 def _strings(name: str, values, n: int | None = None) -> tuple[str, ...]:
     if isinstance(values, str) or not isinstance(values, (list, tuple)) or not all(isinstance(v, str) and v for v in values):
         raise ValueError(f"{name} must be a list of names, got {values!r}")
@@ -238,8 +256,8 @@ def load_robot_config(path: str | Path | None = None, robot: str | None = None) 
     """Read a robot file (``path``, or ``config/robots/ROBOT.yaml``; default the WAM) into a :class:`RobotConfig`."""
     path = Path(path) if path else robot_config_path(robot) if robot else DEFAULT_ROBOT_CONFIG
     schema = {
-        "robot": {"name", "urdf", "example_robot_data", "base", "home_joints", "arm_joints", "tool_frame", "tool_parent"},
-        "hand": {"kind", "joints", "links", "palm", "fingers", "apertures", "stall_force", "stall_error"},
+        "robot": {"name", "urdf", "example_robot_data", "base", "home_joints", "arm_joints", "tool_frame", "tool_parent", "tool_origin"},
+        "hand": {"kind", "joints", "links", "palm", "fingers", "apertures", "stall_force", "stall_error", "split", "open_limit", "hold_friction"},
         "table": {"height", "size", "center", "thickness"},
         "push": {"height"},
         "grasp": {"palm_clearance", "centre_depth", "capture_margin", "settle_push"},
@@ -273,6 +291,9 @@ def load_robot_config(path: str | Path | None = None, robot: str | None = None) 
             apertures=_finite("hand.apertures", h.get("apertures", hd.apertures)),
             stall_force=_finite("hand.stall_force", [h.get("stall_force", hd.stall_force)])[0],
             stall_error=_finite("hand.stall_error", [h.get("stall_error", hd.stall_error)])[0],
+            split=_split(h["split"]) if "split" in h else (),
+            open_limit=_finite("hand.open_limit", [h["open_limit"]])[0] if "open_limit" in h else None,
+            hold_friction=_finite("hand.hold_friction", [h["hold_friction"]])[0] if "hold_friction" in h else None,
         )
         gd = GraspMargins()
         grasp = GraspMargins(**{k: _finite(f"grasp.{k}", [g.get(k, getattr(gd, k))])[0] for k in ("palm_clearance", "centre_depth", "capture_margin", "settle_push")})
@@ -288,6 +309,7 @@ def load_robot_config(path: str | Path | None = None, robot: str | None = None) 
             arm_joints=arm,
             tool_frame=str(r.get("tool_frame", RobotConfig.tool_frame)),
             tool_parent=str(r.get("tool_parent", "")),
+            tool_origin=_finite("robot.tool_origin", r["tool_origin"], 6) if "tool_origin" in r else (),
             hand=hand,
             grasp=grasp,
             sim=sim,

@@ -92,7 +92,7 @@ class RobotModel:
         self.n_arm = len(self.arm_q_idx)
         self.hand_q_idx = np.array([self.model.joints[self.model.getJointId(n)].idx_q for n in self.hand_joints])
         if c.tool_parent:
-            self._add_tool_frame(c.tool_frame, c.tool_parent)
+            self._add_tool_frame(c.tool_frame, c.tool_parent, c.tool_origin)
         if not self.model.existFrame(c.tool_frame):
             raise ValueError(f"robot {c.name!r}: no tool frame {c.tool_frame!r} in {self.urdf_path} (robot.tool_frame)")
         self.tool_id = self.model.getFrameId(c.tool_frame)
@@ -105,7 +105,9 @@ class RobotModel:
             shapes = GripperShapes(
                 self.model, self.collision_model(), self.tool_id, int(self.hand_q_idx[0]), self.hand_joints[0], str(self.urdf_path), (_gripper_of, (c,)),
             )  # fmt: skip
-            self.hand = ParallelGripper(shapes, c.hand.palm, tuple(c.hand.fingers), capture_margin=c.grasp.capture_margin, settle_push=c.grasp.settle_push)
+            self.hand = ParallelGripper(
+                shapes, c.hand.palm, tuple(c.hand.fingers), capture_margin=c.grasp.capture_margin, settle_push=c.grasp.settle_push, split=dict(c.hand.split), open_limit=c.hand.open_limit, hold_friction=c.hand.hold_friction,
+            )  # fmt: skip
         lo = self.model.lowerPositionLimit[self.arm_q_idx].copy()
         hi = self.model.upperPositionLimit[self.arm_q_idx].copy()
         vel = self.model.velocityLimit[self.arm_q_idx].copy()
@@ -115,13 +117,19 @@ class RobotModel:
         self.X_BW = self.X_WB.inverse()
         self.shoulder, self.tool_to_wrist, self.arm_reach = self._arm_geometry()
 
-    def _add_tool_frame(self, name: str, parent: str) -> None:
-        """A tool frame on ``parent``'s z axis at the front of the parent link's collision shapes (the palm)."""
+    def _add_tool_frame(self, name: str, parent: str, origin=()) -> None:
+        """A tool frame on ``parent``'s z axis at the front of the parent link's collision shapes (the palm),
+        or at ``origin`` (x, y, z, roll, pitch, yaw) on ``parent`` where given."""
         m = self.model
-        if not m.existFrame(parent):
+        if not m.existFrame(parent, pin.FrameType.BODY) and not m.existFrame(parent):
             raise ValueError(f"robot {self.config.name!r}: no frame {parent!r} (robot.tool_parent) in {self.urdf_path}")
-        pid = m.getFrameId(parent)
+        pid = m.getFrameId(parent, pin.FrameType.BODY) if m.existFrame(parent, pin.FrameType.BODY) else m.getFrameId(parent)
         P = m.frames[pid].placement  # in the parent joint's frame
+        if len(origin):
+            X = P * pin.SE3(pin.rpy.rpyToMatrix(*origin[3:]), np.array(origin[:3], dtype=float))
+            m.addFrame(pin.Frame(name, m.frames[pid].parentJoint, pid, X, pin.FrameType.OP_FRAME))
+            self._collision_model = None
+            return
         front = -np.inf
         for go in self.collision_model().geometryObjects:
             if go.parentFrame == pid:

@@ -208,7 +208,8 @@ class TrajectoryOptions:
     """Limits for the combined trajectory.
 
     accel_limits: arm joint accelerations (rad/s^2); the WAM's are not
-    published in our sources, these are conservative choices.
+    published in our sources, these are conservative choices (an arm of another
+    joint count gets the lowest of them for every joint).
     push_speed / push_accel: hand speed and acceleration along the push
     (m/s, m/s^2), slow for the quasi-static assumption.
     hand_accel: finger joint acceleration (rad/s^2).  lift_speed: hand speed
@@ -249,6 +250,8 @@ def build_trajectory(
     dt = opts.dt
     vlim = robot.limits.velocity
     alim = np.asarray(opts.accel_limits, dtype=float)
+    if len(alim) != len(vlim):  # another arm than the 7-joint ones these are for: the lowest for every joint
+        alim = np.full(len(vlim), float(alim.min()))
     hand_open = robot.hand_q(aperture)
     names = robot.joint_names
     T, P, V, stages = [], [], [], []

@@ -158,7 +158,7 @@ def test_a_robot_file_with_a_typo_is_a_clear_usage_error(tmp_path):
     assert p.returncode == 2 and "no joint 'panda_joint77'" in p.stderr, p.stderr
     bad.write_text((ROBOTS_DIR / "panda.yaml").read_text().replace("kind: parallel", "kind: suction"))
     p = subprocess.run([sys.executable, "-m", "pushgrasp_ros.cli.main", "hand", "--robot-config", str(bad)], capture_output=True, text=True, timeout=120)
-    assert p.returncode == 2 and "hand.kind must be barrett or parallel" in p.stderr, p.stderr
+    assert p.returncode == 2 and "hand.kind must be barrett, parallel or jaw" in p.stderr, p.stderr
 
 
 def test_grasp_margins_live_in_the_robot_file(tmp_path):
