@@ -37,6 +37,10 @@ hand:
   # past 57 deg (open_limit, rad) its blade turns behind its own hub and the mouth narrows again.
   open_limit: -1.0
   hold_friction: 0.3
+  # 3-D execution: the jaw stalls at 2 N m (25 N at its 8 cm tip) 0.25 rad short of closed.  The
+  # URDF's effort, 30 N m (360 N at the tip), squeezed a can out of the wedge in MuJoCo.
+  stall_force: 2.0
+  stall_error: 0.25
   apertures: [0.090, 0.080, 0.070, 0.060]
 table:
   height: 0.74
@@ -46,3 +50,8 @@ table:
 push:
   # The jaws are 8.2 cm tall about the tool's axis: 4.1 cm below it, and 5 mm of clearance.
   height: 0.050
+sim:
+  # 3-D execution: servo stiffness (N m/rad).  From the arm's inertia at 6 Hz the wrist's roll
+  # (joint6, the gripper's axis) got 1.6 N m/rad and turned 0.86 rad off its set point: these
+  # hold every joint within the checks' tracking bound under the arm's own weight.
+  arm_kp: [300.0, 800.0, 500.0, 200.0, 100.0, 60.0]

@@ -161,6 +161,39 @@ def _robot_spec(robot):
     return mujoco.MjSpec.from_string(mujoco_urdf(robot.urdf_path, robot.config.package_dirs))
 
 
+def _split_meshes(spec, robot) -> None:
+    """A hand link whose shapes the hand model cuts (``hand.split``: a jaw of one piece with the palm)
+    collides in MuJoCo as those pieces, each its own convex mesh: MuJoCo collides a mesh as its convex
+    hull, and the hull of the Z1's stator (palm and fixed jaw) would fill the jaws' mouth.  The
+    link's own mesh is removed (the URDF's inertials stay)."""
+    import mujoco
+
+    split = getattr(robot.hand, "split", {})
+    if not split:
+        return
+    gm, m = robot.hand._gm, robot.model
+    for link in split:
+        body = spec.body(link)
+        if body is None:
+            raise ValueError(f"robot {robot.config.name!r}: hand.split link {link!r} is not a body of MuJoCo's model")
+        for g in [g for g in body.geoms if g.type == mujoco.mjtGeom.mjGEOM_MESH]:
+            spec.delete(g)
+        k = 0
+        for _, i, pts in robot.hand._parts:
+            go = gm.geometryObjects[i]
+            if m.frames[go.parentFrame].name != link:
+                continue
+            X = m.frames[go.parentFrame].placement.actInv(go.placement)
+            mesh = spec.add_mesh()
+            mesh.name = f"{link}_piece{k}"
+            mesh.uservert = (np.asarray(pts) @ X.rotation.T + X.translation).ravel().tolist()
+            geom = body.add_geom()
+            geom.name = f"{link}_piece{k}"
+            geom.type = mujoco.mjtGeom.mjGEOM_MESH
+            geom.meshname = mesh.name
+            k += 1
+
+
 def _tool_body(spec, robot) -> str:
     """The name of the body at the planner's tool frame: the URDF's link of that name, else a body
     added on the tool frame's parent link where the planner's model puts the frame."""
@@ -173,7 +206,7 @@ def _tool_body(spec, robot) -> str:
     parent = m.frames[m.frames[robot.tool_id].parentFrame]
     data = m.createData()
     pin.framesForwardKinematics(m, data, pin.neutral(m))
-    X = data.oMf[m.getFrameId(parent.name)].actInv(data.oMf[robot.tool_id])
+    X = data.oMf[m.frames[robot.tool_id].parentFrame].actInv(data.oMf[robot.tool_id])
     body = spec.body(parent.name)
     if body is None:
         raise ValueError(f"robot {robot.config.name!r}: the tool frame's parent {parent.name!r} is not a body of MuJoCo's model")
@@ -193,6 +226,7 @@ def build_world(robot, scene, poses: dict[str, np.ndarray] | None = None, rng: n
     opts = options or SimOptions()
     rng = rng if rng is not None else np.random.default_rng(0)
     spec = _robot_spec(robot)
+    _split_meshes(spec, robot)
     spec.compiler.fusestatic = False  # keep the tool frame's body
     tool_name = _tool_body(spec, robot)
     n_arm = len(ARM_JOINTS)

@@ -182,3 +182,29 @@ def test_grasp_margin_measurement_finds_the_pandas_window():
     assert out["palm_clearance"] == 0.0 and 0.0 < out["centre_depth"] <= 0.015
     bad = subprocess.run([sys.executable, "-m", "pushgrasp_ros.validation.grasp_margins", "--object", "nope"], capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "'nope' is not a catalog entry" in bad.stderr, bad.stderr
+
+
+def test_the_z1_jaws_collide_as_their_pieces_and_a_plan_lifts_a_small_can():
+    """The Z1 in 3-D: its stator and mover collide as the hand model's convex pieces (the stator's
+    own hull would fill the mouth), its tool sits where Pinocchio's does, and a 6-joint plan of a
+    2 cm can is lifted."""
+    from pushgrasp_ros.planning.factory import build_planner
+
+    planner = build_planner(robot="z1")
+    z1 = planner.robot
+    scene = parse_scene({"objects": [{"id": "can", "shape": "cylinder", "dims": {"radius": 0.02, "height": 0.1}, "pose": [0.52, 0.0, 0.0], "sigma": [0.003, 0.003, 0.0]}], "goal": "can"})
+    world = build_world(z1, scene)
+    m = world.model
+    for link in ("gripperStator", "gripperMover"):
+        geoms = [g for g in range(m.ngeom) if m.body(m.geom_bodyid[g]).name == link]
+        assert sorted(m.geom(g).name for g in geoms) == [f"{link}_piece0", f"{link}_piece1"]
+    assert world.n_arm == 6
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        q = z1.full_q(z1.random_arm_q(rng), 0.07)
+        set_configuration(world, q, z1)
+        assert np.linalg.norm(tool_pose(world)[:3, 3] - z1.tool_pose(q).translation) < 1e-6
+    res = planner.plan(scene, seed=0, overrides={"apertures": (0.06,), "time_budget": 60.0})
+    assert res.ok, res.message
+    doc = simulate_plan(z1, scene, res.to_json(), "can", trials=3, seed=0)
+    assert doc["successes"] >= 2, doc["reasons"]
