@@ -43,7 +43,20 @@ def world_urdf(config: RobotConfig | None = None, world_frame: str = "world") ->
     tree = ET.parse(config.urdf)
     robot = tree.getroot()
     root = _root_link(robot)
-    if world_frame in {link.get("name") for link in robot.findall("link")}:
+    root_link = next(link for link in robot.findall("link") if link.get("name") == root)
+    if root == world_frame and not list(root_link):
+        # The URDF's own root is an empty link named as the world frame (example-robot-data's Z1: a
+        # "world" link fixed to its base): the robot's mounting frame, renamed so the world is ours.
+        root = f"{config.name}_{world_frame}"
+        for link in robot.findall("link"):
+            if link.get("name") == world_frame:
+                link.set("name", root)
+        for j in robot.findall("joint"):
+            for tag in ("parent", "child"):
+                e = j.find(tag)
+                if e is not None and e.get("link") == world_frame:
+                    e.set("link", root)
+    elif world_frame in {link.get("name") for link in robot.findall("link")}:
         raise ValueError(f"the URDF already has a link named {world_frame!r}")
     X = np.asarray(config.X_WB, dtype=float)
     roll, pitch, yaw = _rpy(X[:3, :3])

@@ -219,7 +219,9 @@ class RobotModel:
 
     def frame_pose(self, q: np.ndarray, frame: str) -> pin.SE3:
         pin.framesForwardKinematics(self.model, self.data, q)
-        return self.X_WB * self.data.oMf[self.model.getFrameId(frame)]
+        m = self.model  # a link's own frame where a fixed joint of the same name has one too (the Z1's gripperStator)
+        fid = m.getFrameId(frame, pin.FrameType.BODY) if m.existFrame(frame, pin.FrameType.BODY) else m.getFrameId(frame)
+        return self.X_WB * self.data.oMf[fid]
 
     def collision_model(self) -> pin.GeometryModel:
         """A fresh copy of the URDF's collision shapes (parsed once per robot model)."""

@@ -38,3 +38,26 @@ def test_bad_world_frame_names_are_refused():
         world_urdf(world_frame="")
     with pytest.raises(ValueError, match="already has a link"):
         world_urdf(world_frame="wam_base")
+
+
+def test_a_urdf_rooted_in_its_own_world_link_is_mounted_under_ours():
+    """example-robot-data's Z1 starts at a link named "world": that root becomes "z1_world", mounted
+    under the node's world frame where the robot file puts the base."""
+    from pushgrasp_ros.robot.config import load_robot_config
+
+    config = load_robot_config(robot="z1")
+    text = world_urdf(config, "world")
+    root = ET.fromstring(text.split("?>", 1)[1])
+    assert [link.get("name") for link in root.findall("link")].count("world") == 1
+    joint = root.find("joint[@name='world_to_z1_world']")
+    assert joint.find("parent").get("link") == "world" and joint.find("child").get("link") == "z1_world"
+    model = pin.buildModelFromXML(text, mimic=True)
+    data = model.createData()
+    robot = RobotModel(config)
+    q = robot.full_q(np.array(config.home_joints), 0.06)
+    q_w = np.zeros(model.nq)
+    for name in robot.joint_names:
+        q_w[model.joints[model.getJointId(name)].idx_q] = q[robot.model.joints[robot.model.getJointId(name)].idx_q]
+    pin.framesForwardKinematics(model, data, q_w)
+    stator = data.oMf[model.getFrameId("gripperStator", pin.FrameType.BODY)]
+    np.testing.assert_allclose(stator.homogeneous, robot.frame_pose(q, "gripperStator").homogeneous, atol=1e-9)
