@@ -356,6 +356,17 @@ class ParallelGripper:
             raise ValueError("hand.hold_friction: the moving jaw must be the left finger (towards the tool's +y)")
         return (hx, hy, face - hy, 2.0 * math.atan(self.hold_friction))
 
+    def split_pieces(self) -> list[tuple[str, np.ndarray]]:
+        """The convex pieces the split links' shapes are cut into: (link, points [n, 3] in the link's frame)."""
+        m, out = self._shapes.model, []
+        for _, i, pts in self._parts:
+            go = self._gm.geometryObjects[i]
+            frame = m.frames[go.parentFrame]
+            if frame.name in self.split:
+                X = frame.placement.actInv(go.placement)
+                out.append((frame.name, np.asarray(pts) @ X.rotation.T + X.translation))
+        return out
+
     def _moves(self, link: str) -> bool:
         """Whether ``link`` moves with the finger joint."""
         m = self._shapes.model

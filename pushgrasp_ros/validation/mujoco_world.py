@@ -171,27 +171,21 @@ def _split_meshes(spec, robot) -> None:
     split = getattr(robot.hand, "split", {})
     if not split:
         return
-    gm, m = robot.hand._gm, robot.model
+    pieces = robot.hand.split_pieces()
     for link in split:
         body = spec.body(link)
         if body is None:
             raise ValueError(f"robot {robot.config.name!r}: hand.split link {link!r} is not a body of MuJoCo's model")
         for g in [g for g in body.geoms if g.type == mujoco.mjtGeom.mjGEOM_MESH]:
             spec.delete(g)
-        k = 0
-        for _, i, pts in robot.hand._parts:
-            go = gm.geometryObjects[i]
-            if m.frames[go.parentFrame].name != link:
-                continue
-            X = m.frames[go.parentFrame].placement.actInv(go.placement)
+        for k, pts in enumerate(p for name, p in pieces if name == link):
             mesh = spec.add_mesh()
             mesh.name = f"{link}_piece{k}"
-            mesh.uservert = (np.asarray(pts) @ X.rotation.T + X.translation).ravel().tolist()
+            mesh.uservert = pts.ravel().tolist()
             geom = body.add_geom()
             geom.name = f"{link}_piece{k}"
             geom.type = mujoco.mjtGeom.mjGEOM_MESH
             geom.meshname = mesh.name
-            k += 1
 
 
 def _tool_body(spec, robot) -> str:
