@@ -14,7 +14,7 @@
   <arg name="params_file" default="$(find-pkg-share pushgrasp_ros)/config/pushgrasp.yaml" description="the node's parameters (ros__parameters of node pushgrasp)"/>
   <arg name="state_publisher" default="true" description="also start robot_state_publisher with the world-rooted URDF"/>
   <arg name="frame_id" default="world" description="the world link's name: the node's frame_id"/>
-  <arg name="robot" default="wam_barrett" description="the robot: a name of config/robots/ (wam_barrett, panda)"/>
+  <arg name="robot" default="wam_barrett" description="the robot: a name of config/robots/ (wam_barrett, panda, z1)"/>
 
   <node pkg="pushgrasp_ros" exec="pushgrasp_node" name="pushgrasp" output="screen">
     <param from="$(var params_file)"/>
