@@ -344,17 +344,17 @@ class ParallelGripper:
         q = pin.neutral(m)
         q[self._q_index] = self._q_lo
         pin.framesForwardKinematics(m, self._data, q)
-        j = next(j for j in range(1, m.njoints) if m.joints[j].idx_q == self._q_index)
-        h = self._data.oMf[self._shapes.tool_id].actInv(self._data.oMi[j]).translation  # the hinge in the tool frame
-        hx, hy = float(h[2]), float(h[1])
-        moving = self.fingers[0] if self._moves(self.fingers[0]) else self.fingers[1]
-        left, right = self._tip_sections(self._q_lo)
-        tip = left if moving == self.fingers[0] else right
-        face = float(_front(tip)[:, 1].min()) if moving == self.fingers[0] else float(_front(tip)[:, 1].max())
-        sign = 1.0 if moving == self.fingers[0] else -1.0
-        if sign < 0:
+        if not self._moves(self.fingers[0]):
             raise ValueError("hand.hold_friction: the moving jaw must be the left finger (towards the tool's +y)")
+        h = self._data.oMf[self._shapes.tool_id].actInv(self._data.oMi[self._finger_joint()]).translation  # the hinge in the tool frame
+        hx, hy = float(h[2]), float(h[1])
+        face = float(_front(self._tip_sections(self._q_lo)[0])[:, 1].min())  # the closed left jaw's inner face
         return (hx, hy, face - hy, 2.0 * math.atan(self.hold_friction))
+
+    def _finger_joint(self) -> int:
+        """The finger joint's index in the model."""
+        m = self._shapes.model
+        return next(j for j in range(1, m.njoints) if m.joints[j].idx_q == self._q_index)
 
     def split_pieces(self) -> list[tuple[str, np.ndarray]]:
         """The convex pieces the split links' shapes are cut into: (link, points [n, 3] in the link's frame)."""
@@ -369,8 +369,7 @@ class ParallelGripper:
 
     def _moves(self, link: str) -> bool:
         """Whether ``link`` moves with the finger joint."""
-        m = self._shapes.model
-        j = next(j for j in range(1, m.njoints) if m.joints[j].idx_q == self._q_index)
+        m, j = self._shapes.model, self._finger_joint()
         f = m.frames[m.getFrameId(link, pin.FrameType.BODY)].parentJoint
         while f > 0:
             if f == j:
