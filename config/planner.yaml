@@ -27,3 +27,4 @@ safety:
   arm_table_clearance: 0.005   # m between the arm's links (not the hand's) and the table top, every stage
   max_collision_risk: 0.05     # reject candidates whose trajectory touches other objects in more of the fresh draws
   collision_draws: 1000        # fresh joint draws of the objects' poses for that collision estimate
+  support_friction: 0.6        # object-table friction up to which no push may tip the goal over (0: nothing tips)

@@ -17,7 +17,7 @@ _SCHEMA = {
     "grasp": {"lift_height"},
     "approach": {"time_limit", "max_iterations"},
     "trajectory": {"push_speed", "push_accel"},
-    "safety": {"clearance", "arm_table_clearance", "max_collision_risk", "collision_draws"},
+    "safety": {"clearance", "arm_table_clearance", "max_collision_risk", "collision_draws", "support_friction"},
 }
 
 
@@ -44,6 +44,7 @@ def load_planner_config(path: str | Path | None = None) -> PlannerOptions:
             arm_table_clearance=float(g("safety", "arm_table_clearance", base.arm_table_clearance)),
             max_collision_risk=float(g("safety", "max_collision_risk", base.max_collision_risk)),
             collision_draws=int(g("safety", "collision_draws", base.collision_draws)),
+            support_friction=float(g("safety", "support_friction", base.support_friction)),
             lift_height=float(g("grasp", "lift_height", base.lift_height)),
             approach=replace(base.approach, time_limit=float(g("approach", "time_limit", base.approach.time_limit)), max_iterations=int(g("approach", "max_iterations", base.approach.max_iterations))),
             trajectory=replace(base.trajectory, push_speed=float(g("trajectory", "push_speed", base.trajectory.push_speed)), push_accel=float(g("trajectory", "push_accel", base.trajectory.push_accel))),

@@ -74,6 +74,11 @@ class PlannerOptions:
     lift_height: how far (m) the closed hand rises straight up with the goal
         held, after the close: planned and checked in every plan (the goal
         attached to the hand as a collision body).
+    support_friction: upper bound of the object-table friction coefficient.  A
+        push that meets an object first with a part of the hand ``h`` above the
+        table tips it over where ``support_friction * h`` exceeds its footprint's
+        half-width (:mod:`pushgrasp_ros.mechanics.topple`); the capture regions'
+        lines that do are left out.  0: nothing tips (the paper's planar world).
     max_sample_poses: bound on the distinct pose samples of all objects
         together.  Each is a collision object of the 3-D checks, and
         pinocchio's geometry model grows with their square (its pair map):
@@ -100,6 +105,7 @@ class PlannerOptions:
     max_collision_risk: float = 0.05
     collision_draws: int = 1000
     lift_height: float = 0.10
+    support_friction: float = 0.6
     checks: str = "samples"
     approach: ApproachOptions = field(default_factory=ApproachOptions)
     trajectory: TrajectoryOptions = field(default_factory=TrajectoryOptions)
@@ -129,5 +135,7 @@ class PlannerOptions:
             raise ValueError(f"min_push must be in [0, 0.5] m, got {self.min_push}")
         if self.checks not in CHECKS:
             raise ValueError(f"checks must be one of {', '.join(CHECKS)}, got {self.checks!r}")
+        if not (math.isfinite(self.support_friction) and 0.0 <= self.support_friction <= 2.0):
+            raise ValueError(f"support_friction must be in [0, 2], got {self.support_friction}")
         if not (math.isfinite(self.lift_height) and 0.0 < self.lift_height <= 0.5):
             raise ValueError(f"lift_height must be in (0, 0.5] m, got {self.lift_height}")

@@ -27,6 +27,7 @@ from pushgrasp_ros.capture.store import RegionsNotReady, RegionStore
 from pushgrasp_ros.catalog import snap_scene
 from pushgrasp_ros.deadline import Deadline, DeadlinePassed, Progress
 from pushgrasp_ros.hand import metres
+from pushgrasp_ros.mechanics.topple import push_heights, toppling_lines
 from pushgrasp_ros.objects import ObjectSpec
 from pushgrasp_ros.planning.actions import Action, ActionKind, PoseDistribution
 from pushgrasp_ros.planning.candidates import Candidate, PushGraspCandidates, StaticCandidates
@@ -114,22 +115,61 @@ class Planner:
         #: its collision scenes takes tens of milliseconds, which a cancelled plan's answer should not
         #: wait for.  Per thread, because another thread's plan may still be using its own.
         self._retained = threading.local()
+        self._upright_cache: dict = {}
 
     # -- what a request needs ready ------------------------------------------------
     def apertures(self, obj: ObjectSpec) -> list[float]:
         """The search's apertures that can hold ``obj``."""
         return apertures_for(obj, self.options.apertures, self.robot.hand)
 
-    def regions(self, obj: ObjectSpec, deadline: Deadline | None = None, apertures=None) -> list[tuple[float, CaptureRegion]]:
-        """Capture regions of ``obj`` for the apertures that can hold it (empty ones skipped).
+    def regions(self, obj: ObjectSpec, deadline: Deadline | None = None, apertures=None, support_friction: float | None = None) -> list[tuple[float, CaptureRegion]]:
+        """Capture regions of ``obj`` for the apertures that can hold it (empty ones skipped), less the
+        lines along which the push tips it over on a table of friction up to ``support_friction``
+        (default the options'; :mod:`pushgrasp_ros.mechanics.topple`).
 
         ``deadline``: wait no longer, else :class:`RegionsNotReady`; ``None``: compute what is missing now.
         ``apertures``: only these of them (a progressive plan's first ones).
         """
         aps = self.apertures(obj) if apertures is None else list(apertures)
         got = self.store.regions(obj, aps, deadline)
-        # A hand opened too wide holds nothing: skip it.
-        return [(a, got[a]) for a in aps if got[a].valid.any()]
+        mu = self.options.support_friction if support_friction is None else float(support_friction)
+        # A hand opened too wide holds nothing, nor one whose every capture tips the object: skip it.
+        upright = [(a, self._upright(obj, a, got[a], mu)) for a in aps]
+        return [(a, r) for a, r in upright if r.valid.any()]
+
+    def _upright(self, obj: ObjectSpec, aperture: float, region: CaptureRegion, mu: float) -> CaptureRegion:
+        """``region`` less the lines whose first contact with the hand tips ``obj`` over on a table of
+        friction up to ``mu`` (:mod:`pushgrasp_ros.mechanics.topple`); computed once per region."""
+        key = (id(region), mu)
+        hit = self._upright_cache.get(key)
+        if hit is not None and hit[0] is region:
+            return hit[1]
+        solid = obj.solid
+        corners = solid.footprint_vertices()
+        footprint = solid.planar_radius if corners is None else corners
+        tipping = toppling_lines(self.robot.pusher_parts(aperture), footprint, solid.height, region.ys, region.thetas, mu)
+        out = replace(region, valid=region.valid & ~tipping) if tipping.any() else region
+        self._upright_cache[key] = (region, out)
+        return out
+
+    def toppling_note(self, obj: ObjectSpec, regions: list[tuple[float, CaptureRegion]], mu: float | None = None) -> str | None:
+        """What toppling took from ``obj``'s regions (``regions``: :meth:`regions`' answer), or None."""
+        mu = self.options.support_friction if mu is None else float(mu)
+        aps = [a for a, _ in regions]
+        raw = self.store.regions(obj, aps, None) if aps else {}
+        lost = sum(int(raw[a].valid.sum() - r.valid.sum()) for a, r in regions)
+        if lost == 0:
+            return None
+        return f"{lost} of {sum(int(raw[a].valid.sum()) for a in aps)} capturing lines left out: " + self._tipping(obj, aps, mu)
+
+    def _tipping(self, obj: ObjectSpec, apertures, mu: float) -> str:
+        lo, hi = np.array([push_heights(self.robot.pusher_parts(a), obj.height) for a in apertures]).T
+        span = lambda a, b: f"{a:.3f}" if abs(a - b) < 5e-4 else f"{a:.3f}-{b:.3f}"  # noqa: E731
+        return (
+            f"the hand pushes it {span(lo.min(), hi.max())} m above the table (where it meets it first), and on a table of "
+            f"friction up to support_friction {mu:g} a push at h tips over an object narrower than 2 * {mu:g} * h: "
+            f"{span(2 * mu * lo.min(), 2 * mu * hi.max())} m (it is {obj.solid.min_width:.3f} m)"
+        )
 
     def seed_library(self) -> tuple[np.ndarray, np.ndarray]:
         """The IK seed library (:class:`SeedLibrary`), loaded or built now."""
@@ -308,7 +348,10 @@ class Planner:
         t = time.perf_counter()
         try:
             deadline.at_stage("regions")
-            regions = self.regions(goal_obj.spec, deadline, apertures) if needs_regions else []
+            regions = self.regions(goal_obj.spec, deadline, apertures, options.support_friction) if needs_regions else []
+            tipped = self.toppling_note(goal_obj.spec, regions, options.support_friction) if regions else None
+            if tipped:
+                notes = [*notes, f"goal {goal_id!r}: {tipped}"]
         except ValueError as exc:
             raise SceneError(f"goal {goal_id!r}: {exc}") from None
         except RegionsNotReady as exc:
@@ -327,6 +370,10 @@ class Planner:
         """Algorithm 1: the generator's candidates, best first, each through the stages until one passes."""
         opts, kind = ctx.options, ctx.kind
         if not ctx.regions and ctx.task.needs_regions:
+            spec = ctx.goal.spec
+            if self.regions(spec, None, None, 0.0):  # upright, pushes would capture it
+                why = self._tipping(spec, self.apertures(spec), opts.support_friction)
+                return PlanResult(Outcome.NO_PLAN, f"goal {ctx.goal.id!r} tips over under every push that captures it: {why}", kind, 0.0)
             why = "too wide for every aperture" + (", or no push leaves it where the hinged jaw holds it" if getattr(ctx.robot.hand, "hold", ()) else "")
             return PlanResult(Outcome.NO_PLAN, f"goal {ctx.goal.id!r} is {why} in {opts.apertures}", kind, 0.0)
         ctx.deadline.at_stage("search")

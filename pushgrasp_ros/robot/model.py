@@ -19,7 +19,8 @@ import numpy as np
 import pinocchio as pin
 
 from pushgrasp_ros.hand.barrett import BarrettHandGeometry
-from pushgrasp_ros.hand.parallel import GripperShapes, ParallelGripper
+from pushgrasp_ros.hand.parallel import GripperShapes, ParallelGripper, convex_outline
+from pushgrasp_ros.mechanics.topple import PusherPart
 from pushgrasp_ros.robot.config import BARRETT_JOINTS, WAM_ARM_JOINTS, RobotConfig
 from pushgrasp_ros.shapes import geometry_points
 
@@ -237,6 +238,30 @@ class RobotModel:
 
     def random_arm_q(self, rng: np.random.Generator) -> np.ndarray:
         return rng.uniform(self.limits.lower, self.limits.upper)
+
+    def pusher_parts(self, aperture: float) -> list[PusherPart]:
+        """The hand's collision shapes while it pushes open at ``aperture``: each one's section in the
+        hand plane (x along the push, y left) and its lowest and highest points above the table, the
+        tool at ``push_height`` (:mod:`pushgrasp_ros.mechanics.topple`).  Computed once per aperture."""
+        cache = self.__dict__.setdefault("_pusher_parts", {})
+        key = round(float(aperture), 9)
+        if key not in cache:
+            m = self.model
+            d, gm = m.createData(), self.collision_model()
+            gd = pin.GeometryData(gm)
+            pin.framesForwardKinematics(m, d, self.full_q(np.zeros(self.n_arm), float(aperture)))
+            pin.updateGeometryPlacements(m, d, gm, gd)
+            X_T = d.oMf[self.tool_id]
+            parts = []
+            for i, go in enumerate(gm.geometryObjects):
+                if m.frames[go.parentFrame].name not in self.hand_links:
+                    continue
+                X = X_T.actInv(gd.oMg[i])
+                p = geometry_points(go.geometry) @ X.rotation.T + X.translation  # tool frame: x down while pushing
+                height = self.config.push_height - p[:, 0]
+                parts.append(PusherPart(convex_outline(np.column_stack([p[:, 2], p[:, 1]])), float(height.min()), float(height.max())))
+            cache[key] = parts
+        return cache[key]
 
 
 def revolute_chain(model: pin.Model, frame_id: int, arm_q_idx) -> tuple[list[tuple[np.ndarray, np.ndarray, int]], np.ndarray] | None:

@@ -225,3 +225,43 @@ def test_the_pandas_static_grasp_holds_a_lone_soup_can(panda, tmp_path):
         depth = float(np.dot(np.array([x, y]) - np.asarray(res.push.hand_start[:2]), v))
         tip = float(panda.hand.planar(res.push.aperture).captured_polygon[:, 0].max())
         assert 0.033 + 0.002 <= depth <= tip - 0.008 + 1e-9
+
+
+def test_the_pandas_fingertips_push_higher_than_its_palm(panda):
+    from pushgrasp_ros.mechanics.topple import push_heights
+
+    # The palm's lower edge 3.2 cm below the tool (5.5 cm up): 2.3 cm; the fingertip pads' lower
+    # edge, at the tool's height less half the pad's height (panda.urdf's TIP_SIZE_Z): 4.6 cm.
+    lo, hi = push_heights(panda.pusher_parts(0.095), 0.2)
+    assert lo == pytest.approx(0.023, abs=1e-3)
+    assert hi == pytest.approx(panda.config.push_height - TIP_SIZE_Z / 2, abs=1e-3)
+    assert push_heights(panda.pusher_parts(0.095), 0.03)[1] < 0.03  # a short object passes under the pads
+
+
+def test_a_push_that_would_tip_the_goal_over_is_not_planned(panda, tmp_path):
+    """A rod 5 cm across: the palm (2.3 cm up) pushes it without tipping it on a table of friction 0.6
+    (0.6 * 0.023 < 0.025), a fingertip pad (4.6 cm up) tips it (0.6 * 0.046 > 0.025)."""
+    from pushgrasp_ros.planning.planner import Outcome, Planner
+    from pushgrasp_ros.scene import parse_scene
+
+    planner = Planner(panda, cache_dir=tmp_path)
+
+    def plan(radius, sigma, **overrides):
+        rod = {"id": "rod", "shape": "cylinder", "dims": {"radius": radius, "height": 0.2}, "pose": [0.5, 0.1, 0.0], "sigma": [sigma, sigma, 0.0]}
+        return planner.plan(parse_scene({"objects": [rod], "goal": "rod", "samples": 20}), seed=0, overrides=overrides)
+
+    # Its samples within a few millimetres: every push meets it with the palm first.
+    res = plan(0.025, 0.004)
+    assert res.outcome is Outcome.SUCCESS, res.message
+    assert "capturing lines left out" in res.message and "support_friction 0.6" in res.message
+    # 2 cm of spread: some sample meets a fingertip first, wherever the hand goes.  On a table of
+    # friction 0.3 (0.3 * 0.046 < 0.025) nothing tips it and it plans, as in the planar world (0).
+    res = plan(0.025, 0.02)
+    assert res.outcome is Outcome.NO_PLAN and "0.023-0.046 m above the table" in res.message, res.message
+    for mu in (0.3, 0.0):
+        res = plan(0.025, 0.02, support_friction=mu)
+        assert res.outcome is Outcome.SUCCESS and "left out" not in res.message, res.message
+    # Thinner than even the palm's push allows (0.6 * 0.023 > 0.012): a clear answer that says why.
+    res = plan(0.012, 0.004)
+    assert res.outcome is Outcome.NO_PLAN, res.message
+    assert res.message.startswith("goal 'rod' tips over under every push that captures it") and "(it is 0.024 m)" in res.message
