@@ -41,7 +41,7 @@ interpolation.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -52,6 +52,7 @@ from pushgrasp_ros.hand.barrett import (
     planar_hand,
 )
 from pushgrasp_ros.mechanics.push import PushOptions, conservative_limit_ratio
+from pushgrasp_ros.mechanics.topple import PusherPart, toppling_lines
 from pushgrasp_ros.objects import ObjectSpec
 
 #: Bump when the mechanics or the meaning of the stored arrays change: it is
@@ -263,6 +264,16 @@ class CaptureRegion:
         d = np.maximum(0.0, x - b)
         ok = valid & (x >= x_ref) & (d <= self.grid.dmax)
         return np.where(ok, d, np.nan)
+
+    def without_toppling(self, parts: list[PusherPart], support_friction: float) -> CaptureRegion:
+        """This region less the lines along which the hand (``parts``, the robot's
+        ``pusher_parts`` at this aperture) first meets the object high enough to tip it over on a
+        table of friction up to ``support_friction`` (:mod:`pushgrasp_ros.mechanics.topple`)."""
+        solid = self.object.solid
+        corners = solid.footprint_vertices()
+        footprint = solid.planar_radius if corners is None else corners
+        tipping = toppling_lines(parts, footprint, solid.height, self.ys, self.thetas, support_friction)
+        return replace(self, valid=self.valid & ~tipping) if tipping.any() else self
 
     def dense(self, xs: np.ndarray, theta: float = 0.0) -> np.ndarray:
         """Minimum push distance on the grid ``xs`` x ``self.ys`` at one theta: [ny, nx]."""

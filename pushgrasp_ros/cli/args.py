@@ -38,6 +38,18 @@ def finite_float(name: str):
     return conv
 
 
+def float_in(name: str, low: float, high: float):
+    """A finite number option in [low, high], checked when parsed."""
+
+    def conv(text: str) -> float:
+        v = finite_float(name)(text)
+        if not low <= v <= high:
+            raise argparse.ArgumentTypeError(f"{name} must be in [{low:g}, {high:g}], got {v:g}")
+        return v
+
+    return conv
+
+
 def int_in(name: str, low: int, high: int = 2**31 - 1):
     """An integer option in [low, high] (counts, seeds), checked when parsed."""
 

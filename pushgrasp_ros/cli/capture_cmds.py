@@ -18,6 +18,7 @@ from pushgrasp_ros.cli.args import (
     aperture_arg,
     emit,
     finite_float,
+    float_in,
     float_list,
     int_in,
     object_by_name,
@@ -195,10 +196,20 @@ def cmd_validate_capture(args) -> int:
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     region = region_from_args(args)
+    if args.support_friction is None:
+        from pushgrasp_ros.planning.config import load_planner_config
+
+        args.support_friction = load_planner_config().support_friction
+    full = int(region.valid.sum())
+    region = region.without_toppling(robot_model(args).pusher_parts(region.aperture), args.support_friction)
+    left_out = full - int(region.valid.sum())
+    if left_out:
+        print(f"{left_out} of {full} capturing lines left out: the hand meets the object first high enough to tip it over (support_friction {args.support_friction:g}); the planner never pushes along them", file=sys.stderr)
     try:
         doc = run_validation(region, opts, png=args.png)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
+    doc["support_friction"], doc["lines_left_out_toppling"] = float(args.support_friction), left_out
     emit(doc, args.json)
     return 0 if doc["false_positives"] == 0 else 1
 
@@ -244,6 +255,11 @@ def register(sub) -> None:
     p.add_argument("--seed", type=SEED, default=0)
     p.add_argument("--png", type=writable("--png"), default=None, help="Fig. 5(a) style figure")
     p.add_argument("--json", type=writable("--json"), default=None, help="write the report here (default stdout)")
+    p.add_argument(
+        "--support-friction", type=float_in("--support-friction", 0.0, 2.0), default=None,
+        help="the region as the planner uses it: less the lines whose push tips the object over on a table of friction up to this "
+        "(default: config/planner.yaml's safety.support_friction; 0: the whole region)",
+    )  # fmt: skip
     p.set_defaults(func=cmd_validate_capture)
 
 

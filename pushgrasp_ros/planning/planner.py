@@ -27,7 +27,7 @@ from pushgrasp_ros.capture.store import RegionsNotReady, RegionStore
 from pushgrasp_ros.catalog import snap_scene
 from pushgrasp_ros.deadline import Deadline, DeadlinePassed, Progress
 from pushgrasp_ros.hand import metres
-from pushgrasp_ros.mechanics.topple import push_heights, toppling_lines
+from pushgrasp_ros.mechanics.topple import push_heights
 from pushgrasp_ros.objects import ObjectSpec
 from pushgrasp_ros.planning.actions import Action, ActionKind, PoseDistribution
 from pushgrasp_ros.planning.candidates import Candidate, PushGraspCandidates, StaticCandidates
@@ -134,21 +134,17 @@ class Planner:
         got = self.store.regions(obj, aps, deadline)
         mu = self.options.support_friction if support_friction is None else float(support_friction)
         # A hand opened too wide holds nothing, nor one whose every capture tips the object: skip it.
-        upright = [(a, self._upright(obj, a, got[a], mu)) for a in aps]
+        upright = [(a, self._upright(a, got[a], mu)) for a in aps]
         return [(a, r) for a, r in upright if r.valid.any()]
 
-    def _upright(self, obj: ObjectSpec, aperture: float, region: CaptureRegion, mu: float) -> CaptureRegion:
-        """``region`` less the lines whose first contact with the hand tips ``obj`` over on a table of
+    def _upright(self, aperture: float, region: CaptureRegion, mu: float) -> CaptureRegion:
+        """``region`` less the lines whose first contact with the hand tips its object over on a table of
         friction up to ``mu`` (:mod:`pushgrasp_ros.mechanics.topple`); computed once per region."""
         key = (id(region), mu)
         hit = self._upright_cache.get(key)
         if hit is not None and hit[0] is region:
             return hit[1]
-        solid = obj.solid
-        corners = solid.footprint_vertices()
-        footprint = solid.planar_radius if corners is None else corners
-        tipping = toppling_lines(self.robot.pusher_parts(aperture), footprint, solid.height, region.ys, region.thetas, mu)
-        out = replace(region, valid=region.valid & ~tipping) if tipping.any() else region
+        out = region.without_toppling(self.robot.pusher_parts(aperture), mu)
         self._upright_cache[key] = (region, out)
         return out
 

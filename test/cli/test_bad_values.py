@@ -54,6 +54,7 @@ CASES = {
     ("validate-capture", "--seed"): [["validate-capture", "--seed", "-1"]],
     ("validate-capture", "--png"): [["validate-capture", "--png", BADDIR]],
     ("validate-capture", "--json"): [["validate-capture", "--json", BADDIR]],
+    ("validate-capture", "--support-friction"): [["validate-capture", "--support-friction", "3"], ["validate-capture", "--support-friction", "nan"]],
     ("ik", "--pose"): [["ik", "--pose", "0.5", "0", "0.8", "0", "0", "0", "0"], ["ik", "--pose", "0.5", "0", "0.8", "0", "0", "0", "nan"]],
     ("ik", "--seed-joints"): [["ik", "--pose", "0.5", "0", "0.8", "0", "0", "0", "1", "--seed-joints", "0", "0"]],
     ("ik", "--aperture"): [["ik", "--pose", "0.5", "0", "0.8", "0", "0", "0", "1", "--aperture", "5"]],
