@@ -28,7 +28,7 @@ import numpy as np
 
 def measure(robot_name: str, object_name: str, step: float = 0.002, trials: int = 10, seed: int = 0) -> dict:
     """Per centre position ``x`` (m in front of the palm): the executed successes of a static grasp."""
-    from pushgrasp_ros.catalog import load_catalog
+    from pushgrasp_ros.cli.args import object_by_name
     from pushgrasp_ros.planning.factory import build_planner
     from pushgrasp_ros.planning.options import PlannerKind
     from pushgrasp_ros.robot.config import GraspMargins, load_robot_config
@@ -40,13 +40,11 @@ def measure(robot_name: str, object_name: str, step: float = 0.002, trials: int 
     free = dataclasses.replace(config, grasp=GraspMargins(palm_clearance=0.0, centre_depth=0.0, capture_margin=config.grasp.capture_margin))
     robot = RobotModel(free)
     planner = build_planner(robot_model=robot)
-    entry = load_catalog().by_name(object_name)
-    if entry is None:
-        raise ValueError(f"{object_name!r} is not a catalog entry")
+    spec = object_by_name(object_name)
     t = config.table
     x0 = t.center[0] - t.size[0] / 2 + 0.5
     doc = {"table": {"height": t.height, "size": list(t.size), "center": list(t.center)}, "goal": "goal", "samples": 1,
-           "objects": [{"id": "goal", "shape": entry.spec.shape, "dims": dict(entry.spec.dims), "pose": [x0, 0.0, 0.0], "sigma": [0.0, 0.0, 0.0]}]}  # fmt: skip
+           "objects": [{"id": "goal", "shape": spec.shape, "dims": dict(spec.dims), "pose": [x0, 0.0, 0.0], "sigma": [0.0, 0.0, 0.0]}]}  # fmt: skip
     scene = parse_scene(doc)
     planner.prepare_scene(scene, "goal")
     res = planner.plan(scene, "goal", kind=PlannerKind.TSR, seed=seed)
@@ -73,24 +71,89 @@ def measure(robot_name: str, object_name: str, step: float = 0.002, trials: int 
     }  # fmt: skip
 
 
+def measure_push_start(robot_name: str, object_name: str, step: float = 0.002, trials: int = 10, seed: int = 0) -> dict:
+    """``palm_clearance`` where a hand holds nothing without a push (the Z1's wedge): per gap
+    between the hand at the push's start and the object, the executed successes of a push-grasp.
+
+    One push-grasp of a lone object is planned with no palm clearance (the hand still backs up
+    ``backoff_margin`` more); the object's true pose is then moved towards the hand along the
+    push, so that the gap at the push's start (the object's distance along the push from where
+    it would overlap the hand, the capture region's ``x_ref``) shrinks from the planned one to 0,
+    and the plan is executed as planned (the approach, the push, the close to stall, the lift)
+    ``trials`` times at each gap.
+    """
+    from pushgrasp_ros.cli.args import object_by_name
+    from pushgrasp_ros.planning.factory import build_planner
+    from pushgrasp_ros.robot.config import load_robot_config
+    from pushgrasp_ros.robot.model import RobotModel
+    from pushgrasp_ros.scene import parse_scene
+    from pushgrasp_ros.validation.mujoco_arm import simulate_plan
+
+    config = load_robot_config(robot=robot_name)
+    free = dataclasses.replace(config, grasp=dataclasses.replace(config.grasp, palm_clearance=0.0))
+    robot = RobotModel(free)
+    planner = build_planner(robot_model=robot)
+    spec = object_by_name(object_name)
+    t = config.table
+    x0 = t.center[0] - t.size[0] / 2 + 0.5
+    doc = {"table": {"height": t.height, "size": list(t.size), "center": list(t.center)}, "goal": "goal", "samples": 1,
+           "objects": [{"id": "goal", "shape": spec.shape, "dims": dict(spec.dims), "pose": [x0, 0.0, 0.0], "sigma": [0.0, 0.0, 0.0]}]}  # fmt: skip
+    scene = parse_scene(doc)
+    planner.prepare_scene(scene, "goal")
+    res = planner.plan(scene, "goal", seed=seed, overrides={"time_budget": 60.0})  # a measurement, not a request: no hurry
+    if not res.ok:
+        raise RuntimeError(f"no push-grasp of {object_name} with the {robot_name}'s hand even without a palm clearance: {res.message}")
+    plan = res.to_json()
+    v = np.asarray(plan["push"]["direction"], dtype=float)
+    start = np.asarray(plan["push"]["hand_start"][:2], dtype=float)
+    centre = np.array([x0, 0.0])
+    rel = centre - start
+    x, y = float(rel @ v), float(rel @ np.array([-v[1], v[0]]))
+    region = dict(planner.regions(spec))[plan["push"]["aperture"]]
+    x_ref = float(region.line_bounds_at(np.array([y]), np.array([-np.arctan2(v[1], v[0])]))[0][0])  # nearer, it overlaps the hand
+    gap0 = x - x_ref  # the hand's clearance from the object at the push's start, as planned
+    rows = []
+    for gap in np.arange(gap0, -step / 2, -step):
+        xy = centre - (gap0 - gap) * v
+        moved = parse_scene({**doc, "objects": [{**doc["objects"][0], "pose": [float(xy[0]), float(xy[1]), 0.0]}]})
+        sim = simulate_plan(robot, moved, plan, "goal", trials, seed)
+        rows.append({"hand_gap": float(gap), "successes": sim["successes"], "trials": trials, "reasons": sim["reasons"]})
+    clear = None  # the smallest gap from which every larger one lifted in every trial
+    for r in rows:
+        if r["successes"] != r["trials"]:
+            break
+        clear = r["hand_gap"]
+    return {"robot": robot_name, "object": object_name, "aperture": plan["push"]["aperture"], "push": plan["push"]["distance"], "planned_gap": gap0, "rows": rows, "palm_clearance": clear}
+
+
 def main(argv: list[str] | None = None) -> int:
     from pushgrasp_ros.robot.config import robot_names
 
     p = argparse.ArgumentParser(prog="python -m pushgrasp_ros.validation.grasp_margins", description=__doc__.split("\n\n")[0])
     p.add_argument("--robot", choices=robot_names(), default="panda")
-    p.add_argument("--object", default="tomato_soup_can", help="a catalog entry, upright on the table")
+    p.add_argument("--object", default="tomato_soup_can", help="a catalog entry or an object SPEC (cylinder:radius=R,height=H | box:x=X,y=Y,z=Z), upright on the table")
     p.add_argument("--trials", type=int, default=10, help="3-D executions per centre position (>= 1)")
     p.add_argument("--step", type=float, default=0.002, help="m between the tried centre positions, in [0.0005, 0.02]")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--push-start", action="store_true", help="measure the palm's gap at a push-grasp's start instead (a hand that holds nothing without a push: the Z1)")
     a = p.parse_args(argv)
     if a.trials < 1:
         p.error(f"--trials must be at least 1, got {a.trials}")
     if not 0.0005 <= a.step <= 0.02:  # also false for NaN
         p.error(f"--step must be in [0.0005, 0.02] m, got {a.step}")
     try:
-        out = measure(a.robot, a.object, a.step, a.trials, a.seed)
+        out = (measure_push_start if a.push_start else measure)(a.robot, a.object, a.step, a.trials, a.seed)
     except (ValueError, RuntimeError) as exc:
         p.exit(2, f"{p.prog}: {exc}\n")
+    if a.push_start:
+        print(f"{a.robot}, {a.object}: push-grasp of {out['push'] * 100:.1f} cm at aperture {out['aperture']:.3f} m, the hand {out['planned_gap'] * 100:.1f} cm clear of it at the push's start")
+        print("| hand's gap to the object at the push's start (cm) | lifted | failures |")
+        print("|---|---|---|")
+        for r in out["rows"]:
+            why = ", ".join(f"{k} {v}" for k, v in r["reasons"].items() if k != "success") or "-"
+            print(f"| {r['hand_gap'] * 100:.1f} | {r['successes']}/{r['trials']} | {why} |")
+        print(f"every trial lifted from a gap of {out['palm_clearance']} m")
+        return 0
     print(f"{a.robot}, {a.object}: static grasp at aperture {out['aperture']:.3f} m, fingertip line {out['tip'] * 100:.1f} cm in front of the palm")
     print("| centre (cm from palm) | palm gap (cm) | depth inside fingertips (cm) | lifted | failures |")
     print("|---|---|---|---|---|")

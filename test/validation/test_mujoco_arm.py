@@ -181,7 +181,18 @@ def test_grasp_margin_measurement_finds_the_pandas_window():
     assert all(r["successes"] == 0 for r in out["rows"] if r["depth"] <= 0.0), out["rows"]
     assert out["palm_clearance"] == 0.0 and 0.0 < out["centre_depth"] <= 0.015
     bad = subprocess.run([sys.executable, "-m", "pushgrasp_ros.validation.grasp_margins", "--object", "nope"], capture_output=True, text=True, timeout=120)
-    assert bad.returncode == 2 and "'nope' is not a catalog entry" in bad.stderr, bad.stderr
+    assert bad.returncode == 2 and "'nope' is neither a spec" in bad.stderr, bad.stderr
+
+
+def test_the_push_start_measurement_for_a_hand_that_holds_nothing_without_a_push():
+    """The Z1's wedge holds nothing without a push, so its palm clearance is measured at a push's
+    start: the planned gap (backoff_margin, 1 cm) lifts the can, and so does one of half that."""
+    from pushgrasp_ros.validation.grasp_margins import measure_push_start
+
+    out = measure_push_start("z1", "cylinder:radius=0.02,height=0.1", step=0.005, trials=1)
+    assert 0.008 <= out["planned_gap"] <= 0.02 and out["aperture"] == pytest.approx(0.06)
+    assert [r["successes"] for r in out["rows"][:2]] == [1, 1], out["rows"]
+    assert out["palm_clearance"] is not None and out["palm_clearance"] <= out["planned_gap"] - 0.005
 
 
 def test_the_z1_jaws_collide_as_their_pieces_and_a_plan_lifts_a_small_can():
