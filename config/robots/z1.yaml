@@ -42,6 +42,20 @@ hand:
   stall_force: 2.0
   stall_error: 0.25
   apertures: [0.090, 0.080, 0.070, 0.060]
+grasp:
+  # Measured in MuJoCo (README, "The Unitree Z1"), on the 2 cm can it holds:
+  # - palm_clearance: a static grasp holds nothing here (no line of the region captures without
+  #   a push: the wedge must close on it), so the gap is measured at the push's start
+  #   (python -m pushgrasp_ros.validation.grasp_margins --robot z1 --object
+  #   cylinder:radius=0.02,height=0.1 --push-start): every trial lifted at every gap from the
+  #   planned 1.1 cm down to touching.  5 mm keeps room for the approach's tracking.
+  # - centre_depth: a static grasp's; unused (no static grasp).
+  # - capture_margin: 10 mm gave 0 false positives in 1800 MuJoCo pushes at 0.060
+  #   (pushgrasp validate-capture --robot z1 --object cylinder:radius=0.02,height=0.1
+  #   --aperture 0.06 --trials 200).
+  palm_clearance: 0.005
+  centre_depth: 0.010
+  capture_margin: 0.010
 table:
   height: 0.74
   size: [1.2, 0.8]
