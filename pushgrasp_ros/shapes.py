@@ -34,6 +34,42 @@ def geometry_points(geom: coal.CollisionGeometry, n: int = 16) -> np.ndarray:
     raise TypeError(f"no point set for {type(geom).__name__}")
 
 
+def surface_points(geom: coal.CollisionGeometry, spacing: float = 0.002) -> np.ndarray:
+    """Points on the primitive's surface about ``spacing`` apart, in its own frame [m, 3]; a mesh's
+    vertices (its faces between them are flat)."""
+    if isinstance(geom, (coal.Cylinder, coal.Capsule)):
+        r, h = geom.radius, geom.halfLength
+        t = np.linspace(0, 2 * math.pi, max(12, int(math.ceil(2 * math.pi * r / spacing))), endpoint=False)
+        z = np.linspace(-h, h, max(2, int(math.ceil(2 * h / spacing)) + 1))
+        side = np.column_stack([np.repeat(np.cos(t) * r, len(z)), np.repeat(np.sin(t) * r, len(z)), np.tile(z, len(t))])
+        if isinstance(geom, coal.Capsule):
+            caps = surface_points(coal.Sphere(r), spacing)
+            return np.concatenate([side, caps + [0, 0, h], caps - [0, 0, h]])
+        rr = np.linspace(0, r, max(2, int(math.ceil(r / spacing)) + 1))
+        disk = np.column_stack([np.outer(rr, np.cos(t)).ravel(), np.outer(rr, np.sin(t)).ravel()])
+        return np.concatenate([side, np.column_stack([disk, np.full(len(disk), h)]), np.column_stack([disk, np.full(len(disk), -h)])])
+    if isinstance(geom, coal.Sphere):
+        r = geom.radius
+        n = max(6, int(math.ceil(math.pi * r / spacing)))
+        lat = np.linspace(-math.pi / 2, math.pi / 2, n + 1)
+        lon = np.linspace(0, 2 * math.pi, 2 * n, endpoint=False)
+        la, lo = np.meshgrid(lat, lon)
+        return r * np.column_stack([(np.cos(la) * np.cos(lo)).ravel(), (np.cos(la) * np.sin(lo)).ravel(), np.sin(la).ravel()])
+    if isinstance(geom, coal.Box):
+        h = np.asarray(geom.halfSide, dtype=float)
+        axes = [np.linspace(-v, v, max(2, int(math.ceil(2 * v / spacing)) + 1)) for v in h]
+        faces = []
+        for i in range(3):
+            j, k = [a for a in range(3) if a != i]
+            A, B = np.meshgrid(axes[j], axes[k])
+            for sign in (-1.0, 1.0):
+                f = np.zeros((A.size, 3))
+                f[:, i], f[:, j], f[:, k] = sign * h[i], A.ravel(), B.ravel()
+                faces.append(f)
+        return np.concatenate(faces)
+    return geometry_points(geom)
+
+
 def swept_hull(points: np.ndarray, move: np.ndarray) -> tuple[coal.ConvexBase, np.ndarray, float]:
     """The volume that ``points`` [m, 3] sweep moved by ``move`` [3] in a straight line: their convex
     hull at both ends (exact for a convex body's translation), with a bounding sphere (centre, radius)."""

@@ -52,7 +52,7 @@ from pushgrasp_ros.hand.barrett import (
     planar_hand,
 )
 from pushgrasp_ros.mechanics.push import PushOptions, conservative_limit_ratio
-from pushgrasp_ros.mechanics.topple import PusherPart, toppling_lines
+from pushgrasp_ros.mechanics.topple import PusherPart, first_contact, toppling_lines
 from pushgrasp_ros.objects import ObjectSpec
 
 #: Bump when the mechanics or the meaning of the stored arrays change: it is
@@ -265,14 +265,23 @@ class CaptureRegion:
         ok = valid & (x >= x_ref) & (d <= self.grid.dmax)
         return np.where(ok, d, np.nan)
 
+    def _footprint(self) -> np.ndarray | float:
+        corners = self.object.solid.footprint_vertices()
+        return self.object.solid.planar_radius if corners is None else corners
+
+    def contact_heights(self, parts: list[PusherPart]) -> np.ndarray:
+        """How high above the table (m) the hand (``parts``, the robot's ``pusher_parts`` at this
+        aperture) first meets the object along each line [nt, ny]; NaN where it never does."""
+        return first_contact(parts, self._footprint(), self.object.height, self.ys, self.thetas)
+
+    def toppling(self, parts: list[PusherPart], support_friction: float) -> np.ndarray:
+        """Which of its capturing lines [nt, ny] tip the object over on a table of friction up to
+        ``support_friction`` where the hand first meets it (:mod:`pushgrasp_ros.mechanics.topple`)."""
+        return self.valid & toppling_lines(parts, self._footprint(), self.object.height, self.ys, self.thetas, support_friction)
+
     def without_toppling(self, parts: list[PusherPart], support_friction: float) -> CaptureRegion:
-        """This region less the lines along which the hand (``parts``, the robot's
-        ``pusher_parts`` at this aperture) first meets the object high enough to tip it over on a
-        table of friction up to ``support_friction`` (:mod:`pushgrasp_ros.mechanics.topple`)."""
-        solid = self.object.solid
-        corners = solid.footprint_vertices()
-        footprint = solid.planar_radius if corners is None else corners
-        tipping = toppling_lines(parts, footprint, solid.height, self.ys, self.thetas, support_friction)
+        """This region less the lines that :meth:`toppling` names."""
+        tipping = self.toppling(parts, support_friction)
         return replace(self, valid=self.valid & ~tipping) if tipping.any() else self
 
     def dense(self, xs: np.ndarray, theta: float = 0.0) -> np.ndarray:

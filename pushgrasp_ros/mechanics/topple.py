@@ -24,6 +24,7 @@ nothing (:func:`toppling_lines`).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,19 +33,54 @@ import numpy as np
 BIN = 0.001
 #: Parts whose fronts lie within this (m) of each other at a bin meet an object together.
 STACKED = 0.001
+#: A part's surface points this close (m) behind its front at a lateral line are where it pushes.
+FRONT = 0.001
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PusherPart:
     """One collision shape of the hand while it pushes: its section in the hand plane and its heights.
 
-    ``polygon`` [k, 2]: convex, in the hand frame (x along the push, y left);
-    ``bottom``, ``top``: its lowest and highest points above the table (m).
+    ``polygon`` [k, 2]: convex, in the hand frame (x along the push, y left); ``bottom``, ``top``:
+    its lowest and highest points above the table (m); ``surface`` [n, 3]: points on its surface
+    (x, y, height above the table), where known.  Where it meets an object at a lateral line is its
+    front there, at the lowest of its surface points within :data:`FRONT` of that front: a flat
+    vertical face pushes from its lower edge, a round finger from about its axis.  Without surface
+    points there (a mesh's face between its corners), from its lowest edge.
     """
 
     polygon: np.ndarray
     bottom: float
     top: float
+    surface: np.ndarray | None = None
+
+    def front(self, ys: np.ndarray, below: float = np.inf) -> tuple[np.ndarray, np.ndarray]:
+        """(its front x [m], the height it pushes from there [m]) on the lateral lines ``ys`` [m], for
+        an object whose top is at ``below`` (m; what of the part lies higher never meets it); -inf off it."""
+        ys = np.asarray(ys, dtype=float)
+        y0, gx, gh = self._profile(float(below))
+        k = np.rint((ys - y0) / BIN).astype(np.int64)
+        on = (k >= 0) & (k < len(gx))
+        kk = np.clip(k, 0, len(gx) - 1)
+        return np.where(on, gx[kk], -np.inf), np.where(on, gh[kk], 0.0)
+
+    @functools.lru_cache(maxsize=8)  # noqa: B019 (a few object heights per part, parts live with their robot)
+    def _profile(self, below: float) -> tuple[float, np.ndarray, np.ndarray]:
+        y = self.polygon[:, 1]
+        y0 = float(np.floor(y.min() / BIN) * BIN)
+        grid = y0 + BIN * np.arange(int(np.ceil((y.max() - y0) / BIN)) + 1)
+        fx = x_range_at(self.polygon, grid)[1]
+        fh = np.full(grid.shape, self.bottom)
+        if self.surface is not None and len(self.surface):
+            sx, sy, sz = self.surface[self.surface[:, 2] < below].T
+            lane = np.abs(sy[None, :] - grid[:, None]) <= BIN
+            # Where the part reaches below the object's top in this lane, its front is that of what
+            # lies below (what lies higher never meets the object).
+            if self.top > below:
+                fx = np.where(lane.any(axis=1), np.max(np.where(lane, sx[None, :], -np.inf), axis=1), fx)
+            near = lane & (sx[None, :] >= fx[:, None] - FRONT)
+            fh = np.where(near.any(axis=1), np.min(np.where(near, sz[None, :], np.inf), axis=1), self.bottom)
+        return y0, fx, np.maximum(fh, 0.0)
 
 
 def x_range_at(polygon: np.ndarray, ys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -69,18 +105,17 @@ def hand_front(parts: list[PusherPart], object_height: float, ys: np.ndarray) ->
     """The hand's front along the push on the lateral lines ``ys`` [m]: (front x [m], height it pushes at [m]).
 
     Only parts that reach below ``object_height`` count.  ``front`` is -inf where no part is;
-    the height is the lowest bottom (at least 0) of the parts whose fronts lie within
-    :data:`STACKED` of the front there.
+    the height is the lowest (at least 0) that the parts whose fronts lie within :data:`STACKED`
+    of the front there push from (:meth:`PusherPart.front`).
     """
     ys = np.asarray(ys, dtype=float)
     low = [p for p in parts if p.bottom < object_height and p.top > 0.0]
     if not low:
         return np.full(ys.shape, -np.inf), np.zeros(ys.shape)
-    fronts = np.stack([x_range_at(p.polygon, ys)[1] for p in low])  # [parts, m]
-    bottoms = np.array([max(0.0, p.bottom) for p in low])
+    fronts, heights = (np.stack(a) for a in zip(*(p.front(ys, object_height) for p in low), strict=True))  # [parts, ...]
     front = fronts.max(axis=0)
-    meets = fronts >= front[None, :] - STACKED
-    height = np.min(np.where(meets, bottoms[:, None], np.inf), axis=0)
+    meets = fronts >= front[None] - STACKED
+    height = np.min(np.where(meets, heights, np.inf), axis=0)
     return front, np.where(np.isfinite(front), height, 0.0)
 
 
@@ -113,24 +148,27 @@ def tips(half_width: float, push_height: np.ndarray, support_friction: float) ->
     return np.isfinite(h) & (support_friction * np.nan_to_num(h) > half_width)
 
 
-def toppling_lines(parts: list[PusherPart], footprint: np.ndarray | float, object_height: float, ys: np.ndarray, thetas: np.ndarray, support_friction: float) -> np.ndarray:
-    """Which capture-region lines [nt, ny] tip the object over at the first contact.
+def half_width(footprint: np.ndarray | float) -> float:
+    """How far a footprint (a box's centred corners [k, 2], or a radius) reaches from its centre at least."""
+    if np.ndim(footprint) == 0:
+        return float(footprint)
+    return float(np.min(np.abs(np.asarray(footprint, dtype=float)).max(axis=0)))
+
+
+def first_contact(parts: list[PusherPart], footprint: np.ndarray | float, object_height: float, ys: np.ndarray, thetas: np.ndarray) -> np.ndarray:
+    """The height [nt, ny] (m) at which the hand first meets the object along each capture-region
+    line, NaN where it never does.
 
     ``footprint``: a box's corners [k, 2] in its own frame, or a cylinder's radius; ``ys``,
     ``thetas``: the lines' lateral positions (hand frame) and yaws relative to the hand.
     """
     ys, thetas = np.asarray(ys, dtype=float), np.asarray(thetas, dtype=float)
-    out = np.zeros((len(thetas), len(ys)), dtype=bool)
     round_ = np.ndim(footprint) == 0
     if round_:
-        r = float(footprint)
-        half = reach = r
+        r = reach = float(footprint)
     else:
         corners = np.asarray(footprint, dtype=float)
-        half = float(np.min(np.abs(corners).max(axis=0)))  # a box's half-width (centred corners)
         reach = float(np.max(np.hypot(corners[:, 0], corners[:, 1])))
-    if not tips(half, push_heights(parts, object_height)[1], support_friction):
-        return out  # no part it can meet pushes it high enough to tip it
     offs = np.arange(-np.ceil(reach / BIN), np.ceil(reach / BIN) + 1) * BIN  # lateral lines about the object's centre
     front, height = hand_front(parts, object_height, (ys[:, None] + offs[None, :]).ravel())
     front, height = front.reshape(len(ys), -1), height.reshape(len(ys), -1)  # [ny, m]
@@ -141,5 +179,12 @@ def toppling_lines(parts: list[PusherPart], footprint: np.ndarray | float, objec
         R = np.stack([np.stack([c, s], -1), np.stack([-s, c], -1)], -2)  # [nt, 2, 2]: corners @ R turns them by theta
         back = x_range_at(corners @ R, np.broadcast_to(offs, (len(thetas), len(offs))))[0]  # [nt, m]
     h = first_contact_heights(front[None, :, :], height[None, :, :], back[:, None, :])  # [nt or 1, ny]
-    out[:] = tips(half, h, support_friction)
-    return out
+    return np.broadcast_to(h, (len(thetas), len(ys))).copy()
+
+
+def toppling_lines(parts: list[PusherPart], footprint: np.ndarray | float, object_height: float, ys: np.ndarray, thetas: np.ndarray, support_friction: float) -> np.ndarray:
+    """Which capture-region lines [nt, ny] tip the object over at the first contact (:func:`first_contact`)."""
+    half = half_width(footprint)
+    if not tips(half, push_heights(parts, object_height)[1], support_friction):
+        return np.zeros((len(thetas), len(ys)), dtype=bool)  # no part it can meet pushes it high enough to tip it
+    return tips(half, first_contact(parts, footprint, object_height, ys, thetas), support_friction)

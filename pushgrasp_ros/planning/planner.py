@@ -27,7 +27,6 @@ from pushgrasp_ros.capture.store import RegionsNotReady, RegionStore
 from pushgrasp_ros.catalog import snap_scene
 from pushgrasp_ros.deadline import Deadline, DeadlinePassed, Progress
 from pushgrasp_ros.hand import metres
-from pushgrasp_ros.mechanics.topple import push_heights
 from pushgrasp_ros.objects import ObjectSpec
 from pushgrasp_ros.planning.actions import Action, ActionKind, PoseDistribution
 from pushgrasp_ros.planning.candidates import Candidate, PushGraspCandidates, StaticCandidates
@@ -156,15 +155,17 @@ class Planner:
         lost = sum(int(raw[a].valid.sum() - r.valid.sum()) for a, r in regions)
         if lost == 0:
             return None
-        return f"{lost} of {sum(int(raw[a].valid.sum()) for a in aps)} capturing lines left out: " + self._tipping(obj, aps, mu)
+        return f"{lost} of {sum(int(raw[a].valid.sum()) for a in aps)} capturing lines left out: " + self._tipping(obj, [raw[a] for a in aps], mu, " along them")
 
-    def _tipping(self, obj: ObjectSpec, apertures, mu: float) -> str:
-        lo, hi = np.array([push_heights(self.robot.pusher_parts(a), obj.height) for a in apertures]).T
+    def _tipping(self, obj: ObjectSpec, raw: list[CaptureRegion], mu: float, along: str = "") -> str:
+        """Where the hand first meets ``obj`` on the lines of ``raw`` (regions as computed) that tip it."""
+        h = np.concatenate([r.contact_heights(self.robot.pusher_parts(r.aperture))[r.toppling(self.robot.pusher_parts(r.aperture), mu)] for r in raw])
+        lo, hi = (float(h.min()), float(h.max())) if h.size else (0.0, 0.0)
         span = lambda a, b: f"{a:.3f}" if abs(a - b) < 5e-4 else f"{a:.3f}-{b:.3f}"  # noqa: E731
         return (
-            f"the hand pushes it {span(lo.min(), hi.max())} m above the table (where it meets it first), and on a table of "
-            f"friction up to support_friction {mu:g} a push at h tips over an object narrower than 2 * {mu:g} * h: "
-            f"{span(2 * mu * lo.min(), 2 * mu * hi.max())} m (it is {obj.solid.min_width:.3f} m)"
+            f"the hand meets it first {span(lo, hi)} m above the table{along}, and on a table of friction up to "
+            f"support_friction {mu:g} a push that high tips over an object narrower than {span(2 * mu * lo, 2 * mu * hi)} m "
+            f"(it is {obj.solid.min_width:.3f} m)"
         )
 
     def seed_library(self) -> tuple[np.ndarray, np.ndarray]:
@@ -368,7 +369,8 @@ class Planner:
         if not ctx.regions and ctx.task.needs_regions:
             spec = ctx.goal.spec
             if self.regions(spec, None, None, 0.0):  # upright, pushes would capture it
-                why = self._tipping(spec, self.apertures(spec), opts.support_friction)
+                got = self.store.regions(spec, self.apertures(spec), None)
+                why = self._tipping(spec, [r for r in got.values() if r.valid.any()], opts.support_friction)
                 return PlanResult(Outcome.NO_PLAN, f"goal {ctx.goal.id!r} tips over under every push that captures it: {why}", kind, 0.0)
             why = "too wide for every aperture" + (", or no push leaves it where the hinged jaw holds it" if getattr(ctx.robot.hand, "hold", ()) else "")
             return PlanResult(Outcome.NO_PLAN, f"goal {ctx.goal.id!r} is {why} in {opts.apertures}", kind, 0.0)

@@ -37,6 +37,19 @@ def test_stacked_parts_push_at_the_lowest_and_parts_above_the_object_do_not_coun
     assert push_heights([PALM, FINGER], 0.04) == pytest.approx((0.01, 0.01))
 
 
+def test_a_round_finger_pushes_from_about_its_axis_a_flat_face_from_its_lower_edge():
+    # A finger lying across the push (along y), radius 1 cm, axis 5.5 cm up: its front at each
+    # lateral line is its side at the axis' height, not its lowest edge (4.5 cm).
+    t = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+    y = np.linspace(0.04, 0.06, 21)
+    surface = np.array([(0.05 + 0.01 * np.cos(a), v, 0.055 + 0.01 * np.sin(a)) for a in t for v in y])
+    finger = PusherPart(rect(0.04, 0.06, 0.04, 0.06), bottom=0.045, top=0.065, surface=surface)
+    h = hand_front([finger], 0.2, np.array([0.05]))[1][0]
+    assert 0.0505 <= h <= 0.055
+    flat = PusherPart(FINGER.polygon, bottom=0.05, top=0.07, surface=np.array([(0.05, 0.05, z) for z in np.linspace(0.05, 0.07, 11)]))
+    assert hand_front([flat], 0.2, np.array([0.05]))[1][0] == pytest.approx(0.05)
+
+
 def test_the_first_part_met_decides():
     front, height = hand_front([PALM, FINGER], 0.11, np.array([0.0, 0.05]))
     assert front.tolist() == [0.0, 0.05] and height.tolist() == [0.01, 0.05]

@@ -100,14 +100,17 @@ def test_robot_config_rejects_bad_values(tmp_path):
 
 
 def test_where_the_barretthand_pushes_from(robot):
-    """The palm (r 4.45 cm about the tool, 5.5 cm up) pushes from 1 cm, F1 above F2 push together from
-    F2's lower edge (2.5 + 1 cm below the tool), F3 alone from its own lower edge (1 cm below)."""
+    """The palm (a disc of r 4.45 cm about the tool, 5.5 cm up) pushes from 1 cm at its centre; F1
+    above F2 push together from F2, a round finger whose axis is 2.5 cm below the tool's, F3 alone
+    from its own axis at the tool's height (less what lies within 1 mm of a round front)."""
     from pushgrasp_ros.mechanics.topple import hand_front, push_heights
 
     parts = robot.pusher_parts(0.22)
-    assert push_heights(parts, 0.2) == pytest.approx((0.010, 0.045), abs=1e-3)
-    front, height = hand_front(parts, 0.2, np.array([-0.10, 0.0, 0.10]))  # F1/F2's side, the palm, F3's side
-    assert height == pytest.approx([0.020, 0.010, 0.045], abs=1e-3)
+    front, height = hand_front(parts, 0.2, np.array([-0.07, 0.0, 0.07]))  # F1/F2's side, the palm, F3's side
+    assert height[1] == pytest.approx(0.0105, abs=5e-4)
+    assert 0.025 <= height[0] <= 0.030 and 0.050 <= height[2] <= 0.055, height
     assert front[0] > front[1] and front[2] > front[1]  # the fingers reach ahead of the palm
-    # An object 4 cm tall passes under F3 (and F1): only F2 and the palm meet it.
-    assert push_heights(parts, 0.04) == pytest.approx((0.010, 0.020), abs=1e-3)
+    # An object 4 cm tall passes under F3 (and F1): only F2 and the palm meet it, below its top.
+    front, height = hand_front(parts, 0.04, np.array([-0.07, 0.0, 0.07]))
+    assert np.isfinite(front[:2]).all() and front[2] == -np.inf
+    assert push_heights(parts, 0.04)[1] < 0.04

@@ -228,14 +228,16 @@ def test_the_pandas_static_grasp_holds_a_lone_soup_can(panda, tmp_path):
 
 
 def test_the_pandas_fingertips_push_higher_than_its_palm(panda):
-    from pushgrasp_ros.mechanics.topple import push_heights
+    from pushgrasp_ros.mechanics.topple import hand_front, push_heights
 
-    # The palm's lower edge 3.2 cm below the tool (5.5 cm up): 2.3 cm; the fingertip pads' lower
-    # edge, at the tool's height less half the pad's height (panda.urdf's TIP_SIZE_Z): 4.6 cm.
-    lo, hi = push_heights(panda.pusher_parts(0.095), 0.2)
-    assert lo == pytest.approx(0.023, abs=1e-3)
-    assert hi == pytest.approx(panda.config.push_height - TIP_SIZE_Z / 2, abs=1e-3)
-    assert push_heights(panda.pusher_parts(0.095), 0.03)[1] < 0.03  # a short object passes under the pads
+    # The palm's lower edge 3.2 cm below the tool (5.5 cm up): 2.3 cm; the fingertip pads' (flat
+    # faces) lower edge, at the tool's height less half the pad's height (panda.urdf's TIP_SIZE_Z):
+    # 4.6 cm, on either side.
+    parts = panda.pusher_parts(0.095)
+    _, height = hand_front(parts, 0.2, np.array([-0.05, 0.0, 0.05]))
+    assert height == pytest.approx([panda.config.push_height - TIP_SIZE_Z / 2, 0.023, panda.config.push_height - TIP_SIZE_Z / 2], abs=1e-3)
+    assert push_heights(parts, 0.2)[0] == pytest.approx(0.023, abs=1e-3)
+    assert push_heights(parts, 0.03)[1] < 0.03  # a short object passes under the pads
 
 
 def test_a_push_that_would_tip_the_goal_over_is_not_planned(panda, tmp_path):
@@ -257,7 +259,7 @@ def test_a_push_that_would_tip_the_goal_over_is_not_planned(panda, tmp_path):
     # 2 cm of spread: some sample meets a fingertip first, wherever the hand goes.  On a table of
     # friction 0.3 (0.3 * 0.046 < 0.025) nothing tips it and it plans, as in the planar world (0).
     res = plan(0.025, 0.02)
-    assert res.outcome is Outcome.NO_PLAN and "0.023-0.046 m above the table" in res.message, res.message
+    assert res.outcome is Outcome.NO_PLAN and "meets it first 0.046 m above the table along them" in res.message, res.message
     for mu in (0.3, 0.0):
         res = plan(0.025, 0.02, support_friction=mu)
         assert res.outcome is Outcome.SUCCESS and "left out" not in res.message, res.message
