@@ -16,6 +16,7 @@ budget:
   max_sample_poses: 1000       # distinct pose samples of all objects together (each one a collision object)
 grasp:
   lift_height: 0.10            # m the closed hand rises with the goal after the close (checked, in every trajectory)
+  min_capture_estimate: 0.0    # plans only whose push captures at least this share of 1000 fresh goal samples (0: the paper's: every planner sample)
 approach:
   time_limit: 1.0              # s
   max_iterations: 20000

@@ -19,6 +19,7 @@ pushgrasp:
     default_planner: pushgrasp   # pushgrasp | tsr
     seed: 0
     max_collision_risk: 0.05     # reject plans that touch another object in more of 1000 fresh pose draws
+    min_capture_estimate: 0.0    # plan only pushes that capture at least this share of 1000 fresh goal samples
     support_friction: 0.6        # object-table friction up to which no push may tip the goal over (0: nothing tips)
     clearance: 0.005             # m kept between the hand at a grasp or push start and every obstacle sample (the goal: the robot file's grasp.palm_clearance)
     view_dir: ""                 # a directory: a 3-D view (HTML) of every successful plan; empty: off

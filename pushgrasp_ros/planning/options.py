@@ -79,6 +79,11 @@ class PlannerOptions:
         table tips it over where ``support_friction * h`` exceeds its footprint's
         half-width (:mod:`pushgrasp_ros.mechanics.topple`); the capture regions'
         lines that do are left out.  0: nothing tips (the paper's planar world).
+    min_capture_estimate: a plan stands only where its capture estimate (the
+        fraction of ``fresh_samples`` goal samples its push captures) is at least
+        this; a candidate below it tries its longer pushes, then the next
+        candidate.  0 (the default): any push that captures every one of the
+        planner's samples (the paper's Algorithm 1).
     max_sample_poses: bound on the distinct pose samples of all objects
         together.  Each is a collision object of the 3-D checks, and
         pinocchio's geometry model grows with their square (its pair map):
@@ -106,6 +111,7 @@ class PlannerOptions:
     collision_draws: int = 1000
     lift_height: float = 0.10
     support_friction: float = 0.6
+    min_capture_estimate: float = 0.0
     checks: str = "samples"
     approach: ApproachOptions = field(default_factory=ApproachOptions)
     trajectory: TrajectoryOptions = field(default_factory=TrajectoryOptions)
@@ -135,6 +141,8 @@ class PlannerOptions:
             raise ValueError(f"min_push must be in [0, 0.5] m, got {self.min_push}")
         if self.checks not in CHECKS:
             raise ValueError(f"checks must be one of {', '.join(CHECKS)}, got {self.checks!r}")
+        if not (math.isfinite(self.min_capture_estimate) and 0.0 <= self.min_capture_estimate <= 1.0):
+            raise ValueError(f"min_capture_estimate must be in [0, 1], got {self.min_capture_estimate}")
         if not (math.isfinite(self.support_friction) and 0.0 <= self.support_friction <= 2.0):
             raise ValueError(f"support_friction must be in [0, 2], got {self.support_friction}")
         if not (math.isfinite(self.lift_height) and 0.0 < self.lift_height <= 0.5):

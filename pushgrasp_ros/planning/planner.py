@@ -446,10 +446,9 @@ class Planner:
         cand, region, dist = draft.cand, draft.region, draft.distance
         if region is not None:
             # Capture estimate: fresh goal samples captured by this push (d_i <= d).
+            est = draft.capture_estimate(ctx, dist)
             rel = ctx.fresh[:, :2] - draft.h0
             p_HO = np.column_stack([rel @ draft.v_hat, rel @ draft.left, ctx.fresh[:, 2] - cand.v])  # [m, 3] in the hand frame
-            fd = region.min_push_distance(p_HO)
-            est = float(np.mean(np.isfinite(fd) & (fd <= dist + 1e-9)))
             overlap = start_overlap(region.planar_hand, ctx.goal.spec.footprint(), p_HO)
         else:  # a sweep: its own stage estimated it from the mechanics
             est, overlap = float(draft.estimate), None

@@ -126,6 +126,16 @@ class Draft:
         """The hand frame's y (world, unit): to the left of the push."""
         return _left(self.cand.v)
 
+    def capture_estimate(self, ctx: PlanContext, distance: float) -> float:
+        """The fraction of the goal's fresh samples that a push of ``distance`` (m) from this
+        draft's start captures (its region's minimum push distances, computed once per draft)."""
+        fd = self.__dict__.get("_fresh_fd")
+        if fd is None:
+            rel = ctx.fresh[:, :2] - self.h0
+            p_HO = np.column_stack([rel @ self.v_hat, rel @ self.left, ctx.fresh[:, 2] - self.cand.v])  # [m, 3] in the hand frame
+            fd = self.__dict__["_fresh_fd"] = self.region.min_push_distance(p_HO)
+        return float(np.mean(np.isfinite(fd) & (fd <= distance + 1e-9)))
+
     def at(self, ctx: PlanContext, distance: float) -> None:
         """Aim the draft at a push of ``distance`` (m): what the push stages check next."""
         self.distance = distance
@@ -169,7 +179,8 @@ class Stage:
 class PushPath(Stage):
     name, title = "push_path", "push path"
     NO_PATH = "push path: no smooth collision-free IK"
-    reasons = (NO_PATH,)
+    LOW_CAPTURE = "capture estimate below min_capture_estimate at this push length"
+    reasons = (NO_PATH, LOW_CAPTURE)
 
     def solve(self, ctx: PlanContext, draft: Draft, q_start: np.ndarray, X1: pin.SE3) -> PathIKResult:
         robot, scene, hq = ctx.robot, ctx.scenes.push, draft.hand_open
@@ -177,6 +188,9 @@ class PushPath(Stage):
             return cartesian_path_ik(robot, draft.X0, X1, q_start, hand_q=hq, accept=lambda q: not scene.in_collision(robot.full_q(q, hq)))
 
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
+        low = ctx.options.min_capture_estimate
+        if low > 0 and draft.region is not None and draft.capture_estimate(ctx, draft.distance) < low:
+            return Reject(self.name, self.LOW_CAPTURE, None, longer_may_help=True)  # a longer push captures more
         # The start IK solved the candidate's own push already; any other length is solved here.
         path = draft.start_push if draft.distance == draft.cand.distance else self.solve(ctx, draft, draft.start_q, draft.X1)
         if not path.ok:
@@ -191,13 +205,17 @@ class StartIK(Stage):
 
     name, title = "ik", "start IK"
     NO_IK = "start pose: no collision-free IK"
-    reasons = (NO_IK,)
+    LOW_CAPTURE = "capture estimate below min_capture_estimate at every push length"
+    reasons = (NO_IK, LOW_CAPTURE)
 
     def __init__(self, push_path: PushPath):
         self.push_path = push_path
 
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
         robot, full, hq, cand = ctx.robot, ctx.scenes.full, draft.hand_open, draft.cand
+        low = ctx.options.min_capture_estimate
+        if low > 0 and draft.region is not None and draft.capture_estimate(ctx, draft.region.dmax) < low:
+            return self.reject(self.LOW_CAPTURE)  # not even a push of D_max: no IK for it
         h1 = draft.h0 + cand.distance * draft.travel_hat
         X1 = push_tool_pose(h1[0], h1[1], cand.v, ctx.z_push)
         seen: dict = {}

@@ -403,7 +403,7 @@ class PushGraspNode(Node):
         overrides = {
             "time_budget": float(budget), "max_sample_poses": int(p("max_sample_poses").value),
             "max_collision_risk": float(p("max_collision_risk").value), "clearance": float(p("clearance").value), "checks": p("checks").value,
-            "support_friction": float(p("support_friction").value),
+            "support_friction": float(p("support_friction").value), "min_capture_estimate": float(p("min_capture_estimate").value),
         }  # fmt: skip
         cancel = cancel or self._cancel
         if kind_name == "rearrange":

@@ -43,6 +43,7 @@ PARAMS = {
     "checks": ("samples", "samples: every obstacle sample is a wall; risk: bound the collision estimate's 95 % upper end by max_collision_risk", ("samples", "risk")),
     "seed": (0, "seed of the pose samples and IK restarts", (0, 2**31 - 1)),
     "max_collision_risk": (0.05, "reject plans whose trajectory touches another object in more of 1000 fresh pose draws", (0.0, 1.0)),
+    "min_capture_estimate": (0.0, "plan only pushes that capture at least this share of 1000 fresh goal samples (0: every planner sample, the paper's)", (0.0, 1.0)),
     "support_friction": (0.6, "object-table friction up to which no push may tip the goal over: capture lines whose first contact with the hand is higher than half-width / support_friction are left out (0: nothing tips)", (0.0, 2.0)),
     "clearance": (0.005, "distance (m) kept between the hand at a static grasp or push start and every obstacle pose sample (from the goal's: the robot file's grasp.palm_clearance)", (0.0, 0.05)),
     "view_dir": ("", "write a 3-D view (self-contained HTML, pushgrasp view) of every successful plan into this directory; empty: off (read-only: set at start)", None),

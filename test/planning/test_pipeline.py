@@ -157,3 +157,17 @@ def test_one_factory_builds_every_callers_planner(tmp_path):
     assert p.catalog is not None and p.options.lift_height == 0.10 and p.options.apertures == tuple(p.robot.config.hand.apertures)
     assert build_planner(catalog="none", cache_dir=tmp_path).catalog is None
     assert build_planner(robot="panda", cache_dir=tmp_path).robot.config.name == "panda"
+
+
+def test_min_capture_estimate_picks_a_push_that_captures_more_or_says_none_does(planner):
+    """A lone bottle 2 cm uncertain, 10 planner samples: the first push that captures all ten
+    captures 91 % of 1000 fresh samples.  Asked for 99 %, the planner passes over candidates
+    until one does; asked for every fresh sample, it answers NO_PLAN and says why."""
+    s = around(0.2, (), goal_sigma=(0.02, 0.02, 0.2), samples=10)
+    first = planner.plan(s, seed=0)
+    assert first.outcome is Outcome.SUCCESS and first.capture_estimate < 0.95, first.capture_estimate
+    sure = planner.plan(s, seed=0, overrides={"min_capture_estimate": 0.99})
+    assert sure.outcome is Outcome.SUCCESS and sure.capture_estimate >= 0.99, sure.message
+    assert sure.rejects.get("capture estimate below min_capture_estimate at every push length", 0) >= 1, sure.rejects
+    none = planner.plan(s, seed=0, overrides={"min_capture_estimate": 1.0})
+    assert none.outcome is Outcome.NO_PLAN and "capture estimate below min_capture_estimate" in none.message, none.message
