@@ -26,7 +26,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from pushgrasp_ros.config import CONFIG_DIR, ConfigError, read_yaml_mapping
-from pushgrasp_ros.objects import SHAPE_KEYS, ObjectSpec
+from pushgrasp_ros.objects import DEFAULT_OBJECTS, SHAPE_KEYS, ObjectSpec, parse_object_spec
 
 DEFAULT_CATALOG = CONFIG_DIR / "objects.yaml"
 DEFAULT_TOLERANCE = 0.005  # m
@@ -147,6 +147,18 @@ def load_catalog(path: str | Path | None = None, tolerance: float = DEFAULT_TOLE
         return Catalog(entries, tolerance)
     except ValueError as exc:
         raise ConfigError(f"{path}: {exc}") from None
+
+
+def object_by_name(text: str) -> ObjectSpec:
+    """An object spec (``cylinder:radius=R,height=H``, ``box:x=X,y=Y,z=Z``, ``bottle``, ``box``), or the
+    name of a catalog entry (``cracker_box``); ValueError naming both kinds where it is neither."""
+    if ":" not in text and text not in DEFAULT_OBJECTS:
+        entry = load_catalog().by_name(text)
+        if entry is None:
+            names = ", ".join(e.name for e in load_catalog().entries)
+            raise ValueError(f"object {text!r} is neither a spec ('cylinder:radius=R,height=H', 'box:x=X,y=Y,z=Z') nor a catalog entry ({names})")
+        return entry.spec
+    return parse_object_spec(text)
 
 
 def snap_scene(scene, catalog: Catalog | None, goal: str | None = None, known=()):

@@ -13,8 +13,6 @@ from pathlib import Path
 
 import numpy as np
 
-from pushgrasp_ros.objects import DEFAULT_OBJECTS, parse_object_spec
-
 DEFAULT_APERTURE = 0.20
 
 
@@ -169,16 +167,10 @@ def aperture_arg(args, robot) -> float:
 
 
 def object_by_name(text: str):
-    """An object spec, or the name of a catalog entry (``cracker_box``)."""
-    from pushgrasp_ros.catalog import load_catalog
+    """An object spec, or the name of a catalog entry (``cracker_box``): :func:`pushgrasp_ros.catalog.object_by_name`."""
+    from pushgrasp_ros.catalog import object_by_name as by_name
 
-    if ":" not in text and text not in DEFAULT_OBJECTS:
-        entry = load_catalog().by_name(text)
-        if entry is None:
-            names = ", ".join(e.name for e in load_catalog().entries)
-            raise ValueError(f"object {text!r} is neither a spec ('cylinder:radius=R,height=H', 'box:x=X,y=Y,z=Z') nor a catalog entry ({names})")
-        return entry.spec
-    return parse_object_spec(text)
+    return by_name(text)
 
 
 def load_scene_arg(path: str):

@@ -28,7 +28,7 @@ import numpy as np
 
 def measure(robot_name: str, object_name: str, step: float = 0.002, trials: int = 10, seed: int = 0) -> dict:
     """Per centre position ``x`` (m in front of the palm): the executed successes of a static grasp."""
-    from pushgrasp_ros.cli.args import object_by_name
+    from pushgrasp_ros.catalog import object_by_name
     from pushgrasp_ros.planning.factory import build_planner
     from pushgrasp_ros.planning.options import PlannerKind
     from pushgrasp_ros.robot.config import GraspMargins, load_robot_config
@@ -82,7 +82,7 @@ def measure_push_start(robot_name: str, object_name: str, step: float = 0.002, t
     and the plan is executed as planned (the approach, the push, the close to stall, the lift)
     ``trials`` times at each gap.
     """
-    from pushgrasp_ros.cli.args import object_by_name
+    from pushgrasp_ros.catalog import object_by_name
     from pushgrasp_ros.planning.factory import build_planner
     from pushgrasp_ros.robot.config import load_robot_config
     from pushgrasp_ros.robot.model import RobotModel
