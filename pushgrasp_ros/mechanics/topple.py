@@ -24,7 +24,6 @@ nothing (:func:`toppling_lines`).
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -64,8 +63,14 @@ class PusherPart:
         kk = np.clip(k, 0, len(gx) - 1)
         return np.where(on, gx[kk], -np.inf), np.where(on, gh[kk], 0.0)
 
-    @functools.lru_cache(maxsize=8)  # noqa: B019 (a few object heights per part, parts live with their robot)
     def _profile(self, below: float) -> tuple[float, np.ndarray, np.ndarray]:
+        """(first lateral line, front x, push height) on :data:`BIN` lines across the part, once per ``below``."""
+        cache = self.__dict__.setdefault("_profiles", {})  # the frozen dataclass's own dict: one per part
+        if below not in cache:
+            cache[below] = self._compute_profile(below)
+        return cache[below]
+
+    def _compute_profile(self, below: float) -> tuple[float, np.ndarray, np.ndarray]:
         y = self.polygon[:, 1]
         y0 = float(np.floor(y.min() / BIN) * BIN)
         grid = y0 + BIN * np.arange(int(np.ceil((y.max() - y0) / BIN)) + 1)
