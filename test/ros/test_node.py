@@ -357,3 +357,36 @@ def test_ctrl_c_stops_the_node_cleanly(tmp_path):
         if proc.poll() is None:
             proc.kill()
         log.close()
+
+
+def test_planner_parameters_set_at_run_time_reach_the_next_plan(node_process):
+    """``min_capture_estimate`` and ``support_friction``, set over ROS while the node runs, are
+    this node's next request's options (and set back, the plan is as before)."""
+    from rclpy.parameter import Parameter
+    from rclpy.parameter_client import AsyncParameterClient
+
+    node, client, proc = node_process
+    params = AsyncParameterClient(node, "pushgrasp")
+    assert params.wait_for_services(timeout_sec=30.0)
+
+    def set_params(**values):
+        future = params.set_parameters([Parameter(k, value=float(v)) for k, v in values.items()])
+        rclpy.spin_until_future_complete(node, future, timeout_sec=30.0)
+        assert future.done() and all(r.successful for r in future.result().results), future.result()
+
+    publish(node, scene_to_detections(load_scene("config/scenes/default.yaml")))
+    base = call(node, client, goal_id="bottle")
+    assert base.status == R.SUCCESS and base.push_grasp.capture_estimate < 0.999, base.message
+    try:
+        set_params(min_capture_estimate=0.999)
+        sure = call(node, client, goal_id="bottle")
+        if sure.status == R.SUCCESS:
+            assert sure.push_grasp.capture_estimate >= 0.999, sure.message
+        else:
+            assert sure.status == R.NO_PLAN and "capture estimate below min_capture_estimate" in sure.message, sure.message
+        set_params(min_capture_estimate=0.0, support_friction=0.0)
+        flat = call(node, client, goal_id="bottle")  # the planar world: nothing tips (the bottle never did)
+        assert flat.status == R.SUCCESS and flat.push_grasp.capture_estimate == pytest.approx(base.push_grasp.capture_estimate)
+    finally:
+        set_params(min_capture_estimate=0.0, support_friction=0.6)
+    assert proc.poll() is None
