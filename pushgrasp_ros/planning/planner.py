@@ -114,7 +114,10 @@ class Planner:
         #: its collision scenes takes tens of milliseconds, which a cancelled plan's answer should not
         #: wait for.  Per thread, because another thread's plan may still be using its own.
         self._retained = threading.local()
+        #: Regions less their toppling lines, and the notes on them, per region object: bounded like
+        #: the store's own regions (which it forgets beyond ``max_regions``).
         self._upright_cache: dict = {}
+        self._upright_lock = threading.Lock()
 
     # -- what a request needs ready ------------------------------------------------
     def apertures(self, obj: ObjectSpec) -> list[float]:
@@ -144,18 +147,30 @@ class Planner:
         if hit is not None and hit[0] is region:
             return hit[1]
         out = region.without_toppling(self.robot.pusher_parts(aperture), mu)
-        self._upright_cache[key] = (region, out)
+        self._remember(key, (region, out))
         return out
+
+    def _remember(self, key, value) -> None:
+        with self._upright_lock:
+            self._upright_cache[key] = value
+            while len(self._upright_cache) > 2 * self.store.max_regions:
+                self._upright_cache.pop(next(iter(self._upright_cache)))
 
     def toppling_note(self, obj: ObjectSpec, regions: list[tuple[float, CaptureRegion]], mu: float | None = None) -> str | None:
         """What toppling took from ``obj``'s regions (``regions``: :meth:`regions`' answer), or None."""
         mu = self.options.support_friction if mu is None else float(mu)
+        key = ("note", tuple(id(r) for _, r in regions), mu)
+        hit = self._upright_cache.get(key)
+        if hit is not None and all(a is b for a, b in zip(hit[0], (r for _, r in regions), strict=True)):
+            return hit[1]
         aps = [a for a, _ in regions]
         raw = self.store.regions(obj, aps, None) if aps else {}
         lost = sum(int(raw[a].valid.sum() - r.valid.sum()) for a, r in regions)
-        if lost == 0:
-            return None
-        return f"{lost} of {sum(int(raw[a].valid.sum()) for a in aps)} capturing lines left out: " + self._tipping(obj, [raw[a] for a in aps], mu, " along them")
+        note = None
+        if lost:
+            note = f"{lost} of {sum(int(raw[a].valid.sum()) for a in aps)} capturing lines left out: " + self._tipping(obj, [raw[a] for a in aps], mu, " along them")
+        self._remember(key, ([r for _, r in regions], note))
+        return note
 
     def _tipping(self, obj: ObjectSpec, raw: list[CaptureRegion], mu: float, along: str = "") -> str:
         """Where the hand first meets ``obj`` on the lines of ``raw`` (regions as computed) that tip it."""
@@ -368,9 +383,10 @@ class Planner:
         opts, kind = ctx.options, ctx.kind
         if not ctx.regions and ctx.task.needs_regions:
             spec = ctx.goal.spec
-            if self.regions(spec, None, None, 0.0):  # upright, pushes would capture it
-                got = self.store.regions(spec, self.apertures(spec), None)
-                why = self._tipping(spec, [r for r in got.values() if r.valid.any()], opts.support_friction)
+            aps = [a for a in self.apertures(spec) if self.store.at_hand(spec, a)]  # loads, never a computation here
+            capturing = [r for r in self.store.regions(spec, aps, None).values() if r.valid.any()] if aps else []
+            if capturing:  # upright, pushes would capture it: every one tips it
+                why = self._tipping(spec, capturing, opts.support_friction)
                 return PlanResult(Outcome.NO_PLAN, f"goal {ctx.goal.id!r} tips over under every push that captures it: {why}", kind, 0.0)
             why = "too wide for every aperture" + (", or no push leaves it where the hinged jaw holds it" if getattr(ctx.robot.hand, "hold", ()) else "")
             return PlanResult(Outcome.NO_PLAN, f"goal {ctx.goal.id!r} is {why} in {opts.apertures}", kind, 0.0)
