@@ -46,6 +46,11 @@ def add_region_args(p: argparse.ArgumentParser) -> None:
         default="compiled",
         help="push integrator: the compiled batch (default) or the scalar reference (slow; never cached)",
     )
+    p.add_argument(
+        "--support-friction", type=float_in("--support-friction", 0.0, 2.0), default=None,
+        help="the region as the planner uses it: less the lines whose push tips the object over on a table of friction up to this "
+        "(default: config/planner.yaml's safety.support_friction; 0: the whole region)",
+    )  # fmt: skip
 
 
 def region_from_args(args, *, quiet: bool = False):
@@ -79,6 +84,19 @@ def region_from_args(args, *, quiet: bool = False):
         raise UsageError(str(exc)) from None
     if not quiet:
         print(f"capture region {'loaded from cache' if cached else 'computed'}", file=sys.stderr)
+    if args.support_friction is None:
+        from pushgrasp_ros.planning.config import load_planner_config
+
+        args.support_friction = load_planner_config().support_friction
+    full = int(region.valid.sum())
+    region = region.without_toppling(robot.pusher_parts(region.aperture), args.support_friction)
+    args.lines_left_out = full - int(region.valid.sum())
+    if args.lines_left_out and not quiet:
+        print(
+            f"{args.lines_left_out} of {full} capturing lines left out: the hand meets the object first high enough to tip it over "
+            f"(support_friction {args.support_friction:g}); the planner never pushes along them",
+            file=sys.stderr,
+        )
     return region
 
 
@@ -115,10 +133,12 @@ def cmd_capture_region(args) -> int:
         "dmax": region.dmax,
         "lines": int(region.valid.size),
         "capturable_lines": int(region.valid.sum()),
+        "support_friction": float(args.support_friction),
+        "lines_left_out_toppling": args.lines_left_out,
         "png": args.png,
     }
     if args.json:
-        emit(region.to_json(), args.json)
+        emit({**region.to_json(), "support_friction": float(args.support_friction), "lines_left_out_toppling": args.lines_left_out}, args.json)
         summary["json"] = args.json
     emit(summary, None)
     return 0
@@ -196,20 +216,11 @@ def cmd_validate_capture(args) -> int:
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     region = region_from_args(args)
-    if args.support_friction is None:
-        from pushgrasp_ros.planning.config import load_planner_config
-
-        args.support_friction = load_planner_config().support_friction
-    full = int(region.valid.sum())
-    region = region.without_toppling(robot_model(args).pusher_parts(region.aperture), args.support_friction)
-    left_out = full - int(region.valid.sum())
-    if left_out:
-        print(f"{left_out} of {full} capturing lines left out: the hand meets the object first high enough to tip it over (support_friction {args.support_friction:g}); the planner never pushes along them", file=sys.stderr)
     try:
         doc = run_validation(region, opts, png=args.png)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
-    doc["support_friction"], doc["lines_left_out_toppling"] = float(args.support_friction), left_out
+    doc["support_friction"], doc["lines_left_out_toppling"] = float(args.support_friction), args.lines_left_out
     emit(doc, args.json)
     return 0 if doc["false_positives"] == 0 else 1
 
@@ -255,11 +266,6 @@ def register(sub) -> None:
     p.add_argument("--seed", type=SEED, default=0)
     p.add_argument("--png", type=writable("--png"), default=None, help="Fig. 5(a) style figure")
     p.add_argument("--json", type=writable("--json"), default=None, help="write the report here (default stdout)")
-    p.add_argument(
-        "--support-friction", type=float_in("--support-friction", 0.0, 2.0), default=None,
-        help="the region as the planner uses it: less the lines whose push tips the object over on a table of friction up to this "
-        "(default: config/planner.yaml's safety.support_friction; 0: the whole region)",
-    )  # fmt: skip
     p.set_defaults(func=cmd_validate_capture)
 
 

@@ -37,6 +37,7 @@ CASES = {
             ("--cache-dir", BADDIR),
             ("--workers", "0"),
             ("--integrator", "fast"),
+            ("--support-friction", "3"),
         )
     },
     ("capture-region", "--png"): [["capture-region", "--png", BADDIR]],
@@ -54,7 +55,6 @@ CASES = {
     ("validate-capture", "--seed"): [["validate-capture", "--seed", "-1"]],
     ("validate-capture", "--png"): [["validate-capture", "--png", BADDIR]],
     ("validate-capture", "--json"): [["validate-capture", "--json", BADDIR]],
-    ("validate-capture", "--support-friction"): [["validate-capture", "--support-friction", "3"], ["validate-capture", "--support-friction", "nan"]],
     ("ik", "--pose"): [["ik", "--pose", "0.5", "0", "0.8", "0", "0", "0", "0"], ["ik", "--pose", "0.5", "0", "0.8", "0", "0", "0", "nan"]],
     ("ik", "--seed-joints"): [["ik", "--pose", "0.5", "0", "0.8", "0", "0", "0", "1", "--seed-joints", "0", "0"]],
     ("ik", "--aperture"): [["ik", "--pose", "0.5", "0", "0.8", "0", "0", "0", "1", "--aperture", "5"]],
