@@ -26,19 +26,17 @@ import sys
 import numpy as np
 
 
-def measure(robot_name: str, object_name: str, step: float = 0.002, trials: int = 10, seed: int = 0) -> dict:
-    """Per centre position ``x`` (m in front of the palm): the executed successes of a static grasp."""
+def _lone_object(robot_name: str, object_name: str, **free):
+    """(robot, planner, scene document, scene) for a lone upright object, its pose exact, half a metre
+    in from the table's near edge; the robot's ``grasp`` margins named in ``free`` set to 0."""
     from pushgrasp_ros.catalog import object_by_name
     from pushgrasp_ros.planning.factory import build_planner
-    from pushgrasp_ros.planning.options import PlannerKind
-    from pushgrasp_ros.robot.config import GraspMargins, load_robot_config
+    from pushgrasp_ros.robot.config import load_robot_config
     from pushgrasp_ros.robot.model import RobotModel
     from pushgrasp_ros.scene import parse_scene
-    from pushgrasp_ros.validation.mujoco_arm import simulate_plan
 
     config = load_robot_config(robot=robot_name)
-    free = dataclasses.replace(config, grasp=GraspMargins(palm_clearance=0.0, centre_depth=0.0, capture_margin=config.grasp.capture_margin))
-    robot = RobotModel(free)
+    robot = RobotModel(dataclasses.replace(config, grasp=dataclasses.replace(config.grasp, **free)))
     planner = build_planner(robot_model=robot)
     spec = object_by_name(object_name)
     t = config.table
@@ -47,6 +45,16 @@ def measure(robot_name: str, object_name: str, step: float = 0.002, trials: int 
            "objects": [{"id": "goal", "shape": spec.shape, "dims": dict(spec.dims), "pose": [x0, 0.0, 0.0], "sigma": [0.0, 0.0, 0.0]}]}  # fmt: skip
     scene = parse_scene(doc)
     planner.prepare_scene(scene, "goal")
+    return robot, planner, doc, scene
+
+
+def measure(robot_name: str, object_name: str, step: float = 0.002, trials: int = 10, seed: int = 0) -> dict:
+    """Per centre position ``x`` (m in front of the palm): the executed successes of a static grasp."""
+    from pushgrasp_ros.planning.options import PlannerKind
+    from pushgrasp_ros.scene import parse_scene
+    from pushgrasp_ros.validation.mujoco_arm import simulate_plan
+
+    robot, planner, doc, scene = _lone_object(robot_name, object_name, palm_clearance=0.0, centre_depth=0.0)
     res = planner.plan(scene, "goal", kind=PlannerKind.TSR, seed=seed)
     if not res.ok:
         raise RuntimeError(f"no static grasp of {object_name} with the {robot_name}'s hand even without margins: {res.message}")
@@ -82,34 +90,21 @@ def measure_push_start(robot_name: str, object_name: str, step: float = 0.002, t
     and the plan is executed as planned (the approach, the push, the close to stall, the lift)
     ``trials`` times at each gap.
     """
-    from pushgrasp_ros.catalog import object_by_name
-    from pushgrasp_ros.planning.factory import build_planner
-    from pushgrasp_ros.robot.config import load_robot_config
-    from pushgrasp_ros.robot.model import RobotModel
     from pushgrasp_ros.scene import parse_scene
     from pushgrasp_ros.validation.mujoco_arm import simulate_plan
 
-    config = load_robot_config(robot=robot_name)
-    free = dataclasses.replace(config, grasp=dataclasses.replace(config.grasp, palm_clearance=0.0))
-    robot = RobotModel(free)
-    planner = build_planner(robot_model=robot)
-    spec = object_by_name(object_name)
-    t = config.table
-    x0 = t.center[0] - t.size[0] / 2 + 0.5
-    doc = {"table": {"height": t.height, "size": list(t.size), "center": list(t.center)}, "goal": "goal", "samples": 1,
-           "objects": [{"id": "goal", "shape": spec.shape, "dims": dict(spec.dims), "pose": [x0, 0.0, 0.0], "sigma": [0.0, 0.0, 0.0]}]}  # fmt: skip
-    scene = parse_scene(doc)
-    planner.prepare_scene(scene, "goal")
+    robot, planner, doc, scene = _lone_object(robot_name, object_name, palm_clearance=0.0)
     res = planner.plan(scene, "goal", seed=seed, overrides={"time_budget": 60.0})  # a measurement, not a request: no hurry
     if not res.ok:
         raise RuntimeError(f"no push-grasp of {object_name} with the {robot_name}'s hand even without a palm clearance: {res.message}")
     plan = res.to_json()
     v = np.asarray(plan["push"]["direction"], dtype=float)
     start = np.asarray(plan["push"]["hand_start"][:2], dtype=float)
-    centre = np.array([x0, 0.0])
+    goal = scene.object("goal")
+    centre = np.asarray(goal.pose[:2], dtype=float)
     rel = centre - start
     x, y = float(rel @ v), float(rel @ np.array([-v[1], v[0]]))
-    region = dict(planner.regions(spec))[plan["push"]["aperture"]]
+    region = dict(planner.regions(goal.spec))[plan["push"]["aperture"]]
     x_ref = float(region.line_bounds_at(np.array([y]), np.array([-np.arctan2(v[1], v[0])]))[0][0])  # nearer, it overlaps the hand
     gap0 = x - x_ref  # the hand's clearance from the object at the push's start, as planned
     rows = []
