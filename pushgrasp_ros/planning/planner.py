@@ -38,6 +38,7 @@ from pushgrasp_ros.planning.result import PlanResult, PushGrasp
 from pushgrasp_ros.planning.risk import start_overlap
 from pushgrasp_ros.planning.seeds import SeedLibrary
 from pushgrasp_ros.planning.stages import Draft, Reject, all_stages, default_stages
+from pushgrasp_ros.planning.upright import UprightRegions
 from pushgrasp_ros.robot.model import RobotModel, pose_from_se3
 from pushgrasp_ros.scene import Scene, SceneError, possible_samples
 
@@ -114,10 +115,7 @@ class Planner:
         #: its collision scenes takes tens of milliseconds, which a cancelled plan's answer should not
         #: wait for.  Per thread, because another thread's plan may still be using its own.
         self._retained = threading.local()
-        #: Regions less their toppling lines, and the notes on them, per region object: bounded like
-        #: the store's own regions (which it forgets beyond ``max_regions``).
-        self._upright_cache: dict = {}
-        self._upright_lock = threading.Lock()
+        self.upright = UprightRegions(self.robot, self.store)
 
     # -- what a request needs ready ------------------------------------------------
     def apertures(self, obj: ObjectSpec) -> list[float]:
@@ -136,52 +134,8 @@ class Planner:
         got = self.store.regions(obj, aps, deadline)
         mu = self.options.support_friction if support_friction is None else float(support_friction)
         # A hand opened too wide holds nothing, nor one whose every capture tips the object: skip it.
-        upright = [(a, self._upright(a, got[a], mu)) for a in aps]
+        upright = [(a, self.upright.of(a, got[a], mu)) for a in aps]
         return [(a, r) for a, r in upright if r.valid.any()]
-
-    def _upright(self, aperture: float, region: CaptureRegion, mu: float) -> CaptureRegion:
-        """``region`` less the lines whose first contact with the hand tips its object over on a table of
-        friction up to ``mu`` (:mod:`pushgrasp_ros.mechanics.topple`); computed once per region."""
-        key = (id(region), mu)
-        hit = self._upright_cache.get(key)
-        if hit is not None and hit[0] is region:
-            return hit[1]
-        out = region.without_toppling(self.robot.pusher_parts(aperture), mu)
-        self._remember(key, (region, out))
-        return out
-
-    def _remember(self, key, value) -> None:
-        with self._upright_lock:
-            self._upright_cache[key] = value
-            while len(self._upright_cache) > 2 * self.store.max_regions:
-                self._upright_cache.pop(next(iter(self._upright_cache)))
-
-    def toppling_note(self, obj: ObjectSpec, regions: list[tuple[float, CaptureRegion]], mu: float | None = None) -> str | None:
-        """What toppling took from ``obj``'s regions (``regions``: :meth:`regions`' answer), or None."""
-        mu = self.options.support_friction if mu is None else float(mu)
-        key = ("note", tuple(id(r) for _, r in regions), mu)
-        hit = self._upright_cache.get(key)
-        if hit is not None and all(a is b for a, b in zip(hit[0], (r for _, r in regions), strict=True)):
-            return hit[1]
-        aps = [a for a, _ in regions]
-        raw = self.store.regions(obj, aps, None) if aps else {}
-        lost = sum(int(raw[a].valid.sum() - r.valid.sum()) for a, r in regions)
-        note = None
-        if lost:
-            note = f"{lost} of {sum(int(raw[a].valid.sum()) for a in aps)} capturing lines left out: " + self._tipping(obj, [raw[a] for a in aps], mu, " along them")
-        self._remember(key, ([r for _, r in regions], note))
-        return note
-
-    def _tipping(self, obj: ObjectSpec, raw: list[CaptureRegion], mu: float, along: str = "") -> str:
-        """Where the hand first meets ``obj`` on the lines of ``raw`` (regions as computed) that tip it."""
-        h = np.concatenate([r.contact_heights(self.robot.pusher_parts(r.aperture))[r.toppling(self.robot.pusher_parts(r.aperture), mu)] for r in raw])
-        lo, hi = (float(h.min()), float(h.max())) if h.size else (0.0, 0.0)
-        span = lambda a, b: f"{a:.3f}" if abs(a - b) < 5e-4 else f"{a:.3f}-{b:.3f}"  # noqa: E731
-        return (
-            f"the hand meets it first {span(lo, hi)} m above the table{along}, and on a table of friction up to "
-            f"support_friction {mu:g} a push that high tips over an object narrower than {span(2 * mu * lo, 2 * mu * hi)} m "
-            f"(it is {obj.solid.min_width:.3f} m)"
-        )
 
     def seed_library(self) -> tuple[np.ndarray, np.ndarray]:
         """The IK seed library (:class:`SeedLibrary`), loaded or built now."""
@@ -361,7 +315,7 @@ class Planner:
         try:
             deadline.at_stage("regions")
             regions = self.regions(goal_obj.spec, deadline, apertures, options.support_friction) if needs_regions else []
-            tipped = self.toppling_note(goal_obj.spec, regions, options.support_friction) if regions else None
+            tipped = self.upright.note(goal_obj.spec, regions, options.support_friction) if regions else None
             if tipped:
                 notes = [*notes, f"goal {goal_id!r}: {tipped}"]
         except ValueError as exc:
@@ -386,7 +340,7 @@ class Planner:
             aps = [a for a in self.apertures(spec) if self.store.at_hand(spec, a)]  # loads, never a computation here
             capturing = [r for r in self.store.regions(spec, aps, None).values() if r.valid.any()] if aps else []
             if capturing:  # upright, pushes would capture it: every one tips it
-                why = self._tipping(spec, capturing, opts.support_friction)
+                why = self.upright.tipping(spec, capturing, opts.support_friction)
                 return PlanResult(Outcome.NO_PLAN, f"goal {ctx.goal.id!r} tips over under every push that captures it: {why}", kind, 0.0)
             why = "too wide for every aperture" + (", or no push leaves it where the hinged jaw holds it" if getattr(ctx.robot.hand, "hold", ()) else "")
             return PlanResult(Outcome.NO_PLAN, f"goal {ctx.goal.id!r} is {why} in {opts.apertures}", kind, 0.0)
