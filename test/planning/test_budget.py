@@ -25,6 +25,23 @@ def fresh_store(planner, tmp_path):
     return planner.store
 
 
+@pytest.fixture
+def computed(monkeypatch):
+    """The regions computed (not loaded from the cache) from now on: [(object, aperture)]."""
+    import pushgrasp_ros.capture.store as store_mod
+
+    out, real = [], store_mod.get_capture_region
+
+    def spy(obj, aperture, **kw):
+        region, loaded = real(obj, aperture, **kw)
+        if not loaded:
+            out.append((obj, aperture))
+        return region, loaded
+
+    monkeypatch.setattr(store_mod, "get_capture_region", spy)
+    return out
+
+
 def box_scene(x, y, z=0.12, sigma=(0.01, 0.01, 0.05)):
     return parse_scene(
         {
@@ -62,7 +79,7 @@ def test_a_never_seen_box_is_planned_within_its_budget_its_regions_computed_in_i
     assert store.wait_idle(timeout=120) and len(list(tmp_path.glob("capture-box-*.npz"))) == n
 
 
-def test_a_cold_request_plans_on_its_first_regions_and_a_warm_one_on_all(planner, tmp_path):
+def test_a_cold_request_plans_on_its_first_regions_and_a_warm_one_on_all(planner, tmp_path, computed):
     """The progressive plan is for regions that must be computed: once they are all at hand the search uses
     every aperture (the plain planner's answer), and a cold plan that found nothing goes on to the last one."""
     store = fresh_store(planner, tmp_path)
@@ -71,7 +88,10 @@ def test_a_cold_request_plans_on_its_first_regions_and_a_warm_one_on_all(planner
     try:
         cold = planner.plan(replace(s), seed=0)
         assert store.wait_idle(timeout=120)
+        assert computed, "the cold request computed its regions"
+        computed.clear()
         warm = planner.plan(replace(s), seed=0)
+        assert not computed, "a warm request computes nothing"
         # A goal boxed in by a wall of boxes in front: no plan at any aperture, every step tried.
         walled = fresh_store(planner, tmp_path / "walled")
         blocked = parse_scene(
@@ -84,12 +104,11 @@ def test_a_cold_request_plans_on_its_first_regions_and_a_warm_one_on_all(planner
         planner.options = replace(planner.options, time_budget=5.0)
     assert cold.outcome is Outcome.SUCCESS and "computed for this request" in cold.message
     assert warm.outcome is Outcome.SUCCESS and "computed for this request" not in warm.message
-    assert warm.timing["regions"] < 0.5
     assert res.outcome is Outcome.NO_PLAN, res.message
     assert walled.wait_idle(timeout=120) and len(list((tmp_path / "walled").glob("capture-box-*.npz"))) == len(planner.apertures(blocked.object("goal").spec))
 
 
-def test_a_budget_too_small_for_the_regions_answers_timeout_naming_them(planner, tmp_path):
+def test_a_budget_too_small_for_the_regions_answers_timeout_naming_them(planner, tmp_path, computed):
     store = fresh_store(planner, tmp_path)
     s = box_scene(0.0641, 0.0777)
     planner.options = replace(planner.options, time_budget=0.05)
@@ -107,19 +126,20 @@ def test_a_budget_too_small_for_the_regions_answers_timeout_naming_them(planner,
     assert store.wait_idle(timeout=120)
     assert not any(tmp_path.glob("*.tmp")), "no half-written cache file is left"
     assert len(list(tmp_path.glob("capture-box-*.npz"))) == len(planner.apertures(s.object("goal").spec))
+    computed.clear()
     res = planner.plan(s, seed=0)
-    assert "not ready" not in res.message
-    assert res.timing["regions"] < 0.5
+    assert "not ready" not in res.message and not computed, "the next request loads what the background computed"
 
 
-def test_a_jittered_catalog_object_uses_the_catalog_regions(planner, tmp_path):
+def test_a_jittered_catalog_object_uses_the_catalog_regions(planner, tmp_path, computed):
     store = fresh_store(planner, tmp_path)
     poptarts = load_catalog().by_name("poptarts").spec
     planner.prepare(poptarts)  # what the node's catalog warm-up does at start
+    computed.clear()
     s = box_scene(0.0945, 0.0958, 0.1425)  # the Pop-Tarts box, 1.5 mm off
     res = planner.plan(s, seed=0)
     assert res.outcome is Outcome.SUCCESS, res.message  # a lone box at 1 cm: always planned
-    assert res.timing["regions"] < 0.5
+    assert not computed, "the catalog entry's regions are used, none computed"
     assert "matched catalog entry 'poptarts'" in res.message
     assert store.known_specs() == [poptarts]
     # A second detection, 1 mm off the other way: nothing new is computed.

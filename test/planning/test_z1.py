@@ -35,6 +35,6 @@ def test_the_z1_push_grasps_a_small_can_through_every_stage(z1):
 
 
 def test_a_goal_the_jaw_cannot_hold_is_no_plan_saying_so(z1):
-    res = z1.plan(_scene("box", {"x": 0.039, "y": 0.058, "z": 0.113}), seed=0, overrides={"apertures": (0.06,)})
-    assert res.outcome is Outcome.NO_PLAN
+    res = z1.plan(_scene("box", {"x": 0.039, "y": 0.058, "z": 0.113}), seed=0, overrides={"apertures": (0.06,), "time_budget": 60.0})  # its region computed in the request, however loaded the machine
+    assert res.outcome is Outcome.NO_PLAN, res.message
     assert "hinged jaw holds it" in res.message
