@@ -151,3 +151,32 @@ class NegativeRegion:
                     if hit.all():
                         return hit
         return hit
+
+
+class RegionUnion:
+    """Several negative regions as one: a place is clear where it is clear of every region, and hit where any hits it.
+
+    A move that clears the way for another move keeps out of both what the goal's grasp needs
+    free and what the second move sweeps."""
+
+    def __init__(self, *regions):
+        self.regions = [r for r in regions if r is not None]
+
+    def planar_gap(self, xy: np.ndarray, radius: float) -> np.ndarray:
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        gap = np.full(len(xy), np.inf)
+        for r in self.regions:
+            gap = np.minimum(gap, r.planar_gap(xy, radius))
+        return gap
+
+    def planar_clear(self, xy: np.ndarray, radius: float, margin: float = 0.01) -> np.ndarray:
+        return self.planar_gap(xy, radius) > margin
+
+    def hits(self, obstacle: Obstacle, poses: np.ndarray) -> np.ndarray:
+        poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+        hit = np.zeros(len(poses), dtype=bool)
+        for r in self.regions:
+            if hit.all():
+                break
+            hit[~hit] = r.hits(obstacle, poses[~hit])
+        return hit

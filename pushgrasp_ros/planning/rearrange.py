@@ -21,7 +21,9 @@ Manipulation under Clutter and Uncertainty" (Autonomous Robots 33, 2012).
    left the arm.  Its result, the object's pose distribution afterwards,
    replaces the object in the scene the next action is planned in: later
    actions avoid it by their own checks, so no object is moved into a later
-   action's path.
+   action's path.  Where a move fails, the objects its rejects name may be
+   moved first, out of what that move needs free and out of the goal's
+   region (the 2012 paper's recursion: the end of a row before its middle).
 5. Sequences are searched best first by their success estimate (the product
    of each action's capture estimate and its chance of touching nothing; an
    unfinished sequence's product bounds any of its completions), fewer
@@ -36,12 +38,13 @@ import heapq
 import itertools
 import time
 from dataclasses import dataclass, replace
+from typing import NamedTuple
 
 import numpy as np
 
 from pushgrasp_ros.deadline import Deadline, DeadlinePassed, Progress
 from pushgrasp_ros.planning.actions import ActionKind, sequence_estimate
-from pushgrasp_ros.planning.negative import NegativeRegion
+from pushgrasp_ros.planning.negative import NegativeRegion, RegionUnion
 from pushgrasp_ros.planning.options import Outcome, PlannerKind
 from pushgrasp_ros.planning.place import CloseToStall, Hold, Place, PlaceTask
 from pushgrasp_ros.planning.planner import STAGES, Planner, Task
@@ -65,6 +68,7 @@ class RearrangeOptions:
     move_full_checks: int = 12
     kinds: tuple[ActionKind, ...] = (ActionKind.PICK_AND_PLACE, ActionKind.SWEEP)
     move_checks: str | None = None
+    way_blockers: int = 2
 
     def __post_init__(self) -> None:
         if not 0 <= self.max_actions <= 3:
@@ -81,7 +85,16 @@ class _Node:
     hand: np.ndarray | None = None  # hand joints where it left the hand
     goal: PlanResult | None = None  # the goal's plan in this scene, once tried
     #: The negative region this sequence is clearing and the objects still in it, in order.
-    pending: tuple | None = None
+    pending: _Pending | None = None
+
+
+class _Pending(NamedTuple):
+    """What a sequence clears next: the negative region, the objects in it (the first moves next),
+    and where a move cleared the way for the first, that move's kind and candidate (tried first)."""
+
+    negative: object
+    blocking: tuple
+    hint: tuple | None = None
 
 
 def moved(scene: Scene, obj_id: str, after) -> Scene:
@@ -132,11 +145,11 @@ class Rearranger:
         if first.ok and progress is not None:
             progress.best = max(progress.best, float(first.success_estimate or 0.0))
         if first.ok or first.outcome in (Outcome.INVALID_INPUT, Outcome.TIMEOUT) or self.options.max_actions == 0:
-            first.tried = [] if first.ok else [{"actions": [], "result": first.outcome.value, "message": first.message}]
+            first.tried = [] if first.ok else [_entry([], first)]
             return _timed(first, t0, runs)
         goal_id = first.goal or goal or scene.goal
         start = np.asarray(start_joints if start_joints is not None else (scene.start_joints or planner.robot.config.home_joints), dtype=float)
-        tried: list[dict] = [{"actions": [], "result": first.outcome.value, "message": first.message}]
+        tried: list[dict] = [_entry([], first)]
         ov = dict(overrides or {})
         counter = itertools.count()
         root = _Node(scene, [], start, None, first)
@@ -152,7 +165,7 @@ class Rearranger:
                         overrides={**ov, "max_full_checks": self.options.goal_full_checks}, deadline=deadline,
                     )  # fmt: skip
                     runs.append(node.goal)
-                    tried.append({"actions": _names(node.actions), "result": node.goal.outcome.value, "message": node.goal.message})
+                    tried.append(_entry(_names(node.actions), node.goal))
                     if node.goal.ok:
                         est = sequence_estimate([*node.actions, *node.goal.actions])
                         heapq.heappush(heap, (-est, n_moves, next(counter), _Node(node.scene, [*node.actions, *node.goal.actions], node.start, node.hand, node.goal)))
@@ -185,14 +198,45 @@ class Rearranger:
         left = self.options.max_actions - len(node.actions)
         out = []
         plans = [node.pending] if node.pending else self._regions(node, goal_id, seed, ov, deadline, runs, tried, left)
-        for negative, blocking in plans:
+        for negative, blocking, hint in plans:
             obj, rest = blocking[0], tuple(blocking[1:])
             for kind in self.options.kinds:
-                res = self._move(node, obj, kind, negative, seed, ov, deadline)
+                prefer = hint[1] if hint is not None and hint[0] is kind else None
+                res = self._move(node, obj, kind, negative, seed, ov, deadline, prefer)
                 runs.append(res)
-                tried.append({"actions": [*_names(node.actions), f"{kind.value} {obj}"], "result": res.outcome.value, "message": res.message})
+                tried.append(_entry([*_names(node.actions), f"{kind.value} {obj}"], res))
                 if res.ok:
-                    out.append(self._child(node, obj, res.actions[0], (negative, rest) if rest else None))
+                    out.append(self._child(node, obj, res.actions[0], _Pending(negative, rest) if rest else None))
+                elif res.outcome is Outcome.NO_PLAN and left >= 2 + len(rest):
+                    out += self._clear_way(node, goal_id, obj, kind, negative, rest, res, seed, ov, deadline, runs, tried)
+        return out
+
+    def _clear_way(
+        self, node: _Node, goal_id: str, obj: str, kind: ActionKind, negative, rest: tuple, failed: PlanResult, seed: int, ov: dict, deadline: Deadline, runs: list, tried: list,
+    ) -> list[_Node]:  # fmt: skip
+        """Children that first move what blocked the move of ``obj`` (the 2012 paper's recursion).
+
+        Per blocker ``c`` that ``failed`` names (most often first; never the goal): the move of
+        ``obj`` planned as if ``c`` were gone.  Where that succeeds, its trajectory and ``obj``'s
+        push are the move's own negative region, and ``c`` is moved out of it and out of the
+        goal's.  The child then moves ``obj`` next, in the scene with ``c`` at its new pose,
+        the relaxed move's candidate first."""
+        out = []
+        done = _names(node.actions)
+        for c in [b for b in _ranked_blockers(failed, obj, node.scene) if b != goal_id][: self.options.way_blockers]:
+            relaxed = self._move(replace(node, scene=without(node.scene, [c])), obj, kind, negative, seed, ov, deadline)
+            runs.append(relaxed)
+            tried.append(_entry([*done, f"{kind.value} {obj}"], relaxed, relaxed=[c]))
+            if not relaxed.ok:
+                continue
+            region = RegionUnion(negative, NegativeRegion.of_plans(self.planner.robot, node.scene.table, [relaxed]))
+            pending = _Pending(negative, (obj, *[o for o in rest if o != c]), (kind, relaxed.draft.cand))
+            for k2 in self.options.kinds:
+                res = self._move(node, c, k2, region, seed, ov, deadline)
+                runs.append(res)
+                tried.append(_entry([*done, f"{k2.value} {c}"], res, clears=f"{kind.value} {obj}"))
+                if res.ok:
+                    out.append(self._child(node, c, res.actions[0], pending))
         return out
 
     def _child(self, node: _Node, obj: str, a, pending) -> _Node:
@@ -222,7 +266,7 @@ class Rearranger:
                     without(node.scene, removed), goal_id, seed=seed, start_joints=node.start, start_hand=node.hand, overrides={**ov, "max_full_checks": opts.goal_full_checks}, deadline=deadline
                 )
                 runs.append(relaxed)
-                tried.append({"actions": _names(node.actions), "relaxed": list(removed), "result": relaxed.outcome.value, "message": relaxed.message})
+                tried.append(_entry(_names(node.actions), relaxed, relaxed=list(removed)))
                 deadline.check(f"in the rearrangement search (the goal without {', '.join(removed)})")
                 if relaxed.ok or len(removed) >= left:
                     break
@@ -234,12 +278,16 @@ class Rearranger:
                 continue
             negative = NegativeRegion.of_plans(planner.robot, node.scene.table, [relaxed])
             blocking = [o for o in removed if np.any(negative.hits(node.scene.object(o).obstacle(), _samples(node.scene, o)))] or [b]
-            out.append((negative, blocking))
+            out.append(_Pending(negative, tuple(blocking)))
         return out
 
-    def _move(self, node: _Node, obj: str, kind: ActionKind, negative: NegativeRegion, seed: int, ov: dict, deadline: Deadline) -> PlanResult:
+    def _move(self, node: _Node, obj: str, kind: ActionKind, negative, seed: int, ov: dict, deadline: Deadline, prefer=None) -> PlanResult:
+        """The move of ``obj`` out of ``negative``; ``prefer``: a candidate tried first where the search finds it again."""
         data = PlaceTask(negative) if kind is ActionKind.PICK_AND_PLACE else SweepTask(negative)
-        task = Task(data=data, **self._stages[kind])
+        stages = dict(self._stages[kind])
+        if prefer is not None:
+            stages["generator"] = _Preferred(stages.get("generator") or self.planner.generators[PlannerKind.PUSHGRASP], prefer)
+        task = Task(data=data, **stages)
         over = {**ov, "max_full_checks": self.options.move_full_checks}
         if self.options.move_checks is not None:
             over["checks"] = self.options.move_checks
@@ -267,15 +315,48 @@ def _samples(scene: Scene, obj: str) -> np.ndarray:
     return o.sample_poses(30, np.random.default_rng(0)) if np.any(o.covariance) else np.asarray(o.pose, dtype=float)[None]
 
 
-def _ranked_blockers(res: PlanResult, goal_id: str, scene: Scene) -> list[str]:
-    """Objects that rejected the goal's candidates, most often first (the stages' and the planar checks')."""
-    ids = {o.id for o in scene.objects} - {goal_id}
+class _Preferred:
+    """A candidate generator whose candidates start with ``first``'s (the same direction, aperture,
+    offset and travel, as the search finds it in this scene): the move that a relaxed plan found."""
+
+    def __init__(self, inner, first):
+        self.inner, self.first, self.describes = inner, first, inner.describes
+
+    @staticmethod
+    def _key(c) -> tuple:
+        return (round(c.v, 6), c.a_idx, round(c.offset, 6), None if c.travel is None else round(c.travel, 6))
+
+    def candidates(self, ctx):
+        cands, counts = self.inner.candidates(ctx)
+        k = self._key(self.first)
+        return [c for c in cands if self._key(c) == k] + [c for c in cands if self._key(c) != k], counts
+
+    def pushes(self, ctx, cand, region):
+        return self.inner.pushes(ctx, cand, region)
+
+
+def _blocked_by(res: PlanResult) -> dict[str, int]:
+    """The objects that rejected ``res``'s candidates (the stages' and the planar checks'), most often first: id -> candidates."""
     count: dict[str, int] = {}
     for src in (res.blockers, res.planar_blockers):
         for k, n in src.items():
-            if k in ids:
-                count[k] = count.get(k, 0) + n
-    return [k for k, _ in sorted(count.items(), key=lambda kv: (-kv[1], kv[0]))]
+            count[k] = count.get(k, 0) + int(n)
+    return dict(sorted(count.items(), key=lambda kv: (-kv[1], kv[0])))
+
+
+def _ranked_blockers(res: PlanResult, goal_id: str, scene: Scene) -> list[str]:
+    """Objects of ``scene`` other than ``goal_id`` that rejected ``res``'s candidates, most often first."""
+    ids = {o.id for o in scene.objects} - {goal_id}
+    return [k for k in _blocked_by(res) if k in ids]
+
+
+def _entry(actions: list[str], res: PlanResult, **extra) -> dict:
+    """What ``tried`` says of one plan: the actions before it and its own, its outcome and message,
+    and where it failed, the objects that rejected its candidates (``blocked_by``, id: candidates)."""
+    out = {"actions": actions, **extra, "result": res.outcome.value, "message": res.message}
+    if not res.ok and (by := _blocked_by(res)):
+        out["blocked_by"] = by
+    return out
 
 
 def _names(actions) -> list[str]:
@@ -288,6 +369,8 @@ def _summary(tried: list[dict]) -> str:
         seq = " + ".join(t["actions"]) or "the goal alone"
         if "relaxed" in t:
             seq += f" (without {', '.join(t['relaxed'])})"
+        if "clears" in t:
+            seq += f" (clearing the way for {t['clears']})"
         parts.append(f"{seq}: {t['result']}")
     return "; ".join(parts) + ("; ..." if len(tried) > 8 else "")
 

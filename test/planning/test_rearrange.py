@@ -148,11 +148,17 @@ def test_a_pose_distribution_and_its_ellipse():
 FUZE = {"shape": "cylinder", "dims": {"radius": 0.036, "height": 0.216}}
 
 
-def test_a_scene_that_only_a_sweep_frees():
-    """A fuze bottle in front of the goal, two beside: too wide to carry at the apertures that reach it, swept aside."""
+@pytest.fixture(scope="module")
+def every_aperture():
+    """The planner the commands build: every aperture of the robot's, down to 0.12 m."""
     from pushgrasp_ros.planning.factory import build_planner
 
-    planner = build_planner()  # every aperture of the robot's, down to 0.12 m
+    return build_planner()
+
+
+def test_a_scene_that_only_a_sweep_frees(every_aperture):
+    """A fuze bottle in front of the goal, two beside: too wide to carry at the apertures that reach it, swept aside."""
+    planner = every_aperture
     objs = [dict(BOTTLE, id="bottle", pose=[0.78, 0.0, 0.0], sigma=[0.01, 0.01, 0.0]), dict(FUZE, id="front", pose=[0.67, 0.0, 0.0], sigma=[0.005, 0.005, 0.0])]
     objs += [dict(FUZE, id=f"side{k}", pose=[0.80, s * 0.15, 0.0], sigma=[0.005, 0.005, 0.0]) for k, s in enumerate((1, -1))]
     scene = parse_scene({"objects": objs, "goal": "bottle", "samples": 30})
@@ -224,3 +230,43 @@ def test_the_negative_region_is_the_robot_paths_and_the_goals_push_not_its_sampl
     assert np.allclose(region.corridor[0], scene.object("bottle").pose[:2]) and np.allclose(region.corridor[-1], res.push.goal_end[:2])
     assert len(region.corridor) == 8
 
+
+
+def _shelf_row() -> dict:
+    """The juice bottle behind a row of three boxes 1-4 cm apart (``bench clutter``'s shelf tier, seed 0, scene 0)."""
+    box = lambda i, dims, y, yaw: {"id": i, "shape": "box", "dims": dims, "pose": [0.5938, y, yaw], "sigma": [0.005, 0.005, 0.034]}  # noqa: E731
+    juicebox = {"x": 0.039, "y": 0.058, "z": 0.113}
+    return {
+        "goal": "juice_bottle", "samples": 30,
+        "objects": [
+            dict(BOTTLE, id="juice_bottle", pose=[0.718, 0.0498, 0.0], sigma=[0.005, 0.005, 0.034]),
+            box("poptarts0", {"x": 0.093, "y": 0.097, "z": 0.141}, -0.0946, 1.2206), box("juicebox1", juicebox, 0.0374, 2.1408), box("juicebox2", juicebox, 0.1393, 2.7574),
+        ],
+    }  # fmt: skip
+
+
+def test_a_move_that_its_neighbours_block_is_freed_by_moving_one_of_them_first(every_aperture):
+    """The middle box must go, and every move of it is blocked by its neighbours: the row's end moves first, out of
+    the middle box's way and out of the goal's, then the middle box, then the goal (the 2012 paper's recursion)."""
+    planner = every_aperture
+    scene = parse_scene(_shelf_row())
+    for o in scene.objects:
+        planner.prepare_scene(scene, o.id)
+    over = {"time_budget": 120.0}
+    alone = Rearranger(planner, RearrangeOptions(blockers=1, way_blockers=0)).plan(scene, overrides=over)
+    assert alone.outcome is Outcome.NO_PLAN, [a.object_id for a in alone.actions]
+    failed = [t for t in alone.tried if t["actions"][-1:] == ["pick_and_place juicebox1"]]
+    assert failed and failed[0]["result"] == "no_plan" and "poptarts0" in failed[0]["blocked_by"], "the failed move names what blocked it"
+    res = Rearranger(planner, RearrangeOptions(blockers=1)).plan(scene, overrides=over)
+    assert res.ok, res.message
+    assert [(a.kind, a.object_id) for a in res.actions][1:] == [(ActionKind.PICK_AND_PLACE, "juicebox1"), (ActionKind.PUSH_GRASP, "juice_bottle")]
+    first = res.actions[0]
+    assert first.object_id == "poptarts0"
+    cleared = [t for t in res.tried if t.get("clears") == "pick_and_place juicebox1" and t["result"] == "success"]
+    assert cleared and cleared[0]["actions"] == [f"{first.kind.value} poptarts0"]
+    assert any(t.get("relaxed") == ["poptarts0"] and t["actions"][-1] == "pick_and_place juicebox1" and t["result"] == "success" for t in res.tried)
+    # The end box keeps out of the middle box's move and of the goal's grasp: no later trajectory touches where it went.
+    robot = planner.robot
+    paths = [np.array([robot.full_q(p[:7], p[7:]) for p in a.trajectory.positions]) for a in res.actions[1:]]
+    obst = scene.object("poptarts0").obstacle()
+    assert not np.any(NegativeRegion(robot, scene.table, paths).hits(replace(obst, pose=first.after.mean), first.after.samples))
