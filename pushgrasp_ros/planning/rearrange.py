@@ -23,7 +23,9 @@ Manipulation under Clutter and Uncertainty" (Autonomous Robots 33, 2012).
    actions avoid it by their own checks, so no object is moved into a later
    action's path.  Where a move fails, the objects its rejects name may be
    moved first, out of what that move needs free and out of the goal's
-   region (the 2012 paper's recursion: the end of a row before its middle).
+   region (the 2012 paper's recursion: the end of a row before its middle),
+   once the sequences estimated at more than ``WAY_PENALTY`` times its own
+   have been tried.
 5. Sequences are searched best first by their success estimate (the product
    of each action's capture estimate and its chance of touching nothing; an
    unfinished sequence's product bounds any of its completions), fewer
@@ -52,6 +54,10 @@ from pushgrasp_ros.planning.result import PlanResult
 from pushgrasp_ros.planning.stages import Approach, CollisionEstimate, PushPath, PushSweep
 from pushgrasp_ros.planning.sweep import Rise, SweepCandidates, SweepMechanics, SweepTask, SweepTiming
 from pushgrasp_ros.scene import Scene, SceneError
+
+#: Clearing the way for a failed move takes two moves where a direct move takes one: it is tried
+#: once the sequences whose estimate is more than this times its node's have been (best first).
+WAY_PENALTY = 0.5
 
 
 @dataclass(frozen=True)
@@ -86,6 +92,9 @@ class _Node:
     goal: PlanResult | None = None  # the goal's plan in this scene, once tried
     #: The negative region this sequence is clearing and the objects still in it, in order.
     pending: _Pending | None = None
+    #: A deferred step, not a sequence: clear the way for a move that failed from this node
+    #: (the object, the move's kind, its negative region, the objects after it, its result).
+    way: tuple | None = None
 
 
 class _Pending(NamedTuple):
@@ -159,6 +168,10 @@ class Rearranger:
             while heap:
                 key, n_moves, _, node = heapq.heappop(heap)
                 deadline.check(f"in the rearrangement search ({len(tried)} sequences tried)")
+                if node.way is not None:  # its turn to clear the way for a move that failed
+                    for child in self._clear_way(replace(node, way=None), goal_id, *node.way, seed, ov, deadline, runs, tried):
+                        heapq.heappush(heap, (-sequence_estimate(child.actions), len(child.actions), next(counter), child))
+                    continue
                 if node.goal is None:  # a new scene: the goal's grasp in it
                     node.goal = planner.plan(
                         node.scene, goal_id, seed=seed, start_joints=node.start, start_hand=node.hand, started=t0,
@@ -178,7 +191,10 @@ class Rearranger:
                 if n_moves >= self.options.max_actions:
                     continue
                 for child in self._moves(node, goal_id, seed, ov, deadline, runs, tried):
-                    heapq.heappush(heap, (-sequence_estimate(child.actions), len(child.actions), next(counter), child))
+                    if child.way is None:
+                        heapq.heappush(heap, (-sequence_estimate(child.actions), len(child.actions), next(counter), child))
+                    else:  # after the moves whose estimate is more than WAY_PENALTY times this node's
+                        heapq.heappush(heap, (key * WAY_PENALTY, len(child.actions), next(counter), child))
             deadline.check(f"in the rearrangement search ({len(tried)} sequences tried)")  # a plan that timed out inside
         except DeadlinePassed as exc:
             res = PlanResult(Outcome.TIMEOUT, f"{exc}; tried {len(tried)} sequences: {_summary(tried)}", PlannerKind.PUSHGRASP, 0.0)
@@ -207,8 +223,8 @@ class Rearranger:
                 tried.append(_entry([*_names(node.actions), f"{kind.value} {obj}"], res))
                 if res.ok:
                     out.append(self._child(node, obj, res.actions[0], _Pending(negative, rest) if rest else None))
-                elif res.outcome is Outcome.NO_PLAN and left >= 2 + len(rest):
-                    out += self._clear_way(node, goal_id, obj, kind, negative, rest, res, seed, ov, deadline, runs, tried)
+                elif res.outcome is Outcome.NO_PLAN and left >= 2 + len(rest) and self.options.way_blockers:
+                    out.append(replace(node, way=(obj, kind, negative, rest, res)))  # deferred: see WAY_PENALTY
         return out
 
     def _clear_way(
