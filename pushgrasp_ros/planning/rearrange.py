@@ -53,6 +53,7 @@ from pushgrasp_ros.planning.planner import STAGES, Planner, Task
 from pushgrasp_ros.planning.result import PlanResult
 from pushgrasp_ros.planning.stages import Approach, CollisionEstimate, PushPath, PushSweep
 from pushgrasp_ros.planning.sweep import Rise, SweepCandidates, SweepMechanics, SweepTask, SweepTiming
+from pushgrasp_ros.planning.tried import entry, names, ranked_blockers, summary
 from pushgrasp_ros.scene import Scene, SceneError
 
 #: Clearing the way for a failed move takes two moves where a direct move takes one: it is tried
@@ -154,11 +155,11 @@ class Rearranger:
         if first.ok and progress is not None:
             progress.best = max(progress.best, float(first.success_estimate or 0.0))
         if first.ok or first.outcome in (Outcome.INVALID_INPUT, Outcome.TIMEOUT) or self.options.max_actions == 0:
-            first.tried = [] if first.ok else [_entry([], first)]
+            first.tried = [] if first.ok else [entry([], first)]
             return _timed(first, t0, runs)
         goal_id = first.goal or goal or scene.goal
         start = np.asarray(start_joints if start_joints is not None else (scene.start_joints or planner.robot.config.home_joints), dtype=float)
-        tried: list[dict] = [_entry([], first)]
+        tried: list[dict] = [entry([], first)]
         ov = dict(overrides or {})
         counter = itertools.count()
         root = _Node(scene, [], start, None, first)
@@ -178,7 +179,7 @@ class Rearranger:
                         overrides={**ov, "max_full_checks": self.options.goal_full_checks}, deadline=deadline,
                     )  # fmt: skip
                     runs.append(node.goal)
-                    tried.append(_entry(_names(node.actions), node.goal))
+                    tried.append(entry(names(node.actions), node.goal))
                     if node.goal.ok:
                         est = sequence_estimate([*node.actions, *node.goal.actions])
                         heapq.heappush(heap, (-est, n_moves, next(counter), _Node(node.scene, [*node.actions, *node.goal.actions], node.start, node.hand, node.goal)))
@@ -197,12 +198,12 @@ class Rearranger:
                         heapq.heappush(heap, (key * WAY_PENALTY, len(child.actions), next(counter), child))
             deadline.check(f"in the rearrangement search ({len(tried)} sequences tried)")  # a plan that timed out inside
         except DeadlinePassed as exc:
-            res = PlanResult(Outcome.TIMEOUT, f"{exc}; tried {len(tried)} sequences: {_summary(tried)}", PlannerKind.PUSHGRASP, 0.0)
+            res = PlanResult(Outcome.TIMEOUT, f"{exc}; tried {len(tried)} sequences: {summary(tried)}", PlannerKind.PUSHGRASP, 0.0)
             res.tried, res.goal, res.scene = tried, goal_id, scene
             return _timed(res, t0, runs)
         res = PlanResult(
             Outcome.NO_PLAN,
-            f"no sequence of at most {self.options.max_actions} moves frees the goal: {best_fail.message}; tried {len(tried)} sequences: {_summary(tried)}",
+            f"no sequence of at most {self.options.max_actions} moves frees the goal: {best_fail.message}; tried {len(tried)} sequences: {summary(tried)}",
             PlannerKind.PUSHGRASP, 0.0, rejects=first.rejects, blockers=first.blockers, planar_blockers=first.planar_blockers,
         )  # fmt: skip
         res.tried, res.goal, res.scene = tried, goal_id, scene
@@ -220,7 +221,7 @@ class Rearranger:
                 prefer = hint[1] if hint is not None and hint[0] is kind else None
                 res = self._move(node, obj, kind, negative, seed, ov, deadline, prefer)
                 runs.append(res)
-                tried.append(_entry([*_names(node.actions), f"{kind.value} {obj}"], res))
+                tried.append(entry([*names(node.actions), f"{kind.value} {obj}"], res))
                 if res.ok:
                     out.append(self._child(node, obj, res.actions[0], _Pending(negative, rest) if rest else None))
                 elif res.outcome is Outcome.NO_PLAN and left >= 2 + len(rest) and self.options.way_blockers:
@@ -238,11 +239,11 @@ class Rearranger:
         goal's.  The child then moves ``obj`` next, in the scene with ``c`` at its new pose,
         the relaxed move's candidate first."""
         out = []
-        done = _names(node.actions)
-        for c in [b for b in _ranked_blockers(failed, obj, node.scene) if b != goal_id][: self.options.way_blockers]:
+        done = names(node.actions)
+        for c in [b for b in ranked_blockers(failed, obj, node.scene) if b != goal_id][: self.options.way_blockers]:
             relaxed = self._move(replace(node, scene=without(node.scene, [c])), obj, kind, negative, seed, ov, deadline)
             runs.append(relaxed)
-            tried.append(_entry([*done, f"{kind.value} {obj}"], relaxed, relaxed=[c]))
+            tried.append(entry([*done, f"{kind.value} {obj}"], relaxed, relaxed=[c]))
             if not relaxed.ok:
                 continue
             region = RegionUnion(negative, NegativeRegion.of_plans(self.planner.robot, node.scene.table, [relaxed]))
@@ -250,7 +251,7 @@ class Rearranger:
             for k2 in self.options.kinds:
                 res = self._move(node, c, k2, region, seed, ov, deadline)
                 runs.append(res)
-                tried.append(_entry([*done, f"{k2.value} {c}"], res, clears=f"{kind.value} {obj}"))
+                tried.append(entry([*done, f"{k2.value} {c}"], res, clears=f"{kind.value} {obj}"))
                 if res.ok:
                     out.append(self._child(node, c, res.actions[0], pending))
         return out
@@ -270,7 +271,7 @@ class Rearranger:
         """
         planner, opts = self.planner, self.options
         out, seen = [], set()
-        for b in _ranked_blockers(node.goal, goal_id, node.scene)[: opts.blockers]:
+        for b in ranked_blockers(node.goal, goal_id, node.scene)[: opts.blockers]:
             removed = [b]
             while True:
                 key = tuple(sorted(removed))
@@ -282,11 +283,11 @@ class Rearranger:
                     without(node.scene, removed), goal_id, seed=seed, start_joints=node.start, start_hand=node.hand, overrides={**ov, "max_full_checks": opts.goal_full_checks}, deadline=deadline
                 )
                 runs.append(relaxed)
-                tried.append(_entry(_names(node.actions), relaxed, relaxed=list(removed)))
+                tried.append(entry(names(node.actions), relaxed, relaxed=list(removed)))
                 deadline.check(f"in the rearrangement search (the goal without {', '.join(removed)})")
                 if relaxed.ok or len(removed) >= left:
                     break
-                more = [o for o in _ranked_blockers(relaxed, goal_id, node.scene) if o not in removed]
+                more = [o for o in ranked_blockers(relaxed, goal_id, node.scene) if o not in removed]
                 if not more:
                     break
                 removed.append(more[0])
@@ -349,46 +350,6 @@ class _Preferred:
 
     def pushes(self, ctx, cand, region):
         return self.inner.pushes(ctx, cand, region)
-
-
-def _blocked_by(res: PlanResult) -> dict[str, int]:
-    """The objects that rejected ``res``'s candidates (the stages' and the planar checks'), most often first: id -> candidates."""
-    count: dict[str, int] = {}
-    for src in (res.blockers, res.planar_blockers):
-        for k, n in src.items():
-            count[k] = count.get(k, 0) + int(n)
-    return dict(sorted(count.items(), key=lambda kv: (-kv[1], kv[0])))
-
-
-def _ranked_blockers(res: PlanResult, goal_id: str, scene: Scene) -> list[str]:
-    """Objects of ``scene`` other than ``goal_id`` that rejected ``res``'s candidates, most often first."""
-    ids = {o.id for o in scene.objects} - {goal_id}
-    return [k for k in _blocked_by(res) if k in ids]
-
-
-def _entry(actions: list[str], res: PlanResult, **extra) -> dict:
-    """What ``tried`` says of one plan: the actions before it and its own, its outcome and message,
-    and where it failed, the objects that rejected its candidates (``blocked_by``, id: candidates)."""
-    out = {"actions": actions, **extra, "result": res.outcome.value, "message": res.message}
-    if not res.ok and (by := _blocked_by(res)):
-        out["blocked_by"] = by
-    return out
-
-
-def _names(actions) -> list[str]:
-    return [f"{a.kind.value} {a.object_id}" for a in actions]
-
-
-def _summary(tried: list[dict]) -> str:
-    parts = []
-    for t in tried[:8]:
-        seq = " + ".join(t["actions"]) or "the goal alone"
-        if "relaxed" in t:
-            seq += f" (without {', '.join(t['relaxed'])})"
-        if "clears" in t:
-            seq += f" (clearing the way for {t['clears']})"
-        parts.append(f"{seq}: {t['result']}")
-    return "; ".join(parts) + ("; ..." if len(tried) > 8 else "")
 
 
 def _timed(res: PlanResult, t0: float, runs: list[PlanResult]) -> PlanResult:
