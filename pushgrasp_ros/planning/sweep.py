@@ -24,6 +24,7 @@ import numpy as np
 
 from pushgrasp_ros.hand.barrett import Capsule, PlanarHand, planar_hand
 from pushgrasp_ros.mechanics.push import Pusher, PushOptions
+from pushgrasp_ros.mechanics.topple import PusherPart, first_contact, half_width, push_heights, tips
 from pushgrasp_ros.planning.actions import PoseDistribution
 from pushgrasp_ros.planning.candidates import Candidate
 from pushgrasp_ros.planning.clearance import clear_of_others, clearance_points, covering_discs
@@ -67,6 +68,17 @@ def side_pusher(hand: PlanarHand, side: int) -> PlanarHand:
     caps = tuple(Capsule(f"side_{c.name}", turn(c.p0), turn(c.p1), c.radius) for c in hand.capsules + hand.body)
     # No capture polygon (nothing is grasped); a point at the origin keeps the pusher's roll-out test off.
     return PlanarHand(hand.aperture, caps, np.zeros((3, 2)), hand.geometry)
+
+
+def side_parts(parts: list[PusherPart], side: int) -> list[PusherPart]:
+    """The hand's 3-D pusher parts (:meth:`~pushgrasp_ros.robot.model.RobotModel.pusher_parts`) in the
+    sweep's frame, turned as :func:`side_pusher` turns the planar hand: their heights are the same."""
+    R = np.array([[0.0, side], [-side, 0.0]])  # (x, y) -> (side y, -side x), a quarter turn
+    out = []
+    for p in parts:
+        surface = None if p.surface is None else np.column_stack([p.surface[:, :2] @ R.T, p.surface[:, 2]])
+        out.append(PusherPart(p.polygon @ R.T, p.bottom, p.top, surface))
+    return out
 
 
 def _lead(pusher: PlanarHand) -> float:
@@ -176,7 +188,8 @@ class SweepMechanics(Stage):
     name, title = "mechanics", "sweep mechanics"
     STAYS = "sweep: too few pushed samples end clear of the negative region, on the table"
     INTO = "sweep: the object is pushed into another object's samples"
-    reasons = (STAYS, INTO)
+    TIPS = "sweep: the hand's side meets the object high enough to tip it over"
+    reasons = (STAYS, INTO, TIPS)
 
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
         task: SweepTask = ctx.task.data
@@ -187,6 +200,8 @@ class SweepMechanics(Stage):
         samples = ctx.distinct[ctx.goal.id][: task.options.samples]
         rel = samples[:, :2] - draft.h0
         starts = np.column_stack([rel @ uh, rel @ lh, samples[:, 2] - u])
+        if self._tips(ctx, draft, side, starts):
+            return self.reject(self.TIPS)
         # Each sample at both ends of the finger friction's range (with little the object slides along
         # the hand's side, with much it sticks) and moved sideways by +-`jitter`: where the side meets
         # it at a knuckle, a small shift decides which way it slides (MuJoCo showed both).
@@ -209,6 +224,26 @@ class SweepMechanics(Stage):
         draft.after, draft.estimate = PoseDistribution.of(world), est
         draft.goal_end = tuple(float(v) for v in PoseDistribution.of(world).mean)
         return Segment(self.name)
+
+    @staticmethod
+    def _tips(ctx: PlanContext, draft: Draft, side: int, starts: np.ndarray) -> bool:
+        """Whether the hand's side, where it first meets any sample (shifted by up to the jitter), pushes
+        it high enough to tip it on a table of friction up to ``support_friction`` (:mod:`~pushgrasp_ros.mechanics.topple`)."""
+        mu = ctx.options.support_friction
+        if mu <= 0.0:
+            return False
+        solid = ctx.goal.solid
+        corners = solid.footprint_vertices()
+        footprint = solid.planar_radius if corners is None else corners
+        parts = side_parts(ctx.robot.pusher_parts(draft.aperture), side)
+        half, height = half_width(footprint), ctx.goal.spec.height
+        if not tips(half, push_heights(parts, height)[1], mu):
+            return False  # nothing of the side it can meet pushes that high
+        jitter = ctx.task.data.options.jitter
+        ys = np.concatenate([starts[:, 1] + dy for dy in (-jitter, 0.0, jitter)])
+        thetas = np.tile(starts[:, 2], 3)
+        h = np.array([first_contact(parts, footprint, height, ys[k : k + 1], thetas[k : k + 1])[0, 0] for k in range(len(ys))])
+        return bool(np.any(tips(half, h, mu)))
 
     def _pushed_into(self, ctx: PlanContext, task: SweepTask, draft: Draft, runs: list, uh, lh, u: float) -> str | None:
         """The other object that the swept object comes within ``spacing`` of (it would push it: the

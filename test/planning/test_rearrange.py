@@ -270,3 +270,38 @@ def test_a_move_that_its_neighbours_block_is_freed_by_moving_one_of_them_first(e
     paths = [np.array([robot.full_q(p[:7], p[7:]) for p in a.trajectory.positions]) for a in res.actions[1:]]
     obst = scene.object("poptarts0").obstacle()
     assert not np.any(NegativeRegion(robot, scene.table, paths).hits(replace(obst, pose=first.after.mean), first.after.samples))
+
+
+def _sweep(planner, spec: dict, support_friction: float):
+    """A sweep of a lone object in the open (no negative region), through every stage of the sweep action."""
+    from pushgrasp_ros.planning.planner import Task
+    from pushgrasp_ros.planning.stages import Approach, CollisionEstimate, PushPath, PushSweep
+    from pushgrasp_ros.planning.sweep import Rise, SweepCandidates, SweepMechanics, SweepTask, SweepTiming
+
+    scene = parse_scene({"objects": [dict(spec, id="o", pose=[0.62, 0.05, 0.3], sigma=[0.003, 0.003, 0.0])], "goal": "o", "samples": 10})
+    task = Task(
+        generator=SweepCandidates(), push_stages=(PushPath(), PushSweep(), SweepMechanics(), Rise()), final_stages=(Approach(), SweepTiming(), CollisionEstimate()),
+        needs_regions=False, action=ActionKind.SWEEP, data=SweepTask(None),
+    )  # fmt: skip
+    return planner.plan(scene, seed=0, overrides={"support_friction": support_friction, "time_budget": 30.0}, task=task)
+
+
+def test_a_sweep_that_meets_a_narrow_box_high_enough_to_tip_it_is_refused(every_aperture):
+    """The hand's side meets objects where its fingers are, 3-5 cm up: a juice box 3.9 cm across tips there at
+    table friction 0.6 (0.6 h > 1.95 cm), a soup can 6.6 cm across does not; sweeps that meet it lower pass."""
+    from pushgrasp_ros.mechanics.topple import push_heights
+    from pushgrasp_ros.planning.sweep import SweepMechanics, side_parts
+
+    planner = every_aperture
+    parts = planner.robot.pusher_parts(0.18)
+    for side in (1, -1):  # a quarter turn: the same parts at the same heights
+        turned = side_parts(parts, side)
+        assert [(p.bottom, p.top) for p in turned] == [(p.bottom, p.top) for p in parts]
+        assert push_heights(turned, 0.113)[1] > 0.0195 / 0.6
+    juice_box = {"shape": "box", "dims": {"x": 0.039, "y": 0.058, "z": 0.113}}
+    checked = _sweep(planner, juice_box, 0.6)
+    assert checked.rejects.get(SweepMechanics.TIPS, 0) > 0, checked.rejects  # the sweeps that meet it with a finger
+    free = _sweep(planner, juice_box, 0.0)  # toppling not checked: the first sweep passes
+    assert free.ok and SweepMechanics.TIPS not in free.rejects and free.full_checks < checked.full_checks
+    can = _sweep(planner, CAN, 0.6)
+    assert can.ok and SweepMechanics.TIPS not in can.rejects
