@@ -80,6 +80,8 @@ class RearrangeOptions:
     def __post_init__(self) -> None:
         if not 0 <= self.max_actions <= 3:
             raise ValueError(f"max_actions must be in [0, 3], got {self.max_actions}")
+        if self.way_blockers < 0:
+            raise ValueError(f"way_blockers must be at least 0, got {self.way_blockers}")
         if not self.kinds or any(k is ActionKind.PUSH_GRASP for k in self.kinds):
             raise ValueError("kinds: the moves are pick_and_place and sweep")
 

@@ -113,6 +113,12 @@ def test_a_budget_too_small_for_the_sequence_is_timeout_naming_what_was_tried(pl
     assert res.planning_time < 0.3 + 0.5
 
 
+def test_rearrange_options_name_a_bad_value():
+    for bad in ({"max_actions": 4}, {"way_blockers": -1}, {"kinds": (ActionKind.PUSH_GRASP,)}):
+        with pytest.raises(ValueError, match=next(iter(bad))):  # the message names the option
+            RearrangeOptions(**bad)
+
+
 def test_no_moves_allowed_is_the_planner_alone(planner):
     res = Rearranger(planner, RearrangeOptions(max_actions=0)).plan(ring(0.09))
     assert res.outcome is Outcome.NO_PLAN and res.actions == []
