@@ -52,7 +52,7 @@ from pushgrasp_ros.hand.barrett import (
     planar_hand,
 )
 from pushgrasp_ros.mechanics.push import PushOptions, conservative_limit_ratio
-from pushgrasp_ros.mechanics.topple import PusherPart, first_contact, toppling_lines
+from pushgrasp_ros.mechanics.topple import PusherPart, first_contact, footprint_of, toppling_lines
 from pushgrasp_ros.objects import ObjectSpec
 
 #: Bump when the mechanics or the meaning of the stored arrays change: it is
@@ -266,8 +266,7 @@ class CaptureRegion:
         return np.where(ok, d, np.nan)
 
     def _footprint(self) -> np.ndarray | float:
-        corners = self.object.solid.footprint_vertices()
-        return self.object.solid.planar_radius if corners is None else corners
+        return footprint_of(self.object.solid)
 
     def contact_heights(self, parts: list[PusherPart]) -> np.ndarray:
         """How high above the table (m) the hand (``parts``, the robot's ``pusher_parts`` at this

@@ -160,6 +160,12 @@ def half_width(footprint: np.ndarray | float) -> float:
     return float(np.min(np.abs(np.asarray(footprint, dtype=float)).max(axis=0)))
 
 
+def footprint_of(solid) -> np.ndarray | float:
+    """What the functions here take as an object's footprint: a box's corners [k, 2] in its own frame, a cylinder's radius."""
+    corners = solid.footprint_vertices()
+    return solid.planar_radius if corners is None else corners
+
+
 def first_contact(parts: list[PusherPart], footprint: np.ndarray | float, object_height: float, ys: np.ndarray, thetas: np.ndarray) -> np.ndarray:
     """The height [nt, ny] (m) at which the hand first meets the object along each capture-region
     line, NaN where it never does.

@@ -17,6 +17,7 @@ the open hand in place of the lift.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -24,7 +25,7 @@ import numpy as np
 
 from pushgrasp_ros.hand.barrett import Capsule, PlanarHand, planar_hand
 from pushgrasp_ros.mechanics.push import Pusher, PushOptions
-from pushgrasp_ros.mechanics.topple import PusherPart, first_contact, half_width, push_heights, tips
+from pushgrasp_ros.mechanics.topple import PusherPart, first_contact, footprint_of, half_width, push_heights, tips
 from pushgrasp_ros.planning.actions import PoseDistribution
 from pushgrasp_ros.planning.candidates import Candidate
 from pushgrasp_ros.planning.clearance import clear_of_others, clearance_points, covering_discs
@@ -70,15 +71,17 @@ def side_pusher(hand: PlanarHand, side: int) -> PlanarHand:
     return PlanarHand(hand.aperture, caps, np.zeros((3, 2)), hand.geometry)
 
 
-def side_parts(parts: list[PusherPart], side: int) -> list[PusherPart]:
+@functools.lru_cache(maxsize=64)
+def side_parts(parts: tuple[PusherPart, ...], side: int) -> tuple[PusherPart, ...]:
     """The hand's 3-D pusher parts (:meth:`~pushgrasp_ros.robot.model.RobotModel.pusher_parts`) in the
-    sweep's frame, turned as :func:`side_pusher` turns the planar hand: their heights are the same."""
+    sweep's frame, turned as :func:`side_pusher` turns the planar hand: their heights are the same.
+    Cached (the parts keep their profiles from one sweep to the next)."""
     R = np.array([[0.0, side], [-side, 0.0]])  # (x, y) -> (side y, -side x), a quarter turn
     out = []
     for p in parts:
         surface = None if p.surface is None else np.column_stack([p.surface[:, :2] @ R.T, p.surface[:, 2]])
         out.append(PusherPart(p.polygon @ R.T, p.bottom, p.top, surface))
-    return out
+    return tuple(out)
 
 
 def _lead(pusher: PlanarHand) -> float:
@@ -232,10 +235,8 @@ class SweepMechanics(Stage):
         mu = ctx.options.support_friction
         if mu <= 0.0:
             return False
-        solid = ctx.goal.solid
-        corners = solid.footprint_vertices()
-        footprint = solid.planar_radius if corners is None else corners
-        parts = side_parts(ctx.robot.pusher_parts(draft.aperture), side)
+        footprint = footprint_of(ctx.goal.solid)
+        parts = list(side_parts(tuple(ctx.robot.pusher_parts(draft.aperture)), side))
         half, height = half_width(footprint), ctx.goal.spec.height
         if not tips(half, push_heights(parts, height)[1], mu):
             return False  # nothing of the side it can meet pushes that high

@@ -299,7 +299,7 @@ def test_a_sweep_that_meets_a_narrow_box_high_enough_to_tip_it_is_refused(every_
     from pushgrasp_ros.planning.sweep import SweepMechanics, side_parts
 
     planner = every_aperture
-    parts = planner.robot.pusher_parts(0.18)
+    parts = tuple(planner.robot.pusher_parts(0.18))
     for side in (1, -1):  # a quarter turn: the same parts at the same heights
         turned = side_parts(parts, side)
         assert [(p.bottom, p.top) for p in turned] == [(p.bottom, p.top) for p in parts]
