@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pushgrasp_ros.mechanics.topple import footprint_of, half_width
 from pushgrasp_ros.planning.actions import PoseDistribution
 from pushgrasp_ros.planning.clearance import covering_discs
 from pushgrasp_ros.planning.context import PlanContext
@@ -38,8 +39,8 @@ class PlaceOptions:
     sample may end, and max_width_ratio the widest the object may be across the hand, as
     a fraction of the aperture (:class:`Hold`; MuJoCo: a crackers box 0.162 m across at
     0.22 and a bottle 0.072 m across at 0.14 were squeezed out, cans 0.066 m at 0.22 held),
-    min_width_ratio the narrowest (a juice box 0.039-0.058 m across at 0.26 slipped out
-    in the carry);
+    min_width_ratio the narrowest, a box by its narrower side (a juice box 0.039-0.058 m
+    across at 0.26 slipped out in the carry);
     stall_margin: how far (rad) past its contact each finger is checked (:class:`CloseToStall`)."""
 
     grid: float = 0.03
@@ -129,7 +130,11 @@ class Hold(Stage):
         widths = [float(np.ptp(ctx.goal.solid.outline(p) @ draft.left)) for p in held]
         if max(widths) > opts.max_width_ratio * draft.aperture:
             return self.reject(self.WIDE)
-        if min(widths) < opts.min_width_ratio * draft.aperture:
+        # The closing fingers turn a box held corner-first until a pair of its faces lies against
+        # them (MuJoCo: a juice box held diagonally at 0.22 m turned and fell out in the carry, 8 of
+        # 8): the narrowest it may end across the hand is its narrower side.
+        narrowest = min(min(widths), 2.0 * half_width(footprint_of(ctx.goal.solid)))
+        if narrowest < opts.min_width_ratio * draft.aperture:
             return self.reject(self.NARROW)
         h1 = draft.h0 + draft.distance * draft.v_hat
         depth = (held[:, :2] - h1) @ draft.v_hat  # each centre's distance ahead of the palm's tool origin

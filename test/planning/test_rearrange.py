@@ -251,31 +251,48 @@ def _shelf_row() -> dict:
     }  # fmt: skip
 
 
-def test_a_move_that_its_neighbours_block_is_freed_by_moving_one_of_them_first(every_aperture):
-    """The middle box must go, and every move of it is blocked by its neighbours: the row's end moves first, out of
-    the middle box's way and out of the goal's, then the middle box, then the goal (the 2012 paper's recursion)."""
+def test_a_move_that_its_neighbours_block_is_tried_again_with_one_of_them_moved_first(every_aperture):
+    """The middle boxes must go, and every move of one is blocked by its neighbours: the search plans the
+    blocked move as if a neighbour were gone, and where that works, tries to move the neighbour out of that
+    move's way first (the 2012 paper's recursion).  Here it ends in NO_PLAN: the juice boxes are too
+    narrow to carry (their narrower side, 3.9 cm, against 0.28 of the aperture), and the end box's sweep,
+    freed that way, needs a juice box moved first.  Without the recursion none of it is tried."""
     planner = every_aperture
     scene = parse_scene(_shelf_row())
     for o in scene.objects:
         planner.prepare_scene(scene, o.id)
     over = {"time_budget": 120.0}
     alone = Rearranger(planner, RearrangeOptions(blockers=1, way_blockers=0)).plan(scene, overrides=over)
-    assert alone.outcome is Outcome.NO_PLAN, [a.object_id for a in alone.actions]
-    failed = [t for t in alone.tried if t["actions"][-1:] == ["pick_and_place juicebox1"]]
+    assert alone.outcome is Outcome.NO_PLAN
+    assert not any("clears" in t or ("relaxed" in t and t["actions"]) for t in alone.tried)
+    failed = [t for t in alone.tried if t["actions"] == ["pick_and_place juicebox1"]]
     assert failed and failed[0]["result"] == "no_plan" and "poptarts0" in failed[0]["blocked_by"], "the failed move names what blocked it"
     res = Rearranger(planner, RearrangeOptions(blockers=1)).plan(scene, overrides=over)
-    assert res.ok, res.message
-    assert [(a.kind, a.object_id) for a in res.actions][1:] == [(ActionKind.PICK_AND_PLACE, "juicebox1"), (ActionKind.PUSH_GRASP, "juice_bottle")]
-    first = res.actions[0]
-    assert first.object_id == "poptarts0"
-    cleared = [t for t in res.tried if t.get("clears") == "pick_and_place juicebox1" and t["result"] == "success"]
-    assert cleared and cleared[0]["actions"] == [f"{first.kind.value} poptarts0"]
-    assert any(t.get("relaxed") == ["poptarts0"] and t["actions"][-1] == "pick_and_place juicebox1" and t["result"] == "success" for t in res.tried)
-    # The end box keeps out of the middle box's move and of the goal's grasp: no later trajectory touches where it went.
-    robot = planner.robot
-    paths = [np.array([robot.full_q(p[:7], p[7:]) for p in a.trajectory.positions]) for a in res.actions[1:]]
-    obst = scene.object("poptarts0").obstacle()
-    assert not np.any(NegativeRegion(robot, scene.table, paths).hits(replace(obst, pose=first.after.mean), first.after.samples))
+    assert res.outcome is Outcome.NO_PLAN, [a.object_id for a in res.actions]
+    relaxed = [t for t in res.tried if t.get("relaxed") and t["actions"]]  # moves planned as if a neighbour were gone
+    assert {tuple(t["relaxed"]) for t in relaxed if t["actions"][-1] == "pick_and_place juicebox1"} == {("poptarts0",), ("juicebox2",)}
+    for t in [t for t in relaxed if t["result"] == "success"]:  # ... where that works, the neighbour is moved first
+        clears = [u for u in res.tried if u.get("clears") == t["actions"][-1]]
+        assert clears and all(u["actions"][-1].split()[1] == t["relaxed"][0] for u in clears)
+    carry = [t for t in res.tried if t["actions"][-1:] == ["pick_and_place juicebox1"] and t.get("relaxed") == ["poptarts0"]]
+    assert carry and "too narrow for the aperture to carry" in carry[0]["message"]
+
+
+def test_a_box_is_carried_only_where_its_narrower_side_fills_enough_of_the_hand(every_aperture):
+    """The closing fingers turn a box held corner-first until a pair of faces lies against them: in MuJoCo a
+    juice box held diagonally at 0.22 m turned and fell out in the carry, 8 trials of 8.  Its narrower side
+    (3.9 cm) counts: at 0.22 m it is refused; a Pop-Tarts box (9.3 cm) is not."""
+    from pushgrasp_ros.planning.place import CloseToStall, Hold, Place, PlaceTask
+    from pushgrasp_ros.planning.planner import Task
+
+    planner = every_aperture
+    p = planner
+    task = Task(push_stages=(*p.push_stages[:2], CloseToStall(), Hold(), *p.push_stages[3:]), final_stages=(Place(), *p.final_stages), action=ActionKind.PICK_AND_PLACE, data=PlaceTask(None))
+    for dims, refused in (({"x": 0.039, "y": 0.058, "z": 0.113}, True), ({"x": 0.093, "y": 0.097, "z": 0.141}, False)):
+        scene = parse_scene({"objects": [{"id": "o", "shape": "box", "dims": dims, "pose": [0.6, -0.05, 0.785], "sigma": [0.003, 0.003, 0.0]}], "goal": "o"})
+        res = planner.plan(scene, seed=0, overrides={"apertures": (0.22,), "time_budget": 60.0, "max_full_checks": 6}, task=task)
+        assert (res.rejects.get(Hold.NARROW, 0) > 0) is refused, (dims, res.rejects, res.message)
+        assert res.ok is not refused, res.message
 
 
 def _sweep(planner, spec: dict, support_friction: float):
