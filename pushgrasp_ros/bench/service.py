@@ -7,6 +7,9 @@ their difference (the service overhead: transport, message conversion,
 trajectory and marker messages); plus the throughput in plans per second.
 Then the action: ``cancels`` long rearrangement goals, each cancelled while it
 plans, and the time from the client's cancel request to its CANCELED result.
+Last, the time budget: ``budgets`` requests that cannot finish in it (the
+ringed bottle planned by rearrangement at 0.05-0.5 s), and by how much each
+answer comes after its budget, in the node and at the client.
 """
 
 from __future__ import annotations
@@ -35,6 +38,10 @@ BLOCKED = {
 }  # fmt: skip
 #: Target: a cancelled goal is CANCELED this soon (s) after the client's cancel request, every time.
 CANCEL_TARGET = 0.1
+#: Targets of an answer past its time budget (s), every time: the node's ``planning_time`` (the
+#: interface's promise, PlanPushGrasp.srv) and the client's round trip.
+OVERRUN_NODE_TARGET, OVERRUN_CLIENT_TARGET = 0.5, 1.0
+BUDGETS = (0.05, 0.2, 0.5)
 
 
 def cancel_latencies(node, pub, cancels: int) -> list[float]:
@@ -75,7 +82,27 @@ def cancel_latencies(node, pub, cancels: int) -> list[float]:
     return out
 
 
-def run_service_bench(requests: int = 30, cancels: int = 12) -> dict:
+def budget_overruns(node, client, budgets: int) -> list[tuple[float, float, float]]:
+    """``(budget, node overrun, client overrun)`` (s) of ``budgets`` requests that run out of time:
+    the ringed bottle planned by rearrangement, its detections in the request, at :data:`BUDGETS` in turn."""
+    blocked = scene_to_detections(parse_scene(BLOCKED))
+    out = []
+    for k in range(budgets):
+        budget = BUDGETS[k % len(BUDGETS)]
+        blocked.header.stamp = node.get_clock().now().to_msg()
+        req = PlanPushGrasp.Request(goal_id="bottle", planner="rearrange", samples=200, time_budget=budget, detections=blocked)
+        t = time.perf_counter()
+        fut = client.call_async(req)
+        rclpy.spin_until_future_complete(node, fut, timeout_sec=budget + 60.0)
+        dt = time.perf_counter() - t
+        res = fut.result()
+        if res is None or res.status != PlanPushGrasp.Response.TIMEOUT:
+            raise RuntimeError(f"a rearrangement in {budget} s answered {None if res is None else (res.status, res.message)}, not TIMEOUT")
+        out.append((budget, res.planning_time - budget, dt - budget))
+    return out
+
+
+def run_service_bench(requests: int = 30, cancels: int = 12, budgets: int = 30) -> dict:
     """Print the figures; returns them with ``"met"``: both overhead targets met."""
     import tempfile
 
@@ -126,6 +153,7 @@ def run_service_bench(requests: int = 30, cancels: int = 12) -> dict:
             wall = time.perf_counter() - t0
             rejected = [once("teapot", PlanPushGrasp.Response.UNKNOWN_OBJECT)[0] for _ in range(requests)]
             cancel = cancel_latencies(node, pub, cancels) if cancels else []
+            overruns = budget_overruns(node, client, budgets) if budgets else []
         finally:
             node.destroy_node()
             rclpy.try_shutdown()
@@ -134,7 +162,10 @@ def run_service_bench(requests: int = 30, cancels: int = 12) -> dict:
     over = [a - b for a, b in zip(rtt, plan, strict=True)]
     over_ms, rej_ms = 1e3 * statistics.median(over), 1e3 * statistics.median(rejected)
     cancel_ok = not cancel or max(cancel) <= CANCEL_TARGET
-    met = over_ms <= 10.0 and rej_ms <= 3.0 and cancel_ok
+    node_over = [o[1] for o in overruns]
+    client_over = [o[2] for o in overruns]
+    budget_ok = not overruns or (max(node_over) <= OVERRUN_NODE_TARGET and max(client_over) <= OVERRUN_CLIENT_TARGET)
+    met = over_ms <= 10.0 and rej_ms <= 3.0 and cancel_ok and budget_ok
     rows = {
         "round trip (client), median": f"{1e3 * statistics.median(rtt):.1f} ms",
         "planning time (node: the whole request), median": f"{1e3 * statistics.median(plan):.1f} ms",
@@ -146,10 +177,17 @@ def run_service_bench(requests: int = 30, cancels: int = 12) -> dict:
             {f"action cancel to CANCELED ({len(cancel)} goals), median / max": f"{1e3 * statistics.median(cancel):.1f} / {1e3 * max(cancel):.1f} ms (target max <= {1e3 * CANCEL_TARGET:.0f} ms: {'met' if cancel_ok else 'MISSED'})"}
             if cancel else {}
         ),
+        **(
+            {
+                f"past the budget ({len(overruns)} rearrangements at {'/'.join(f'{b:g}' for b in BUDGETS)} s), node, median / max": f"{1e3 * statistics.median(node_over):.0f} / {1e3 * max(node_over):.0f} ms (target max <= {1e3 * OVERRUN_NODE_TARGET:.0f} ms: {'met' if max(node_over) <= OVERRUN_NODE_TARGET else 'MISSED'})",
+                "past the budget, client round trip, median / max": f"{1e3 * statistics.median(client_over):.0f} / {1e3 * max(client_over):.0f} ms (target max <= {1e3 * OVERRUN_CLIENT_TARGET:.0f} ms: {'met' if max(client_over) <= OVERRUN_CLIENT_TARGET else 'MISSED'})",
+            }
+            if overruns else {}
+        ),
         "load average (1 min) after": f"{os.getloadavg()[0]:.2f}",
     }
     width = max(map(len, rows))
     print(f"pushgrasp bench service  ({requests} requests, one-object scene without uncertainty, detections refreshed every second)")
     for k, v in rows.items():
         print(f"  {k:<{width}}  {v}")
-    return {"overhead_ms": over_ms, "rejection_ms": rej_ms, "throughput": requests / wall, "cancel_s": cancel, "met": met}
+    return {"overhead_ms": over_ms, "rejection_ms": rej_ms, "throughput": requests / wall, "cancel_s": cancel, "overruns": overruns, "met": met}
