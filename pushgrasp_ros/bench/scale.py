@@ -11,9 +11,9 @@ order, whichever way they ran:
   import the tasks' functions).
 
 Each task runs in a Ray worker process that keeps its planner between tasks (:func:`planner_for`
-builds one per robot per process).  OMPL takes its seed once per process, so a task's approach
-paths can differ from those of a serial run; what a benchmark reports does not depend on them
-(``test_scale.py`` compares a Ray Table I with the serial one row for row).
+builds one per robot per process).  OMPL is seeded before every approach from the plan's seed
+(:func:`~pushgrasp_ros.robot.motion.seed_ompl`), so a task plans the serial run's approach paths
+too (``test_scale.py`` compares a Ray Table I with the serial one row for row).
 
 A task that raises is retried once; one that fails again is reported with its key (scene and
 seed) in :class:`TasksFailed`, after every other task has finished: none is dropped.

@@ -367,6 +367,9 @@ class Approach(Stage):
     def _plan(self, ctx: PlanContext, draft: Draft) -> tuple[ApproachResult, float]:
         robot, opts, scenes, cand = ctx.robot, ctx.options, ctx.scenes, draft.cand
         full, coarse, hq, X0, q_pre = scenes.full, scenes.coarse, draft.hand_open, draft.X0, draft.start_q
+        # OMPL is seeded before every approach, from the plan's seed: the same request plans the
+        # same approach whatever ran before it in the process.
+        seeded = replace(opts.approach, seed=opts.approach.seed + ctx.seed)
         c, s = draft.travel_hat
         # Back far enough that the fingertips (at most 0.17 m ahead of the palm) leave the goal's hull.
         back = max(0.05, scenes.goal_hull_radius + 0.18 - cand.backoff)
@@ -384,12 +387,12 @@ class Approach(Stage):
             Q = np.array([robot.full_q(q, hq) for q in line.path])
             if np.any(full.in_collision_batch(Q)) or any(full.segment_in_collision(a, b) for a, b in zip(Q[:-1], Q[1:], strict=True)):
                 continue
-            appr = plan_approach(coarse, ctx.start, line.path[-1], hq, opts.approach, deadline=ctx.deadline)
+            appr = plan_approach(coarse, ctx.start, line.path[-1], hq, seeded, deadline=ctx.deadline)
             if appr.ok:
                 return replace(appr, path=np.concatenate([appr.path, line.path[::-1][1:]])), lead_in
         if ctx.deadline.passed():
             return ApproachResult(ApproachStatus.NO_PATH, np.zeros((0, ctx.robot.n_arm)), 0.0, 0.0, "time budget spent"), 0.0
-        fallback = replace(opts.approach, time_limit=min(opts.approach.time_limit, opts.fallback_time))
+        fallback = replace(seeded, time_limit=min(opts.approach.time_limit, opts.fallback_time))
         return plan_approach(full, ctx.start, q_pre, hq, fallback, deadline=ctx.deadline), 0.0
 
 

@@ -3,7 +3,7 @@
 :func:`plan_approach` plans a collision-free joint path from a start
 configuration to the pre-push configuration with OMPL's RRTConnect, bounded
 by time, by a request's :class:`~pushgrasp_ros.deadline.Deadline` and by
-planner iterations, seeded for repeatable runs, and shortened with OMPL's
+planner iterations, seeded per plan for repeatable runs, and shortened with OMPL's
 path simplifier.  The validity checker is the Coal collision check of
 :class:`CollisionScene`; OMPL's discrete motion validator checks edges at
 ``resolution`` (a fraction of the joint space's extent, 0.002 of about 12.4
@@ -24,22 +24,23 @@ from ompl import util as ou
 from pushgrasp_ros.deadline import Deadline
 from pushgrasp_ros.robot.collision import CollisionScene
 
-_OMPL_SEED: list[int] = []
-
 
 def seed_ompl(seed: int) -> int:
-    """Seed OMPL's process-wide RNG; returns the seed in effect.
+    """Seed OMPL's process-wide random streams for the next plan; returns ``seed``.
 
-    OMPL accepts a seed only before its first random number, so the first
-    call in a process wins: a seeded run is repeatable from a fresh process
-    (the CLI, the benchmark, a subprocess in the tests); later plans in the
-    same process continue that seeded stream.
+    OMPL's planners, samplers and path simplifiers each draw their own stream's
+    seed from one process-wide seed generator when they are made.  Re-seeding
+    that generator before every plan makes each plan's streams depend on its
+    seed alone, not on how many plans ran before it in the process: a seeded
+    plan repeats within a process (a node's second request, a bench's scene
+    in any order) as from a fresh one.  OMPL logs an error for a seed set
+    after its first random number (and ignores 0), so the log is silenced
+    around the call and the seed shifted by one.
     """
-    if not _OMPL_SEED:
-        ou.setLogLevel(ou.LOG_WARN)
-        ou.RNG.setSeed(int(seed) + 1)  # OMPL rejects 0
-        _OMPL_SEED.append(int(seed))
-    return _OMPL_SEED[0]
+    ou.setLogLevel(ou.LOG_NONE)
+    ou.RNG.setSeed(int(seed) % (2**32 - 1) + 1)
+    ou.setLogLevel(ou.LOG_WARN)
+    return int(seed)
 
 
 class ApproachStatus(enum.Enum):
@@ -58,8 +59,8 @@ class ApproachOptions:
     space's extent: about 2.5 rad for the WAM; 0.5 rad halves the solve time of
     ``bench robot``'s problems, at the same success and shorter paths);
     resolution: edge checking resolution (fraction of the space extent);
-    simplify: shorten the path (OMPL PathSimplifier's ropeShortcutPath); seed: OMPL RNG seed
-    (see :func:`seed_ompl`: it takes effect once per process).
+    simplify: shorten the path (OMPL PathSimplifier's ropeShortcutPath); seed: OMPL's seed,
+    set before every plan (see :func:`seed_ompl`).
     """
 
     time_limit: float = 1.0

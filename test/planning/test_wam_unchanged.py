@@ -1,13 +1,18 @@
 """The WAM's plans, field by field, as recorded: a change of behaviour shows as the fields it changed.
 
-``data/wam_plans.json`` holds two plans made from a fresh process (OMPL seeds
-its generator once per process, README "The robot in one page"): the default
-scene's push-grasp (seed 0) and a static grasp (TSR, seed 3).  Each field is
+``data/wam_plans.json`` holds two plans made from a fresh process: the default
+scene's push-grasp (seed 0) and a static grasp (TSR, seed 3); OMPL is seeded
+before every approach from the plan's seed, so each would be the same after
+other plans in the process.  Each field is
 compared with a tolerance of 1e-9 on numbers and exactly elsewhere, and a
 failure lists every field that differs.
 
-Recorded values change only for a reason a commit names.  Last: the close to
-stall and the lift in every plan (the planner as stages).  The trajectory up
+Recorded values change only for a reason a commit names.  Last: OMPL seeded
+before every approach, from the plan's seed: the static grasp's approach (the
+second plan of the process, which had run on from the first plan's stream,
+seed 0) is now seed 3's own, 397 trajectory points where it had 390; the
+push-grasp is unchanged.  Before that: the close to stall and the lift in
+every plan (the planner as stages).  The trajectory up
 to the close is bit for bit the one recorded before (commit 68f449a: 300 and
 227 points, largest difference 0.0); the close now ends at each finger's
 contact with the goal plus a squeeze instead of at 1.33 rad, and a lift stage
