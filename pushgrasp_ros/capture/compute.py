@@ -188,13 +188,15 @@ def _compiled_lines(
 
 
 def warm_up_kernel() -> float:
-    """Compile (or load from numba's on-disk cache) the push kernel: seconds spent."""
+    """Compile (or load from numba's on-disk cache) the push kernel, its regions' lines and its
+    single pushes (:meth:`Pusher.simulate_many`, the planner's sweeps and holds): seconds spent."""
     t = time.perf_counter()
     hand = planar_hand(0.2)
     for spec in ("cylinder:radius=0.03,height=0.1", "box:x=0.05,y=0.06,z=0.1"):
         fp = parse_object_spec(spec).footprint()
         opts = ParameterBounds(mu_levels=2, c_fractions=(1.0,)).push_options(fp)
         _compiled_lines(hand, fp, opts, 0.3, np.array([0.0, 0.05]), np.array([0.0, 0.3]), 1, None)
+        Pusher(hand, fp, opts[0]).simulate_many(np.array([[0.15, 0.0, 0.0]]), 0.05)
     return time.perf_counter() - t
 
 

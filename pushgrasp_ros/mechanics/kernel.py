@@ -590,3 +590,96 @@ def region_lines(
         if params.shape[0] == 0:  # no parameter set: nothing is simulated, nothing captured
             b = np.nan
         out[li, 0], out[li, 1], out[li, 2] = x_ref, b, 0.0 if np.isnan(b) else 1.0
+
+
+#: :func:`push_paths`' stop code of a push whose path outgrew its buffer (the caller pushes it again
+#: with the scalar reference).
+OVERFLOW = -2
+
+
+@njit(cache=True, nogil=True)
+def push_paths(
+    poses0, distance, mu, c, step, max_step_factor, cap, sides, verts, radius_disk, ux, uy, elen, y_span, rb, x_end,
+    stop_when_stable, reject_rolling_out, out_s, out_poses, out_contact, out_len, out_stop,
+):  # fmt: skip
+    """:meth:`Pusher.simulate <pushgrasp_ros.mechanics.push.Pusher.simulate>` of every pose of ``poses0`` [n, 3]
+    (without ``settled_in``), statement for statement: each push's path into ``out_s`` [n, m],
+    ``out_poses`` [n, m, 3] and ``out_contact`` [n, m], its length into ``out_len`` and its stop code
+    (:data:`DISTANCE` ...; :data:`OVERFLOW` where ``m`` points were not enough) into ``out_stop``."""
+    m = verts.shape[0]
+    nmax = max(_MAXC, 3 * m * cap.shape[0] + cap.shape[0])
+    pts, nrm, gaps = np.empty((nmax, 2)), np.empty((nmax, 2)), np.empty(nmax)
+    parts, scratch, keep = np.empty(nmax, dtype=np.int64), np.empty((4, m)), np.empty(nmax, dtype=np.bool_)
+    rxs, rys, nxs, nys, rate = np.empty(nmax), np.empty(nmax), np.empty(nmax), np.empty(nmax), np.empty(nmax)
+    fn, twist, ws = np.zeros(nmax), np.zeros(3), workspace(8)
+    size = out_s.shape[1]
+    for pi in range(poses0.shape[0]):
+        x, y, th = poses0[pi, 0], poses0[pi, 1], poses0[pi, 2]
+        s, ds = 0.0, step
+        out_s[pi, 0], out_poses[pi, 0, 0], out_poses[pi, 0, 1], out_poses[pi, 0, 2], out_contact[pi, 0] = 0.0, x, y, th, False
+        n = 1
+        stop = DISTANCE
+        while s < distance - 1e-12:
+            if n + 1 > size:
+                stop = OVERFLOW
+                break
+            h = min(ds, distance - s)
+            k = contacts(x, y, th, 1.5 * ds, cap, verts, radius_disk, ux, uy, elen, pts, nrm, gaps, parts, scratch, keep)
+            nact = 0
+            rolls_out = False
+            twist[0] = twist[1] = twist[2] = 0.0
+            if k > 0:
+                for i in range(k):
+                    rxs[i] = pts[i, 0] - x
+                    rys[i] = pts[i, 1] - y
+                if k == 1:
+                    fn[0] = solve_single(rxs[0], rys[0], nrm[0, 0], nrm[0, 1], c, mu, gaps[0] / ds, twist)
+                else:
+                    for i in range(k):
+                        nxs[i] = nrm[i, 0]
+                        nys[i] = nrm[i, 1]
+                        rate[i] = gaps[i] / ds
+                    if not solve_contacts(k, rxs, rys, nxs, nys, rate, c, mu, twist, fn, ws):
+                        stop = LCP_FAILURE
+                        break
+                for i in range(k):
+                    if fn[i] > 1e-12:
+                        nact += 1
+                if k == 1 and fn[0] > 1e-12:
+                    side = sides[parts[0]]
+                    if side != 0 and side * y > y_span:
+                        sense = voting_sense(rxs[0], rys[0], nrm[0, 0], nrm[0, 1], mu)
+                        rolls_out = sense * side > 0
+            if nact == 0:
+                travel = first_contact(x, y, th, cap, verts, radius_disk, x_end, distance - s)
+                if travel < 0.0:  # free for the rest of the push
+                    x -= distance - s
+                    s = distance
+                    out_s[pi, n], out_poses[pi, n, 0], out_poses[pi, n, 1], out_poses[pi, n, 2], out_contact[pi, n] = s, x, y, th, False
+                    n += 1
+                    stop = ESCAPED
+                    break
+                if travel > 0.0:
+                    x -= travel
+                    s += travel
+                    out_s[pi, n], out_poses[pi, n, 0], out_poses[pi, n, 1], out_poses[pi, n, 2], out_contact[pi, n] = s, x, y, th, False
+                    n += 1
+                    continue
+                twist[0] = twist[1] = twist[2] = 0.0
+            if reject_rolling_out and rolls_out:
+                stop = ROLLED_OUT
+                break
+            r0, r1, r2 = twist[0] - 1.0, twist[1], twist[2]
+            if stop_when_stable and nact > 0 and (abs(r0) + abs(r1) + abs(r2) * rb) < 1e-7:
+                out_s[pi, n], out_poses[pi, n, 0], out_poses[pi, n, 1], out_poses[pi, n, 2], out_contact[pi, n] = distance, x, y, th, True
+                n += 1
+                stop = STABLE
+                break
+            x, y, th = x + h * r0, y + h * r1, th + h * r2
+            s += h
+            out_s[pi, n], out_poses[pi, n, 0], out_poses[pi, n, 1], out_poses[pi, n, 2], out_contact[pi, n] = s, x, y, th, nact > 0
+            n += 1
+            speed = math.hypot(r0, r1) + abs(r2) * rb
+            ds = min(max_step_factor * step, max(step, step / max(speed, 1e-9)))
+        out_len[pi] = n
+        out_stop[pi] = stop

@@ -14,6 +14,9 @@ from pushgrasp_ros.planning.context import PlanContext
 from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
 from pushgrasp_ros.shapes import geometry_points, swept_hull
 
+#: Poses pushed per call of the compiled kernel between deadline checks (about 2-5 ms of pushing).
+PUSH_CHUNK = 64
+
 
 def goal_after_push(ctx: PlanContext, draft) -> tuple[float, float, float]:
     """The goal's mean pose (x, y, yaw, world) pushed ``draft.distance`` by the planar hand (quasi-static)."""
@@ -25,17 +28,18 @@ def pushed_poses(ctx: PlanContext, draft, poses: np.ndarray, until=None) -> np.n
     where the fingers close on each; a pose the hand never touches stays where it was.
 
     ``until``: a :class:`~pushgrasp_ros.deadline.Deadline`; once it has passed, the poses not yet
-    pushed are left out (the first is always pushed), so a plan found in time is answered in time."""
+    pushed are left out (the first ``PUSH_CHUNK`` are always pushed), so a plan found in time is
+    answered in time.  The pushes are the compiled kernel's (:meth:`Pusher.simulate_many`)."""
     v_hat, left = draft.v_hat, draft.left
     rel = np.asarray(poses[:, :2], dtype=float) - draft.h0
     p_HO = np.column_stack([rel @ v_hat, rel @ left, poses[:, 2] - draft.cand.v])  # in the hand frame at the start
     if draft.distance > 0:
         pusher = Pusher(draft.region.planar_hand, ctx.goal.spec.footprint())
         ends = []
-        for p in p_HO:
+        for k in range(0, len(p_HO), PUSH_CHUNK):
             if ends and until is not None and until.passed():
                 break
-            ends.append(pusher.simulate(p, draft.distance).poses[-1])
+            ends += [run.poses[-1] for run in pusher.simulate_many(p_HO[k : k + PUSH_CHUNK], draft.distance)]
         p_HO = np.array(ends)
     h1 = draft.h0 + draft.distance * v_hat
     xy = h1[None] + p_HO[:, :1] * v_hat[None] + p_HO[:, 1:2] * left[None]

@@ -211,9 +211,12 @@ class SweepMechanics(Stage):
         shifts = [np.array([0.0, dy, 0.0]) for dy in (-task.options.jitter, 0.0, task.options.jitter)]
         pushers = {mu: Pusher(hand, ctx.goal.spec.footprint(), PushOptions(mu_c=mu)) for mu in task.options.frictions}
         n = len(task.options.frictions) * len(starts) * len(shifts)
+        # Every run at once (the compiled kernel), then judged a sample at a time, in the same order.
+        shifted = np.concatenate([starts + dp for dp in shifts])  # [shift, sample]
+        by_mu = {mu: pushers[mu].simulate_many(shifted, draft.distance, stop_when_stable=False) for mu in task.options.frictions}
         ends, good = [], 0
-        for p in starts:  # a sample at a time; stop once too few can end clear
-            runs = [pushers[mu].simulate(p + dp, draft.distance, stop_when_stable=False) for mu in task.options.frictions for dp in shifts]
+        for i in range(len(starts)):  # a sample at a time; stop once too few can end clear
+            runs = [by_mu[mu][j * len(starts) + i] for mu in task.options.frictions for j in range(len(shifts))]
             world = np.array([self._world(draft, run.poses[-1], run.s[-1], uh, lh, u) for run in runs])
             ends.append(world)
             hit = self._pushed_into(ctx, task, draft, runs, uh, lh, u)

@@ -51,3 +51,32 @@ def test_compiled_region_is_deterministic_across_worker_counts():
 def test_unknown_integrator_is_refused():
     with pytest.raises(ValueError, match="integrator must be one of compiled, scalar"):
         compute_capture_region(parse_object_spec("bottle"), 0.2, integrator="fast")
+
+
+@pytest.mark.parametrize("spec", ["cylinder:radius=0.034,height=0.177", "box:x=0.06,y=0.11,z=0.1"])
+@pytest.mark.parametrize("side", [0, 1, -1], ids=["front", "left side", "right side"])
+def test_compiled_push_paths_equal_the_scalar_reference(spec, side):
+    """Pusher.simulate_many (the sweeps' and the holds' pushes) against Pusher.simulate, path for path:
+    every pose along each path, its travel, contact flags and stop, at both ends of the sweep's friction."""
+    from pushgrasp_ros.hand.barrett import planar_hand
+    from pushgrasp_ros.mechanics.push import Pusher, PushOptions
+    from pushgrasp_ros.planning.sweep import side_pusher
+
+    hand = planar_hand(0.22)
+    if side:
+        hand = side_pusher(hand, side)
+    fp = parse_object_spec(spec).footprint()
+    rng = np.random.default_rng(11)
+    poses = np.column_stack([rng.uniform(0.05, 0.25, 40), rng.uniform(-0.12, 0.12, 40), rng.uniform(-math.pi, math.pi, 40)])
+    stops = set()
+    for mu in (0.2, 0.9):
+        pusher = Pusher(hand, fp, PushOptions(mu_c=mu))
+        for stable in (True, False):
+            for pose, run in zip(poses, pusher.simulate_many(poses, 0.15, stop_when_stable=stable), strict=True):
+                ref = pusher.simulate(pose, 0.15, stop_when_stable=stable)
+                assert run.stop is ref.stop
+                np.testing.assert_allclose(run.poses, ref.poses, rtol=0, atol=1e-9)
+                np.testing.assert_allclose(run.s, ref.s, rtol=0, atol=1e-12)
+                assert np.array_equal(run.in_contact, ref.in_contact)
+                stops.add(ref.stop.value)
+    assert {"distance", "escaped"} <= stops  # pushes that carry the object and pushes that miss it
