@@ -77,14 +77,25 @@ def free_spots(ctx: PlanContext, held: np.ndarray, negative: NegativeRegion | No
     ok = np.all(table.holds(placed, opts.edge + r_obj), axis=1)
     base = robot.X_WB.translation[:2]
     ok &= np.linalg.norm(placed - base, axis=2).min(axis=1) > opts.base_clearance
+    from scipy.spatial import cKDTree  # here: a plain plan does not load scipy.spatial
+
+    need = r_obj + opts.spacing  # every placed sample this far from every disc of every other object
     for o in ctx.scene.objects:
-        if o.id == obj.id:
+        if o.id == obj.id or not ok.any():
             continue
         xy, r = covering_discs(o, ctx.distinct[o.id])
         if len(xy) == 0:
             continue
-        d = np.linalg.norm(placed[:, :, None, :] - xy[None, None], axis=3) - r[None, None] - r_obj  # [k, n, m]
-        ok &= d.min(axis=(1, 2)) > opts.spacing
+        idx = np.nonzero(ok)[0]
+        pts = placed[idx].reshape(-1, 2)
+        # The nearest disc centre (a k-d tree) settles most points: farther than the largest disc
+        # reaches, clear; only the others are measured against every disc.
+        near, _ = cKDTree(xy).query(pts)
+        clear = near - r.max() > need
+        unsure = np.nonzero(~clear)[0]
+        if len(unsure):
+            clear[unsure] = (np.linalg.norm(pts[unsure, None] - xy[None], axis=2) - r[None]).min(axis=1) > need
+        ok[idx] = clear.reshape(len(idx), -1).all(axis=1)
     if negative is not None:
         ok &= np.all(negative.planar_clear(placed.reshape(-1, 2), r_obj).reshape(len(spots), -1), axis=1)
     delta = delta[ok]

@@ -229,6 +229,44 @@ def test_clear_of_others_is_the_footprints_gap_to_every_other_objects_samples(pl
     assert clear_of_others(ctx, ctx.goal, poses, 0.005).tolist() == [False, True, True]
 
 
+def test_free_spots_are_every_spot_whose_placed_samples_keep_clear_of_every_other_object(planner):
+    """Spots where the held can's samples, moved there, stand on the table, off the base and 2 cm from every
+    disc of every other object's samples: each one measured, nearest first."""
+    from pushgrasp_ros.planning.clearance import covering_discs
+    from pushgrasp_ros.planning.place import PlaceOptions, free_spots
+
+    scene = ring(0.03, sigma=0.01)
+    ctx = _context(planner, scene, "front")
+    opts = PlaceOptions()
+    held = ctx.distinct["front"]
+    spots = free_spots(ctx, held, None, opts)
+    assert len(spots) > 50 and np.all(np.diff(np.linalg.norm(spots, axis=1)) >= -1e-12)
+    r_obj = ctx.goal.solid.planar_radius
+    discs = [covering_discs(o, ctx.distinct[o.id]) for o in scene.objects if o.id != "front"]
+
+    def clear(delta):
+        placed = held[:, :2] + delta
+        return all((np.linalg.norm(placed[:, None] - xy[None], axis=2) - r[None] - r_obj).min() > opts.spacing for xy, r in discs)
+
+    # Every spot of the grid, measured one at a time: the free ones are exactly those returned.
+    table, base = scene.table, planner.robot.X_WB.translation[:2]
+    (cx, cy), (sx, sy) = table.center, table.size
+    xs = np.arange(cx - sx / 2 + opts.edge + r_obj, cx + sx / 2 - opts.edge - r_obj + 1e-9, opts.grid)
+    ys = np.arange(cy - sy / 2 + opts.edge + r_obj, cy + sy / 2 - opts.edge - r_obj + 1e-9, opts.grid)
+    mean = held[:, :2].mean(axis=0)
+    want, refused = set(), 0
+    for x in xs:
+        for y in ys:
+            d = np.array([x, y]) - mean
+            placed = held[:, :2] + d
+            if np.all(table.holds(placed, opts.edge + r_obj)) and np.linalg.norm(placed - base, axis=1).min() > opts.base_clearance:
+                if clear(d):
+                    want.add(tuple(np.round(d, 9)))
+                else:
+                    refused += 1
+    assert refused > 0 and {tuple(np.round(d, 9)) for d in spots} == want
+
+
 def test_the_negative_region_is_the_robot_paths_and_the_goals_push_not_its_samples(planner, blocked):
     scene, res = blocked
     region = NegativeRegion.of_plans(planner.robot, scene.table, [res])
