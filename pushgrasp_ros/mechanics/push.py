@@ -14,6 +14,7 @@ from __future__ import annotations
 import enum
 import functools
 import math
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -29,6 +30,8 @@ from pushgrasp_ros.mechanics.quasistatic import (
 from pushgrasp_ros.objects import Footprint
 
 V_HAND = np.array([1.0, 0.0])  # unit hand velocity, hand frame
+#: The fewest poses for which :meth:`Pusher.simulate_many` loads the compiled kernel (when not loaded yet).
+COMPILED_FROM = 32
 
 
 @dataclass(frozen=True)
@@ -229,12 +232,18 @@ class Pusher:
     def simulate_many(self, poses0: np.ndarray, distance: float, *, stop_when_stable: bool = True, reject_rolling_out: bool = False) -> list[PushTrajectory]:
         """:meth:`simulate` of every pose of ``poses0`` [n, 3] (without ``settled_in``), compiled
         (:func:`pushgrasp_ros.mechanics.kernel.push_paths`): the same paths up to the order of
-        floating-point operations, some 50-100 times faster.  A push whose path outgrows the
-        kernel's buffer is pushed again by :meth:`simulate`."""
-        from pushgrasp_ros.mechanics import kernel  # numba: loaded where a push is simulated, not at import
-
+        floating-point operations, about 150 times faster.  A push whose path outgrows the
+        kernel's buffer is pushed again by :meth:`simulate`.  Fewer than :data:`COMPILED_FROM`
+        poses, in a process that has not loaded the kernel yet, are pushed by :meth:`simulate`:
+        loading it from numba's cache takes about 0.4 s, one push by the reference 0.2-12 ms
+        (a plain plan's one push of the goal's mean, ``pushgrasp plan``'s start-up)."""
         poses0 = np.ascontiguousarray(np.atleast_2d(np.asarray(poses0, dtype=float)))
         n, step = len(poses0), self.options.step
+        loaded = sys.modules.get("pushgrasp_ros.mechanics.kernel")
+        if n < COMPILED_FROM and (loaded is None or not loaded.push_paths.signatures):
+            return [self.simulate(p, distance, stop_when_stable=stop_when_stable, reject_rolling_out=reject_rolling_out) for p in poses0]
+        from pushgrasp_ros.mechanics import kernel  # numba: loaded where pushes are simulated, not at import
+
         size = 2 * math.ceil(max(distance, 0.0) / step) + 8
         out_s, out_poses = np.empty((n, size)), np.empty((n, size, 3))
         out_contact, out_len, out_stop = np.empty((n, size), dtype=np.bool_), np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
