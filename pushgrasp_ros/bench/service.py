@@ -83,7 +83,8 @@ def cancel_latencies(node, pub, cancels: int) -> list[float]:
 
 
 def budget_overruns(node, client, budgets: int) -> list[tuple[float, float, float]]:
-    """``(budget, node overrun, client overrun)`` (s) of ``budgets`` requests that run out of time:
+    """``(budget, node overrun, client overrun)`` (s) of ``budgets`` requests that run out of time (on
+    this machine; negative where one finishes first):
     the ringed bottle planned by rearrangement, its detections in the request, at :data:`BUDGETS` in turn."""
     blocked = scene_to_detections(parse_scene(BLOCKED))
     out = []
@@ -96,8 +97,9 @@ def budget_overruns(node, client, budgets: int) -> list[tuple[float, float, floa
         rclpy.spin_until_future_complete(node, fut, timeout_sec=budget + 60.0)
         dt = time.perf_counter() - t
         res = fut.result()
-        if res is None or res.status != PlanPushGrasp.Response.TIMEOUT:
-            raise RuntimeError(f"a rearrangement in {budget} s answered {None if res is None else (res.status, res.message)}, not TIMEOUT")
+        R = PlanPushGrasp.Response
+        if res is None or res.status not in (R.TIMEOUT, R.SUCCESS, R.NO_PLAN):  # TIMEOUT here; a faster machine may finish
+            raise RuntimeError(f"a rearrangement in {budget} s answered {None if res is None else (res.status, res.message)}")
         out.append((budget, res.planning_time - budget, dt - budget))
     return out
 

@@ -156,3 +156,16 @@ def test_fuzzed_requests_are_all_answered_on_time(fuzz_node):
     assert len(late) <= LATE_SHARE * N_REQUESTS, f"{len(late)} answers later than budget + {LATE} s: {late[:5]}"
     assert growth < 100, f"resident memory grew by {growth:.0f} MB over {N_REQUESTS - 50} requests"
     assert statuses.get(R.INVALID_INPUT, 0) > 100 and statuses.get(R.SUCCESS, 0) + statuses.get(R.NO_PLAN, 0) + statuses.get(R.TIMEOUT, 0) > 50, statuses
+
+
+def test_the_service_bench_measures_how_far_past_its_budget_each_answer_comes(fuzz_node):
+    """`pushgrasp bench service`'s budget figures on this live node: one rearrangement at each budget,
+    each answered (TIMEOUT here), the client's figure never below the node's (its round trip holds the plan)."""
+    from pushgrasp_ros.bench.service import BUDGETS, budget_overruns
+
+    node, client, _, proc, log_path = fuzz_node
+    out = budget_overruns(node, client, len(BUDGETS))
+    assert [b for b, _, _ in out] == list(BUDGETS)
+    for budget, in_node, at_client in out:
+        assert math.isfinite(in_node) and math.isfinite(at_client) and at_client >= in_node - 1e-3, (budget, in_node, at_client)
+    assert proc.poll() is None, log_path.read_text()[-3000:]
