@@ -419,47 +419,71 @@ def _record(st, x, y, th, s, poly):
 
 
 @njit(cache=True, nogil=True)
-def push_step(st, distance, mu, c, step, max_step_factor, cap, sides, verts, radius_disk, ux, uy, elen, poly, y_span, rb, x_end, buf):
-    """One pass of the reference's loop (:meth:`Pusher.simulate` with rolling-out rejection and the settled-in stop).
-
-    Updates the state row ``st``; sets ``st[_STOP]`` when the push ends.
-    """
+def _pushing(x, y, th, ds, mu, c, cap, sides, verts, radius_disk, ux, uy, elen, y_span, buf):
+    """One step's contacts and forces (the reference's :meth:`Pusher.step`): the object's twist into
+    ``buf``'s twist; returns (solved: False where the LCP failed, pushing contacts, rolls out, the palm pushes)."""
     pts, nrm, gaps, parts, scratch, keep, rxs, rys, nxs, nys, rate, fn, twist, ws = buf
-    x, y, th, s, ds = st[_X], st[_Y], st[_TH], st[_S], st[_DS]
-    if not s < distance - 1e-12:
-        st[_STOP] = DISTANCE
-        return
-    h = min(ds, distance - s)
     k = contacts(x, y, th, 1.5 * ds, cap, verts, radius_disk, ux, uy, elen, pts, nrm, gaps, parts, scratch, keep)
     nact = 0
     rolls_out = False
     palm = False
     if k == 0:
         twist[0] = twist[1] = twist[2] = 0.0
+        return True, 0, False, False
+    for i in range(k):
+        rxs[i] = pts[i, 0] - x
+        rys[i] = pts[i, 1] - y
+    if k == 1:
+        fn[0] = solve_single(rxs[0], rys[0], nrm[0, 0], nrm[0, 1], c, mu, gaps[0] / ds, twist)
     else:
         for i in range(k):
-            rxs[i] = pts[i, 0] - x
-            rys[i] = pts[i, 1] - y
-        if k == 1:
-            fn[0] = solve_single(rxs[0], rys[0], nrm[0, 0], nrm[0, 1], c, mu, gaps[0] / ds, twist)
-        else:
-            for i in range(k):
-                nxs[i] = nrm[i, 0]
-                nys[i] = nrm[i, 1]
-                rate[i] = gaps[i] / ds
-            if not solve_contacts(k, rxs, rys, nxs, nys, rate, c, mu, twist, fn, ws):
-                st[_STOP] = LCP_FAILURE
-                return
-        for i in range(k):
-            if fn[i] > 1e-12:
-                nact += 1
-                if sides[parts[i]] == 0:
-                    palm = True
-        if k == 1 and fn[0] > 1e-12:
-            side = sides[parts[0]]
-            if side != 0 and side * y > y_span:
-                sense = voting_sense(rxs[0], rys[0], nrm[0, 0], nrm[0, 1], mu)
-                rolls_out = sense * side > 0
+            nxs[i] = nrm[i, 0]
+            nys[i] = nrm[i, 1]
+            rate[i] = gaps[i] / ds
+        if not solve_contacts(k, rxs, rys, nxs, nys, rate, c, mu, twist, fn, ws):
+            return False, 0, False, False
+    for i in range(k):
+        if fn[i] > 1e-12:
+            nact += 1
+            if sides[parts[i]] == 0:
+                palm = True
+    if k == 1 and fn[0] > 1e-12:
+        side = sides[parts[0]]
+        if side != 0 and side * y > y_span:
+            sense = voting_sense(rxs[0], rys[0], nrm[0, 0], nrm[0, 1], mu)
+            rolls_out = sense * side > 0
+    return True, nact, rolls_out, palm
+
+
+@njit(cache=True, nogil=True)
+def _work(m, ncap):
+    """The work space of :func:`_pushing` for a footprint of ``m`` vertices and ``ncap`` capsules: room for
+    every contact one query can return (vertices x capsules + capsule ends x edges)."""
+    nmax = max(_MAXC, 3 * m * ncap + ncap)
+    return (
+        np.empty((nmax, 2)), np.empty((nmax, 2)), np.empty(nmax), np.empty(nmax, dtype=np.int64),
+        np.empty((4, m)), np.empty(nmax, dtype=np.bool_),
+        np.empty(nmax), np.empty(nmax), np.empty(nmax), np.empty(nmax), np.empty(nmax), np.zeros(nmax), np.zeros(3),
+        workspace(8),
+    )  # fmt: skip
+
+
+@njit(cache=True, nogil=True)
+def push_step(st, distance, mu, c, step, max_step_factor, cap, sides, verts, radius_disk, ux, uy, elen, poly, y_span, rb, x_end, buf):
+    """One pass of the reference's loop (:meth:`Pusher.simulate` with rolling-out rejection and the settled-in stop).
+
+    Updates the state row ``st``; sets ``st[_STOP]`` when the push ends.
+    """
+    x, y, th, s, ds = st[_X], st[_Y], st[_TH], st[_S], st[_DS]
+    if not s < distance - 1e-12:
+        st[_STOP] = DISTANCE
+        return
+    h = min(ds, distance - s)
+    solved, nact, rolls_out, palm = _pushing(x, y, th, ds, mu, c, cap, sides, verts, radius_disk, ux, uy, elen, y_span, buf)
+    if not solved:
+        st[_STOP] = LCP_FAILURE
+        return
+    twist = buf[12]
     if nact == 0:
         travel = first_contact(x, y, th, cap, verts, radius_disk, x_end, distance - s)
         if travel < 0.0:  # free for the rest of the push
@@ -534,15 +558,7 @@ def region_lines(
     where the jaw, closing on where a push leaves the object, first touches it wider than ``hold[3]``."""
     x_end = x_min - rb
     x_far = x_max + rb + 0.01
-    m = verts.shape[0]
-    # Room for every contact one query can return (vertices x capsules + capsule ends x edges).
-    nmax = max(_MAXC, 3 * m * cap.shape[0] + cap.shape[0])
-    buf = (
-        np.empty((nmax, 2)), np.empty((nmax, 2)), np.empty(nmax), np.empty(nmax, dtype=np.int64),
-        np.empty((4, m)), np.empty(nmax, dtype=np.bool_),
-        np.empty(nmax), np.empty(nmax), np.empty(nmax), np.empty(nmax), np.empty(nmax), np.zeros(nmax), np.zeros(3),
-        workspace(8),
-    )  # fmt: skip
+    buf = _work(verts.shape[0], cap.shape[0])
     # Every parameter set of the worst case is pushed in lock-step, one step each in
     # turn, and the line is given up as soon as one of them fails: a rejected line
     # costs (sets) x (steps to the first failure), not a full push of each set.
@@ -606,12 +622,8 @@ def push_paths(
     (without ``settled_in``), statement for statement: each push's path into ``out_s`` [n, m],
     ``out_poses`` [n, m, 3] and ``out_contact`` [n, m], its length into ``out_len`` and its stop code
     (:data:`DISTANCE` ...; :data:`OVERFLOW` where ``m`` points were not enough) into ``out_stop``."""
-    m = verts.shape[0]
-    nmax = max(_MAXC, 3 * m * cap.shape[0] + cap.shape[0])
-    pts, nrm, gaps = np.empty((nmax, 2)), np.empty((nmax, 2)), np.empty(nmax)
-    parts, scratch, keep = np.empty(nmax, dtype=np.int64), np.empty((4, m)), np.empty(nmax, dtype=np.bool_)
-    rxs, rys, nxs, nys, rate = np.empty(nmax), np.empty(nmax), np.empty(nmax), np.empty(nmax), np.empty(nmax)
-    fn, twist, ws = np.zeros(nmax), np.zeros(3), workspace(8)
+    buf = _work(verts.shape[0], cap.shape[0])
+    twist = buf[12]
     size = out_s.shape[1]
     for pi in range(poses0.shape[0]):
         x, y, th = poses0[pi, 0], poses0[pi, 1], poses0[pi, 2]
@@ -624,32 +636,10 @@ def push_paths(
                 stop = OVERFLOW
                 break
             h = min(ds, distance - s)
-            k = contacts(x, y, th, 1.5 * ds, cap, verts, radius_disk, ux, uy, elen, pts, nrm, gaps, parts, scratch, keep)
-            nact = 0
-            rolls_out = False
-            twist[0] = twist[1] = twist[2] = 0.0
-            if k > 0:
-                for i in range(k):
-                    rxs[i] = pts[i, 0] - x
-                    rys[i] = pts[i, 1] - y
-                if k == 1:
-                    fn[0] = solve_single(rxs[0], rys[0], nrm[0, 0], nrm[0, 1], c, mu, gaps[0] / ds, twist)
-                else:
-                    for i in range(k):
-                        nxs[i] = nrm[i, 0]
-                        nys[i] = nrm[i, 1]
-                        rate[i] = gaps[i] / ds
-                    if not solve_contacts(k, rxs, rys, nxs, nys, rate, c, mu, twist, fn, ws):
-                        stop = LCP_FAILURE
-                        break
-                for i in range(k):
-                    if fn[i] > 1e-12:
-                        nact += 1
-                if k == 1 and fn[0] > 1e-12:
-                    side = sides[parts[0]]
-                    if side != 0 and side * y > y_span:
-                        sense = voting_sense(rxs[0], rys[0], nrm[0, 0], nrm[0, 1], mu)
-                        rolls_out = sense * side > 0
+            solved, nact, rolls_out, _ = _pushing(x, y, th, ds, mu, c, cap, sides, verts, radius_disk, ux, uy, elen, y_span, buf)
+            if not solved:
+                stop = LCP_FAILURE
+                break
             if nact == 0:
                 travel = first_contact(x, y, th, cap, verts, radius_disk, x_end, distance - s)
                 if travel < 0.0:  # free for the rest of the push
