@@ -196,7 +196,7 @@ def warm_up_kernel() -> float:
         fp = parse_object_spec(spec).footprint()
         opts = ParameterBounds(mu_levels=2, c_fractions=(1.0,)).push_options(fp)
         _compiled_lines(hand, fp, opts, 0.3, np.array([0.0, 0.05]), np.array([0.0, 0.3]), 1, None)
-        Pusher(hand, fp, opts[0]).simulate_many(np.array([[0.15, 0.0, 0.0]]), 0.05)
+        Pusher(hand, fp, opts[0]).simulate_many(np.array([[0.15, 0.0, 0.0]]), 0.05, compiled=True)
     return time.perf_counter() - t
 
 

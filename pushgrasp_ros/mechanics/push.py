@@ -229,18 +229,22 @@ class Pusher:
             ds = min(self.options.max_step_factor * step, max(step, step / max(speed, 1e-9)))
         return PushTrajectory(np.array(ss), np.array(poses), np.array(contact), stop)
 
-    def simulate_many(self, poses0: np.ndarray, distance: float, *, stop_when_stable: bool = True, reject_rolling_out: bool = False) -> list[PushTrajectory]:
+    def simulate_many(
+        self, poses0: np.ndarray, distance: float, *, stop_when_stable: bool = True, reject_rolling_out: bool = False, compiled: bool | None = None,
+    ) -> list[PushTrajectory]:  # fmt: skip
         """:meth:`simulate` of every pose of ``poses0`` [n, 3] (without ``settled_in``), compiled
         (:func:`pushgrasp_ros.mechanics.kernel.push_paths`): the same paths up to the order of
         floating-point operations, about 150 times faster.  A push whose path outgrows the
         kernel's buffer is pushed again by :meth:`simulate`.  Fewer than :data:`COMPILED_FROM`
         poses, in a process that has not loaded the kernel yet, are pushed by :meth:`simulate`:
         loading it from numba's cache takes about 0.4 s, one push by the reference 0.2-12 ms
-        (a plain plan's one push of the goal's mean, ``pushgrasp plan``'s start-up)."""
+        (a plain plan's one push of the goal's mean, ``pushgrasp plan``'s start-up).
+        ``compiled``: ``True`` the kernel always (a caller that pushes again and again, as the
+        rearrangement's sweeps), ``False`` the reference always, ``None`` the rule above."""
         poses0 = np.ascontiguousarray(np.atleast_2d(np.asarray(poses0, dtype=float)))
         n, step = len(poses0), self.options.step
         loaded = sys.modules.get("pushgrasp_ros.mechanics.kernel")
-        if n < COMPILED_FROM and (loaded is None or not loaded.push_paths.signatures):
+        if compiled is False or (compiled is None and n < COMPILED_FROM and (loaded is None or not loaded.push_paths.signatures)):
             return [self.simulate(p, distance, stop_when_stable=stop_when_stable, reject_rolling_out=reject_rolling_out) for p in poses0]
         from pushgrasp_ros.mechanics import kernel  # numba: loaded where pushes are simulated, not at import
 

@@ -213,7 +213,7 @@ class SweepMechanics(Stage):
         n = len(task.options.frictions) * len(starts) * len(shifts)
         # Every run at once (the compiled kernel), then judged a sample at a time, in the same order.
         shifted = np.concatenate([starts + dp for dp in shifts])  # [shift, sample]
-        by_mu = {mu: pushers[mu].simulate_many(shifted, draft.distance, stop_when_stable=False) for mu in task.options.frictions}
+        by_mu = {mu: pushers[mu].simulate_many(shifted, draft.distance, stop_when_stable=False, compiled=True) for mu in task.options.frictions}
         ends, good = [], 0
         for i in range(len(starts)):  # a sample at a time; stop once too few can end clear
             runs = [by_mu[mu][j * len(starts) + i] for mu in task.options.frictions for j in range(len(shifts))]
