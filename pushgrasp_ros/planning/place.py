@@ -36,7 +36,8 @@ class PlaceOptions:
     base_clearance: distance (m) from the robot's base axis; spacing: gap (m) to every
     other object's samples; max_spots: spots checked in full; drop: height (m) above
     the table where the object is let go; palm_gap: how far (m) from the palm a held
-    sample may end, and max_width_ratio the widest the object may be across the hand, as
+    sample's nearest face may end (MuJoCo: a Pop-Tarts box whose face ended 1.8 cm out at
+    0.22 was flung out by the closing fingers, every trial), and max_width_ratio the widest the object may be across the hand, as
     a fraction of the aperture (:class:`Hold`; MuJoCo: a crackers box 0.162 m across at
     0.22 and a bottle 0.072 m across at 0.14 were squeezed out, cans 0.066 m at 0.22 held),
     min_width_ratio the narrowest, a box by its narrower side (a juice box 0.039-0.058 m
@@ -49,7 +50,7 @@ class PlaceOptions:
     spacing: float = 0.02
     max_spots: int = 6
     drop: float = 0.03
-    palm_gap: float = 0.02
+    palm_gap: float = 0.01
     max_width_ratio: float = 0.5
     min_width_ratio: float = 0.28
     stall_margin: float = 0.3
@@ -102,6 +103,13 @@ def free_spots(ctx: PlanContext, held: np.ndarray, negative: NegativeRegion | No
     return delta[np.argsort(np.linalg.norm(delta, axis=1), kind="stable")]
 
 
+def palm_gaps(solid, held: np.ndarray, palm: np.ndarray, v_hat: np.ndarray) -> np.ndarray:
+    """How far (m) ahead of the palm's line (through ``palm``, normal ``v_hat``) each held pose [n, 3]
+    of ``solid`` begins: its outline's nearest point, a box's face or corner, not the circle round
+    its corners (which let a box's face end 4 cm out for 2)."""
+    return np.array([float(np.min((solid.outline(p) - palm) @ v_hat)) for p in np.atleast_2d(held)])
+
+
 class CloseToStall(Close):
     """The close of an obstacle that is picked up: each finger checked until it stalls on the
     object (its contact at the object's nominal pose after the push, plus ``stall_margin`` rad
@@ -148,9 +156,7 @@ class Hold(Stage):
         if narrowest < opts.min_width_ratio * draft.aperture:
             return self.reject(self.NARROW)
         h1 = draft.h0 + draft.distance * draft.v_hat
-        depth = (held[:, :2] - h1) @ draft.v_hat  # each centre's distance ahead of the palm's tool origin
-        gap = depth - ctx.goal.solid.planar_radius
-        if float(np.max(gap)) > ctx.task.data.options.palm_gap:
+        if float(np.max(palm_gaps(ctx.goal.solid, held, h1, draft.v_hat))) > ctx.task.data.options.palm_gap:
             return self.reject(self.SHALLOW)
         # The close then moves it sideways towards the hand's centre line (MuJoCo: up to 5 cm, the
         # lone finger pushing it against the pair): it is held anywhere between, so both count.

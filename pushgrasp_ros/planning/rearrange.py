@@ -218,16 +218,24 @@ class Rearranger:
         out = []
         plans = [node.pending] if node.pending else self._regions(node, goal_id, seed, ov, deadline, runs, tried, left)
         for negative, blocking, hint in plans:
-            obj, rest = blocking[0], tuple(blocking[1:])
-            for kind in self.options.kinds:
-                prefer = hint[1] if hint is not None and hint[0] is kind else None
-                res = self._move(node, obj, kind, negative, seed, ov, deadline, prefer)
-                runs.append(res)
-                tried.append(entry([*names(node.actions), f"{kind.value} {obj}"], res))
-                if res.ok:
-                    out.append(self._child(node, obj, res.actions[0], _Pending(negative, rest) if rest else None))
-                elif res.outcome is Outcome.NO_PLAN and left >= 2 + len(rest) and self.options.way_blockers:
-                    out.append(replace(node, way=(obj, kind, negative, rest, res)))  # deferred: see WAY_PENALTY
+            # The objects in the region in the order found; where none of the first's moves plans
+            # (one object of a row can block the move of another), the next is moved first, and so
+            # on.  A cleared way (``hint``) names the one to move next.
+            for i, obj in enumerate(blocking[:1] if hint is not None else blocking):
+                rest = (*blocking[:i], *blocking[i + 1 :])
+                found = False
+                for kind in self.options.kinds:
+                    prefer = hint[1] if hint is not None and hint[0] is kind else None
+                    res = self._move(node, obj, kind, negative, seed, ov, deadline, prefer)
+                    runs.append(res)
+                    tried.append(entry([*names(node.actions), f"{kind.value} {obj}"], res))
+                    if res.ok:
+                        found = True
+                        out.append(self._child(node, obj, res.actions[0], _Pending(negative, rest) if rest else None))
+                    elif res.outcome is Outcome.NO_PLAN and left >= 2 + len(rest) and self.options.way_blockers:
+                        out.append(replace(node, way=(obj, kind, negative, rest, res)))  # deferred: see WAY_PENALTY
+                if found:
+                    break
         return out
 
     def _clear_way(

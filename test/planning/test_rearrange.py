@@ -366,3 +366,20 @@ def test_a_sweep_that_meets_a_narrow_box_high_enough_to_tip_it_is_refused(every_
     assert free.ok and SweepMechanics.TIPS not in free.rejects and free.full_checks < checked.full_checks
     can = _sweep(planner, CAN, 0.6)
     assert can.ok and SweepMechanics.TIPS not in can.rejects
+
+
+def test_a_held_box_is_as_deep_in_the_hand_as_its_face_not_its_corners_circle():
+    """Hold's palm gap is the outline's nearest point to the palm: a Pop-Tarts box square to the palm with
+    its centre 6.15 cm out has its face 1.5 cm out (its corners' circle, 6.7 cm, would call it touching);
+    turned by 45 deg, its corner leads.  MuJoCo flung out such a box 1.8 cm out; the limit is 1 cm."""
+    from pushgrasp_ros.planning.place import PlaceOptions, palm_gaps
+    from pushgrasp_ros.shapes import Box
+
+    box = Box(0.093, 0.097, 0.141)
+    palm, v = np.zeros(2), np.array([1.0, 0.0])
+    held = np.array([[0.0465 + 0.015, 0.01, 0.0], [0.0465 + 0.005, -0.02, math.pi], [0.08, 0.0, math.pi / 4]])
+    gaps = palm_gaps(box, held, palm, v)
+    half_diagonal = math.hypot(0.0465, 0.0485)
+    np.testing.assert_allclose(gaps, [0.015, 0.005, 0.08 - half_diagonal * math.cos(math.pi / 4 - math.atan2(0.0485, 0.0465))], atol=1e-9)
+    assert gaps[0] > PlaceOptions().palm_gap > gaps[1]
+    assert 0.0615 - box.planar_radius < 0 < gaps[0], "the corners' circle would have let the first through"
