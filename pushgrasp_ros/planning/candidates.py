@@ -49,6 +49,9 @@ class Candidate:
     #: Where the hand moves (rad, world); ``None``: along ``v``, palm first (a push).  A sweep
     #: (:mod:`pushgrasp_ros.planning.sweep`) moves the hand sideways, its side first.
     travel: float | None = None
+    #: A sweep's aperture (m) where it is not ``a_idx``'s of the planner's apertures (the hand at
+    #: its narrowest: :class:`~pushgrasp_ros.planning.sweep.SweepOptions`).
+    aperture: float | None = None
 
     @property
     def travel_angle(self) -> float:

@@ -52,7 +52,7 @@ from pushgrasp_ros.planning.place import CloseToStall, Hold, Place, PlaceTask
 from pushgrasp_ros.planning.planner import STAGES, Planner, Task
 from pushgrasp_ros.planning.result import PlanResult
 from pushgrasp_ros.planning.stages import Approach, CollisionEstimate, PushPath, PushSweep
-from pushgrasp_ros.planning.sweep import Rise, SweepCandidates, SweepMechanics, SweepTask, SweepTiming
+from pushgrasp_ros.planning.sweep import Rise, SweepCandidates, SweepMechanics, SweepOptions, SweepTask, SweepTiming
 from pushgrasp_ros.planning.tried import entry, names, ranked_blockers, summary
 from pushgrasp_ros.scene import Scene, SceneError
 
@@ -67,7 +67,7 @@ class RearrangeOptions:
     goal_full_checks / move_full_checks: candidates checked in full per plan of the goal
     inside the search / of a move (the plain planner's ``max_full_checks`` is for one plan
     alone); kinds: the moves tried, in order; move_checks: the moves' ``checks``
-    (``None``: the request's)."""
+    (``None``: the request's); sweep: the sweeps' options."""
 
     max_actions: int = 3
     blockers: int = 3
@@ -76,6 +76,7 @@ class RearrangeOptions:
     kinds: tuple[ActionKind, ...] = (ActionKind.PICK_AND_PLACE, ActionKind.SWEEP)
     move_checks: str | None = None
     way_blockers: int = 2
+    sweep: SweepOptions = SweepOptions()
 
     def __post_init__(self) -> None:
         if not 0 <= self.max_actions <= 3:
@@ -218,24 +219,16 @@ class Rearranger:
         out = []
         plans = [node.pending] if node.pending else self._regions(node, goal_id, seed, ov, deadline, runs, tried, left)
         for negative, blocking, hint in plans:
-            # The objects in the region in the order found; where none of the first's moves plans
-            # (one object of a row can block the move of another), the next is moved first, and so
-            # on.  A cleared way (``hint``) names the one to move next.
-            for i, obj in enumerate(blocking[:1] if hint is not None else blocking):
-                rest = (*blocking[:i], *blocking[i + 1 :])
-                found = False
-                for kind in self.options.kinds:
-                    prefer = hint[1] if hint is not None and hint[0] is kind else None
-                    res = self._move(node, obj, kind, negative, seed, ov, deadline, prefer)
-                    runs.append(res)
-                    tried.append(entry([*names(node.actions), f"{kind.value} {obj}"], res))
-                    if res.ok:
-                        found = True
-                        out.append(self._child(node, obj, res.actions[0], _Pending(negative, rest) if rest else None))
-                    elif res.outcome is Outcome.NO_PLAN and left >= 2 + len(rest) and self.options.way_blockers:
-                        out.append(replace(node, way=(obj, kind, negative, rest, res)))  # deferred: see WAY_PENALTY
-                if found:
-                    break
+            obj, rest = blocking[0], tuple(blocking[1:])
+            for kind in self.options.kinds:
+                prefer = hint[1] if hint is not None and hint[0] is kind else None
+                res = self._move(node, obj, kind, negative, seed, ov, deadline, prefer)
+                runs.append(res)
+                tried.append(entry([*names(node.actions), f"{kind.value} {obj}"], res))
+                if res.ok:
+                    out.append(self._child(node, obj, res.actions[0], _Pending(negative, rest) if rest else None))
+                elif res.outcome is Outcome.NO_PLAN and left >= 2 + len(rest) and self.options.way_blockers:
+                    out.append(replace(node, way=(obj, kind, negative, rest, res)))  # deferred: see WAY_PENALTY
         return out
 
     def _clear_way(
@@ -310,7 +303,7 @@ class Rearranger:
 
     def _move(self, node: _Node, obj: str, kind: ActionKind, negative, seed: int, ov: dict, deadline: Deadline, prefer=None) -> PlanResult:
         """The move of ``obj`` out of ``negative``; ``prefer``: a candidate tried first where the search finds it again."""
-        data = PlaceTask(negative) if kind is ActionKind.PICK_AND_PLACE else SweepTask(negative)
+        data = PlaceTask(negative) if kind is ActionKind.PICK_AND_PLACE else SweepTask(negative, self.options.sweep)
         stages = dict(self._stages[kind])
         if prefer is not None:
             stages["generator"] = _Preferred(stages.get("generator") or self.planner.generators[PlannerKind.PUSHGRASP], prefer)
@@ -351,7 +344,7 @@ class _Preferred:
 
     @staticmethod
     def _key(c) -> tuple:
-        return (round(c.v, 6), c.a_idx, round(c.offset, 6), None if c.travel is None else round(c.travel, 6))
+        return (round(c.v, 6), c.a_idx, c.aperture, round(c.offset, 6), None if c.travel is None else round(c.travel, 6))
 
     def candidates(self, ctx):
         cands, counts = self.inner.candidates(ctx)

@@ -107,7 +107,7 @@ class Draft:
         if cand.travel is None:
             a, region = ctx.regions[cand.a_idx]
         else:  # a sweep: the hand's side pushes, no capture region
-            a, region = ctx.options.apertures[cand.a_idx], None
+            a, region = (ctx.options.apertures[cand.a_idx] if cand.aperture is None else cand.aperture), None
         h0 = np.asarray(ctx.goal.pose[:2], dtype=float) + cand.offset * _left(cand.travel_angle) - cand.backoff * _ahead(cand.travel_angle)
         return cls(cand, a, region, ctx.robot.hand_q(a), h0, push_tool_pose(h0[0], h0[1], cand.v, ctx.z_push))
 

@@ -42,7 +42,8 @@ class SweepOptions:
     +-``jitter`` (m);
     min_estimate: the smallest fraction of them that must end clear of the negative region;
     spacing: the least gap (m) between the swept object, on its way and at its end, and every
-    other object's samples; base_clearance: the least distance (m) of its end from the base axis."""
+    other object's samples; base_clearance: the least distance (m) of its end from the base axis;
+    narrowest: also sweep with the hand at its narrowest aperture (its ``min_aperture``)."""
 
     direction_step_deg: float = 22.5
     pushes: tuple[float, ...] = (0.08, 0.12, 0.16, 0.20)
@@ -52,6 +53,7 @@ class SweepOptions:
     min_estimate: float = 0.4
     spacing: float = 0.005
     base_clearance: float = 0.35
+    narrowest: bool = True
 
 
 @dataclass(frozen=True)
@@ -106,7 +108,13 @@ class SweepCandidates:
         opts: SweepOptions = ctx.task.data.options
         aps = ctx.options.apertures
         a_idx = len(aps) // 2
-        hand = planar_hand(aps[a_idx], ctx.robot.hand)
+        # The hand at the middle of the planner's apertures and, where asked, at its narrowest (a
+        # BarrettHand's fingers folded in front of the palm: 12 cm across, not 22 at 0.18 m), which
+        # fits where neighbours stand 1-4 cm from the object.
+        hands = [(None, planar_hand(aps[a_idx], ctx.robot.hand))]
+        if opts.narrowest:
+            narrow = float(ctx.robot.hand.min_aperture)
+            hands.append((narrow, planar_hand(narrow, ctx.robot.hand)))
         obj = ctx.goal
         samples = ctx.distinct[obj.id]
         mean = np.asarray(obj.pose[:2], dtype=float)
@@ -118,7 +126,6 @@ class SweepCandidates:
         others = [covering_discs(o, ctx.distinct[o.id]) for o in ctx.scene.objects if o.id != obj.id]
         oxy = np.concatenate([d[0] for d in others]) if others else np.zeros((0, 2))
         orad = np.concatenate([d[1] for d in others]) if others else np.zeros(0)
-        hand_pts = clearance_points(hand)
         counts = {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0, "blockers": {}}
 
         shoulder = ctx.robot.X_WB.act(ctx.robot.shoulder)
@@ -133,41 +140,52 @@ class SweepCandidates:
             wrist = np.array([h[0] - ctx.robot.tool_to_wrist * x[0], h[1] - ctx.robot.tool_to_wrist * x[1], ctx.z_push])
             return bool(np.linalg.norm(wrist - shoulder) <= ctx.robot.arm_reach - 0.005)
 
-        def clear(h: np.ndarray, v: float, extra: float) -> bool:
-            c, s_ = math.cos(v), math.sin(v)
-            w = h + hand_pts[:, :1] * np.array([c, s_]) + hand_pts[:, 1:2] * np.array([-s_, c])
+        def clear(hand_pts: np.ndarray, h: np.ndarray, v: float, extra: float, move: np.ndarray | None = None) -> bool:
+            """Whether the hand's discs at yaw ``v``, the tool at ``h`` (and, with ``move`` [2], all along
+            the straight motion from there by ``move``), keep ``extra`` (m) from every other object's disc."""
             if not len(oxy):
                 return True
-            return bool(np.all(np.linalg.norm(w[:, None] - oxy[None], axis=2) > hand_pts[:, 2:3] + orad[None] + extra))
-        for u_deg in np.arange(0.0, 360.0, opts.direction_step_deg):
-            u = math.radians(u_deg)
-            uh, lh = np.array([math.cos(u), math.sin(u)]), np.array([-math.sin(u), math.cos(u)])
-            for side in (1, -1):
-                pusher = side_pusher(hand, side)
-                v = u - side * math.pi / 2  # the hand's yaw: its `side` faces u
-                ahead = (samples[:, :2] - mean) @ uh
-                backoff = _lead(pusher) + ctx.options.clearance + r + max(0.0, -float(ahead.min())) + 0.01
-                # The samples' middle where the side meets it: h0 = mean + offset * left(u) - backoff * u.
-                for push, offset in ((p_, -y) for y in _contacts_y(pusher) for p_ in opts.pushes):
-                    gap = backoff - _lead(pusher) - r
-                    d = gap + push
-                    end = mean + push * uh
-                    # Cheap checks: the object's nominal end on the table, away from the base.
-                    if not table.holds(end, r + 0.03):
-                        continue
-                    if np.linalg.norm(end - base) < 0.35:
-                        continue
-                    h0 = mean + offset * lh - backoff * uh
-                    if not reachable(h0, v) or not reachable(h0 + d * uh, v):
-                        counts["reach"] += 1
-                        continue
-                    if not clear(h0, v, ctx.options.clearance):
-                        counts["overlap"] += 1
-                        continue
-                    if not all(clear(h0 + t * uh, v, 0.0) for t in np.arange(0.02, d + 1e-9, 0.02)):
-                        counts["sweep"] += 1
-                        continue
-                    out.append((push, Candidate(float(v), a_idx, float(offset), float(backoff), float(d), False, travel=float(u))))
+            c, s_ = math.cos(v), math.sin(v)
+            a = h + hand_pts[:, :1] * np.array([c, s_]) + hand_pts[:, 1:2] * np.array([-s_, c])  # [p, 2] the discs' centres
+            need = hand_pts[:, 2:3] + orad[None] + extra  # [p, m]
+            if move is None:
+                return bool(np.all(np.linalg.norm(a[:, None] - oxy[None], axis=2) > need))
+            # Each disc's centre moves along a segment a -> a + move: the distance of each other disc to it.
+            t = np.clip(((oxy[None] - a[:, None]) @ move) / float(move @ move), 0.0, 1.0)  # [p, m]
+            closest = a[:, None] + t[..., None] * move
+            return bool(np.all(np.linalg.norm(closest - oxy[None], axis=2) > need))
+
+        for aperture, hand in hands:
+            hand_pts = clearance_points(hand)
+            for u_deg in np.arange(0.0, 360.0, opts.direction_step_deg):
+                u = math.radians(u_deg)
+                uh, lh = np.array([math.cos(u), math.sin(u)]), np.array([-math.sin(u), math.cos(u)])
+                for side in (1, -1):
+                    pusher = side_pusher(hand, side)
+                    v = u - side * math.pi / 2  # the hand's yaw: its `side` faces u
+                    ahead = (samples[:, :2] - mean) @ uh
+                    backoff = _lead(pusher) + ctx.options.clearance + r + max(0.0, -float(ahead.min())) + 0.01
+                    # The samples' middle where the side meets it: h0 = mean + offset * left(u) - backoff * u.
+                    for push, offset in ((p_, -y) for y in _contacts_y(pusher) for p_ in opts.pushes):
+                        gap = backoff - _lead(pusher) - r
+                        d = gap + push
+                        end = mean + push * uh
+                        # Cheap checks: the object's nominal end on the table, away from the base.
+                        if not table.holds(end, r + 0.03):
+                            continue
+                        if np.linalg.norm(end - base) < 0.35:
+                            continue
+                        h0 = mean + offset * lh - backoff * uh
+                        if not reachable(h0, v) or not reachable(h0 + d * uh, v):
+                            counts["reach"] += 1
+                            continue
+                        if not clear(hand_pts, h0, v, ctx.options.clearance):
+                            counts["overlap"] += 1
+                            continue
+                        if d > 0.02 and not clear(hand_pts, h0 + 0.02 * uh, v, 0.0, (d - 0.02) * uh):
+                            counts["sweep"] += 1
+                            continue
+                        out.append((push, Candidate(float(v), a_idx, float(offset), float(backoff), float(d), False, travel=float(u), aperture=aperture)))
         # The nominal ends with the most room first: farthest from the negative region and from the
         # others' samples (each counted up to `room`), then the shorter pushes.
         neg = ctx.task.data.negative

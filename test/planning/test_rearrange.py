@@ -383,3 +383,28 @@ def test_a_held_box_is_as_deep_in_the_hand_as_its_face_not_its_corners_circle():
     np.testing.assert_allclose(gaps, [0.015, 0.005, 0.08 - half_diagonal * math.cos(math.pi / 4 - math.atan2(0.0485, 0.0465))], atol=1e-9)
     assert gaps[0] > PlaceOptions().palm_gap > gaps[1]
     assert 0.0615 - box.planar_radius < 0 < gaps[0], "the corners' circle would have let the first through"
+
+
+def test_a_sweep_that_only_the_hand_at_its_narrowest_fits(every_aperture):
+    """Bench clutter's high sigma2 scene (every object uncertain) that a sweep of the crackers box frees: the
+    hand at the middle aperture (0.18 m, 22 cm across) finds no sweep of it that keeps clear of the
+    Pop-Tarts box and the goal, the hand at its narrowest (fingers folded in front of the palm, 12 cm) does."""
+    from pushgrasp_ros.planning.sweep import SweepOptions
+
+    planner = every_aperture
+    s2 = [0.005, 0.005, 0.034]
+    objs = [
+        {"id": "juice_bottle", "shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}, "pose": [0.59, 0.147, 0.0], "sigma": s2},
+        {"id": "crackers0", "shape": "box", "dims": {"x": 0.062, "y": 0.162, "z": 0.208}, "pose": [0.463, 0.075, -0.284], "sigma": s2},
+        {"id": "poptarts1", "shape": "box", "dims": {"x": 0.093, "y": 0.097, "z": 0.141}, "pose": [0.568, -0.075, 1.558], "sigma": s2},
+    ]
+    scene = parse_scene({"objects": objs, "goal": "juice_bottle", "samples": 30})
+    for o in scene.objects:
+        planner.prepare_scene(scene, o.id)
+    over = {"time_budget": 60.0}
+    res = Rearranger(planner).plan(scene, seed=0, overrides=over)
+    assert res.ok, res.message
+    sweeps = [a for a in res.actions if a.kind is ActionKind.SWEEP]
+    assert sweeps and math.isclose(sweeps[0].push.aperture, planner.robot.hand.min_aperture), [(a.kind, a.object_id) for a in res.actions]
+    wide = Rearranger(planner, RearrangeOptions(sweep=SweepOptions(narrowest=False))).plan(scene, seed=0, overrides=over)
+    assert not any(a.kind is ActionKind.SWEEP for a in wide.actions), wide.message
