@@ -30,8 +30,10 @@ from pushgrasp_ros.mechanics.quasistatic import (
 from pushgrasp_ros.objects import Footprint
 
 V_HAND = np.array([1.0, 0.0])  # unit hand velocity, hand frame
-#: The fewest poses for which :meth:`Pusher.simulate_many` loads the compiled kernel (when not loaded yet).
-COMPILED_FROM = 32
+#: The fewest poses for which :meth:`Pusher.simulate_many` loads the compiled kernel (when not loaded
+#: yet): a plain plan pushes one (the goal's mean, for the close), a sweep 24 a call and a
+#: pick-and-place's hold every sample (30 at sigma2: 0.1 s a call by the reference).
+COMPILED_FROM = 2
 
 
 @dataclass(frozen=True)

@@ -59,7 +59,10 @@ class Task:
     ``final_stages``: the stages after the push stages (``None``: approach, timing, risk);
     ``needs_regions``: whether the object's capture regions are needed (a sweep's are not);
     ``action``: the kind of :class:`Action` the plan becomes; ``data``: what the task's own
-    stages read (``ctx.task.data``: the place's free table, a sweep's negative region).
+    stages read (``ctx.task.data``: the place's free table, a sweep's negative region);
+    ``pre_stages``: stages run once, at the candidate's own push length, before its start IK:
+    checks that need no path of the arm (a sweep's mechanics), so that what they reject costs
+    no IK.
     """
 
     generator: object = None
@@ -68,6 +71,7 @@ class Task:
     needs_regions: bool = True
     action: ActionKind = ActionKind.PUSH_GRASP
     data: object = None
+    pre_stages: tuple = ()
 
 
 class Planner:
@@ -387,6 +391,11 @@ class Planner:
         """
         start_ik, push_stages, final_stages = stages
         draft = Draft.of(ctx, cand)
+        if ctx.task.pre_stages:
+            draft.at(ctx, cand.distance)
+            out = next((r for r in (stage(ctx, draft) for stage in ctx.task.pre_stages) if isinstance(r, Reject)), None)
+            if out is not None:
+                return out
         out = start_ik(ctx, draft)
         if isinstance(out, Reject):
             return out

@@ -128,11 +128,14 @@ class Rearranger:
         self.options = options or RearrangeOptions()
         p = planner
         self._stages = {
+            # The hold's checks (the object's width and depth in the hand) before the push's path, swept
+            # hand and close, and the sweep's mechanics before any IK: the cheap checks that reject most
+            # first (the same plans, found sooner).
             ActionKind.PICK_AND_PLACE: dict(
-                push_stages=(*p.push_stages[:2], CloseToStall(), Hold(), *p.push_stages[3:]), final_stages=(Place(), *p.final_stages), action=ActionKind.PICK_AND_PLACE,
+                push_stages=(Hold(), *p.push_stages[:2], CloseToStall(), *p.push_stages[3:]), final_stages=(Place(), *p.final_stages), action=ActionKind.PICK_AND_PLACE,
             ),  # fmt: skip
             ActionKind.SWEEP: dict(
-                generator=SweepCandidates(), push_stages=(PushPath(), PushSweep(), SweepMechanics(), Rise()),
+                generator=SweepCandidates(), pre_stages=(SweepMechanics(),), push_stages=(PushPath(), PushSweep(), Rise()),
                 final_stages=(Approach(), SweepTiming(), CollisionEstimate()), needs_regions=False, action=ActionKind.SWEEP,
             ),  # fmt: skip
         }

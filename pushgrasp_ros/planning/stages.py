@@ -137,11 +137,14 @@ class Draft:
         return float(np.mean(np.isfinite(fd) & (fd <= distance + 1e-9)))
 
     def at(self, ctx: PlanContext, distance: float) -> None:
-        """Aim the draft at a push of ``distance`` (m): what the push stages check next."""
+        """Aim the draft at a push of ``distance`` (m): what the push stages check next.  Where the
+        goal ends (``goal_end``) is kept when the distance is the one it was found for (a pre-stage's)."""
+        if distance != self.distance or self.X1 is None:
+            self.goal_end = None
         self.distance = distance
         h1 = self.h0 + distance * self.travel_hat
         self.X1 = push_tool_pose(h1[0], h1[1], self.cand.v, ctx.z_push)
-        self.push = self.close_q = self.goal_end = self.lift = None
+        self.push = self.close_q = self.lift = None
 
 
 def _ahead(v: float) -> np.ndarray:

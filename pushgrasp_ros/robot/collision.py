@@ -295,10 +295,23 @@ class CollisionScene:
     def segment_first_hit(self, q0: np.ndarray, q1: np.ndarray) -> str | None:
         """What the straight segment q0 -> q1 first touches (see :meth:`first_hit`), or ``None`` when it is clear."""
         Q = self.segment_samples(q0, q1)
-        bad = np.flatnonzero(self.in_collision_batch(Q))
-        if bad.size == 0:
-            return None
-        return self.first_hit(Q[bad[0]]) or "an obstacle"
+        k = self._first_colliding(Q)
+        return None if k is None else self.first_hit(Q[k]) or "an obstacle"
+
+    def _first_colliding(self, Q: np.ndarray, stride: int = 8) -> int | None:
+        """The index of the first configuration of ``Q`` [n, nq] in collision, ``None`` if none is.
+
+        Every ``stride``-th configuration (and the last) is checked first: a segment that hits
+        something is then settled by the few before the first coarse hit, not by all of them (the
+        close check of a crowded scene: most closes hit).  The answer is the same as checking in order."""
+        n = len(Q)
+        coarse = np.unique(np.append(np.arange(0, n, stride), n - 1))
+        hit = np.flatnonzero(self.in_collision_batch(Q[coarse]))
+        rest = np.setdiff1d(np.arange(n if hit.size == 0 else coarse[hit[0]]), coarse)
+        bad = np.flatnonzero(self.in_collision_batch(Q[rest])) if rest.size else np.zeros(0, dtype=int)
+        if bad.size:
+            return int(rest[bad[0]])
+        return None if hit.size == 0 else int(coarse[hit[0]])
 
     def in_collision_batch(self, Q: np.ndarray) -> np.ndarray:
         """Collision flags for a batch of full configurations [n, nq] -> [n] bool."""

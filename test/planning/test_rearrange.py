@@ -320,12 +320,12 @@ def test_a_box_is_carried_only_where_its_narrower_side_fills_enough_of_the_hand(
     """The closing fingers turn a box held corner-first until a pair of faces lies against them: in MuJoCo a
     juice box held diagonally at 0.22 m turned and fell out in the carry, 8 trials of 8.  Its narrower side
     (3.9 cm) counts: at 0.22 m it is refused; a Pop-Tarts box (9.3 cm) is not."""
-    from pushgrasp_ros.planning.place import CloseToStall, Hold, Place, PlaceTask
+    from pushgrasp_ros.planning.place import Hold, PlaceTask
     from pushgrasp_ros.planning.planner import Task
 
     planner = every_aperture
     p = planner
-    task = Task(push_stages=(*p.push_stages[:2], CloseToStall(), Hold(), *p.push_stages[3:]), final_stages=(Place(), *p.final_stages), action=ActionKind.PICK_AND_PLACE, data=PlaceTask(None))
+    task = Task(data=PlaceTask(None), **Rearranger(p)._stages[ActionKind.PICK_AND_PLACE])  # the rearrangement's own stages
     for dims, refused in (({"x": 0.039, "y": 0.058, "z": 0.113}, True), ({"x": 0.093, "y": 0.097, "z": 0.141}, False)):
         scene = parse_scene({"objects": [{"id": "o", "shape": "box", "dims": dims, "pose": [0.6, -0.05, 0.785], "sigma": [0.003, 0.003, 0.0]}], "goal": "o"})
         res = planner.plan(scene, seed=0, overrides={"apertures": (0.22,), "time_budget": 60.0, "max_full_checks": 6}, task=task)
@@ -336,14 +336,10 @@ def test_a_box_is_carried_only_where_its_narrower_side_fills_enough_of_the_hand(
 def _sweep(planner, spec: dict, support_friction: float):
     """A sweep of a lone object in the open (no negative region), through every stage of the sweep action."""
     from pushgrasp_ros.planning.planner import Task
-    from pushgrasp_ros.planning.stages import Approach, CollisionEstimate, PushPath, PushSweep
-    from pushgrasp_ros.planning.sweep import Rise, SweepCandidates, SweepMechanics, SweepTask, SweepTiming
+    from pushgrasp_ros.planning.sweep import SweepTask
 
     scene = parse_scene({"objects": [dict(spec, id="o", pose=[0.62, 0.05, 0.3], sigma=[0.003, 0.003, 0.0])], "goal": "o", "samples": 10})
-    task = Task(
-        generator=SweepCandidates(), push_stages=(PushPath(), PushSweep(), SweepMechanics(), Rise()), final_stages=(Approach(), SweepTiming(), CollisionEstimate()),
-        needs_regions=False, action=ActionKind.SWEEP, data=SweepTask(None),
-    )  # fmt: skip
+    task = Task(data=SweepTask(None), **Rearranger(planner)._stages[ActionKind.SWEEP])  # the rearrangement's own stages
     return planner.plan(scene, seed=0, overrides={"support_friction": support_friction, "time_budget": 30.0}, task=task)
 
 

@@ -228,3 +228,29 @@ def test_trajectory_grid_is_toppras_own_choice():
         spline = toppra.SplineInterpolator(s / s[-1], dense, bc_type="clamped")
         theirs = np.array(interpolator.propose_gridpoints(spline, max_err_threshold=1e-3, min_nb_points=100))
         np.testing.assert_array_equal(_gridpoints(spline), theirs)
+
+
+def test_the_first_colliding_configuration_is_found_coarse_first_with_the_same_answer():
+    """CollisionScene._first_colliding checks every 8th configuration first, then the ones before the
+    first coarse hit: the index is the first colliding one in order, whatever the pattern of hits, and a
+    segment that hits early costs fewer checks than it has configurations."""
+    from pushgrasp_ros.robot.collision import CollisionScene
+
+    class Flags(CollisionScene):  # the collision answers from a table: configuration k collides iff flags[k]
+        def __init__(self, flags):
+            self.flags, self.checked = np.asarray(flags, dtype=bool), 0
+
+        def in_collision_batch(self, Q):
+            self.checked += len(Q)
+            return self.flags[Q[:, 0].astype(int)]
+
+    rng = np.random.default_rng(3)
+    for n in (1, 2, 7, 8, 9, 30, 77):
+        for p in (0.0, 0.02, 0.1, 0.5, 1.0):
+            for _ in range(40):
+                flags = rng.random(n) < p
+                scene = Flags(flags)
+                want = int(np.flatnonzero(flags)[0]) if flags.any() else None
+                assert scene._first_colliding(np.arange(n, dtype=float)[:, None]) == want, (n, flags)
+    early = Flags(np.arange(80) >= 10)
+    assert early._first_colliding(np.arange(80, dtype=float)[:, None]) == 10 and early.checked < 80 / 2
