@@ -171,3 +171,31 @@ def test_min_capture_estimate_picks_a_push_that_captures_more_or_says_none_does(
     assert sure.rejects.get("capture estimate below min_capture_estimate at every push length", 0) >= 1, sure.rejects
     none = planner.plan(s, seed=0, overrides={"min_capture_estimate": 1.0})
     assert none.outcome is Outcome.NO_PLAN and "capture estimate below min_capture_estimate" in none.message, none.message
+
+
+def test_a_pre_stage_rejects_before_any_ik(planner):
+    """Task.pre_stages run before the start IK (a sweep's mechanics): what they reject costs no IK, and
+    their reject is the plan's; a pre-stage that passes leaves the plan as it was."""
+    from pushgrasp_ros.planning.planner import Task
+    from pushgrasp_ros.planning.stages import Stage
+
+    class Refuse(Stage):
+        name, title, reasons = "mechanics", "refusal", ("refused before any IK",)
+
+        def check(self, ctx, draft):
+            return self.reject(self.reasons[0])
+
+    class Pass(Stage):
+        name, title, reasons = "mechanics", "pass", ()
+
+        def check(self, ctx, draft):
+            assert draft.start_q is None, "a pre-stage runs before the start IK"
+            return None
+
+    s = around(0.05, (90,), sigma=(0.01, 0.01, 0.0))
+    refused = planner.plan(s, seed=0, task=Task(pre_stages=(Refuse(),)))
+    assert refused.outcome is Outcome.NO_PLAN and set(refused.rejects) == {"refused before any IK"}, refused.rejects
+    assert refused.timing["ik"] == 0.0 and refused.timing["mechanics"] > 0.0
+    plain, passed = planner.plan(s, seed=0), planner.plan(s, seed=0, task=Task(pre_stages=(Pass(),)))
+    assert plain.ok and passed.ok
+    np.testing.assert_array_equal(plain.trajectory.positions, passed.trajectory.positions)
