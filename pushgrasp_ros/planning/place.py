@@ -103,11 +103,40 @@ def free_spots(ctx: PlanContext, held: np.ndarray, negative: NegativeRegion | No
     return delta[np.argsort(np.linalg.norm(delta, axis=1), kind="stable")]
 
 
+def holdable_apertures(solid, apertures, opts: PlaceOptions) -> list[float]:
+    """The apertures at which ``solid`` can be carried by its width alone, wherever it is held:
+    across the hand it is at least its narrower side (a box turned until a pair of faces lies
+    against the fingers, :class:`Hold`), so an aperture where that side is too narrow, or already
+    too wide, never holds it.  A pick-and-place searches only these (a juice box 3.9 cm across
+    holds at 0.12 m of the BarrettHand's six apertures)."""
+    narrow = 2.0 * half_width(footprint_of(solid))
+    return [float(a) for a in apertures if opts.min_width_ratio * a <= narrow <= opts.max_width_ratio * a]
+
+
 def palm_gaps(solid, held: np.ndarray, palm: np.ndarray, v_hat: np.ndarray) -> np.ndarray:
     """How far (m) ahead of the palm's line (through ``palm``, normal ``v_hat``) each held pose [n, 3]
     of ``solid`` begins: its outline's nearest point, a box's face or corner, not the circle round
     its corners (which let a box's face end 4 cm out for 2)."""
     return np.array([float(np.min((solid.outline(p) - palm) @ v_hat)) for p in np.atleast_2d(held)])
+
+
+class HoldableCandidates:
+    """A pick-and-place's candidates: ``inner``'s at the apertures that can carry the object by its
+    width (:func:`holdable_apertures`); the others would each spend a full check to fail the hold."""
+
+    def __init__(self, inner):
+        self.inner = inner
+        self.describes = f"{inner.describes} at an aperture that can carry it"
+
+    def candidates(self, ctx: PlanContext):
+        aps = holdable_apertures(ctx.goal.solid, [a for a, _ in ctx.regions], ctx.task.data.options)
+        if not aps:
+            return [], {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0}
+        cands, counts = self.inner.candidates(ctx)
+        return [c for c in cands if ctx.regions[c.a_idx][0] in aps], counts
+
+    def pushes(self, ctx: PlanContext, cand, region):
+        return self.inner.pushes(ctx, cand, region)
 
 
 class CloseToStall(Close):
@@ -152,8 +181,7 @@ class Hold(Stage):
         # The closing fingers turn a box held corner-first until a pair of its faces lies against
         # them (MuJoCo: a juice box held diagonally at 0.22 m turned and fell out in the carry, 8 of
         # 8): the narrowest it may end across the hand is its narrower side.
-        narrowest = min(min(widths), 2.0 * half_width(footprint_of(ctx.goal.solid)))
-        if narrowest < opts.min_width_ratio * draft.aperture:
+        if not holdable_apertures(ctx.goal.solid, [draft.aperture], opts):
             return self.reject(self.NARROW)
         h1 = draft.h0 + draft.distance * draft.v_hat
         if float(np.max(palm_gaps(ctx.goal.solid, held, h1, draft.v_hat))) > ctx.task.data.options.palm_gap:

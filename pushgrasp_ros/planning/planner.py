@@ -318,6 +318,8 @@ class Planner:
         t = time.perf_counter()
         try:
             deadline.at_stage("regions")
+            if apertures is None and options.apertures != self.options.apertures:  # this request's own
+                apertures = apertures_for(goal_obj.spec, options.apertures, self.robot.hand)
             regions = self.regions(goal_obj.spec, deadline, apertures, options.support_friction) if needs_regions else []
             tipped = self.upright.note(goal_obj.spec, regions, options.support_friction) if regions else None
             if tipped:

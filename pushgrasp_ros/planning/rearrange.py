@@ -45,10 +45,11 @@ from typing import NamedTuple
 import numpy as np
 
 from pushgrasp_ros.deadline import Deadline, DeadlinePassed, Progress
+from pushgrasp_ros.mechanics.topple import footprint_of, half_width
 from pushgrasp_ros.planning.actions import ActionKind, sequence_estimate
 from pushgrasp_ros.planning.negative import NegativeRegion, RegionUnion
 from pushgrasp_ros.planning.options import Outcome, PlannerKind
-from pushgrasp_ros.planning.place import CloseToStall, Hold, Place, PlaceTask
+from pushgrasp_ros.planning.place import CloseToStall, Hold, HoldableCandidates, Place, PlaceTask, holdable_apertures
 from pushgrasp_ros.planning.planner import STAGES, Planner, Task
 from pushgrasp_ros.planning.result import PlanResult
 from pushgrasp_ros.planning.stages import Approach, CollisionEstimate, PushPath, PushSweep
@@ -130,9 +131,9 @@ class Rearranger:
         self._stages = {
             # The hold's checks (the object's width and depth in the hand) before the push's path, swept
             # hand and close, and the sweep's mechanics before any IK: the cheap checks that reject most
-            # first (the same plans, found sooner).
+            # first (the same plans, found sooner); a pick-and-place only at the apertures that can carry its object.
             ActionKind.PICK_AND_PLACE: dict(
-                push_stages=(Hold(), *p.push_stages[:2], CloseToStall(), *p.push_stages[3:]), final_stages=(Place(), *p.final_stages), action=ActionKind.PICK_AND_PLACE,
+                generator=HoldableCandidates(p.generators[PlannerKind.PUSHGRASP]), push_stages=(Hold(), *p.push_stages[:2], CloseToStall(), *p.push_stages[3:]), final_stages=(Place(), *p.final_stages), action=ActionKind.PICK_AND_PLACE,
             ),  # fmt: skip
             ActionKind.SWEEP: dict(
                 generator=SweepCandidates(), pre_stages=(SweepMechanics(),), push_stages=(PushPath(), PushSweep(), Rise()),
@@ -307,6 +308,8 @@ class Rearranger:
     def _move(self, node: _Node, obj: str, kind: ActionKind, negative, seed: int, ov: dict, deadline: Deadline, prefer=None) -> PlanResult:
         """The move of ``obj`` out of ``negative``; ``prefer``: a candidate tried first where the search finds it again."""
         data = PlaceTask(negative) if kind is ActionKind.PICK_AND_PLACE else SweepTask(negative, self.options.sweep)
+        if kind is ActionKind.PICK_AND_PLACE and (why := self._not_holdable(node.scene.object(obj), data.options)):
+            return PlanResult(Outcome.NO_PLAN, why, PlannerKind.PUSHGRASP, 0.0)
         stages = dict(self._stages[kind])
         if prefer is not None:
             stages["generator"] = _Preferred(stages.get("generator") or self.planner.generators[PlannerKind.PUSHGRASP], prefer)
@@ -317,6 +320,17 @@ class Rearranger:
         res = self.planner.plan(node.scene, obj, seed=seed, start_joints=node.start, start_hand=node.hand, overrides=over, deadline=deadline, task=task)
         deadline.check(f"in the rearrangement search (planning {kind.value} {obj})")  # a plan stopped inside: stop the search too
         return res
+
+    def _not_holdable(self, o, opts) -> str | None:
+        """Why no aperture of the planner's can carry ``o`` by its width, or ``None`` (then no regions are loaded for it)."""
+        aps = self.planner.apertures(o.spec)
+        if holdable_apertures(o.solid, aps, opts):
+            return None
+        narrow = 2.0 * half_width(footprint_of(o.solid))
+        return (
+            f"hold: {o.id!r} cannot be carried at any aperture of {aps}: its narrower side, {narrow:.3f} m, must be "
+            f"{opts.min_width_ratio}-{opts.max_width_ratio} of the aperture"
+        )
 
     def _answer(self, node: _Node, tried: list, scene: Scene) -> PlanResult:
         """The sequence's result: the goal's plan with every action, and the scene as it was planned first

@@ -117,3 +117,11 @@ def test_no_push_leaves_the_goal_off_the_table():
         for cx, cy in hand.captured_polygon:
             c = np.asarray(p.hand_end[:2]) + cx * v + cy * ph
             assert abs(c[0] - t.center[0]) <= t.size[0] / 2 - 0.034 + 1e-9 and abs(c[1] - t.center[1]) <= t.size[1] / 2 - 0.034 + 1e-9, (k, c)
+
+
+def test_a_requests_own_apertures_are_the_ones_it_plans_at(planner):
+    """``overrides={"apertures": ...}`` restricts the plan to those apertures (their regions, not the planner's)."""
+    s = scene([dict(BOTTLE, id="bottle", pose=[0.55, 0.0, 0.0])])
+    for a in (0.26, 0.18):
+        res = planner.plan(s, seed=0, overrides={"apertures": (a,)})
+        assert res.ok and res.push.aperture == a, (a, res.message)

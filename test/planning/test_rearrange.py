@@ -152,6 +152,7 @@ def test_a_pose_distribution_and_its_ellipse():
 
 
 FUZE = {"shape": "cylinder", "dims": {"radius": 0.036, "height": 0.216}}
+CRACKERS = {"shape": "box", "dims": {"x": 0.062, "y": 0.162, "z": 0.208}}
 
 
 @pytest.fixture(scope="module")
@@ -163,20 +164,24 @@ def every_aperture():
 
 
 def test_a_scene_that_only_a_sweep_frees(every_aperture):
-    """A fuze bottle in front of the goal, two beside: too wide to carry at the apertures that reach it, swept aside."""
+    """A crackers box across the goal's front, two fuze bottles beside: pushed, it turns its 16 cm face to the
+    palm, too wide across the hand to carry at every aperture; it is swept aside."""
+    from pushgrasp_ros.planning.place import Hold
+
     planner = every_aperture
-    objs = [dict(BOTTLE, id="bottle", pose=[0.78, 0.0, 0.0], sigma=[0.01, 0.01, 0.0]), dict(FUZE, id="front", pose=[0.67, 0.0, 0.0], sigma=[0.005, 0.005, 0.0])]
+    objs = [dict(BOTTLE, id="bottle", pose=[0.78, 0.0, 0.0], sigma=[0.01, 0.01, 0.0]), dict(CRACKERS, id="front", pose=[0.66, 0.0, 0.0], sigma=[0.005, 0.005, 0.0])]
     objs += [dict(FUZE, id=f"side{k}", pose=[0.80, s * 0.15, 0.0], sigma=[0.005, 0.005, 0.0]) for k, s in enumerate((1, -1))]
     scene = parse_scene({"objects": objs, "goal": "bottle", "samples": 30})
     assert planner.plan(scene).outcome is Outcome.NO_PLAN
     carry = Rearranger(planner, RearrangeOptions(kinds=(ActionKind.PICK_AND_PLACE,))).plan(scene, overrides={"time_budget": 30.0})
     assert carry.outcome is Outcome.NO_PLAN, [a.kind for a in carry.actions]
+    assert any(Hold.WIDE in t["message"] for t in carry.tried if t["actions"][-1:] == ["pick_and_place front"]), carry.tried
     res = Rearranger(planner).plan(scene, overrides={"time_budget": 30.0})
     assert res.ok, res.message
     sweep = res.actions[0]
     assert sweep.kind is ActionKind.SWEEP and sweep.object_id == "front" and sweep.stages[-2:] == ["sweep", "retreat"]
     # The swept samples moved: the distribution afterwards is away from where the bottle stood.
-    assert np.linalg.norm(np.asarray(sweep.after.mean[:2]) - [0.67, 0.0]) > 0.05
+    assert np.linalg.norm(np.asarray(sweep.after.mean[:2]) - [0.66, 0.0]) > 0.05
     assert 0 < sweep.capture_estimate <= 1
 
 
@@ -292,9 +297,12 @@ def _shelf_row() -> dict:
 def test_a_move_that_its_neighbours_block_is_tried_again_with_one_of_them_moved_first(every_aperture):
     """The middle boxes must go, and every move of one is blocked by its neighbours: the search plans the
     blocked move as if a neighbour were gone, and where that works, tries to move the neighbour out of that
-    move's way first (the 2012 paper's recursion).  Here it ends in NO_PLAN: the juice boxes are too
-    narrow to carry (their narrower side, 3.9 cm, against 0.28 of the aperture), and the end box's sweep,
+    move's way first (the 2012 paper's recursion).  Here it ends in NO_PLAN: the juice boxes cannot be
+    carried (their narrower side, 3.9 cm, fills 0.28 of the aperture only at 0.12 m, and there, held turned,
+    they are too wide across the hand), and the end box's sweep,
     freed that way, needs a juice box moved first.  Without the recursion none of it is tried."""
+    from pushgrasp_ros.planning.place import Hold
+
     planner = every_aperture
     scene = parse_scene(_shelf_row())
     for o in scene.objects:
@@ -313,24 +321,32 @@ def test_a_move_that_its_neighbours_block_is_tried_again_with_one_of_them_moved_
         clears = [u for u in res.tried if u.get("clears") == t["actions"][-1]]
         assert clears and all(u["actions"][-1].split()[1] == t["relaxed"][0] for u in clears)
     carry = [t for t in res.tried if t["actions"][-1:] == ["pick_and_place juicebox1"] and t.get("relaxed") == ["poptarts0"]]
-    assert carry and "too narrow for the aperture to carry" in carry[0]["message"]
+    assert carry and Hold.WIDE in carry[0]["message"]
 
 
 def test_a_box_is_carried_only_where_its_narrower_side_fills_enough_of_the_hand(every_aperture):
     """The closing fingers turn a box held corner-first until a pair of faces lies against them: in MuJoCo a
     juice box held diagonally at 0.22 m turned and fell out in the carry, 8 trials of 8.  Its narrower side
-    (3.9 cm) counts: at 0.22 m it is refused; a Pop-Tarts box (9.3 cm) is not."""
-    from pushgrasp_ros.planning.place import Hold, PlaceTask
+    (3.9 cm) counts: at 0.22 m it is refused; a Pop-Tarts box (9.3 cm) is not.  The rearrangement's
+    pick-and-place searches only the apertures that can carry it, so no full check is spent on the others."""
+    from pushgrasp_ros.planning.place import Hold, PlaceOptions, PlaceTask, holdable_apertures
     from pushgrasp_ros.planning.planner import Task
 
     planner = every_aperture
-    p = planner
-    task = Task(data=PlaceTask(None), **Rearranger(p)._stages[ActionKind.PICK_AND_PLACE])  # the rearrangement's own stages
-    for dims, refused in (({"x": 0.039, "y": 0.058, "z": 0.113}, True), ({"x": 0.093, "y": 0.097, "z": 0.141}, False)):
+    stages = Rearranger(planner)._stages[ActionKind.PICK_AND_PLACE]  # the rearrangement's own stages
+    juice_box, poptarts = {"x": 0.039, "y": 0.058, "z": 0.113}, {"x": 0.093, "y": 0.097, "z": 0.141}
+    for dims, refused in ((juice_box, True), (poptarts, False)):
         scene = parse_scene({"objects": [{"id": "o", "shape": "box", "dims": dims, "pose": [0.6, -0.05, 0.785], "sigma": [0.003, 0.003, 0.0]}], "goal": "o"})
-        res = planner.plan(scene, seed=0, overrides={"apertures": (0.22,), "time_budget": 60.0, "max_full_checks": 6}, task=task)
-        assert (res.rejects.get(Hold.NARROW, 0) > 0) is refused, (dims, res.rejects, res.message)
+        over = {"apertures": (0.22,), "time_budget": 60.0, "max_full_checks": 6}
+        res = planner.plan(scene, seed=0, overrides=over, task=Task(data=PlaceTask(None), **stages))
         assert res.ok is not refused, res.message
+        if refused:
+            assert res.full_checks == 0 and "an aperture that can carry it" in res.message, res.message
+            # The hold check itself refuses it too, where a search offers it the aperture.
+            plain = planner.plan(scene, seed=0, overrides=over, task=Task(data=PlaceTask(None), **{**stages, "generator": None}))
+            assert not plain.ok and plain.rejects.get(Hold.NARROW, 0) > 0, (plain.rejects, plain.message)
+    solid = parse_scene({"objects": [{"id": "o", "shape": "box", "dims": juice_box, "pose": [0.6, 0, 0]}], "goal": "o"}).object("o").solid
+    assert holdable_apertures(solid, planner.robot.config.hand.apertures, PlaceOptions()) == [0.12]
 
 
 def _sweep(planner, spec: dict, support_friction: float):
