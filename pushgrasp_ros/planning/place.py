@@ -37,11 +37,14 @@ class PlaceOptions:
     other object's samples; max_spots: spots checked in full; drop: height (m) above
     the table where the object is let go; palm_gap: how far (m) from the palm a held
     sample's nearest face may end (MuJoCo: a Pop-Tarts box whose face ended 1.8 cm out at
-    0.22 was flung out by the closing fingers, every trial), and max_width_ratio the widest the object may be across the hand, as
+    0.22 was flung out by the closing fingers, every trial), and max_width_ratio the widest a box may be across the hand, as
     a fraction of the aperture (:class:`Hold`; MuJoCo: a crackers box 0.162 m across at
-    0.22 and a bottle 0.072 m across at 0.14 were squeezed out, cans 0.066 m at 0.22 held),
-    min_width_ratio the narrowest, a box by its narrower side (a juice box 0.039-0.058 m
-    across at 0.26 slipped out in the carry);
+    0.22 was squeezed out; held within ``palm_gap`` of the palm, a Pop-Tarts box 0.097-0.112 m
+    across at 0.22 in 17 trials of 20, a juice box 0.047-0.061 m across at 0.12 in 20 of 20),
+    max_width_ratio_round the widest a cylinder may be (held within ``palm_gap``, a fuze bottle
+    0.072 m across at 0.12 and at 0.14 in 30 trials of 30 each, at two places: the fingers close on it along its normals,
+    where they turn a box by its corners), min_width_ratio the narrowest, a box by its narrower
+    side (a juice box 0.039-0.058 m across at 0.26 slipped out in the carry);
     stall_margin: how far (rad) past its contact each finger is checked (:class:`CloseToStall`)."""
 
     grid: float = 0.03
@@ -52,6 +55,7 @@ class PlaceOptions:
     drop: float = 0.03
     palm_gap: float = 0.01
     max_width_ratio: float = 0.5
+    max_width_ratio_round: float = 0.6
     min_width_ratio: float = 0.28
     stall_margin: float = 0.3
 
@@ -110,7 +114,13 @@ def holdable_apertures(solid, apertures, opts: PlaceOptions) -> list[float]:
     too wide, never holds it.  A pick-and-place searches only these (a juice box 3.9 cm across
     holds at 0.12 m of the BarrettHand's six apertures)."""
     narrow = 2.0 * half_width(footprint_of(solid))
-    return [float(a) for a in apertures if opts.min_width_ratio * a <= narrow <= opts.max_width_ratio * a]
+    return [float(a) for a in apertures if opts.min_width_ratio * a <= narrow <= widest_ratio(solid, opts) * a]
+
+
+def widest_ratio(solid, opts: PlaceOptions) -> float:
+    """The widest ``solid`` may be across the hand, as a fraction of the aperture: a cylinder's
+    (``max_width_ratio_round``) or a box's (``max_width_ratio``)."""
+    return opts.max_width_ratio_round if solid.footprint_vertices() is None else opts.max_width_ratio
 
 
 def palm_gaps(solid, held: np.ndarray, palm: np.ndarray, v_hat: np.ndarray) -> np.ndarray:
@@ -176,7 +186,7 @@ class Hold(Stage):
         # Its width across the hand wherever it is held: a wide box (crackers, 16 cm across at an
         # aperture of 0.22 m) is squeezed out by the closing fingertips in MuJoCo.
         widths = [float(np.ptp(ctx.goal.solid.outline(p) @ draft.left)) for p in held]
-        if max(widths) > opts.max_width_ratio * draft.aperture:
+        if max(widths) > widest_ratio(ctx.goal.solid, opts) * draft.aperture:
             return self.reject(self.WIDE)
         # The closing fingers turn a box held corner-first until a pair of its faces lies against
         # them (MuJoCo: a juice box held diagonally at 0.22 m turned and fell out in the carry, 8 of

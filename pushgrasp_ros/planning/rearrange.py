@@ -49,7 +49,7 @@ from pushgrasp_ros.mechanics.topple import footprint_of, half_width
 from pushgrasp_ros.planning.actions import ActionKind, sequence_estimate
 from pushgrasp_ros.planning.negative import NegativeRegion, RegionUnion
 from pushgrasp_ros.planning.options import Outcome, PlannerKind
-from pushgrasp_ros.planning.place import CloseToStall, Hold, HoldableCandidates, Place, PlaceTask, holdable_apertures
+from pushgrasp_ros.planning.place import CloseToStall, Hold, HoldableCandidates, Place, PlaceTask, holdable_apertures, widest_ratio
 from pushgrasp_ros.planning.planner import STAGES, Planner, Task
 from pushgrasp_ros.planning.result import PlanResult
 from pushgrasp_ros.planning.stages import Approach, CollisionEstimate, PushPath, PushSweep
@@ -329,7 +329,7 @@ class Rearranger:
         narrow = 2.0 * half_width(footprint_of(o.solid))
         return (
             f"hold: {o.id!r} cannot be carried at any aperture of {aps}: its narrower side, {narrow:.3f} m, must be "
-            f"{opts.min_width_ratio}-{opts.max_width_ratio} of the aperture"
+            f"{opts.min_width_ratio}-{widest_ratio(o.solid, opts)} of the aperture"
         )
 
     def _answer(self, node: _Node, tried: list, scene: Scene) -> PlanResult:

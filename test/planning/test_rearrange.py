@@ -420,3 +420,18 @@ def test_a_sweep_that_only_the_hand_at_its_narrowest_fits(every_aperture):
     assert sweeps and math.isclose(sweeps[0].push.aperture, planner.robot.hand.min_aperture), [(a.kind, a.object_id) for a in res.actions]
     wide = Rearranger(planner, RearrangeOptions(sweep=SweepOptions(narrowest=False))).plan(scene, seed=0, overrides=over)
     assert not any(a.kind is ActionKind.SWEEP for a in wide.actions), wide.message
+
+
+def test_a_cylinder_is_carried_wider_across_the_hand_than_a_box():
+    """Held against the palm, a fuze bottle 7.2 cm across was carried at 0.12 and 0.14 m in every MuJoCo trial (the
+    fingers close along its normals); a box as wide turns on its corners, and is carried only up to half the aperture."""
+    from pushgrasp_ros.planning.place import PlaceOptions, holdable_apertures, widest_ratio
+
+    doc = {"objects": [{"id": "c", "shape": "cylinder", "dims": {"radius": 0.036, "height": 0.216}, "pose": [0.6, 0.0, 0.0]},
+                       {"id": "b", "shape": "box", "dims": {"x": 0.072, "y": 0.072, "z": 0.2}, "pose": [0.6, 0.3, 0.0]}], "goal": "c"}  # fmt: skip
+    scene, opts = parse_scene(doc), PlaceOptions()
+    cyl, box = scene.object("c").solid, scene.object("b").solid
+    assert widest_ratio(cyl, opts) == opts.max_width_ratio_round > widest_ratio(box, opts) == opts.max_width_ratio
+    apertures = (0.30, 0.26, 0.22, 0.18, 0.14, 0.12)
+    assert holdable_apertures(cyl, apertures, opts) == [0.22, 0.18, 0.14, 0.12]
+    assert holdable_apertures(box, apertures, opts) == [0.22, 0.18]
