@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pushgrasp_ros.mechanics.topple import footprint_of, half_width
+from pushgrasp_ros.mechanics.topple import footprint_of
 from pushgrasp_ros.planning.actions import PoseDistribution
 from pushgrasp_ros.planning.clearance import covering_discs
 from pushgrasp_ros.planning.context import PlanContext
@@ -44,7 +44,12 @@ class PlaceOptions:
     max_width_ratio_round the widest a cylinder may be (held within ``palm_gap``, a fuze bottle
     0.072 m across at 0.12 and at 0.14 in 30 trials of 30 each, at two places: the fingers close on it along its normals,
     where they turn a box by its corners), min_width_ratio the narrowest, a box by its narrower
-    side (a juice box 0.039-0.058 m across at 0.26 slipped out in the carry);
+    side (a juice box 0.039-0.058 m across at 0.26 slipped out in the carry), and
+    min_held_ratio_box the narrowest a box may be across the hand as it is held (MuJoCo, bench
+    clutter: a juice box held by its 3.9 cm side at 0.12, 0.325, fell out in 40 trials of 40;
+    by its 5.8 cm side, 0.47-0.51, it was carried in 20 of 20; a fuze bottle at 0.33 in 10 of 10);
+    max_depth how far (m) from the palm the held object may reach (the BarrettHand's fingers,
+    proximal and distal links, 0.125: a crackers box held end-on reached 0.17 and tipped);
     stall_margin: how far (rad) past its contact each finger is checked (:class:`CloseToStall`)."""
 
     grid: float = 0.03
@@ -57,6 +62,8 @@ class PlaceOptions:
     max_width_ratio: float = 0.5
     max_width_ratio_round: float = 0.6
     min_width_ratio: float = 0.28
+    min_held_ratio_box: float = 0.35
+    max_depth: float = 0.125
     stall_margin: float = 0.3
 
 
@@ -108,13 +115,49 @@ def free_spots(ctx: PlanContext, held: np.ndarray, negative: NegativeRegion | No
 
 
 def holdable_apertures(solid, apertures, opts: PlaceOptions) -> list[float]:
-    """The apertures at which ``solid`` can be carried by its width alone, wherever it is held:
-    across the hand it is at least its narrower side (a box turned until a pair of faces lies
-    against the fingers, :class:`Hold`), so an aperture where that side is too narrow, or already
-    too wide, never holds it.  A pick-and-place searches only these (a juice box 3.9 cm across
-    holds at 0.12 m of the BarrettHand's six apertures)."""
-    narrow = 2.0 * half_width(footprint_of(solid))
-    return [float(a) for a in apertures if opts.min_width_ratio * a <= narrow <= widest_ratio(solid, opts) * a]
+    """The apertures at which ``solid`` can be carried by its size alone, whichever way it is held.
+
+    Held against the palm a box lies with one side across the hand and the other along it (a
+    cylinder's diameter both ways): an aperture carries it where, for one of the two, the side
+    across is within the width ratios (:func:`widest_ratio`, :func:`narrowest_ratio`) and the side
+    along reaches no farther than ``max_depth`` from the palm; and its narrower side is at least
+    ``min_width_ratio`` of the aperture (a box held corner-first is turned until a pair of faces
+    lies against the fingers, :class:`Hold`).  A pick-and-place searches only these: a juice box
+    holds at 0.12 m of the BarrettHand's six apertures (its 5.8 cm side across), a crackers box at
+    none (16.2 cm across is too wide; held end-on it reaches past the fingers)."""
+    s1, s2 = sides(solid)
+    lo, hi = narrowest_ratio(solid, opts), widest_ratio(solid, opts)
+
+    def fits(a: float, across: float, along: float) -> bool:
+        return lo * a <= across <= hi * a and along + opts.palm_gap <= opts.max_depth
+
+    return [float(a) for a in apertures if s1 >= opts.min_width_ratio * a and (fits(a, s1, s2) or fits(a, s2, s1))]
+
+
+def sides(solid) -> tuple[float, float]:
+    """A box's footprint sides (m), shorter first; a cylinder's diameter twice."""
+    fp = footprint_of(solid)
+    if np.ndim(fp) == 0:
+        return 2.0 * float(fp), 2.0 * float(fp)
+    s = sorted(float(v) for v in np.ptp(np.asarray(fp, dtype=float), axis=0))
+    return s[0], s[1]
+
+
+def aligned_widths(solid, held: np.ndarray, left: np.ndarray) -> list[float]:
+    """A box's width across the hand (along ``left``) once the closing fingers have turned it
+    until the pair of faces nearest them lies against them, per held pose [n, 3]: the side (of
+    its own frame's two) whose axis is nearer ``left``."""
+    fp = np.asarray(footprint_of(solid), dtype=float)
+    sx, sy = (float(v) for v in np.ptp(fp, axis=0))
+    ang = np.arctan2(left[1], left[0])
+    rel = np.atleast_2d(held)[:, 2] - ang
+    return [sx if abs(math.cos(r)) >= abs(math.sin(r)) else sy for r in rel]
+
+
+def narrowest_ratio(solid, opts: PlaceOptions) -> float:
+    """The narrowest ``solid`` may be across the hand as it is held, as a fraction of the aperture:
+    a box's ``min_held_ratio_box``, a cylinder's ``min_width_ratio``."""
+    return opts.min_width_ratio if solid.footprint_vertices() is None else opts.min_held_ratio_box
 
 
 def widest_ratio(solid, opts: PlaceOptions) -> float:
@@ -177,7 +220,8 @@ class Hold(Stage):
     SHALLOW = "hold: the pushed samples end too far from the palm to carry"
     WIDE = "hold: the object is too wide across the hand to carry"
     NARROW = "hold: the object is too narrow for the aperture to carry"
-    reasons = (SHALLOW, WIDE, NARROW)
+    DEEP = "hold: the object reaches past the fingers"
+    reasons = (SHALLOW, WIDE, NARROW, DEEP)
     longer_may_help = True
 
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
@@ -191,11 +235,20 @@ class Hold(Stage):
         # The closing fingers turn a box held corner-first until a pair of its faces lies against
         # them (MuJoCo: a juice box held diagonally at 0.22 m turned and fell out in the carry, 8 of
         # 8): the narrowest it may end across the hand is its narrower side.
-        if not holdable_apertures(ctx.goal.solid, [draft.aperture], opts):
+        # ... and the closing fingers turn a box until the pair of faces nearest them lies against them
+        # (MuJoCo, bench clutter: a juice box held 7 degrees from its 3.9 cm side across, 4.6 cm wide as
+        # pushed, was turned to 3.9 and fell out): its width across as it ends is that side's.
+        aligned = aligned_widths(ctx.goal.solid, held, draft.left) if ctx.goal.solid.footprint_vertices() is not None else widths
+        if sides(ctx.goal.solid)[0] < opts.min_width_ratio * draft.aperture or min(aligned) < narrowest_ratio(ctx.goal.solid, opts) * draft.aperture:
             return self.reject(self.NARROW)
         h1 = draft.h0 + draft.distance * draft.v_hat
-        if float(np.max(palm_gaps(ctx.goal.solid, held, h1, draft.v_hat))) > ctx.task.data.options.palm_gap:
+        if float(np.max(palm_gaps(ctx.goal.solid, held, h1, draft.v_hat))) > opts.palm_gap:
             return self.reject(self.SHALLOW)
+        # Held end-on, a long box reaches past the fingers (MuJoCo: a crackers box held by its 6.2 cm
+        # end at 0.14 m, 16.2 cm along the hand, turned out of it and tipped, 20 trials of 20).
+        reach = [float(np.max((ctx.goal.solid.outline(p) - h1) @ draft.v_hat)) for p in held]
+        if max(reach) > opts.max_depth:
+            return self.reject(self.DEEP)
         # The close then moves it sideways towards the hand's centre line (MuJoCo: up to 5 cm, the
         # lone finger pushing it against the pair): it is held anywhere between, so both count.
         left = draft.left

@@ -45,11 +45,20 @@ from typing import NamedTuple
 import numpy as np
 
 from pushgrasp_ros.deadline import Deadline, DeadlinePassed, Progress
-from pushgrasp_ros.mechanics.topple import footprint_of, half_width
 from pushgrasp_ros.planning.actions import ActionKind, sequence_estimate
 from pushgrasp_ros.planning.negative import NegativeRegion, RegionUnion
 from pushgrasp_ros.planning.options import Outcome, PlannerKind
-from pushgrasp_ros.planning.place import CloseToStall, Hold, HoldableCandidates, Place, PlaceTask, holdable_apertures, widest_ratio
+from pushgrasp_ros.planning.place import (
+    CloseToStall,
+    Hold,
+    HoldableCandidates,
+    Place,
+    PlaceTask,
+    holdable_apertures,
+    narrowest_ratio,
+    sides,
+    widest_ratio,
+)
 from pushgrasp_ros.planning.planner import STAGES, Planner, Task
 from pushgrasp_ros.planning.result import PlanResult
 from pushgrasp_ros.planning.stages import Approach, CollisionEstimate, PushPath, PushSweep
@@ -326,10 +335,11 @@ class Rearranger:
         aps = self.planner.apertures(o.spec)
         if holdable_apertures(o.solid, aps, opts):
             return None
-        narrow = 2.0 * half_width(footprint_of(o.solid))
+        s1, s2 = sides(o.solid)
         return (
-            f"hold: {o.id!r} cannot be carried at any aperture of {aps}: its narrower side, {narrow:.3f} m, must be "
-            f"{opts.min_width_ratio}-{widest_ratio(o.solid, opts)} of the aperture"
+            f"hold: {o.id!r} cannot be carried at any aperture of {aps}: held by one side across the hand ({s1:.3f} or {s2:.3f} m), "
+            f"that side must be {narrowest_ratio(o.solid, opts)}-{widest_ratio(o.solid, opts)} of the aperture and the other reach at most "
+            f"{opts.max_depth} m from the palm"
         )
 
     def _answer(self, node: _Node, tried: list, scene: Scene) -> PlanResult:

@@ -164,10 +164,8 @@ def every_aperture():
 
 
 def test_a_scene_that_only_a_sweep_frees(every_aperture):
-    """A crackers box across the goal's front, two fuze bottles beside: pushed, it turns its 16 cm face to the
-    palm, too wide across the hand to carry at every aperture; it is swept aside."""
-    from pushgrasp_ros.planning.place import Hold
-
+    """A crackers box across the goal's front, two fuze bottles beside: no aperture carries it (16.2 cm across
+    the hand is too wide; held end-on it reaches past the fingers), so it is swept aside."""
     planner = every_aperture
     objs = [dict(BOTTLE, id="bottle", pose=[0.78, 0.0, 0.0], sigma=[0.01, 0.01, 0.0]), dict(CRACKERS, id="front", pose=[0.66, 0.0, 0.0], sigma=[0.005, 0.005, 0.0])]
     objs += [dict(FUZE, id=f"side{k}", pose=[0.80, s * 0.15, 0.0], sigma=[0.005, 0.005, 0.0]) for k, s in enumerate((1, -1))]
@@ -175,7 +173,7 @@ def test_a_scene_that_only_a_sweep_frees(every_aperture):
     assert planner.plan(scene).outcome is Outcome.NO_PLAN
     carry = Rearranger(planner, RearrangeOptions(kinds=(ActionKind.PICK_AND_PLACE,))).plan(scene, overrides={"time_budget": 30.0})
     assert carry.outcome is Outcome.NO_PLAN, [a.kind for a in carry.actions]
-    assert any(Hold.WIDE in t["message"] for t in carry.tried if t["actions"][-1:] == ["pick_and_place front"]), carry.tried
+    assert any("cannot be carried at any aperture" in t["message"] for t in carry.tried if t["actions"][-1:] == ["pick_and_place front"]), carry.tried
     res = Rearranger(planner).plan(scene, overrides={"time_budget": 30.0})
     assert res.ok, res.message
     sweep = res.actions[0]
@@ -424,7 +422,8 @@ def test_a_sweep_that_only_the_hand_at_its_narrowest_fits(every_aperture):
 
 def test_a_cylinder_is_carried_wider_across_the_hand_than_a_box():
     """Held against the palm, a fuze bottle 7.2 cm across was carried at 0.12 and 0.14 m in every MuJoCo trial (the
-    fingers close along its normals); a box as wide turns on its corners, and is carried only up to half the aperture."""
+    fingers close along its normals); a box as wide turns on its corners, and is carried only up to half the aperture,
+    and no narrower than 0.35 of it as it is held (a juice box held by its 3.9 cm side at 0.12 m fell out)."""
     from pushgrasp_ros.planning.place import PlaceOptions, holdable_apertures, widest_ratio
 
     doc = {"objects": [{"id": "c", "shape": "cylinder", "dims": {"radius": 0.036, "height": 0.216}, "pose": [0.6, 0.0, 0.0]},
@@ -434,4 +433,31 @@ def test_a_cylinder_is_carried_wider_across_the_hand_than_a_box():
     assert widest_ratio(cyl, opts) == opts.max_width_ratio_round > widest_ratio(box, opts) == opts.max_width_ratio
     apertures = (0.30, 0.26, 0.22, 0.18, 0.14, 0.12)
     assert holdable_apertures(cyl, apertures, opts) == [0.22, 0.18, 0.14, 0.12]
-    assert holdable_apertures(box, apertures, opts) == [0.22, 0.18]
+    assert holdable_apertures(box, apertures, opts) == [0.18]
+
+
+def test_a_box_held_end_on_reaching_past_the_fingers_is_not_carried(every_aperture):
+    """A crackers box pushed by its 6.2 cm end at 0.14 m is narrow enough across the hand, but 16.2 cm along it
+    reaches past the fingers (0.125 m): MuJoCo turned it out of the hand, every trial.  The hold check refuses it
+    where a search offers that aperture, and no aperture carries it."""
+    from pushgrasp_ros.planning.place import Hold, PlaceOptions, PlaceTask, holdable_apertures
+    from pushgrasp_ros.planning.planner import Task
+
+    planner = every_aperture
+    stages = {**Rearranger(planner)._stages[ActionKind.PICK_AND_PLACE], "generator": None}  # the hold check itself
+    doc = {"objects": [dict(CRACKERS, id="o", pose=[0.55, -0.1, math.pi / 2], sigma=[0.003, 0.003, 0.0])], "goal": "o", "samples": 20}
+    scene = parse_scene(doc)
+    res = planner.plan(scene, seed=0, overrides={"apertures": (0.14,), "time_budget": 60.0, "max_full_checks": 6}, task=Task(data=PlaceTask(None), **stages))
+    assert not res.ok and res.rejects.get(Hold.DEEP, 0) > 0, (res.rejects, res.message)
+    assert holdable_apertures(scene.object("o").solid, planner.robot.config.hand.apertures, PlaceOptions()) == []
+
+
+def test_a_held_box_counts_the_side_the_closing_fingers_turn_against_them():
+    """7 degrees off its 3.9 cm side across, a juice box is 4.6 cm wide as pushed; the fingers turn it flush, 3.9 cm."""
+    from pushgrasp_ros.planning.place import aligned_widths
+
+    box = parse_scene({"objects": [{"id": "b", "shape": "box", "dims": {"x": 0.039, "y": 0.058, "z": 0.113}, "pose": [0.6, 0.0, 0.0]}], "goal": "b"}).object("b").solid
+    left = np.array([0.0, 1.0])  # the hand pushes along +x
+    held = np.array([[0.6, 0.0, math.pi / 2 + math.radians(7)], [0.6, 0.0, math.radians(-7)], [0.6, 0.0, math.pi / 4 + 0.01]])
+    assert float(np.ptp(box.outline(held[0]) @ left)) == pytest.approx(0.046, abs=0.001)
+    assert aligned_widths(box, held, left) == pytest.approx([0.039, 0.058, 0.039])
