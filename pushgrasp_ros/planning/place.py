@@ -46,8 +46,9 @@ class PlaceOptions:
     where they turn a box by its corners), min_width_ratio the narrowest, a box by its narrower
     side (a juice box 0.039-0.058 m across at 0.26 slipped out in the carry), and
     min_held_ratio_box the narrowest a box may be across the hand as it is held (MuJoCo, bench
-    clutter: a juice box held by its 3.9 cm side at 0.12, 0.325, fell out in 40 trials of 40;
-    by its 5.8 cm side, 0.47-0.51, it was carried in 20 of 20; a fuze bottle at 0.33 in 10 of 10);
+    clutter: two plans that held a juice box by its 3.9 cm side at 0.12, 0.325, failed all 40 trials,
+    the box fallen in 6 of the 8 traced; alone, by its 5.8 cm side, 0.47-0.51, it was carried in 20
+    of 20; a fuze bottle at 0.33 in 10 of 10);
     max_depth how far (m) from the palm the held object may reach (the BarrettHand's fingers,
     proximal and distal links, 0.125: a crackers box held end-on reached 0.17 and tipped);
     stall_margin: how far (rad) past its contact each finger is checked (:class:`CloseToStall`)."""
