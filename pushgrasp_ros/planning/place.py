@@ -42,7 +42,7 @@ class PlaceOptions:
     0.22 was squeezed out; held within ``palm_gap`` of the palm, a Pop-Tarts box 0.097-0.112 m
     across at 0.22 in 17 trials of 20, a juice box 0.047-0.061 m across at 0.12 in 20 of 20),
     max_width_ratio_round the widest a cylinder may be (held within ``palm_gap``, a fuze bottle
-    0.072 m across at 0.12 and at 0.14 in 30 trials of 30 each, at two places: the fingers close on it along its normals,
+    0.072 m across at 0.12 and at 0.14 in 40 and 50 trials of as many, at two places: the fingers close on it along its normals,
     where they turn a box by its corners), min_width_ratio the narrowest, a box by its narrower
     side (a juice box 0.039-0.058 m across at 0.26 slipped out in the carry), and
     min_held_ratio_box the narrowest a box may be across the hand as it is held (MuJoCo, bench
@@ -135,21 +135,26 @@ def holdable_apertures(solid, apertures, opts: PlaceOptions) -> list[float]:
     return [float(a) for a in apertures if s1 >= opts.min_width_ratio * a and (fits(a, s1, s2) or fits(a, s2, s1))]
 
 
-def sides(solid) -> tuple[float, float]:
-    """A box's footprint sides (m), shorter first; a cylinder's diameter twice."""
+def _extents(solid) -> tuple[float, float]:
+    """A box's footprint sides (m) along its own x and y; a cylinder's diameter twice."""
     fp = footprint_of(solid)
     if np.ndim(fp) == 0:
         return 2.0 * float(fp), 2.0 * float(fp)
-    s = sorted(float(v) for v in np.ptp(np.asarray(fp, dtype=float), axis=0))
-    return s[0], s[1]
+    sx, sy = (float(v) for v in np.ptp(np.asarray(fp, dtype=float), axis=0))
+    return sx, sy
+
+
+def sides(solid) -> tuple[float, float]:
+    """A box's footprint sides (m), shorter first; a cylinder's diameter twice."""
+    a, b = _extents(solid)
+    return min(a, b), max(a, b)
 
 
 def aligned_widths(solid, held: np.ndarray, left: np.ndarray) -> list[float]:
     """A box's width across the hand (along ``left``) once the closing fingers have turned it
     until the pair of faces nearest them lies against them, per held pose [n, 3]: the side (of
     its own frame's two) whose axis is nearer ``left``."""
-    fp = np.asarray(footprint_of(solid), dtype=float)
-    sx, sy = (float(v) for v in np.ptp(fp, axis=0))
+    sx, sy = _extents(solid)
     ang = np.arctan2(left[1], left[0])
     rel = np.atleast_2d(held)[:, 2] - ang
     return [sx if abs(math.cos(r)) >= abs(math.sin(r)) else sy for r in rel]
