@@ -43,6 +43,10 @@ def seed_ompl(seed: int) -> int:
     return int(seed)
 
 
+#: ``ApproachOptions.shortcut``'s choices.
+SHORTCUTS = ("farthest", "rope")
+
+
 class ApproachStatus(enum.Enum):
     SUCCESS = "success"
     START_INVALID = "start_invalid"
@@ -59,8 +63,11 @@ class ApproachOptions:
     space's extent: about 2.5 rad for the WAM; 0.5 rad halves the solve time of
     ``bench robot``'s problems, at the same success and shorter paths);
     resolution: edge checking resolution (fraction of the space extent);
-    simplify: shorten the path (OMPL PathSimplifier's ropeShortcutPath); seed: OMPL's seed,
-    set before every plan (see :func:`seed_ompl`).
+    simplify: shorten the path; shortcut: how (``"farthest"``: from each kept state, straight
+    to the farthest later state that a valid motion reaches, :func:`farthest_shortcuts`;
+    ``"rope"``: OMPL PathSimplifier's ropeShortcutPath, 4 % shorter paths on ``bench robot``'s
+    problems in about twice the time); seed: OMPL's seed, set before every plan (see
+    :func:`seed_ompl`).
     """
 
     time_limit: float = 1.0
@@ -68,11 +75,14 @@ class ApproachOptions:
     range: float = 0.5
     resolution: float = 0.002
     simplify: bool = True
+    shortcut: str = "farthest"
     seed: int = 0
 
     def __post_init__(self) -> None:
         if not (self.time_limit > 0 and self.max_iterations > 0 and 0 < self.resolution <= 0.05):
             raise ValueError("ApproachOptions: time_limit and max_iterations must be > 0, resolution in (0, 0.05]")
+        if self.shortcut not in SHORTCUTS:
+            raise ValueError(f"ApproachOptions: shortcut must be one of {SHORTCUTS}, got {self.shortcut!r}")
 
 
 @dataclass(frozen=True)
@@ -86,6 +96,23 @@ class ApproachResult:
     @property
     def ok(self) -> bool:
         return self.status is ApproachStatus.SUCCESS
+
+
+def farthest_shortcuts(si, states: list) -> list:
+    """The path through ``states`` (valid motions from each to the next) with every detour cut:
+    from the start, straight to the farthest later state that a valid motion reaches, and on from
+    there, to the goal.  Each motion is checked by OMPL's motion validator in one native call (its
+    states at the checking resolution, the middle first, so a blocked shortcut is found in a few
+    checks).  ``bench robot``: half the time of ropeShortcutPath, paths 4 % longer (median 2.67
+    against 2.55 rad)."""
+    keep, i = [states[0]], 0
+    while i < len(states) - 1:
+        j = len(states) - 1
+        while j > i + 1 and not si.checkMotion(states[i], states[j]):
+            j -= 1
+        keep.append(states[j])
+        i = j
+    return keep
 
 
 def plan_approach(
@@ -163,12 +190,15 @@ def plan_approach(
         return ApproachResult(ApproachStatus.NO_PATH, np.zeros((0, robot.n_arm)), t_solve, 0.0, f"RRTConnect found no path within {limit:.3g} s / {opts.max_iterations} iterations")
     t1 = time.perf_counter()
     path = ss.getSolutionPath()
-    if opts.simplify:
+    states = [path.getState(k) for k in range(path.getStateCount())]
+    if opts.simplify and opts.shortcut == "farthest":
+        states = farthest_shortcuts(ss.getSpaceInformation(), states)
+    elif opts.simplify:
         # Rope shortcutting alone: with RRTConnect's 0.5 rad steps, paths as short as vertex
         # reduction then rope shortcutting gave (median 2.51-2.61 rad against 2.55-2.59 on
         # `bench robot`'s problems), in about 60 % of the time.
-        ps = og.PathSimplifier(ss.getSpaceInformation())
-        ps.ropeShortcutPath(path)
+        og.PathSimplifier(ss.getSpaceInformation()).ropeShortcutPath(path)
+        states = [path.getState(k) for k in range(path.getStateCount())]
+    pts = np.array([[s[i] for i in range(robot.n_arm)] for s in states])
     t_simp = time.perf_counter() - t1
-    pts = np.array([[path.getState(k)[i] for i in range(robot.n_arm)] for k in range(path.getStateCount())])
     return ApproachResult(ApproachStatus.SUCCESS, pts, t_solve, t_simp, f"{len(pts)} waypoints")

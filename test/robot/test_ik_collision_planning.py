@@ -166,6 +166,36 @@ def test_planned_approach_valid_and_trajectory_within_limits(robot, scene):
         assert not scene.in_collision(robot.full_q(p[:7], p[7:])) or p is traj.positions[-1]
 
 
+def _length(path) -> float:
+    return float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
+
+
+def test_the_farthest_shortcut_keeps_a_valid_path_no_longer_than_the_search_found(robot, scene):
+    """Each kept motion is collision-free when checked finely, and the path is no longer than
+    the RRT's own; where nothing is in the way the shortcut is one straight motion."""
+    home = np.array(robot.config.home_joints)
+    z = robot.config.table.height + robot.config.push_height
+    accept = lambda q: not scene.in_collision(robot.full_q(q, A))  # noqa: E731
+    for k, (x, y, yaw) in enumerate([(0.5, 0.0, 0.3), (0.62, 0.1, -0.4), (0.45, -0.12, 0.5)]):
+        goal = solve_ik(robot, push_tool_pose(x, y, yaw, z), home, hand_q=A, accept=accept, rng=np.random.default_rng(k)).arm_q
+        raw = plan_approach(scene, home, goal, A, ApproachOptions(seed=k, simplify=False))
+        cut = plan_approach(scene, home, goal, A, ApproachOptions(seed=k))
+        assert raw.ok and cut.ok
+        assert cut.path.shape[0] <= raw.path.shape[0] and _length(cut.path) <= _length(raw.path) + 1e-9
+        np.testing.assert_allclose(cut.path[[0, -1]], [home, goal], atol=1e-9)
+        for a, b in zip(cut.path[:-1], cut.path[1:], strict=True):
+            for t in np.linspace(0, 1, int(np.ceil(np.max(np.abs(b - a)) / 0.005)) + 1):
+                assert not scene.in_collision(robot.full_q(a + t * (b - a), A))
+    free = CollisionScene(robot, include_table=False)
+    goal = solve_ik(robot, push_tool_pose(0.5, 0.0, 0.3, z), home, hand_q=A).arm_q
+    assert plan_approach(free, home, goal, A, ApproachOptions(seed=0)).path.shape[0] == 2
+
+
+def test_an_unknown_shortcut_is_named():
+    with pytest.raises(ValueError, match="shortcut must be one of .*'bogus'"):
+        ApproachOptions(shortcut="bogus")
+
+
 def test_invalid_goal_is_reported_as_such(robot, scene):
     q_bad = np.array([0.0, 1.5, 0.0, 1.0, 0.0, 0.5, 0.0])  # forearm through the table
     res = plan_approach(scene, np.array(robot.config.home_joints), q_bad, A)
