@@ -422,8 +422,7 @@ class CollisionEstimate(Stage):
     reasons = (ABOVE,)
 
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
-        robot = ctx.robot
-        Q = np.array([robot.full_q(p[: len(robot.arm_q_idx)], p[len(robot.arm_q_idx) :]) for p in draft.trajectory.positions])
+        Q = ctx.robot.full_q_batch(draft.trajectory.positions)
         col = ctx.risk.estimate(Q, deadline=ctx.deadline)
         if ctx.options.checks == "risk":  # the upper end of its 95 % interval, not the mean
             col = upper_bound(col, ctx.risk.n)

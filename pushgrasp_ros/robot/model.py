@@ -210,6 +210,15 @@ class RobotModel:
         q[self.hand_q_idx] = hand_q
         return q
 
+    def full_q_batch(self, positions: np.ndarray) -> np.ndarray:
+        """Pinocchio ``q`` [n, nq] of trajectory positions [n, n_arm + hand joints] (arm, then hand), as :meth:`full_q` of each."""
+        P = np.asarray(positions, dtype=float)
+        n_arm = len(self.arm_q_idx)
+        Q = np.zeros((len(P), self.model.nq))
+        Q[:, self.arm_q_idx] = P[:, :n_arm]
+        Q[:, self.hand_q_idx] = P[:, n_arm:]
+        return Q
+
     def within_limits(self, arm_q: np.ndarray, tol: float = 1e-9) -> bool:
         return bool(np.all(arm_q >= self.limits.lower - tol) and np.all(arm_q <= self.limits.upper + tol))
 

@@ -7,7 +7,12 @@ other plans in the process.  Each field is
 compared with a tolerance of 1e-9 on numbers and exactly elsewhere, and a
 failure lists every field that differs.
 
-Recorded values change only for a reason a commit names.  Last: OMPL seeded
+Recorded values change only for a reason a commit names.  Last: the approach's
+path shortened by the farthest-reach shortcut in place of OMPL's rope
+shortcutting: each plan's approach stage alone differs (the push-grasp's 41 ms
+shorter, 492 trajectory points where it had 494; the static grasp's 2 ms
+longer); pushes, estimates, candidate counts, rejects and messages are as
+before.  Before that: OMPL seeded
 before every approach, from the plan's seed: the static grasp's approach (the
 second plan of the process, which had run on from the first plan's stream,
 seed 0) is now seed 3's own, 397 trajectory points where it had 390; the
