@@ -19,7 +19,6 @@
 from __future__ import annotations
 
 import math
-import threading
 import time
 from dataclasses import dataclass, field
 
@@ -215,16 +214,15 @@ class CollisionScene:
         """Free this scene's pinocchio and Coal data a piece at a time, yielding the GIL between:
         freeing the pair data of a scene of many samples takes tens of milliseconds, with the GIL
         held, while the node's other threads (a cancel request) wait.  The scene is unusable after.
-        A process of one thread (the CLI, a benchmark) has nobody to yield to and does not sleep
-        (1.6 ms a plan of Table I)."""
+        ``sleep(0)`` releases the GIL, and a thread that has waited for it past the switch interval
+        (5 ms) has asked for it, so it takes it there; ``sleep(1e-4)`` slept 0.16 ms a piece, 1.6 ms a
+        plan of Table I."""
         for _, inside in self._groups or []:
             inside.release()
-        others = threading.active_count() > 1
         for attr in ("_pool", "_gdata", "_bp", "_groups", "gmodel"):
             if getattr(self, attr, None) is not None:
                 setattr(self, attr, None)
-                if others:
-                    time.sleep(1e-4)
+                time.sleep(0)
 
     def _robot_geometry(self):
         """The robot's shapes alone and their data (no pairs: cheap to make, unlike :attr:`gdata`
