@@ -198,7 +198,7 @@ def simulate_plan(robot, scene, plan: dict, goal: str, trials: int, seed: int, o
         "capture_estimate": plan.get("capture_estimate"),
         "settings": {
             "object_mass": list(opts.object_mass), "table_friction": list(opts.table_friction), "finger_friction": list(opts.finger_friction),
-            **gains, "timestep": opts.timestep, "tracking_bound": opts.tracking_bound,
+            **gains, "timestep": opts.timestep, "impratio": opts.impratio, "tracking_bound": opts.tracking_bound,
         },  # fmt: skip
         "runs": runs,
     }

@@ -62,6 +62,12 @@ class SimOptions:
     lifted_above: float = 0.05  # m the goal must rise above its resting height
     obstacle_moved: float = 0.02  # m an obstacle may be displaced
     tracking_bound: float = 0.05  # rad, largest arm joint error over the run
+    #: MuJoCo's ratio of frictional to normal constraint impedance, with elliptic cones: 10 keeps a
+    #: sticking contact from creeping, as the capture validation's pushes have it
+    #: (:mod:`~pushgrasp_ros.validation.mujoco_capture`).  At MuJoCo's default, 1, a lone soup can
+    #: (r 3.3 cm, h 10.1 cm) crept out of the BarrettHand's closed fingers 1.8 s into every lift,
+    #: held by 60 N a finger at friction 0.77 (0 of 10 at every aperture; 6 of 6 at 10).
+    impratio: float = 10.0
 
     def __post_init__(self) -> None:
         for name in ("object_mass", "table_friction", "finger_friction"):
@@ -70,6 +76,8 @@ class SimOptions:
                 raise ValueError(f"SimOptions.{name} must be a range lo <= hi, got {(lo, hi)}")
         if not (0 < self.timestep <= 0.01):
             raise ValueError("SimOptions.timestep must be in (0, 0.01] s")
+        if not (math.isfinite(self.impratio) and self.impratio >= 1.0):
+            raise ValueError(f"SimOptions.impratio must be at least 1, got {self.impratio}")
 
 
 @dataclass
@@ -226,6 +234,7 @@ def build_world(robot, scene, poses: dict[str, np.ndarray] | None = None, rng: n
     n_arm = len(ARM_JOINTS)
     spec.option.timestep = opts.timestep
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = opts.impratio
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     # Mounting: the URDF's root body where config/robots/wam_barrett.yaml puts the base.
     x, y, z, yaw = robot.config.base
