@@ -6,7 +6,8 @@ kind               what the robot does (stages of its trajectory)
 ``push_grasp``     push the object into the open hand, close, lift (the goal's
                    grasp, paper Algorithm 1): open, approach, push, close, lift
 ``sweep``          push an obstacle sideways with the side of the open hand,
-                   then rise clear: open, approach, sweep, retreat
+                   then rise clear: open, approach, sweep, retreat (the swept
+                   object may nudge the goal by up to 1.5 cm: ``nudged``)
 ``pick_and_place`` push-grasp an obstacle, lift it, carry it to a free part of
                    the table, put it down, open, rise: open, approach, push,
                    close, lift, carry, place, release, retreat
@@ -97,6 +98,9 @@ class Action:
     place: tuple[float, float, float] | None = None
     message: str = ""
     timing: dict[str, float] = field(default_factory=dict)
+    #: Other objects the action moves on the way, each one's pose distribution afterwards (a sweep
+    #: that nudges the goal: :class:`~pushgrasp_ros.planning.sweep.SweepMechanics`).
+    nudged: dict[str, PoseDistribution] = field(default_factory=dict)
 
     @property
     def success_estimate(self) -> float:
@@ -124,6 +128,8 @@ class Action:
             "push": None if self.push is None else push_json(self.push),
             "timing_s": {k: round(v, 6) for k, v in self.timing.items()},
         }
+        if self.nudged:
+            doc["nudged"] = {k: v.to_json() for k, v in self.nudged.items()}
         return doc
 
 

@@ -121,14 +121,14 @@ def covering_discs(o: SceneObject, poses: np.ndarray) -> tuple[np.ndarray, np.nd
     return o.solid.covering_discs(poses)
 
 
-def clear_of_others(ctx, obj: SceneObject, poses: np.ndarray, spacing: float) -> np.ndarray:
-    """Per pose [n, 3] of ``obj``: its footprint more than ``spacing`` (m) from every sample of every other object of the scene."""
+def clear_of_others(ctx, obj: SceneObject, poses: np.ndarray, spacing: float, skip: str | None = None) -> np.ndarray:
+    """Per pose [n, 3] of ``obj``: its footprint more than ``spacing`` (m) from every sample of every other object of the scene (but ``skip``)."""
     poses = np.asarray(poses, dtype=float).reshape(-1, 3)
     xy, r = covering_discs(obj, poses)
     k = len(xy) // max(1, len(poses))  # discs per pose
     ok = np.ones(len(poses), dtype=bool)
     for o in ctx.scene.objects:
-        if o.id == obj.id:
+        if o.id in (obj.id, skip):
             continue
         oxy, orad = covering_discs(o, ctx.distinct[o.id])
         if len(oxy):

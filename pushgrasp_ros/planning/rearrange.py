@@ -235,7 +235,7 @@ class Rearranger:
             obj, rest = blocking[0], tuple(blocking[1:])
             for kind in self.options.kinds:
                 prefer = hint[1] if hint is not None and hint[0] is kind else None
-                res = self._move(node, obj, kind, negative, seed, ov, deadline, prefer)
+                res = self._move(node, obj, kind, negative, seed, ov, deadline, prefer, goal_id)
                 runs.append(res)
                 tried.append(entry([*names(node.actions), f"{kind.value} {obj}"], res))
                 if res.ok:
@@ -257,7 +257,7 @@ class Rearranger:
         out = []
         done = names(node.actions)
         for c in [b for b in ranked_blockers(failed, obj, node.scene) if b != goal_id][: self.options.way_blockers]:
-            relaxed = self._move(replace(node, scene=without(node.scene, [c])), obj, kind, negative, seed, ov, deadline)
+            relaxed = self._move(replace(node, scene=without(node.scene, [c])), obj, kind, negative, seed, ov, deadline, goal=goal_id)
             runs.append(relaxed)
             tried.append(entry([*done, f"{kind.value} {obj}"], relaxed, relaxed=[c]))
             if not relaxed.ok:
@@ -265,7 +265,7 @@ class Rearranger:
             region = RegionUnion(negative, NegativeRegion.of_plans(self.planner.robot, node.scene.table, [relaxed]))
             pending = _Pending(negative, (obj, *[o for o in rest if o != c]), (kind, relaxed.draft.cand))
             for k2 in self.options.kinds:
-                res = self._move(node, c, k2, region, seed, ov, deadline)
+                res = self._move(node, c, k2, region, seed, ov, deadline, goal=goal_id)
                 runs.append(res)
                 tried.append(entry([*done, f"{k2.value} {c}"], res, clears=f"{kind.value} {obj}"))
                 if res.ok:
@@ -273,10 +273,14 @@ class Rearranger:
         return out
 
     def _child(self, node: _Node, obj: str, a, pending) -> _Node:
-        """The node after move ``a`` of ``obj``: the object at its new distribution, the arm and hand where ``a`` left them."""
+        """The node after move ``a`` of ``obj``: the object at its new distribution (and each object it
+        nudged at its own), the arm and hand where ``a`` left them."""
         n_arm = len(self.planner.robot.arm_q_idx)
         end = a.trajectory.positions[-1]
-        return _Node(moved(node.scene, obj, a.after), [*node.actions, a], end[:n_arm], end[n_arm:], pending=pending)
+        scene = moved(node.scene, obj, a.after)
+        for other, after in a.nudged.items():
+            scene = moved(scene, other, after)
+        return _Node(scene, [*node.actions, a], end[:n_arm], end[n_arm:], pending=pending)
 
     def _regions(self, node: _Node, goal_id: str, seed: int, ov: dict, deadline: Deadline, runs: list, tried: list, left: int) -> list[tuple]:
         """Negative regions for the goal in ``node``'s scene and the objects in each, at most ``left``.
@@ -314,9 +318,11 @@ class Rearranger:
             out.append(_Pending(negative, tuple(blocking)))
         return out
 
-    def _move(self, node: _Node, obj: str, kind: ActionKind, negative, seed: int, ov: dict, deadline: Deadline, prefer=None) -> PlanResult:
-        """The move of ``obj`` out of ``negative``; ``prefer``: a candidate tried first where the search finds it again."""
-        data = PlaceTask(negative) if kind is ActionKind.PICK_AND_PLACE else SweepTask(negative, self.options.sweep)
+    def _move(self, node: _Node, obj: str, kind: ActionKind, negative, seed: int, ov: dict, deadline: Deadline, prefer=None, goal: str | None = None) -> PlanResult:
+        """The move of ``obj`` out of ``negative``; ``prefer``: a candidate tried first where the search finds it again;
+        ``goal``: the rearrangement's goal, which a sweep may nudge where it is round (its distribution propagated)."""
+        nudge = goal if goal is not None and goal != obj and node.scene.object(goal).solid.footprint_vertices() is None else None
+        data = PlaceTask(negative) if kind is ActionKind.PICK_AND_PLACE else SweepTask(negative, self.options.sweep, nudge)
         if kind is ActionKind.PICK_AND_PLACE and (why := self._not_holdable(node.scene.object(obj), data.options)):
             return PlanResult(Outcome.NO_PLAN, why, PlannerKind.PUSHGRASP, 0.0)
         stages = dict(self._stages[kind])

@@ -101,6 +101,8 @@ class Draft:
     place: tuple[float, float, float] | None = None
     estimate: float | None = None
     held: np.ndarray | None = None  # a pick-and-place: the object's samples where the push leaves them in the hand
+    #: A sweep that nudges the rearrangement's goal: (its id, its pose distribution afterwards).
+    nudged: tuple | None = None
 
     @classmethod
     def of(cls, ctx: PlanContext, cand: Candidate) -> Draft:

@@ -43,7 +43,11 @@ class SweepOptions:
     min_estimate: the smallest fraction of them that must end clear of the negative region;
     spacing: the least gap (m) between the swept object, on its way and at its end, and every
     other object's samples; base_clearance: the least distance (m) of its end from the base axis;
-    narrowest: also sweep with the hand at its narrowest aperture (its ``min_aperture``)."""
+    narrowest: also sweep with the hand at its narrowest aperture (its ``min_aperture``);
+    max_nudge: how far (m) the swept object may push the task's ``nudge`` object (the goal of a
+    rearrangement, round) past ``spacing``: each of its samples that the swept object comes nearer
+    than ``spacing`` is moved away along the line between them until it is ``spacing`` clear, and
+    those samples are its distribution afterwards; a sample it would push farther rejects the sweep."""
 
     direction_step_deg: float = 22.5
     pushes: tuple[float, ...] = (0.08, 0.12, 0.16, 0.20)
@@ -54,12 +58,17 @@ class SweepOptions:
     spacing: float = 0.005
     base_clearance: float = 0.35
     narrowest: bool = True
+    max_nudge: float = 0.015
 
 
 @dataclass(frozen=True)
 class SweepTask:
+    """negative: the region to clear; nudge: an object (round) that the swept object may push
+    by up to ``options.max_nudge``, its distribution propagated (:class:`SweepMechanics`)."""
+
     negative: NegativeRegion | None
     options: SweepOptions = SweepOptions()
+    nudge: str | None = None
 
 
 def side_pusher(hand: PlanarHand, side: int) -> PlanarHand:
@@ -232,17 +241,26 @@ class SweepMechanics(Stage):
         # Every run at once (the compiled kernel), then judged a sample at a time, in the same order.
         shifted = np.concatenate([starts + dp for dp in shifts])  # [shift, sample]
         by_mu = {mu: pushers[mu].simulate_many(shifted, draft.distance, stop_when_stable=False, compiled=True) for mu in task.options.frictions}
-        ends, good = [], 0
+        ends, good, ways = [], 0, []
         for i in range(len(starts)):  # a sample at a time; stop once too few can end clear
             runs = [by_mu[mu][j * len(starts) + i] for mu in task.options.frictions for j in range(len(shifts))]
             world = np.array([self._world(draft, run.poses[-1], run.s[-1], uh, lh, u) for run in runs])
             ends.append(world)
-            hit = self._pushed_into(ctx, task, draft, runs, uh, lh, u)
+            way = self._way(draft, runs, uh, lh, u)
+            ways.append(way)
+            hit = self._pushed_into(ctx, task, way)
             if hit is not None:
                 return self.reject(self.INTO, hit)
             good += int(self._clear(ctx, task, draft, world).sum())
             if good + n - sum(map(len, ends)) < task.options.min_estimate * n:
                 return self.reject(self.STAYS)
+        draft.nudged = None
+        if task.nudge is not None:
+            nudged = nudge_samples(ctx, task, np.concatenate(ways))
+            if isinstance(nudged, str):
+                return self.reject(self.INTO, nudged)
+            if nudged is not None:
+                draft.nudged = (task.nudge, PoseDistribution.of(nudged))
         world = np.concatenate(ends)
         est = good / n
         draft.after, draft.estimate = PoseDistribution.of(world), est
@@ -267,15 +285,19 @@ class SweepMechanics(Stage):
         h = np.array([first_contact(parts, footprint, height, ys[k : k + 1], thetas[k : k + 1])[0, 0] for k in range(len(ys))])
         return bool(np.any(tips(half, h, mu)))
 
-    def _pushed_into(self, ctx: PlanContext, task: SweepTask, draft: Draft, runs: list, uh, lh, u: float) -> str | None:
-        """The other object that the swept object comes within ``spacing`` of (it would push it: the
-        same rule as the hand's), on its way or where it ends in any run; ``None``: none."""
+    def _way(self, draft: Draft, runs: list, uh, lh, u: float) -> np.ndarray:
+        """The swept object's poses [k, 3] (world) along each run: five a run after its start (where it stands now is not its way)."""
         way = []
         for run in runs:
-            idx = np.linspace(0, len(run.s) - 1, 6).round().astype(int)[1:]  # where it stands now is not its way
+            idx = np.linspace(0, len(run.s) - 1, 6).round().astype(int)[1:]
             way += [self._world(draft, run.poses[i], run.s[i], uh, lh, u) for i in idx]
-        ok = clear_of_others(ctx, ctx.goal, np.array(way), task.options.spacing)
-        return None if ok.all() else _nearest_other(ctx, np.array(way)[~ok][0])
+        return np.array(way)
+
+    def _pushed_into(self, ctx: PlanContext, task: SweepTask, way: np.ndarray) -> str | None:
+        """The other object (not the task's ``nudge``) that the swept object comes within ``spacing`` of
+        on its way or where it ends, in any run (it would push it: the same rule as the hand's); ``None``: none."""
+        ok = clear_of_others(ctx, ctx.goal, way, task.options.spacing, skip=task.nudge)
+        return None if ok.all() else _nearest_other(ctx, way[~ok][0], skip=task.nudge)
 
     def _clear(self, ctx: PlanContext, task: SweepTask, draft: Draft, world: np.ndarray) -> np.ndarray:
         """Per run: the object ends on the table, away from the base and clear of the negative region."""
@@ -293,11 +315,41 @@ class SweepMechanics(Stage):
         return np.array([h[0] + pose[0] * uh[0] + pose[1] * lh[0], h[1] + pose[0] * uh[1] + pose[1] * lh[1], pose[2] + u])
 
 
-def _nearest_other(ctx: PlanContext, pose: np.ndarray) -> str | None:
-    """The other object whose samples lie nearest ``pose`` (what the swept object would push)."""
+def nudge_samples(ctx: PlanContext, task: SweepTask, way: np.ndarray) -> np.ndarray | str | None:
+    """The task's ``nudge`` object's samples after the swept object's ``way`` [k, 3] (every run's poses):
+    each one it comes nearer than ``spacing`` moved straight away from the nearest of its covering
+    discs until ``spacing`` clear; ``None`` where it comes near none.  Where one would move more
+    than ``max_nudge``, or end within ``spacing`` of a third object's samples: that object's name
+    (the sweep pushes it too far, or pushes it into another)."""
+    o = ctx.scene.object(task.nudge)
+    samples = np.array(ctx.distinct[o.id], dtype=float)
+    spacing, r = task.options.spacing, float(o.solid.planar_radius)
+    xy, rad = covering_discs(ctx.goal, way)
+    d = samples[:, None, :2] - xy[None]  # [n, k, 2] from each disc of the way to each sample's centre
+    dist = np.linalg.norm(d, axis=2)
+    depth = rad[None] + r + spacing - dist  # how far inside spacing each sample is of each disc
+    j = np.argmax(depth, axis=1)
+    push = depth[np.arange(len(samples)), j]
+    if not np.any(push > 0.0):
+        return None
+    if float(push.max()) > task.options.max_nudge:
+        return o.id
+    away = d[np.arange(len(samples)), j] / np.maximum(dist[np.arange(len(samples)), j], 1e-9)[:, None]
+    out = samples.copy()
+    moved = push > 0.0
+    out[moved, :2] += push[moved, None] * away[moved]
+    ok = clear_of_others(ctx, o, out[moved], spacing, skip=ctx.goal.id)
+    if not ok.all():
+        return _nearest_other(ctx, out[moved][~ok][0], skip=ctx.goal.id, of=o.id) or o.id
+    return out
+
+
+def _nearest_other(ctx: PlanContext, pose: np.ndarray, skip: str | None = None, of: str | None = None) -> str | None:
+    """The other object (than ``of``, default the swept one, and ``skip``) whose samples lie nearest ``pose``."""
     best, name = np.inf, None
+    of = ctx.goal.id if of is None else of
     for o in ctx.scene.objects:
-        if o.id != ctx.goal.id:
+        if o.id not in (of, skip):
             d = float(np.min(np.linalg.norm(ctx.distinct[o.id][:, :2] - pose[:2], axis=1)))
             if d < best:
                 best, name = d, o.id

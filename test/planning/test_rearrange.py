@@ -183,11 +183,11 @@ def test_a_scene_that_only_a_sweep_frees(every_aperture):
     assert 0 < sweep.capture_estimate <= 1
 
 
-def _context(planner, scene, obj):
+def _context(planner, scene, obj, seed: int = 0):
     from pushgrasp_ros.deadline import Deadline
     from pushgrasp_ros.planning.options import PlannerKind
 
-    return planner.context(scene, obj, PlannerKind.PUSHGRASP, 0, None, planner.options, Deadline.after(30.0), dict.fromkeys(("regions", "sampling"), 0.0))
+    return planner.context(scene, obj, PlannerKind.PUSHGRASP, seed, None, planner.options, Deadline.after(30.0), dict.fromkeys(("regions", "sampling"), 0.0))
 
 
 def test_samples_are_the_poses_an_object_may_be_in_beside_a_known_obstacle(planner):
@@ -461,3 +461,34 @@ def test_a_held_box_counts_the_side_the_closing_fingers_turn_against_them():
     held = np.array([[0.6, 0.0, math.pi / 2 + math.radians(7)], [0.6, 0.0, math.radians(-7)], [0.6, 0.0, math.pi / 4 + 0.01]])
     assert float(np.ptp(box.outline(held[0]) @ left)) == pytest.approx(0.046, abs=0.001)
     assert aligned_widths(box, held, left) == pytest.approx([0.039, 0.058, 0.039])
+
+
+def test_a_box_end_on_against_the_goal_is_swept_aside_nudging_the_goal(every_aperture):
+    """A cracker box pointing at the bottle, its end 1.6 cm from it: with seed 1's samples every sweep
+    turns the box's far corners into the bottle's samples.  Within ``max_nudge`` the sweep stands, the
+    bottle's samples it reaches moved away until ``spacing`` clear, and the bottle's grasp is planned on
+    that distribution."""
+    from pushgrasp_ros.planning.sweep import SweepOptions
+
+    planner = every_aperture
+    box = {"shape": "box", "dims": {"x": 0.060, "y": 0.158, "z": 0.210}}
+    objs = [dict(BOTTLE, id="bottle", pose=[0.62, -0.029, 0.0], sigma=[0.005, 0.005, 0.034]), dict(box, id="box", pose=[0.49, 0.002, -1.38], sigma=[0.005, 0.005, 0.034])]
+    scene = parse_scene({"objects": objs, "goal": "bottle", "samples": 30})
+    assert planner.plan(scene, seed=1).outcome is Outcome.NO_PLAN
+    strict = Rearranger(planner, RearrangeOptions(sweep=SweepOptions(max_nudge=0.0))).plan(scene, seed=1, overrides={"time_budget": 30.0})
+    assert strict.outcome is Outcome.NO_PLAN
+    assert any("pushed into another object's samples" in t["message"] for t in strict.tried if t["actions"][-1:] == ["sweep box"]), strict.tried
+    res = Rearranger(planner).plan(scene, seed=1, overrides={"time_budget": 30.0})
+    assert res.ok, res.message
+    sweep, grasp = res.actions[0], res.actions[-1]
+    assert sweep.kind is ActionKind.SWEEP and sweep.object_id == "box" and set(sweep.nudged) == {"bottle"}
+    assert grasp.kind is ActionKind.PUSH_GRASP and grasp.object_id == "bottle"
+    nudged = sweep.nudged["bottle"]
+    before = _context(planner, scene, "box", seed=1).distinct["bottle"]  # the samples the sweep was planned on
+    shift = np.linalg.norm(nudged.samples[:, :2] - before[:, :2], axis=1)
+    assert 0.0 < shift.max() <= SweepOptions().max_nudge + 1e-9 and np.any(shift == 0.0)
+    # Moved away from where the box goes: the nudged samples' mean is farther from the box's end pose.
+    end = np.asarray(sweep.after.mean[:2])
+    assert np.linalg.norm(np.mean(nudged.samples[:, :2], axis=0) - end) > np.linalg.norm(np.mean(before[:, :2], axis=0) - end)
+    assert res.to_json()["actions"][0]["nudged"]["bottle"]["mean"] == list(nudged.mean)
+
