@@ -117,14 +117,25 @@ def cmd_simulate(args) -> int:
     goal = args.goal or plan.get("goal") or scene.goal
     if goal not in {o.id for o in scene.objects}:
         raise UsageError(f"goal {goal!r} is not an object of --scene: plan and scene do not match")
+    # A rearrangement's plan: every action's trajectory in turn, in one world, judged as `bench clutter`
+    # judges a trial (its top-level trajectory alone is the goal's grasp, with nothing moved yet).
+    n_actions = len(plan.get("actions") or [])
     try:
-        doc = simulate_plan(robot, scene, plan, goal, args.trials, args.seed)
+        if n_actions > 1:
+            from pushgrasp_ros.validation.mujoco_sequence import simulate_sequence
+
+            doc = simulate_sequence(robot, scene, plan, goal, args.trials, args.seed)
+        else:
+            doc = simulate_plan(robot, scene, plan, goal, args.trials, args.seed)
     except ValueError as exc:
         raise UsageError(f"--plan: {exc}") from None
     lo, hi = doc["ci95"]
     why = ", ".join(f"{k} {v}" for k, v in sorted(doc["reasons"].items()) if k != "success") or "none"
-    print(f"3-D execution: {doc['successes']}/{doc['trials']} succeeded ({doc['success_rate']:.1%}, 95 % CI {lo:.1%}-{hi:.1%}); failures: {why}", file=sys.stderr)
-    if args.filmstrip:
+    what = f" of {n_actions} actions in turn" if n_actions > 1 else ""
+    print(f"3-D execution{what}: {doc['successes']}/{doc['trials']} succeeded ({doc['success_rate']:.1%}, 95 % CI {lo:.1%}-{hi:.1%}); failures: {why}", file=sys.stderr)
+    if args.filmstrip and n_actions > 1:
+        print(f"--filmstrip: not drawn for a plan of {n_actions} actions (it films one-action plans)", file=sys.stderr)
+    elif args.filmstrip:
         from pushgrasp_ros.drawing.plots import filmstrip
 
         print(filmstrip(robot, scene, plan, goal, args.filmstrip, seed=args.seed), file=sys.stderr)

@@ -125,6 +125,21 @@ def test_simulate_command_reports_rate_interval_and_trials(tmp_path):
     assert bad.returncode == 2 and "not valid JSON" in bad.stderr
 
 
+def test_simulate_executes_every_action_of_a_rearrangement_in_turn(tmp_path):
+    """A plan of several actions runs each trajectory in turn in one world (its top-level trajectory alone,
+    the goal's grasp, would run into the can still standing in front)."""
+    cli = [sys.executable, "-m", "pushgrasp_ros.cli.main"]
+    plan = tmp_path / "plan.json"
+    out = subprocess.run([*cli, "plan", "--planner", "rearrange", "--scene", "config/scenes/blocked.yaml", "--time-budget", "60", "--json", str(plan)], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert len(json.loads(plan.read_text())["actions"]) >= 2
+    sim = subprocess.run([*cli, "simulate", "--scene", "config/scenes/blocked.yaml", "--plan", str(plan), "--trials", "2", "--json", str(tmp_path / "sim.json")], capture_output=True, text=True, timeout=600)
+    assert sim.returncode == 0, sim.stderr[-2000:]
+    doc = json.loads((tmp_path / "sim.json").read_text())
+    assert "actions in turn" in sim.stderr and doc["actions"] >= 2 and doc["trials"] == 2
+    assert doc["successes"] == 2, doc["reasons"]
+
+
 def test_wilson_interval():
     assert wilson_interval(0, 0) == (0.0, 1.0)
     lo, hi = wilson_interval(95, 100)
