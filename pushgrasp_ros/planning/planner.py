@@ -464,7 +464,7 @@ class Planner:
         res.actions = [
             Action(
                 ctx.task.action, ctx.goal.id, draft.trajectory, est, float(draft.collision_estimate), after, push,
-                place=draft.place, message=res.message, nudged=dict([draft.nudged]) if draft.nudged else {},
+                place=draft.place, message=res.message, nudged=dict(draft.nudged),
             )  # fmt: skip
         ]
         return res

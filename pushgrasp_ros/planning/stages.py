@@ -31,7 +31,7 @@ its name, and returns a :class:`Reject` (its reason, and what it hit) or a
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pinocchio as pin
@@ -101,8 +101,8 @@ class Draft:
     place: tuple[float, float, float] | None = None
     estimate: float | None = None
     held: np.ndarray | None = None  # a pick-and-place: the object's samples where the push leaves them in the hand
-    #: A sweep that nudges the rearrangement's goal: (its id, its pose distribution afterwards).
-    nudged: tuple | None = None
+    #: A sweep that nudges the rearrangement's goal: its id -> its pose distribution afterwards.
+    nudged: dict = field(default_factory=dict)
 
     @classmethod
     def of(cls, ctx: PlanContext, cand: Candidate) -> Draft:

@@ -254,13 +254,13 @@ class SweepMechanics(Stage):
             good += int(self._clear(ctx, task, draft, world).sum())
             if good + n - sum(map(len, ends)) < task.options.min_estimate * n:
                 return self.reject(self.STAYS)
-        draft.nudged = None
+        draft.nudged = {}
         if task.nudge is not None:
             nudged = nudge_samples(ctx, task, np.concatenate(ways))
             if isinstance(nudged, str):
                 return self.reject(self.INTO, nudged)
             if nudged is not None:
-                draft.nudged = (task.nudge, PoseDistribution.of(nudged))
+                draft.nudged = {task.nudge: PoseDistribution.of(nudged)}
         world = np.concatenate(ends)
         est = good / n
         draft.after, draft.estimate = PoseDistribution.of(world), est
