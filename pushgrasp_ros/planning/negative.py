@@ -1,8 +1,9 @@
 """The negative goal region: the volume that later actions need free (Dogar & Srinivasa 2012).
 
-A later action's trajectory (the goal's push-grasp, planned as if its blockers
-were gone) sweeps the robot through the workspace, and pushes the goal along
-the table.  An object moved earlier must end clear of both: no sample of its
+A later action (the goal's push-grasp, planned as if its blockers were gone)
+sweeps the robot through the workspace from its start pose on, and pushes the
+goal along the table.  The transit to its start (the approach) is not part of
+it: it is planned again in the scene the earlier moves leave.  An object moved earlier must end clear of both: no sample of its
 new pose distribution may touch the robot anywhere along those trajectories
 (Coal, every configuration), nor the goal's footprint on its way from its
 mean pose to where the push leaves it.  The goal's own samples are not part
@@ -80,7 +81,7 @@ class NegativeRegion:
         """The region of :class:`~pushgrasp_ros.planning.result.PlanResult` s (their trajectories, their goals' pushes)."""
         paths, corridor, radius = [], [], 0.0
         for res in plans:
-            P = res.trajectory.positions
+            P = action_positions(res.trajectory)
             n_arm = len(robot.arm_q_idx)
             paths.append(np.array([robot.full_q(p[:n_arm], p[n_arm:]) for p in P[:: max(1, len(P) // 150)]] + [robot.full_q(P[-1][:n_arm], P[-1][n_arm:])]))
             if res.goal is not None and res.scene is not None:
@@ -151,6 +152,21 @@ class NegativeRegion:
                     if hit.all():
                         return hit
         return hit
+
+
+def action_positions(trajectory) -> np.ndarray:
+    """The positions of ``trajectory`` [k, m] from where its action starts (the push, a sweep's
+    side push) to its end: the transit before it (the hand opening, the approach) left out.
+
+    The approach is the approach planner's, planned again in the scene that earlier moves leave
+    (the goal's whole plan is checked there): what an earlier move must keep clear is the action
+    itself, not one of the many ways to reach its start."""
+    transit = ("open", "approach")
+    starts = [a for name, a, _ in trajectory.stages if name not in transit]
+    if not starts:
+        return np.asarray(trajectory.positions)
+    keep = np.asarray(trajectory.times) >= min(starts) - 1e-9
+    return np.asarray(trajectory.positions)[keep]
 
 
 class RegionUnion:

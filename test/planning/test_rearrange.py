@@ -276,6 +276,13 @@ def test_the_negative_region_is_the_robot_paths_and_the_goals_push_not_its_sampl
     # The corridor runs from the goal's mean pose to where its push leaves it.
     assert np.allclose(region.corridor[0], scene.object("bottle").pose[:2]) and np.allclose(region.corridor[-1], res.push.goal_end[:2])
     assert len(region.corridor) == 8
+    # The action alone, from the push on: the transit to its start (the hand opening, the approach) is
+    # planned again in the scene that earlier moves leave, and is no part of what they must keep clear.
+    traj, n_arm = res.trajectory, len(planner.robot.arm_q_idx)
+    push_start = next(a for name, a, _ in traj.stages if name == "push")
+    first = traj.positions[int(np.searchsorted(traj.times, push_start - 1e-9))]
+    assert traj.stages[1][0] == "approach" and traj.stages[1][2] - traj.stages[1][1] > 0.5
+    assert np.allclose(region.paths[0][0], planner.robot.full_q(first[:n_arm], first[n_arm:]))
 
 
 
@@ -464,15 +471,15 @@ def test_a_held_box_counts_the_side_the_closing_fingers_turn_against_them():
 
 
 def test_a_box_end_on_against_the_goal_is_swept_aside_nudging_the_goal(every_aperture):
-    """A cracker box pointing at the bottle, its end 1.6 cm from it: with seed 1's samples every sweep
-    turns the box's far corners into the bottle's samples.  Within ``max_nudge`` the sweep stands, the
-    bottle's samples it reaches moved away until ``spacing`` clear, and the bottle's grasp is planned on
-    that distribution."""
+    """A cracker box pointing at the bottle, its end 1.6 cm from it, the bottle 1 cm uncertain: with
+    seed 1's samples every sweep turns the box's far corners into the bottle's samples.  Within
+    ``max_nudge`` the sweep stands, the bottle's samples it reaches moved away until ``spacing``
+    clear, and the bottle's grasp is planned on that distribution."""
     from pushgrasp_ros.planning.sweep import SweepOptions
 
     planner = every_aperture
     box = {"shape": "box", "dims": {"x": 0.060, "y": 0.158, "z": 0.210}}
-    objs = [dict(BOTTLE, id="bottle", pose=[0.62, -0.029, 0.0], sigma=[0.005, 0.005, 0.034]), dict(box, id="box", pose=[0.49, 0.002, -1.38], sigma=[0.005, 0.005, 0.034])]
+    objs = [dict(BOTTLE, id="bottle", pose=[0.62, -0.029, 0.0], sigma=[0.01, 0.01, 0.034]), dict(box, id="box", pose=[0.49, 0.002, -1.38], sigma=[0.005, 0.005, 0.034])]
     scene = parse_scene({"objects": objs, "goal": "bottle", "samples": 30})
     assert planner.plan(scene, seed=1).outcome is Outcome.NO_PLAN
     strict = Rearranger(planner, RearrangeOptions(sweep=SweepOptions(max_nudge=0.0))).plan(scene, seed=1, overrides={"time_budget": 30.0})
