@@ -13,12 +13,14 @@ from pushgrasp_ros.objects import parse_object_spec
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
 
+# Every line simulated (``mirror=False``): the regions' symmetry tests check the mechanics that
+# mirroring half of a region's lines relies on.
 @pytest.fixture(scope="session")
 def bottle_region():
-    return compute_capture_region(parse_object_spec("bottle"), 0.20, workers=1)
+    return compute_capture_region(parse_object_spec("bottle"), 0.20, workers=1, mirror=False)
 
 
 @pytest.fixture(scope="session")
 def coarse_box_region():
     grid = GridOptions(dy=0.008, dtheta=math.radians(15.0))
-    return compute_capture_region(parse_object_spec("box"), 0.20, grid=grid, workers=2)
+    return compute_capture_region(parse_object_spec("box"), 0.20, grid=grid, workers=2, mirror=False)

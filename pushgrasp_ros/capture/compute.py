@@ -187,6 +187,54 @@ def _compiled_lines(
     return out
 
 
+def _same_points(a: np.ndarray, b: np.ndarray, tol: float = 1e-9) -> bool:
+    """Whether two point sets [n, 2] hold the same points (each within ``tol`` of one of the other's)."""
+    a, b = np.asarray(a, dtype=float).reshape(-1, 2), np.asarray(b, dtype=float).reshape(-1, 2)
+    d = np.linalg.norm(a[:, None] - b[None], axis=2)
+    return bool(len(a) == len(b) and np.all(d.min(axis=1) <= tol) and np.all(d.min(axis=0) <= tol))
+
+
+def mirror_symmetric(hand: PlanarHand, footprint) -> bool:
+    """Whether the push along every line ``(y, theta)`` is the mirror image of the push along ``(-y, -theta)``.
+
+    Mirroring the hand's frame about its x axis (the pushing direction) maps the object at
+    ``(y, theta)`` onto the object at ``(-y, -theta)`` where its footprint is symmetric about its own
+    x axis (a disc; a rectangle about its centre), and maps the hand onto itself where its capsules
+    and captured polygon are symmetric (a BarrettHand's fingers at +-y; a parallel gripper's jaws).
+    The friction and pressure cases are the same on both sides, so the quasi-static push, its
+    ``x_ref``, ``b`` and capture are the same.  A hinged jaw's hold is one-sided: never."""
+    if hand.hold:
+        return False
+    flip = np.array([1.0, -1.0])
+    for c in hand.capsules + hand.body:
+        m0, m1 = np.asarray(c.p0) * flip, np.asarray(c.p1) * flip
+        if not any(
+            abs(o.radius - c.radius) <= 1e-12 and (_same_points(np.array([m0, m1]), np.array([o.p0, o.p1])))
+            for o in hand.capsules + hand.body
+        ):  # fmt: skip
+            return False
+    if not _same_points(hand.captured_polygon * flip, hand.captured_polygon):
+        return False
+    if footprint.is_round:
+        return True
+    return _same_points(footprint.vertex_array * flip, footprint.vertex_array)
+
+
+def _mirrored_lines(ys: np.ndarray, thetas: np.ndarray, period: float) -> tuple[np.ndarray, np.ndarray]:
+    """For the grid ``thetas`` x ``ys``: the lines to simulate (``y >= 0``, as a mask [nt, ny]) and, per
+    line, the flat index of its mirror image ``(-y, -theta mod period)`` in the grid [nt, ny]."""
+    ny, nt = len(ys), len(thetas)
+    if not np.allclose(ys, -ys[::-1], atol=1e-12):
+        raise ValueError("the grid's ys are not symmetric about 0")
+    k_mirror = (nt - np.arange(nt)) % nt if period > 0.0 else np.zeros(nt, dtype=int)
+    if period > 0.0 and not np.allclose((-thetas) % period, thetas[k_mirror] % period, atol=1e-9):
+        raise ValueError("the grid's thetas are not symmetric about 0")
+    i_mirror = ny - 1 - np.arange(ny)
+    simulate = np.broadcast_to(ys >= 0.0, (nt, ny))
+    source = k_mirror[:, None] * ny + i_mirror[None, :]
+    return simulate, source
+
+
 def warm_up_kernel() -> float:
     """Compile (or load from numba's on-disk cache) the push kernel, its regions' lines and its
     single pushes (:meth:`Pusher.simulate_many`, the planner's sweeps and holds): seconds spent."""
@@ -210,6 +258,7 @@ def compute_capture_region(
     workers: int | None = None,
     progress=None,
     integrator: str = "compiled",
+    mirror: bool = True,
 ) -> CaptureRegion:
     """Simulate the push lines of a capture region.
 
@@ -219,6 +268,9 @@ def compute_capture_region(
     ``"compiled"`` (:mod:`pushgrasp_ros.mechanics.kernel`, every line and
     parameter set in one compiled batch) or ``"scalar"`` (the reference
     :class:`~pushgrasp_ros.mechanics.push.Pusher`, one line at a time).
+    ``mirror`` (compiled): where hand and object are mirror symmetric
+    (:func:`mirror_symmetric`), simulate the lines with ``y >= 0`` only and
+    take each other line from its mirror image: half the work, the same region.
     """
     if integrator not in INTEGRATORS:
         raise ValueError(f"integrator must be one of {', '.join(INTEGRATORS)}, got {integrator!r}")
@@ -233,8 +285,20 @@ def compute_capture_region(
     workers = workers or min(os.cpu_count() or 1, 8)
     if integrator == "compiled":
         T, Y = np.meshgrid(thetas, ys, indexing="ij")
-        arr = _compiled_lines(hand_planar, footprint, options, grid.dmax, Y.ravel(), T.ravel(), workers, progress, holds_nothing(hand_planar, footprint))
-        arr = arr.reshape(len(thetas), ny, 3)
+        empty = holds_nothing(hand_planar, footprint)
+        if mirror and mirror_symmetric(hand_planar, footprint):
+            simulate, source = _mirrored_lines(ys, thetas, period)
+            flat = np.full((T.size, 3), np.nan)
+            idx = np.flatnonzero(simulate.ravel())
+            flat[idx] = _compiled_lines(hand_planar, footprint, options, grid.dmax, Y.ravel()[idx], T.ravel()[idx], workers, progress, empty)
+            rest = np.flatnonzero(~simulate.ravel())
+            flat[rest] = flat[source.ravel()[rest]]
+            if progress and len(rest):
+                progress(len(rest))
+            arr = flat.reshape(len(thetas), ny, 3)
+        else:
+            arr = _compiled_lines(hand_planar, footprint, options, grid.dmax, Y.ravel(), T.ravel(), workers, progress, empty)
+            arr = arr.reshape(len(thetas), ny, 3)
     else:
         arr = _scalar_lines(hand_planar, footprint, options, grid.dmax, ys, thetas, workers, progress).reshape(len(thetas), ny, 3)
     return CaptureRegion(

@@ -57,7 +57,7 @@ from pushgrasp_ros.objects import ObjectSpec
 
 #: Bump when the mechanics or the meaning of the stored arrays change: it is
 #: part of the cache key.
-MODEL_VERSION = 6
+MODEL_VERSION = 7  # 7: half of a symmetric region's lines mirrored (their knife-edge lines may differ)
 
 #: How far inside the hand polygon the model requires the object's centre to
 #: end (m), unless the robot file says otherwise (``grasp.capture_margin``).  Validation (MuJoCo) uses the polygon itself.  In MuJoCo a box

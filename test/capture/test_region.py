@@ -28,6 +28,42 @@ def test_box_region_symmetric(coarse_box_region):
     np.testing.assert_allclose(r.b[both], r.b[mirror][:, ::-1][both], atol=1e-6)
 
 
+def test_a_mirrored_region_is_the_simulated_one(bottle_region, coarse_box_region):
+    """Hand and object mirror symmetric: the lines with y >= 0 simulated, the others their mirror images,
+    give the region that simulating every line gives (the box: up to its knife-edge lines, above)."""
+    import math
+
+    from pushgrasp_ros.capture.compute import compute_capture_region
+    from pushgrasp_ros.capture.region import GridOptions
+    from pushgrasp_ros.objects import parse_object_spec
+
+    box = compute_capture_region(parse_object_spec("box"), 0.20, grid=GridOptions(dy=0.008, dtheta=math.radians(15.0)), workers=2)
+    bottle = compute_capture_region(parse_object_spec("bottle"), 0.20, workers=1)
+    for full, half in ((bottle_region, bottle), (coarse_box_region, box)):
+        simulated = full.ys >= 0.0
+        np.testing.assert_array_equal(half.valid[:, simulated], full.valid[:, simulated])
+        np.testing.assert_array_equal(half.b[:, simulated], full.b[:, simulated])
+        np.testing.assert_allclose(half.x_ref, full.x_ref, rtol=0, atol=1e-12)  # round-off in the first contact
+        assert (half.valid != full.valid).mean() < 0.01 and half.valid.sum() > 0
+        both = half.valid & full.valid
+        np.testing.assert_allclose(half.b[both], full.b[both], atol=1e-6)
+    np.testing.assert_array_equal(bottle.valid, bottle_region.valid)
+
+
+def test_mirroring_is_only_for_hands_and_objects_that_are_symmetric():
+    from dataclasses import replace
+
+    from pushgrasp_ros.capture.compute import mirror_symmetric
+    from pushgrasp_ros.hand.barrett import planar_hand
+    from pushgrasp_ros.objects import parse_object_spec
+
+    hand = planar_hand(0.2)
+    box, bottle = parse_object_spec("box").footprint(), parse_object_spec("bottle").footprint()
+    assert mirror_symmetric(hand, box) and mirror_symmetric(hand, bottle)
+    assert not mirror_symmetric(replace(hand, hold=(0.05, 0.02, 0.01, 0.3)), box)  # a hinged jaw holds on one side
+    assert not mirror_symmetric(replace(hand, capsules=hand.capsules[:-1]), box)  # one finger's distal link gone
+
+
 def test_min_push_distance_cases(bottle_region):
     r = bottle_region
     d = r.min_push_distance(np.array([[0.045, 0.0, 0.0], [2.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.5, 0.3, 0.0], [0.0, 0.0, 0.0], [np.nan, 0, 0]]))
