@@ -122,6 +122,19 @@ class Planner:
         self.upright = UprightRegions(self.robot, self.store)
 
     # -- what a request needs ready ------------------------------------------------
+    @property
+    def store(self) -> RegionStore:
+        """Where the capture regions come from."""
+        return self._store
+
+    @store.setter
+    def store(self, store: RegionStore) -> None:
+        # The upright regions (less their toppling lines) read the same store: a store swapped in
+        # later (another cache directory) must not leave them computing in the old one.
+        self._store = store
+        if "upright" in self.__dict__:
+            self.upright.store = store
+
     def apertures(self, obj: ObjectSpec) -> list[float]:
         """The search's apertures that can hold ``obj``."""
         return apertures_for(obj, self.options.apertures, self.robot.hand)

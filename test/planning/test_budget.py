@@ -108,6 +108,19 @@ def test_a_cold_request_plans_on_its_first_regions_and_a_warm_one_on_all(planner
     assert walled.wait_idle(timeout=120) and len(list((tmp_path / "walled").glob("capture-box-*.npz"))) == len(planner.apertures(blocked.object("goal").spec))
 
 
+def test_a_store_swapped_in_serves_every_region_the_plan_reads(tmp_path):
+    """Regions, and the regions less their toppling lines, come from the store the planner has now,
+    never from the one it was built with."""
+    p = Planner(options=replace(PlannerOptions(), time_budget=60.0), catalog=load_catalog())
+    first = p.store
+    p.store = RegionStore(p.bounds, p.grid, p.robot.hand, cache_dir=tmp_path)
+    s = box_scene(0.0688, 0.0815)
+    res = p.plan(s, seed=0)
+    assert res.outcome is Outcome.SUCCESS, res.message
+    spec = s.object("goal").spec
+    assert spec in p.store.known_specs() and spec not in first.known_specs()
+
+
 def test_a_budget_too_small_for_the_regions_answers_timeout_naming_them(planner, tmp_path, computed):
     store = fresh_store(planner, tmp_path)
     s = box_scene(0.0641, 0.0777)
