@@ -7,9 +7,14 @@ their difference (the service overhead: transport, message conversion,
 trajectory and marker messages); plus the throughput in plans per second.
 Then the action: ``cancels`` long rearrangement goals, each cancelled while it
 plans, and the time from the client's cancel request to its CANCELED result.
-Last, the time budget: ``budgets`` requests that cannot finish in it (the
+Then the time budget: ``budgets`` requests that cannot finish in it (the
 ringed bottle planned by rearrangement at 0.05-0.5 s), and by how much each
 answer comes after its budget, in the node and at the client.
+Last, ``boxes`` never-seen boxes: each a box of random size (5-9 x 6-12 cm,
+1 cm and 0.05 rad uncertain) that no cache holds, alone on the table, its
+detections in the request: the whole request, its capture regions computed
+in it, in the node (``planning_time``) and at the client.  The node runs on
+a cache directory of its own, made for the run, so that every box is new to it.
 """
 
 from __future__ import annotations
@@ -42,6 +47,30 @@ CANCEL_TARGET = 0.1
 #: interface's promise, PlanPushGrasp.srv) and the client's round trip.
 OVERRUN_NODE_TARGET, OVERRUN_CLIENT_TARGET = 0.5, 1.0
 BUDGETS = (0.05, 0.2, 0.5)
+#: Target: a never-seen box is planned this soon (s), its regions computed in the request, every time.
+NEVER_SEEN_TARGET = 1.0
+
+
+def never_seen_boxes(node, client, boxes: int, seed: int = 0) -> list[tuple[str, float, float]]:
+    """``(box, node planning_time, client round trip)`` (s) of ``boxes`` requests, each for a box no cache holds."""
+    import numpy as np
+
+    rng = np.random.default_rng([seed, 20_261_222])
+    out = []
+    for k in range(boxes):
+        x, y = float(rng.uniform(0.05, 0.09)), float(rng.uniform(0.06, 0.12))
+        scene = {"objects": [{"id": "box", "shape": "box", "dims": {"x": round(x, 4), "y": round(y, 4), "z": 0.12}, "pose": [0.6, 0.0, 0.2], "sigma": [0.01, 0.01, 0.05]}], "goal": "box"}
+        msg = scene_to_detections(parse_scene(scene))
+        msg.header.stamp = node.get_clock().now().to_msg()
+        t = time.perf_counter()
+        fut = client.call_async(PlanPushGrasp.Request(goal_id="box", detections=msg))
+        rclpy.spin_until_future_complete(node, fut, timeout_sec=60.0)
+        dt = time.perf_counter() - t
+        res = fut.result()
+        if res is None or res.status != PlanPushGrasp.Response.SUCCESS:
+            raise RuntimeError(f"never-seen box {k} ({x:.4f} x {y:.4f} m) answered {None if res is None else (res.status, res.message)}")
+        out.append((f"{x:.4f} x {y:.4f}", res.planning_time, dt))
+    return out
 
 
 def cancel_latencies(node, pub, cancels: int) -> list[float]:
@@ -104,14 +133,17 @@ def budget_overruns(node, client, budgets: int) -> list[tuple[float, float, floa
     return out
 
 
-def run_service_bench(requests: int = 30, cancels: int = 12, budgets: int = 30) -> dict:
-    """Print the figures; returns them with ``"met"``: both overhead targets met."""
+def run_service_bench(requests: int = 30, cancels: int = 12, budgets: int = 30, boxes: int = 5) -> dict:
+    """Print the figures; returns them with ``"met"``: every target met."""
     import tempfile
 
     from pushgrasp_msgs.msg import DetectedObjectArray
 
     env = dict(os.environ)
     with tempfile.TemporaryDirectory() as tmp:
+        # A cache of the node's own: the never-seen boxes are in no cache (the IK seed library is
+        # built there at start, before any figure; the bottle's regions at the warm-up request).
+        env["PUSHGRASP_CACHE_DIR"] = os.path.join(tmp, "cache")
         params = os.path.join(tmp, "params.yaml")
         with open(params, "w") as f:  # the catalog warm-up would share the cores with the requests
             f.write("pushgrasp:\n  ros__parameters:\n    warm_catalog: false\n")
@@ -156,6 +188,7 @@ def run_service_bench(requests: int = 30, cancels: int = 12, budgets: int = 30) 
             rejected = [once("teapot", PlanPushGrasp.Response.UNKNOWN_OBJECT)[0] for _ in range(requests)]
             cancel = cancel_latencies(node, pub, cancels) if cancels else []
             overruns = budget_overruns(node, client, budgets) if budgets else []
+            fresh = never_seen_boxes(node, client, boxes) if boxes else []
         finally:
             node.destroy_node()
             rclpy.try_shutdown()
@@ -167,7 +200,8 @@ def run_service_bench(requests: int = 30, cancels: int = 12, budgets: int = 30) 
     node_over = [o[1] for o in overruns]
     client_over = [o[2] for o in overruns]
     budget_ok = not overruns or (max(node_over) <= OVERRUN_NODE_TARGET and max(client_over) <= OVERRUN_CLIENT_TARGET)
-    met = over_ms <= 10.0 and rej_ms <= 3.0 and cancel_ok and budget_ok
+    fresh_ok = not fresh or max(max(f[1], f[2]) for f in fresh) <= NEVER_SEEN_TARGET
+    met = over_ms <= 10.0 and rej_ms <= 3.0 and cancel_ok and budget_ok and fresh_ok
     rows = {
         "round trip (client), median": f"{1e3 * statistics.median(rtt):.1f} ms",
         "planning time (node: the whole request), median": f"{1e3 * statistics.median(plan):.1f} ms",
@@ -186,10 +220,17 @@ def run_service_bench(requests: int = 30, cancels: int = 12, budgets: int = 30) 
             }
             if overruns else {}
         ),
+        **(
+            {
+                f"never-seen box ({len(fresh)} boxes, regions computed in the request), node, median / max": f"{statistics.median(f[1] for f in fresh):.2f} / {max(f[1] for f in fresh):.2f} s",
+                "never-seen box, client round trip, median / max": f"{statistics.median(f[2] for f in fresh):.2f} / {max(f[2] for f in fresh):.2f} s (target max <= {NEVER_SEEN_TARGET:g} s: {'met' if fresh_ok else 'MISSED'})",
+            }
+            if fresh else {}
+        ),
         "load average (1 min) after": f"{os.getloadavg()[0]:.2f}",
     }
     width = max(map(len, rows))
     print(f"pushgrasp bench service  ({requests} requests, one-object scene without uncertainty, detections refreshed every second)")
     for k, v in rows.items():
         print(f"  {k:<{width}}  {v}")
-    return {"overhead_ms": over_ms, "rejection_ms": rej_ms, "throughput": requests / wall, "cancel_s": cancel, "overruns": overruns, "met": met}
+    return {"overhead_ms": over_ms, "rejection_ms": rej_ms, "throughput": requests / wall, "cancel_s": cancel, "overruns": overruns, "never_seen": fresh, "met": met}

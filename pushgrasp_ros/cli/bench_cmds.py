@@ -46,7 +46,7 @@ def cmd_bench(args) -> int:
     if args.what == "service":
         from pushgrasp_ros.bench.service import run_service_bench
 
-        return 0 if run_service_bench(requests=args.requests)["met"] else 1
+        return 0 if run_service_bench(requests=args.requests, boxes=args.boxes)["met"] else 1
     if args.what == "startup":
         from pushgrasp_ros.bench.startup import run_startup_bench
 
@@ -139,7 +139,7 @@ def register(sub) -> None:
         help="table1: high clutter's gap range (m, bounding circles) of each obstacle to an object placed before it",
     )
     p.add_argument("--repeats", type=int_in("--repeats", 1, 1000), default=5, help="mechanics, startup: runs per figure (medians)")
-    p.add_argument("--boxes", type=int_in("--boxes", 0, 1000), default=4, help="mechanics: random boxes (aspect <= 3, sides 4-20 cm) beside the corner cases")
+    p.add_argument("--boxes", type=int_in("--boxes", 0, 1000), default=4, help="mechanics: random boxes (aspect <= 3, sides 4-20 cm) beside the corner cases; service: never-seen boxes planned, each its regions computed in the request")
     p.add_argument("--no-reference", action="store_true", help="mechanics: skip the scalar reference integrator (the speed-up)")
     p.add_argument("--problems", type=int_in("--problems", 1, 100_000), default=100, help="robot: random problems")
     p.add_argument("--requests", type=int_in("--requests", 1, 100_000), default=30, help="service: back-to-back requests")
