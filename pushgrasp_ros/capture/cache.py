@@ -177,6 +177,7 @@ def get_capture_region(
     workers: int | None = None,
     progress_factory=None,
     integrator: str = "compiled",
+    niceness: int = 0,
 ) -> tuple[CaptureRegion, bool]:
     """Load the region from the cache or compute and store it.
 
@@ -209,7 +210,7 @@ def get_capture_region(
         bar = progress_factory(ys.size * thetas.size)
         progress = bar.update
     try:
-        region = compute_capture_region(obj, aperture, bounds=bounds, grid=grid, hand=hand, workers=workers, progress=progress, integrator=integrator)
+        region = compute_capture_region(obj, aperture, bounds=bounds, grid=grid, hand=hand, workers=workers, progress=progress, integrator=integrator, niceness=niceness)
     finally:
         if bar is not None:
             bar.close()

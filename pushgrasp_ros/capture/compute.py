@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 import os
+import sys
+import threading
 import time
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
@@ -145,12 +147,24 @@ def holds_nothing(hand: PlanarHand, footprint) -> bool:
     return float(poly[:, 0].max()) < palm_front + inradius - 0.005
 
 
+def _lower_this_thread(niceness: int) -> None:
+    """Raise this thread's nice value by ``niceness`` (Linux: per thread; elsewhere nothing)."""
+    if niceness > 0 and sys.platform.startswith("linux"):
+        try:
+            tid = threading.get_native_id()
+            os.setpriority(os.PRIO_PROCESS, tid, min(19, os.getpriority(os.PRIO_PROCESS, tid) + niceness))
+        except OSError:
+            pass  # not allowed here: the lines are computed at the thread's priority
+
+
 def _compiled_lines(
-    hand: PlanarHand, footprint, options, dmax: float, ys: np.ndarray, ths: np.ndarray, workers: int, progress, empty: bool = False
+    hand: PlanarHand, footprint, options, dmax: float, ys: np.ndarray, ths: np.ndarray, workers: int, progress, empty: bool = False, niceness: int = 0
 ) -> np.ndarray:
     """All lines through the compiled kernel, in chunks on ``workers`` threads (the kernel releases the GIL).
 
     ``empty``: the hand holds nothing (:func:`holds_nothing`): only the lines' ``x_ref``.
+    ``niceness`` > 0: the threads run at a nice value that much higher (threads of their own, so the
+    caller's stays as it is): a region computed in the background takes the cores that a plan leaves.
     """
     from pushgrasp_ros.mechanics import kernel
 
@@ -174,13 +188,13 @@ def _compiled_lines(
         out[i0:i1] = res
         return i1 - i0
 
-    if workers <= 1:
+    if workers <= 1 and niceness <= 0:
         for i0 in starts:
             done = run(i0)
             if progress:
                 progress(done)
     else:
-        with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="pushgrasp_region") as ex:
+        with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="pushgrasp_region", initializer=_lower_this_thread, initargs=(niceness,)) as ex:
             for done in ex.map(run, starts):
                 if progress:
                     progress(done)
@@ -259,6 +273,7 @@ def compute_capture_region(
     progress=None,
     integrator: str = "compiled",
     mirror: bool = True,
+    niceness: int = 0,
 ) -> CaptureRegion:
     """Simulate the push lines of a capture region.
 
@@ -271,6 +286,7 @@ def compute_capture_region(
     ``mirror`` (compiled): where hand and object are mirror symmetric
     (:func:`mirror_symmetric`), simulate the lines with ``y >= 0`` only and
     take each other line from its mirror image: half the work, the same region.
+    ``niceness`` (compiled): see :func:`_compiled_lines` (a region computed in the background).
     """
     if integrator not in INTEGRATORS:
         raise ValueError(f"integrator must be one of {', '.join(INTEGRATORS)}, got {integrator!r}")
@@ -290,14 +306,14 @@ def compute_capture_region(
             simulate, source = _mirrored_lines(ys, thetas, period)
             flat = np.full((T.size, 3), np.nan)
             idx = np.flatnonzero(simulate.ravel())
-            flat[idx] = _compiled_lines(hand_planar, footprint, options, grid.dmax, Y.ravel()[idx], T.ravel()[idx], workers, progress, empty)
+            flat[idx] = _compiled_lines(hand_planar, footprint, options, grid.dmax, Y.ravel()[idx], T.ravel()[idx], workers, progress, empty, niceness)
             rest = np.flatnonzero(~simulate.ravel())
             flat[rest] = flat[source.ravel()[rest]]
             if progress and len(rest):
                 progress(len(rest))
             arr = flat.reshape(len(thetas), ny, 3)
         else:
-            arr = _compiled_lines(hand_planar, footprint, options, grid.dmax, Y.ravel(), T.ravel(), workers, progress, empty)
+            arr = _compiled_lines(hand_planar, footprint, options, grid.dmax, Y.ravel(), T.ravel(), workers, progress, empty, niceness)
             arr = arr.reshape(len(thetas), ny, 3)
     else:
         arr = _scalar_lines(hand_planar, footprint, options, grid.dmax, ys, thetas, workers, progress).reshape(len(thetas), ny, 3)

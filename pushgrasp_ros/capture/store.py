@@ -2,7 +2,8 @@
 
 One worker thread computes the regions that are missing, one at a time, in
 order of priority (a waiting request before a catalog warm-up); the compiled
-kernel it runs releases the GIL and uses every core.  A caller waits for the
+kernel it runs releases the GIL and uses every core, at a lower OS priority
+(nice) where no request waits for the region yet, so that plans keep their core.  A caller waits for the
 regions it needs until its own deadline and no longer: what is not ready by
 then is named in :class:`RegionsNotReady`, and its computation goes on, so
 the next request finds it in memory (and every later process on disk).
@@ -28,8 +29,12 @@ from pushgrasp_ros.objects import ObjectSpec
 
 log = logging.getLogger(__name__)
 
-#: Priorities: smaller runs first.
-REQUEST, WARM = 0, 1
+#: Priorities: smaller runs first.  ``AHEAD``: the apertures a progressive request may need later,
+#: computed while its search runs on the first ones.
+REQUEST, AHEAD, WARM = 0, 1, 2
+#: How much nicer (Linux nice value) the threads are that compute a region nobody waits for yet
+#: (``AHEAD``, ``WARM``): they take every core a plan leaves idle, and yield to the plan.
+BACKGROUND_NICENESS = 10
 
 
 class RegionsNotReady(RuntimeError):
@@ -110,9 +115,10 @@ class RegionStore:
                 if job is None or job.done.is_set():
                     continue  # queued twice (priority raised): already done, maybe forgotten since
             t = time.perf_counter()
+            niceness = 0 if job.priority <= REQUEST else BACKGROUND_NICENESS
             try:
                 job.region, job.loaded = get_capture_region(
-                    key[0], key[1], bounds=self.bounds, grid=self.grid, hand=self.hand, cache_dir=self.cache_dir, workers=self.workers
+                    key[0], key[1], bounds=self.bounds, grid=self.grid, hand=self.hand, cache_dir=self.cache_dir, workers=self.workers, niceness=niceness
                 )
             except BaseException as exc:  # noqa: BLE001 - handed to whoever waits for it
                 job.error = exc

@@ -23,7 +23,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from pushgrasp_ros.capture.region import CaptureRegion, GridOptions, ParameterBounds, apertures_for
-from pushgrasp_ros.capture.store import RegionsNotReady, RegionStore
+from pushgrasp_ros.capture.store import AHEAD, RegionsNotReady, RegionStore
 from pushgrasp_ros.catalog import snap_scene
 from pushgrasp_ros.deadline import Deadline, DeadlinePassed, Progress
 from pushgrasp_ros.hand import metres
@@ -256,7 +256,10 @@ class Planner:
             return None, [None]  # the context names the problem
         if len(aps) < 2 or all(self.store.at_hand(spec, a) for a in aps):
             return None, [None]
-        self.store.submit(spec, aps)
+        # The first aperture's region now; the others behind it at a lower OS priority, so that the
+        # search on the first ones keeps its core (each raised to the front when a step waits for it).
+        self.store.submit(spec, aps[:1])
+        self.store.submit(spec, aps[1:], AHEAD)
         return spec, [aps[: k + 1] for k in range(len(aps))]
 
     def _holds_nothing(self, spec: ObjectSpec, aperture: float, deadline: Deadline, timing: dict) -> bool:

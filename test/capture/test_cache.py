@@ -78,3 +78,37 @@ def test_the_cache_keeps_its_most_recently_used_files_up_to_its_bound(tmp_path):
     # The file just written is never the one to go, however old its clock says it is.
     os.utime(files[4], (1.0, 1.0))
     assert prune_cache(tmp_path, keep=1, spare=files[4]) == 2 and [f.name for f in tmp_path.glob("capture-*.npz")] == [files[4].name]
+
+
+def test_a_background_region_is_the_same_region_computed_by_nicer_threads():
+    """Regions nobody waits for yet are computed at a lower OS priority (``niceness``): the same lines,
+    by threads of their own whose nice value is raised; the calling thread's stays as it is."""
+    import os
+    import sys
+    import threading
+
+    from pushgrasp_ros.capture import compute
+    from pushgrasp_ros.capture.compute import compute_capture_region
+    from pushgrasp_ros.objects import parse_object_spec
+
+    seen = []
+    real = compute._lower_this_thread
+
+    def spy(niceness):
+        before = os.getpriority(os.PRIO_PROCESS, threading.get_native_id()) if sys.platform.startswith("linux") else 0
+        real(niceness)
+        after = os.getpriority(os.PRIO_PROCESS, threading.get_native_id()) if sys.platform.startswith("linux") else 0
+        seen.append((threading.get_native_id(), before, after))
+
+    compute._lower_this_thread = spy
+    try:
+        me = os.getpriority(os.PRIO_PROCESS, threading.get_native_id()) if sys.platform.startswith("linux") else 0
+        nice = compute_capture_region(parse_object_spec("bottle"), 0.20, workers=1, niceness=5)
+        plain = compute_capture_region(parse_object_spec("bottle"), 0.20, workers=1)
+    finally:
+        compute._lower_this_thread = real
+    assert np.array_equal(nice.valid, plain.valid) and np.array_equal(nice.b, plain.b, equal_nan=True)
+    assert seen and all(tid != threading.get_native_id() for tid, _, _ in seen)
+    if sys.platform.startswith("linux"):
+        assert all(after == min(19, before + 5) for _, before, after in seen)
+        assert os.getpriority(os.PRIO_PROCESS, threading.get_native_id()) == me
