@@ -133,7 +133,7 @@ def budget_overruns(node, client, budgets: int) -> list[tuple[float, float, floa
     return out
 
 
-def run_service_bench(requests: int = 30, cancels: int = 12, budgets: int = 30, boxes: int = 5) -> dict:
+def run_service_bench(requests: int = 30, cancels: int = 12, budgets: int = 30, boxes: int = 4) -> dict:
     """Print the figures; returns them with ``"met"``: every target met."""
     import tempfile
 

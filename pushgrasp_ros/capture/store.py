@@ -3,10 +3,11 @@
 One worker thread computes the regions that are missing, one at a time, in
 order of priority (a waiting request before a catalog warm-up); the compiled
 kernel it runs releases the GIL and uses every core, at a lower OS priority
-(nice) where no request waits for the region yet, so that plans keep their core.  A caller waits for the
-regions it needs until its own deadline and no longer: what is not ready by
-then is named in :class:`RegionsNotReady`, and its computation goes on, so
-the next request finds it in memory (and every later process on disk).
+(nice) where no request waits for the region yet, so that plans keep their
+core. A caller waits for the regions it needs until its own deadline and no
+longer: what is not ready by then is named in :class:`RegionsNotReady`, and
+its computation goes on, so the next request finds it in memory (and every
+later process on disk).
 """
 
 from __future__ import annotations

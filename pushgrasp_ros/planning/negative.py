@@ -2,15 +2,16 @@
 
 A later action (the goal's push-grasp, planned as if its blockers were gone)
 sweeps the robot through the workspace from its start pose on, and pushes the
-goal along the table.  The transit to its start (the approach) is not part of
-it: it is planned again in the scene the earlier moves leave.  An object moved earlier must end clear of both: no sample of its
-new pose distribution may touch the robot anywhere along those trajectories
-(Coal, every configuration), nor the goal's footprint on its way from its
-mean pose to where the push leaves it.  The goal's own samples are not part
-of the region: where a moved object may stand against them is each move's
-own check (every other object's samples), and the goal's grasp is planned
-again against the moved object's new distribution.  A planar outline (the tool's path near
-the table as discs) rejects most places at once.
+goal along the table. The transit to its start (the approach) is not part of
+it: it is planned again in the scene the earlier moves leave. An object moved
+earlier must end clear of both: no sample of its new pose distribution may
+touch the robot anywhere along those trajectories (Coal, every configuration),
+nor the goal's footprint on its way from its mean pose to where the push
+leaves it. The goal's own samples are not part of the region: where a moved
+object may stand against them is each move's own check (every other object's
+samples), and the goal's grasp is planned again against the moved object's new
+distribution. A planar outline (the tool's path near the table as discs)
+rejects most places at once.
 """
 
 from __future__ import annotations
