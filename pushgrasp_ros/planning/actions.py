@@ -7,7 +7,7 @@ kind               what the robot does (stages of its trajectory)
                    grasp, paper Algorithm 1): open, approach, push, close, lift
 ``sweep``          push an obstacle sideways with the side of the open hand,
                    then rise clear: open, approach, sweep, retreat (the swept
-                   object may nudge the goal by up to 1.5 cm: ``nudged``)
+                   object may nudge the goal by up to 3 cm: ``nudged``)
 ``pick_and_place`` push-grasp an obstacle, lift it, carry it to a free part of
                    the table, put it down, open, rise: open, approach, push,
                    close, lift, carry, place, release, retreat

@@ -58,7 +58,7 @@ class SweepOptions:
     spacing: float = 0.005
     base_clearance: float = 0.35
     narrowest: bool = True
-    max_nudge: float = 0.015
+    max_nudge: float = 0.03
 
 
 @dataclass(frozen=True)
@@ -227,7 +227,7 @@ class SweepMechanics(Stage):
         hand = side_pusher(planar_hand(draft.aperture, ctx.robot.hand), side)
         u = draft.cand.travel
         uh, lh = np.array([math.cos(u), math.sin(u)]), np.array([-math.sin(u), math.cos(u)])
-        samples = ctx.distinct[ctx.goal.id][: task.options.samples]
+        samples = first_distinct(ctx.samples[ctx.goal.id], task.options.samples)
         rel = samples[:, :2] - draft.h0
         starts = np.column_stack([rel @ uh, rel @ lh, samples[:, 2] - u])
         if self._tips(ctx, draft, side, starts):
@@ -313,6 +313,14 @@ class SweepMechanics(Stage):
         """A pose in the hand's frame, the hand ``s`` (m) into the sweep, in the world."""
         h = draft.h0 + s * uh
         return np.array([h[0] + pose[0] * uh[0] + pose[1] * lh[0], h[1] + pose[0] * uh[1] + pose[1] * lh[1], pose[2] + u])
+
+
+def first_distinct(samples: np.ndarray, n: int) -> np.ndarray:
+    """The first ``n`` distinct rows of ``samples`` in the order they were drawn: an unbiased subset of
+    independent draws (``np.unique`` sorts its rows by x, and its first ``n`` are the distribution's
+    tail nearest x = -inf: a second sweep of a swept box had been predicted from those alone)."""
+    _, first = np.unique(samples, axis=0, return_index=True)
+    return samples[np.sort(first)[:n]]
 
 
 def nudge_samples(ctx: PlanContext, task: SweepTask, way: np.ndarray) -> np.ndarray | str | None:

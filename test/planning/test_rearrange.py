@@ -499,3 +499,19 @@ def test_a_box_end_on_against_the_goal_is_swept_aside_nudging_the_goal(every_ape
     assert np.linalg.norm(np.mean(nudged.samples[:, :2], axis=0) - end) > np.linalg.norm(np.mean(before[:, :2], axis=0) - end)
     assert res.to_json()["actions"][0]["nudged"]["bottle"]["mean"] == list(nudged.mean)
 
+
+
+def test_a_sweep_is_predicted_from_samples_across_its_objects_distribution():
+    """A swept object's mechanics run on the first distinct samples in the order they were drawn: an
+    unbiased subset (a box swept twice had been predicted from the 8 samples of least x, ``np.unique``'s
+    order, and ended 5 cm from where that said); an exactly known object is its one pose."""
+    from pushgrasp_ros.planning.sweep import first_distinct
+
+    rng = np.random.default_rng(3)
+    draws = np.column_stack([rng.normal(0.5, 0.04, 400), rng.normal(0.0, 0.04, 400), rng.normal(0.0, 0.2, 400)])
+    picked = first_distinct(np.concatenate([draws, draws[:50]]), 8)
+    assert np.array_equal(picked, draws[:8])
+    assert abs(float(np.mean(first_distinct(draws, 100)[:, 0])) - 0.5) < 0.015
+    assert float(np.mean(np.unique(draws, axis=0)[:8, 0])) < 0.5 - 0.08  # what it had been: the tail
+    exact = np.tile([0.5, 0.0, 0.1], (30, 1))
+    assert np.array_equal(first_distinct(exact, 8), exact[:1])
