@@ -39,6 +39,16 @@ def object_name(sample_name: str) -> str:
     return sample_name.split("#", 1)[0]
 
 
+
+def first_distinct(samples: np.ndarray, n: int) -> np.ndarray:
+    """The first ``n`` distinct rows of ``samples`` in the order they were drawn: an unbiased subset of
+    independent draws (``np.unique`` sorts its rows by x, and its first ``n`` are the distribution's
+    tail nearest x = -inf: a second sweep of a swept box had been predicted from those alone,
+    and a held goal's distribution from its least-x samples)."""
+    _, first = np.unique(samples, axis=0, return_index=True)
+    return samples[np.sort(first)[:n]]
+
+
 class SampleScenes:
     """The collision scenes of one request, every distinct pose sample an obstacle.
 

@@ -31,7 +31,7 @@ from pushgrasp_ros.objects import ObjectSpec
 from pushgrasp_ros.planning.actions import Action, ActionKind, PoseDistribution
 from pushgrasp_ros.planning.candidates import Candidate, PushGraspCandidates, StaticCandidates
 from pushgrasp_ros.planning.clearance import ClearanceCache
-from pushgrasp_ros.planning.context import PREPARATION, PlanContext
+from pushgrasp_ros.planning.context import PREPARATION, PlanContext, first_distinct
 from pushgrasp_ros.planning.holding import pushed_poses
 from pushgrasp_ros.planning.options import Outcome, PlannerKind, PlannerOptions
 from pushgrasp_ros.planning.result import PlanResult, PushGrasp
@@ -475,8 +475,8 @@ class Planner:
         res.region, res.draft = region, draft
         after = draft.after
         if after is None:  # held in the hand: where the push leaves each of (a subset of) the samples
-            held = ctx.distinct[ctx.goal.id]
-            after = PoseDistribution.of(pushed_poses(ctx, draft, held[: HELD_SAMPLES], until=ctx.deadline))
+            held = first_distinct(ctx.samples[ctx.goal.id], HELD_SAMPLES)
+            after = PoseDistribution.of(pushed_poses(ctx, draft, held, until=ctx.deadline))
         res.actions = [
             Action(
                 ctx.task.action, ctx.goal.id, draft.trajectory, est, float(draft.collision_estimate), after, push,

@@ -29,7 +29,7 @@ from pushgrasp_ros.mechanics.topple import PusherPart, first_contact, footprint_
 from pushgrasp_ros.planning.actions import PoseDistribution
 from pushgrasp_ros.planning.candidates import Candidate
 from pushgrasp_ros.planning.clearance import clear_of_others, clearance_points, covering_discs
-from pushgrasp_ros.planning.context import PlanContext
+from pushgrasp_ros.planning.context import PlanContext, first_distinct
 from pushgrasp_ros.planning.negative import NegativeRegion
 from pushgrasp_ros.planning.stages import Draft, Reject, Segment, Stage, TimeParameterisation, clear_rise, straight_line
 
@@ -313,14 +313,6 @@ class SweepMechanics(Stage):
         """A pose in the hand's frame, the hand ``s`` (m) into the sweep, in the world."""
         h = draft.h0 + s * uh
         return np.array([h[0] + pose[0] * uh[0] + pose[1] * lh[0], h[1] + pose[0] * uh[1] + pose[1] * lh[1], pose[2] + u])
-
-
-def first_distinct(samples: np.ndarray, n: int) -> np.ndarray:
-    """The first ``n`` distinct rows of ``samples`` in the order they were drawn: an unbiased subset of
-    independent draws (``np.unique`` sorts its rows by x, and its first ``n`` are the distribution's
-    tail nearest x = -inf: a second sweep of a swept box had been predicted from those alone)."""
-    _, first = np.unique(samples, axis=0, return_index=True)
-    return samples[np.sort(first)[:n]]
 
 
 def nudge_samples(ctx: PlanContext, task: SweepTask, way: np.ndarray) -> np.ndarray | str | None:

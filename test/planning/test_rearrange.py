@@ -505,7 +505,7 @@ def test_a_sweep_is_predicted_from_samples_across_its_objects_distribution():
     """A swept object's mechanics run on the first distinct samples in the order they were drawn: an
     unbiased subset (a box swept twice had been predicted from the 8 samples of least x, ``np.unique``'s
     order, and ended 5 cm from where that said); an exactly known object is its one pose."""
-    from pushgrasp_ros.planning.sweep import first_distinct
+    from pushgrasp_ros.planning.context import first_distinct
 
     rng = np.random.default_rng(3)
     draws = np.column_stack([rng.normal(0.5, 0.04, 400), rng.normal(0.0, 0.04, 400), rng.normal(0.0, 0.2, 400)])
