@@ -3,6 +3,8 @@
 uint8 PUSH_GRASP=0
 uint8 SWEEP=1
 uint8 PICK_AND_PLACE=2
+# Push the object into the open hand and leave it there, the open hand rising clear of it.
+uint8 PUSH_AWAY=3
 uint8 kind
 # The object the action moves (the goal for the last, PUSH_GRASP, action).
 string object_id

@@ -244,9 +244,9 @@ def _place_robot(frame, viz, robot, gm, data, gdata, q: np.ndarray) -> None:
 
 def _animate_sequence(vis, viz, gm, robot, scene, actions: list[dict]) -> int:
     """The actions one after another: the robot along each trajectory; the object an action moves
-    at its start pose until the action's close (a sweep: its sweep), then with the hand (held from
-    the close to the release or the end, where the push left it in the hand; swept: along the
-    sweep to where the action says it ends), then at that end pose.  Returns the frames."""
+    at its start pose until the action's close (a sweep: its sweep; a push away: its push), then with
+    the hand (held from the close to the release or the end, where the push left it in the hand;
+    swept or pushed away: along the motion to where the action says it ends), then at that end pose.  Returns the frames."""
     objs = {o.id: o for o in scene.objects}
     poses = {o.id: tuple(o.pose) for o in scene.objects}
     z_of = {o.id: scene.table.height + o.solid.height / 2 for o in scene.objects}
@@ -266,7 +266,7 @@ def _animate_sequence(vis, viz, gm, robot, scene, actions: list[dict]) -> int:
         end = tuple(a["after"]["mean"]) if a.get("after") else poses.get(oid)
         grip = stages.get("close", (np.inf, np.inf))[0]
         release = stages.get("release", (np.inf, np.inf))[0]
-        sweep = stages.get("sweep")
+        sweep = stages.get("sweep") or (stages.get("push") if a.get("kind") == "push_away" else None)  # moved along with the hand
         rel = None
         for t in ts:
             q[idx] = [np.interp(t, times, Q[:, j]) for j in range(Q.shape[1])]

@@ -11,6 +11,9 @@ kind               what the robot does (stages of its trajectory)
 ``pick_and_place`` push-grasp an obstacle, lift it, carry it to a free part of
                    the table, put it down, open, rise: open, approach, push,
                    close, lift, carry, place, release, retreat
+``push_away``      push an obstacle into the open hand, as a push-grasp does,
+                   and leave it there: the open hand rises clear of it (for
+                   what no aperture carries): open, approach, push, retreat
 =================  ==========================================================
 
 Every action is planned through the planner's stages
@@ -35,6 +38,7 @@ class ActionKind(enum.Enum):
     PUSH_GRASP = "push_grasp"
     SWEEP = "sweep"
     PICK_AND_PLACE = "pick_and_place"
+    PUSH_AWAY = "push_away"
 
 
 #: The smallest standard deviations (x, y in m, yaw in rad) of a moved object's pose: what the

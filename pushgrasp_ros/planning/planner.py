@@ -465,6 +465,8 @@ class Planner:
         what = "static grasp" if dist == 0 else f"push of {dist:.3f} m"
         if ctx.task.action is ActionKind.SWEEP:
             what = f"sweep of {dist:.3f} m with the hand's side"
+        elif ctx.task.action is ActionKind.PUSH_AWAY:
+            what = f"push away of {dist:.3f} m, the hand left open"
         elif dist > cand.distance:
             what += f" ({dist - cand.distance:.2f} m longer than needed, so the fingers close and lift clear of the obstacles)"
         res = PlanResult(

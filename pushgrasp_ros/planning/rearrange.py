@@ -15,8 +15,9 @@ Manipulation under Clutter and Uncertainty" (Autonomous Robots 33, 2012).
    (:class:`~pushgrasp_ros.planning.negative.NegativeRegion`): what the
    goal's grasp needs free.
 4. Each object of the removed set whose samples touch that region is moved
-   out of it: a pick-and-place (:mod:`~pushgrasp_ros.planning.place`) or a
-   sweep (:mod:`~pushgrasp_ros.planning.sweep`), each planned through every
+   out of it: a pick-and-place (:mod:`~pushgrasp_ros.planning.place`), a
+   sweep (:mod:`~pushgrasp_ros.planning.sweep`) or a push away
+   (:mod:`~pushgrasp_ros.planning.push_away`), each planned through every
    stage against the other objects' samples, from where the previous action
    left the arm.  Its result, the object's pose distribution afterwards,
    replaces the object in the scene the next action is planned in: later
@@ -60,6 +61,7 @@ from pushgrasp_ros.planning.place import (
     widest_ratio,
 )
 from pushgrasp_ros.planning.planner import STAGES, Planner, Task
+from pushgrasp_ros.planning.push_away import Leave, PushAwayCandidates, PushAwayTask, PushAwayTiming
 from pushgrasp_ros.planning.result import PlanResult
 from pushgrasp_ros.planning.stages import Approach, CollisionEstimate, PushPath, PushSweep
 from pushgrasp_ros.planning.sweep import Rise, SweepCandidates, SweepMechanics, SweepOptions, SweepTask, SweepTiming
@@ -83,7 +85,7 @@ class RearrangeOptions:
     blockers: int = 3
     goal_full_checks: int = 20
     move_full_checks: int = 12
-    kinds: tuple[ActionKind, ...] = (ActionKind.PICK_AND_PLACE, ActionKind.SWEEP)
+    kinds: tuple[ActionKind, ...] = (ActionKind.PICK_AND_PLACE, ActionKind.SWEEP, ActionKind.PUSH_AWAY)
     move_checks: str | None = None
     way_blockers: int = 2
     sweep: SweepOptions = SweepOptions()
@@ -94,7 +96,7 @@ class RearrangeOptions:
         if self.way_blockers < 0:
             raise ValueError(f"way_blockers must be at least 0, got {self.way_blockers}")
         if not self.kinds or any(k is ActionKind.PUSH_GRASP for k in self.kinds):
-            raise ValueError("kinds: the moves are pick_and_place and sweep")
+            raise ValueError("kinds: the moves are pick_and_place, sweep and push_away")
 
 
 @dataclass
@@ -147,6 +149,10 @@ class Rearranger:
             ActionKind.SWEEP: dict(
                 generator=SweepCandidates(), pre_stages=(SweepMechanics(),), push_stages=(PushPath(), PushSweep(), Rise()),
                 final_stages=(Approach(), SweepTiming(), CollisionEstimate()), needs_regions=False, action=ActionKind.SWEEP,
+            ),  # fmt: skip
+            ActionKind.PUSH_AWAY: dict(
+                generator=PushAwayCandidates(p.generators[PlannerKind.PUSHGRASP]), push_stages=(Leave(), *p.push_stages[:2], Rise()),
+                final_stages=(Approach(), PushAwayTiming(), CollisionEstimate()), action=ActionKind.PUSH_AWAY,
             ),  # fmt: skip
         }
 
@@ -322,7 +328,12 @@ class Rearranger:
         """The move of ``obj`` out of ``negative``; ``prefer``: a candidate tried first where the search finds it again;
         ``goal``: the rearrangement's goal, which a sweep may nudge where it is round (its distribution propagated)."""
         nudge = goal if goal is not None and goal != obj and node.scene.object(goal).solid.footprint_vertices() is None else None
-        data = PlaceTask(negative) if kind is ActionKind.PICK_AND_PLACE else SweepTask(negative, self.options.sweep, nudge)
+        if kind is ActionKind.PICK_AND_PLACE:
+            data = PlaceTask(negative)
+        elif kind is ActionKind.PUSH_AWAY:
+            data = PushAwayTask(negative)
+        else:
+            data = SweepTask(negative, self.options.sweep, nudge)
         if kind is ActionKind.PICK_AND_PLACE and (why := self._not_holdable(node.scene.object(obj), data.options)):
             return PlanResult(Outcome.NO_PLAN, why, PlannerKind.PUSHGRASP, 0.0)
         stages = dict(self._stages[kind])

@@ -213,7 +213,7 @@ def _color(r, g, b, a=1.0) -> ColorRGBA:
     return ColorRGBA(r=float(r), g=float(g), b=float(b), a=float(a))
 
 
-ACTION_KINDS = {"push_grasp": PushGraspAction.PUSH_GRASP, "sweep": PushGraspAction.SWEEP, "pick_and_place": PushGraspAction.PICK_AND_PLACE}
+ACTION_KINDS = {"push_grasp": PushGraspAction.PUSH_GRASP, "sweep": PushGraspAction.SWEEP, "pick_and_place": PushGraspAction.PICK_AND_PLACE, "push_away": PushGraspAction.PUSH_AWAY}
 
 
 def action_msg(action, frame_id: str, stamp, table_height: float, trajectory: JointTrajectory | None = None) -> PushGraspAction:

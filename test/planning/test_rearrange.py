@@ -515,3 +515,50 @@ def test_a_sweep_is_predicted_from_samples_across_its_objects_distribution():
     assert float(np.mean(np.unique(draws, axis=0)[:8, 0])) < 0.5 - 0.08  # what it had been: the tail
     exact = np.tile([0.5, 0.0, 0.1], (30, 1))
     assert np.array_equal(first_distinct(exact, 8), exact[:1])
+
+
+def _fuze_in_front() -> dict:
+    """Bench clutter's seed 0, high sigma3 exact, its 2nd layout: a fuze bottle 10 cm from the uncertain goal (2 cm),
+    a crackers box behind it.  Neither a pick-and-place nor a sweep of the fuze bottle frees the goal."""
+    return {
+        "goal": "juice_bottle", "samples": 50,
+        "objects": [
+            {"id": "juice_bottle", **BOTTLE, "pose": [0.553, -0.107, 0.0], "sigma": [0.02, 0.02, 0.175]},
+            {"id": "fuze0", **FUZE, "pose": [0.600, -0.004, -0.656], "sigma": [0.0, 0.0, 0.0]},
+            {"id": "crackers1", **CRACKERS, "pose": [0.684, -0.142, -2.360], "sigma": [0.0, 0.0, 0.0]},
+        ],
+    }  # fmt: skip
+
+
+def test_a_scene_that_only_a_push_away_frees(every_aperture):
+    """A push away pushes the blocker into the open hand as a push-grasp does and leaves it there: the fingers
+    stay open from the push on and the hand rises clear.  Where it ends is the push's mechanics on each of its
+    samples: on the table, away from the base, clear of every other object; and the goal is planned there."""
+    from pushgrasp_ros.planning.clearance import clear_of_others
+    from pushgrasp_ros.planning.push_away import PushAwayOptions
+
+    planner = every_aperture
+    scene = parse_scene(_fuze_in_front())
+    for o in scene.objects:
+        planner.prepare_scene(scene, o.id)
+    over = {"time_budget": 30.0}
+    without = Rearranger(planner, RearrangeOptions(kinds=(ActionKind.PICK_AND_PLACE, ActionKind.SWEEP))).plan(scene, seed=0, overrides=over)
+    assert without.outcome is Outcome.NO_PLAN, [(a.kind, a.object_id) for a in without.actions]
+    res = Rearranger(planner).plan(scene, seed=0, overrides=over)
+    assert res.ok, res.message
+    assert [(a.kind, a.object_id) for a in res.actions] == [(ActionKind.PUSH_AWAY, "fuze0"), (ActionKind.PUSH_GRASP, "juice_bottle")]
+    away = res.actions[0]
+    assert away.stages == ["open", "approach", "push", "retreat"] and "push away" in away.message
+    traj = away.trajectory
+    n_arm = len(planner.robot.arm_q_idx)
+    push_from = dict((n, a) for n, a, _ in traj.stages)["push"]
+    hand = traj.positions[traj.times >= push_from, n_arm:]
+    np.testing.assert_allclose(hand, np.broadcast_to(hand[0], hand.shape), atol=1e-9)  # open throughout
+    ends = away.after.samples
+    assert len(ends) >= 1 and np.linalg.norm(np.asarray(away.after.mean[:2]) - [0.600, -0.004]) > 0.03  # exact: one pose
+    opts, base = PushAwayOptions(), planner.robot.X_WB.translation[:2]
+    assert scene.table.holds(ends[:, :2], scene.object("fuze0").solid.planar_radius + opts.edge).all()
+    assert (np.linalg.norm(ends[:, :2] - base, axis=1) > opts.base_clearance).all()
+    ctx = _context(planner, res.scene, "fuze0")
+    assert clear_of_others(ctx, ctx.goal, ends, opts.spacing).all()
+    assert res.to_json()["actions"][0]["kind"] == "push_away"

@@ -130,7 +130,7 @@ def test_a_blocked_goal_is_planned_as_a_sequence_over_ros(node_process):
     assert res.status == R.SUCCESS, res.message
     assert len(res.actions) >= 2 and res.actions[-1].kind == res.actions[-1].PUSH_GRASP and res.actions[-1].object_id == "bottle"
     for a in res.actions[:-1]:
-        assert a.kind in (a.SWEEP, a.PICK_AND_PLACE) and a.object_id in {"front", "side0", "side1"}
+        assert a.kind in (a.SWEEP, a.PICK_AND_PLACE, a.PUSH_AWAY) and a.object_id in {"front", "side0", "side1"}
         assert len(a.trajectory.points) > 2 and len(a.stage_names) == len(a.stage_starts) == len(a.stage_ends)
         assert a.stage_names[-1] == "retreat" and 0 < a.success_estimate <= 1
         cov = np.array(a.pose_after.covariance).reshape(6, 6)
