@@ -41,6 +41,13 @@ grasp:
   # 3 cm more: every push goes 4 cm further (0 false positives in the same 1800).
   capture_margin: 0.010
   settle_push: 0.04
+  # Plans only whose push captures at least 93 % of 1000 fresh goal samples (a floor under the
+  # planner's min_capture_estimate): the 8 cm hand captures every planner sample of a goal 2 cm
+  # uncertain where fresh ones fall out.  Table I's sigma3 scenes of `bench execution --3d`
+  # (bottle and juice box, seeds 0-2, no and medium clutter, 40 trials a plan): 12 plans, 0.925
+  # in 3-D without it (the worst, estimate 0.86, 27/40); at 0.93 11 plans, 0.959; at 0.95 2 plans.
+  # Its sigma2 scenes plan 48 either way.
+  min_capture_estimate: 0.93
 table:
   height: 0.74
   size: [1.2, 0.8]

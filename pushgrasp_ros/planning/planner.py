@@ -223,6 +223,11 @@ class Planner:
             options = replace(self.options, **(overrides or {}))
         except (TypeError, ValueError) as exc:
             return _finish(PlanResult(Outcome.INVALID_INPUT, f"planner options: {exc}", kind, 0.0), t0, timing)
+        # The hand's own floor: a request raises it, never lowers it.  Push-grasps only: a TSR grasp is
+        # judged by the static grasp's window, which a push's capture region does not describe.
+        floor = self.robot.config.grasp.min_capture_estimate if kind is PlannerKind.PUSHGRASP else 0.0
+        if options.min_capture_estimate < floor:
+            options = replace(options, min_capture_estimate=floor)
         task = task or Task()
         own = deadline is None
         deadline = deadline or Deadline.after(options.time_budget, cancel, start=t0, progress=progress)

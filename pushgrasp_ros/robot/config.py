@@ -120,18 +120,26 @@ class GraspMargins:
     object enters the hand only after the hand meets it (a push that captures stays captured
     for any longer push up to D_max): an object still turning flush against the palm when the
     quasi-static model has it in.  A line whose object is in the hand on contact needs none.
+    min_capture_estimate: the least capture estimate (fresh goal samples the push captures) of
+    any push-grasp plan for this hand: a floor under the planner's ``min_capture_estimate``, which
+    a request may raise but not lower (the TSR baseline keeps its static grasp's own rule).  A hand whose capture region is narrow against the goal's spread
+    captures every planner sample where fresh ones fall out (the Panda at sigma3).
     """
 
     palm_clearance: float = 0.005
     centre_depth: float = 0.010
     capture_margin: float = 0.010
     settle_push: float = 0.0
+    min_capture_estimate: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("palm_clearance", "centre_depth", "capture_margin", "settle_push"):
             v = getattr(self, name)
             if not (isinstance(v, float) and math.isfinite(v) and 0.0 <= v <= 0.05):
                 raise ValueError(f"grasp.{name} must be a distance in [0, 0.05] m, got {v!r}")
+        v = self.min_capture_estimate
+        if not (isinstance(v, float) and math.isfinite(v) and 0.0 <= v <= 1.0):
+            raise ValueError(f"grasp.min_capture_estimate must be a share in [0, 1], got {v!r}")
 
 
 @dataclass(frozen=True)
@@ -260,7 +268,7 @@ def load_robot_config(path: str | Path | None = None, robot: str | None = None) 
         "hand": {"kind", "joints", "links", "palm", "fingers", "apertures", "stall_force", "stall_error", "split", "open_limit", "hold_friction"},
         "table": {"height", "size", "center", "thickness"},
         "push": {"height"},
-        "grasp": {"palm_clearance", "centre_depth", "capture_margin", "settle_push"},
+        "grasp": {"palm_clearance", "centre_depth", "capture_margin", "settle_push", "min_capture_estimate"},
         "sim": {"arm_kp", "servo_frequency"},
     }
     secs = check_sections(str(path), read_yaml_mapping(path), schema)
@@ -296,7 +304,7 @@ def load_robot_config(path: str | Path | None = None, robot: str | None = None) 
             hold_friction=_finite("hand.hold_friction", [h["hold_friction"]])[0] if "hold_friction" in h else None,
         )
         gd = GraspMargins()
-        grasp = GraspMargins(**{k: _finite(f"grasp.{k}", [g.get(k, getattr(gd, k))])[0] for k in ("palm_clearance", "centre_depth", "capture_margin", "settle_push")})
+        grasp = GraspMargins(**{k: _finite(f"grasp.{k}", [g.get(k, getattr(gd, k))])[0] for k in ("palm_clearance", "centre_depth", "capture_margin", "settle_push", "min_capture_estimate")})
         sim = SimConfig(
             arm_kp=_finite("sim.arm_kp", sm.get("arm_kp", ())),
             servo_frequency=_finite("sim.servo_frequency", [sm.get("servo_frequency", SimConfig.servo_frequency)])[0],

@@ -173,6 +173,24 @@ def test_min_capture_estimate_picks_a_push_that_captures_more_or_says_none_does(
     assert none.outcome is Outcome.NO_PLAN and "capture estimate below min_capture_estimate" in none.message, none.message
 
 
+def test_a_hands_capture_floor_holds_whatever_a_request_asks(planner):
+    """``grasp.min_capture_estimate`` in a robot file is a floor under every request's own: the same scene
+    as above, a request for 0 (the node's default) still gets a push that captures at least the hand's 0.99;
+    a request may ask for more.  A floor outside [0, 1] is named."""
+    from pushgrasp_ros.robot.config import GraspMargins
+    from pushgrasp_ros.robot.model import RobotModel
+
+    config = planner.robot.config
+    floored = Planner(RobotModel(replace(config, grasp=replace(config.grasp, min_capture_estimate=0.99))), options=planner.options)
+    s = around(0.2, (), goal_sigma=(0.02, 0.02, 0.2), samples=10)
+    sure = floored.plan(s, seed=0, overrides={"min_capture_estimate": 0.0})
+    assert sure.outcome is Outcome.SUCCESS and sure.capture_estimate >= 0.99, sure.message
+    none = floored.plan(s, seed=0, overrides={"min_capture_estimate": 1.0})
+    assert none.outcome is Outcome.NO_PLAN and "capture estimate below min_capture_estimate" in none.message
+    with pytest.raises(ValueError, match="grasp.min_capture_estimate"):
+        GraspMargins(min_capture_estimate=1.5)
+
+
 def test_a_pre_stage_rejects_before_any_ik(planner):
     """Task.pre_stages run before the start IK (a sweep's mechanics): what they reject costs no IK, and
     their reject is the plan's; a pre-stage that passes leaves the plan as it was."""

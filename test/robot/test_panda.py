@@ -167,12 +167,15 @@ def test_grasp_margins_live_in_the_robot_file(tmp_path):
 
     wam, panda = load_robot_config(), load_robot_config(robot="panda")
     assert wam.grasp == GraspMargins(palm_clearance=0.005, centre_depth=0.010, capture_margin=0.010, settle_push=0.0)
-    assert panda.grasp == GraspMargins(palm_clearance=0.002, centre_depth=0.008, capture_margin=0.010, settle_push=0.04)
+    assert panda.grasp == GraspMargins(palm_clearance=0.002, centre_depth=0.008, capture_margin=0.010, settle_push=0.04, min_capture_estimate=0.93)
     m = RobotModel(panda)
     assert m.hand.capture_margin == 0.010 and m.hand.settle_push == 0.04 and m.hand.planar(0.095).capture_margin == 0.010
     bad = tmp_path / "panda_bad.yaml"
     bad.write_text((ROBOTS_DIR / "panda.yaml").read_text().replace("centre_depth: 0.008", "centre_depth: -0.008"))
     with pytest.raises(ConfigError, match=r"grasp.centre_depth must be a distance in \[0, 0.05\] m"):
+        load_robot_config(bad)
+    bad.write_text((ROBOTS_DIR / "panda.yaml").read_text().replace("min_capture_estimate: 0.93", "min_capture_estimate: 1.3"))
+    with pytest.raises(ConfigError, match=r"grasp.min_capture_estimate must be a share in \[0, 1\]"):
         load_robot_config(bad)
     bad.write_text((ROBOTS_DIR / "panda.yaml").read_text().replace("settle_push: 0.04", "settle_pushh: 0.04"))
     with pytest.raises(ConfigError, match="unknown key.*'grasp': settle_pushh"):
