@@ -78,14 +78,17 @@ class RearrangeOptions:
     """max_actions: moves before the goal's grasp; blockers: blockers tried per sequence;
     goal_full_checks / move_full_checks: candidates checked in full per plan of the goal
     inside the search / of a move (the plain planner's ``max_full_checks`` is for one plan
-    alone); kinds: the moves tried, in order; move_checks: the moves' ``checks``
-    (``None``: the request's); sweep: the sweeps' options."""
+    alone); kinds: the moves tried, in order; fallbacks: those of ``kinds`` tried for an object
+    only where the kinds before them found no move of it (a push away where nothing carries
+    or sweeps it: each costs as much as the others together); move_checks: the moves'
+    ``checks`` (``None``: the request's); sweep: the sweeps' options."""
 
     max_actions: int = 3
     blockers: int = 3
     goal_full_checks: int = 20
     move_full_checks: int = 12
     kinds: tuple[ActionKind, ...] = (ActionKind.PICK_AND_PLACE, ActionKind.SWEEP, ActionKind.PUSH_AWAY)
+    fallbacks: tuple[ActionKind, ...] = (ActionKind.PUSH_AWAY,)
     move_checks: str | None = None
     way_blockers: int = 2
     sweep: SweepOptions = SweepOptions()
@@ -239,12 +242,16 @@ class Rearranger:
         plans = [node.pending] if node.pending else self._regions(node, goal_id, seed, ov, deadline, runs, tried, left)
         for negative, blocking, hint in plans:
             obj, rest = blocking[0], tuple(blocking[1:])
+            found = False
             for kind in self.options.kinds:
+                if found and kind in self.options.fallbacks:
+                    continue
                 prefer = hint[1] if hint is not None and hint[0] is kind else None
                 res = self._move(node, obj, kind, negative, seed, ov, deadline, prefer, goal_id)
                 runs.append(res)
                 tried.append(entry([*names(node.actions), f"{kind.value} {obj}"], res))
                 if res.ok:
+                    found = True
                     out.append(self._child(node, obj, res.actions[0], _Pending(negative, rest) if rest else None))
                 elif res.outcome is Outcome.NO_PLAN and left >= 2 + len(rest) and self.options.way_blockers:
                     out.append(replace(node, way=(obj, kind, negative, rest, res)))  # deferred: see WAY_PENALTY
@@ -270,11 +277,15 @@ class Rearranger:
                 continue
             region = RegionUnion(negative, NegativeRegion.of_plans(self.planner.robot, node.scene.table, [relaxed]))
             pending = _Pending(negative, (obj, *[o for o in rest if o != c]), (kind, relaxed.draft.cand))
+            found = False
             for k2 in self.options.kinds:
+                if found and k2 in self.options.fallbacks:
+                    continue
                 res = self._move(node, c, k2, region, seed, ov, deadline, goal=goal_id)
                 runs.append(res)
                 tried.append(entry([*done, f"{k2.value} {c}"], res, clears=f"{kind.value} {obj}"))
                 if res.ok:
+                    found = True
                     out.append(self._child(node, c, res.actions[0], pending))
         return out
 

@@ -562,3 +562,22 @@ def test_a_scene_that_only_a_push_away_frees(every_aperture):
     ctx = _context(planner, res.scene, "fuze0")
     assert clear_of_others(ctx, ctx.goal, ends, opts.spacing).all()
     assert res.to_json()["actions"][0]["kind"] == "push_away"
+
+
+def test_a_push_away_is_tried_only_where_nothing_carries_or_sweeps_the_object(planner):
+    """``RearrangeOptions.fallbacks``: a push away of an object is planned only where no pick-and-place or
+    sweep of it was found from the same sequence (the cans of the blocked ring are carried: no push away
+    is tried); with no fallbacks it is tried beside them."""
+    scene = ring(0.09, front_gap=0.04)
+    for fallbacks, tried_away in (((ActionKind.PUSH_AWAY,), False), ((), True)):
+        res = Rearranger(planner, RearrangeOptions(fallbacks=fallbacks)).plan(scene, overrides={"time_budget": 60.0})
+        assert res.ok, res.message
+        moved = {  # (the sequence before, the object) of every carry or sweep found
+            (tuple(t["actions"][:-1]), t["actions"][-1].split()[1]) for t in res.tried
+            if t["actions"] and t["result"] == "success" and "relaxed" not in t and t["actions"][-1].split()[0] in ("pick_and_place", "sweep")
+        }  # fmt: skip
+        aways = [(tuple(t["actions"][:-1]), t["actions"][-1].split()[1]) for t in res.tried if t["actions"] and t["actions"][-1].startswith("push_away")]
+        if tried_away:
+            assert aways, [t["actions"] for t in res.tried]
+        else:
+            assert moved and not any(a in moved for a in aways), [t["actions"] for t in res.tried]
