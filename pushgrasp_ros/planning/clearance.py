@@ -121,6 +121,18 @@ def covering_discs(o: SceneObject, poses: np.ndarray) -> tuple[np.ndarray, np.nd
     return o.solid.covering_discs(poses)
 
 
+def nearest_other(ctx, pose: np.ndarray, skip: str | None = None, of: str | None = None) -> str | None:
+    """The other object (than ``of``, default the plan's object, and ``skip``) whose samples lie nearest ``pose``."""
+    best, name = np.inf, None
+    of = ctx.goal.id if of is None else of
+    for o in ctx.scene.objects:
+        if o.id not in (of, skip):
+            d = float(np.min(np.linalg.norm(ctx.distinct[o.id][:, :2] - pose[:2], axis=1)))
+            if d < best:
+                best, name = d, o.id
+    return name
+
+
 def clear_of_others(ctx, obj: SceneObject, poses: np.ndarray, spacing: float, skip: str | None = None) -> np.ndarray:
     """Per pose [n, 3] of ``obj``: its footprint more than ``spacing`` (m) from every sample of every other object of the scene (but ``skip``)."""
     poses = np.asarray(poses, dtype=float).reshape(-1, 3)

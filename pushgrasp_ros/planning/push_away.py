@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pushgrasp_ros.planning.actions import PoseDistribution
-from pushgrasp_ros.planning.clearance import clear_of_others
+from pushgrasp_ros.planning.clearance import clear_of_others, nearest_other
 from pushgrasp_ros.planning.context import PlanContext
 from pushgrasp_ros.planning.holding import pushed_poses
 from pushgrasp_ros.planning.negative import NegativeRegion
@@ -104,21 +104,10 @@ class Leave(Stage):
             return self.reject(self.IN_REGION)
         clear = clear_of_others(ctx, ctx.goal, ends, opts.spacing)
         if not np.all(clear):
-            return self.reject(self.INTO, _nearest(ctx, ends[~clear][0]))
+            return self.reject(self.INTO, nearest_other(ctx, ends[~clear][0]))
         draft.after = PoseDistribution.of(ends)
         draft.goal_end = tuple(float(v) for v in draft.after.mean)
         return Segment(self.name)
-
-
-def _nearest(ctx: PlanContext, pose: np.ndarray) -> str | None:
-    """The other object whose samples lie nearest ``pose``."""
-    best, name = np.inf, None
-    for o in ctx.scene.objects:
-        if o.id != ctx.goal.id:
-            d = float(np.min(np.linalg.norm(ctx.distinct[o.id][:, :2] - pose[:2], axis=1)))
-            if d < best:
-                best, name = d, o.id
-    return name
 
 
 class PushAwayTiming(TimeParameterisation):

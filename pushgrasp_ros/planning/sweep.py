@@ -28,7 +28,7 @@ from pushgrasp_ros.mechanics.push import Pusher, PushOptions
 from pushgrasp_ros.mechanics.topple import PusherPart, first_contact, footprint_of, half_width, push_heights, tips
 from pushgrasp_ros.planning.actions import PoseDistribution
 from pushgrasp_ros.planning.candidates import Candidate
-from pushgrasp_ros.planning.clearance import clear_of_others, clearance_points, covering_discs
+from pushgrasp_ros.planning.clearance import clear_of_others, clearance_points, covering_discs, nearest_other
 from pushgrasp_ros.planning.context import PlanContext, first_distinct
 from pushgrasp_ros.planning.negative import NegativeRegion
 from pushgrasp_ros.planning.stages import Draft, Reject, Segment, Stage, TimeParameterisation, clear_rise, straight_line
@@ -297,7 +297,7 @@ class SweepMechanics(Stage):
         """The other object (not the task's ``nudge``) that the swept object comes within ``spacing`` of
         on its way or where it ends, in any run (it would push it: the same rule as the hand's); ``None``: none."""
         ok = clear_of_others(ctx, ctx.goal, way, task.options.spacing, skip=task.nudge)
-        return None if ok.all() else _nearest_other(ctx, way[~ok][0], skip=task.nudge)
+        return None if ok.all() else nearest_other(ctx, way[~ok][0], skip=task.nudge)
 
     def _clear(self, ctx: PlanContext, task: SweepTask, draft: Draft, world: np.ndarray) -> np.ndarray:
         """Per run: the object ends on the table, away from the base and clear of the negative region."""
@@ -340,20 +340,8 @@ def nudge_samples(ctx: PlanContext, task: SweepTask, way: np.ndarray) -> np.ndar
     out[moved, :2] += push[moved, None] * away[moved]
     ok = clear_of_others(ctx, o, out[moved], spacing, skip=ctx.goal.id)
     if not ok.all():
-        return _nearest_other(ctx, out[moved][~ok][0], skip=ctx.goal.id, of=o.id) or o.id
+        return nearest_other(ctx, out[moved][~ok][0], skip=ctx.goal.id, of=o.id) or o.id
     return out
-
-
-def _nearest_other(ctx: PlanContext, pose: np.ndarray, skip: str | None = None, of: str | None = None) -> str | None:
-    """The other object (than ``of``, default the swept one, and ``skip``) whose samples lie nearest ``pose``."""
-    best, name = np.inf, None
-    of = ctx.goal.id if of is None else of
-    for o in ctx.scene.objects:
-        if o.id not in (of, skip):
-            d = float(np.min(np.linalg.norm(ctx.distinct[o.id][:, :2] - pose[:2], axis=1)))
-            if d < best:
-                best, name = d, o.id
-    return name
 
 
 class Rise(Stage):
