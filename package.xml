@@ -30,7 +30,7 @@
   <!-- launch/pushgrasp.launch.xml (a full ROS install) -->
   <exec_depend>ros2launch</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
-  <!-- From PyPI (no rosdep keys): rosbags, mujoco, toppra, example-robot-data; see requirements.in -->
+  <!-- From PyPI (no rosdep keys): rosbags, mujoco, example-robot-data (toppra: the tests' reference only); see requirements.in -->
 
   <test_depend>python3-pytest</test_depend>
 

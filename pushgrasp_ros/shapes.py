@@ -70,6 +70,32 @@ def surface_points(geom: coal.CollisionGeometry, spacing: float = 0.002) -> np.n
     return geometry_points(geom)
 
 
+def convex_hull_2d(points: np.ndarray) -> np.ndarray:
+    """The convex hull of 2-D ``points`` [n, 2], counter-clockwise from the point of least (x, y), [m, 2].
+
+    Andrew's monotone chain: what scipy's ``ConvexHull`` gives in 2-D (the same vertices, maybe from
+    another first one), without importing scipy.spatial (0.3 s of a plan's start-up)."""
+    pts = np.unique(np.asarray(points, dtype=float).reshape(-1, 2), axis=0)  # sorted by x, then y
+    if len(pts) < 3:
+        raise ValueError(f"a convex hull needs 3 points not on one line, got {len(pts)} distinct")
+
+    tol = 1e-12 * float(np.ptp(pts, axis=0).max()) ** 2  # a turn this small is a straight edge (as Qhull merges it)
+
+    def chain(seq):
+        out: list = []
+        for p in seq:
+            while len(out) >= 2 and (out[-1][0] - out[-2][0]) * (p[1] - out[-2][1]) - (out[-1][1] - out[-2][1]) * (p[0] - out[-2][0]) <= tol:
+                out.pop()
+            out.append(p)
+        return out
+
+    lower, upper = chain(pts), chain(pts[::-1])
+    hull = np.array(lower[:-1] + upper[:-1])
+    if len(hull) < 3:
+        raise ValueError("a convex hull needs 3 points not on one line: these are collinear")
+    return hull
+
+
 def swept_hull(points: np.ndarray, move: np.ndarray) -> tuple[coal.ConvexBase, np.ndarray, float]:
     """The volume that ``points`` [m, 3] sweep moved by ``move`` [3] in a straight line: their convex
     hull at both ends (exact for a convex body's translation), with a bounding sphere (centre, radius)."""

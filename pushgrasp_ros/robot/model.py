@@ -19,10 +19,10 @@ import numpy as np
 import pinocchio as pin
 
 from pushgrasp_ros.hand.barrett import BarrettHandGeometry
-from pushgrasp_ros.hand.parallel import GripperShapes, ParallelGripper, convex_outline
+from pushgrasp_ros.hand.parallel import GripperShapes, ParallelGripper
 from pushgrasp_ros.mechanics.topple import PusherPart
 from pushgrasp_ros.robot.config import BARRETT_JOINTS, WAM_ARM_JOINTS, RobotConfig
-from pushgrasp_ros.shapes import geometry_points, surface_points
+from pushgrasp_ros.shapes import convex_hull_2d, geometry_points, surface_points
 
 #: The WAM's joints (the default robot); a model's own are ``RobotModel.arm_joints`` / ``hand_joints``.
 ARM_JOINTS = WAM_ARM_JOINTS
@@ -270,7 +270,7 @@ class RobotModel:
                 height = self.config.push_height - p[:, 0]
                 f = surface_points(go.geometry) @ X.rotation.T + X.translation
                 surface = np.column_stack([f[:, 2], f[:, 1], self.config.push_height - f[:, 0]])
-                parts.append(PusherPart(convex_outline(np.column_stack([p[:, 2], p[:, 1]])), float(height.min()), float(height.max()), surface))
+                parts.append(PusherPart(convex_hull_2d(np.column_stack([p[:, 2], p[:, 1]])), float(height.min()), float(height.max()), surface))
             cache[key] = parts
         return cache[key]
 

@@ -2,59 +2,21 @@
 
 :func:`build_trajectory` joins the open-hand, approach, push, close and
 lift stages into one :class:`JointTrajectory` (arm and hand joints,
-positions, velocities, time from start).  The approach is time-parameterized
-with toppra (time-optimal under the joint velocity and acceleration limits);
-the push and the lift follow their Cartesian lines at a constant speed with a
+positions, velocities, time from start).  The approach is time-optimal
+under the joint velocity and acceleration limits (TOPP-RA,
+:mod:`pushgrasp_ros.robot.topp`); the push and the lift follow their Cartesian lines at a constant speed with a
 trapezoidal profile, slowed where a joint would exceed its limits; the
 fingers open and close with trapezoidal profiles at the hand's velocity limit.
 """
 
 from __future__ import annotations
 
-import functools
 import math
-import sys
-import time
-import types
 from dataclasses import dataclass, field
 
 import numpy as np
 
-
-class _PyplotOnUse(types.ModuleType):
-    """Stands in for ``matplotlib.pyplot`` while toppra imports: the real one is imported at its first use.
-
-    toppra imports pyplot at module level only to draw its own diagnostic plots; importing it
-    (about 0.6 s with matplotlib's backends) on every plan's first trajectory is what this saves."""
-
-    def __getattr__(self, name):
-        import matplotlib.pyplot as plt
-
-        return getattr(plt, name)
-
-
-@functools.cache
-def _toppra():
-    """toppra's package, its algorithms and constraints, imported at first need (a plan's first trajectory)."""
-    # Where matplotlib is not loaded yet, its package too is held by a bare stand-in for the import:
-    # toppra's `import matplotlib.pyplot as plt` then binds the stand-in above without loading either.
-    held = {}
-    if "matplotlib.pyplot" not in sys.modules:
-        held["matplotlib.pyplot"] = _PyplotOnUse("matplotlib.pyplot")
-        if "matplotlib" not in sys.modules:
-            held["matplotlib"] = types.ModuleType("matplotlib")
-            held["matplotlib"].pyplot = held["matplotlib.pyplot"]
-    sys.modules.update(held)
-    try:
-        import toppra
-        import toppra.algorithm as algo
-        import toppra.constraint as constraint
-    finally:
-        for name, stand_in in held.items():
-            if sys.modules.get(name) is stand_in:
-                del sys.modules[name]  # a later import gets the real module
-    toppra.setup_logging("WARNING")
-    return toppra, algo, constraint
+from pushgrasp_ros.robot.topp import ClampedCubicSpline, InfeasiblePath, parameterize
 
 
 @dataclass
@@ -107,13 +69,6 @@ def _trapezoid(length: float, vmax: float, amax: float, dt: float) -> tuple[np.n
     return t, np.clip(s, 0.0, length), np.maximum(v, 0.0)
 
 
-def warm_up() -> float:
-    """Import toppra now (seconds spent): a node does it at start, not inside its first plan's budget."""
-    t = time.perf_counter()
-    _toppra()
-    return time.perf_counter() - t
-
-
 def _along_polyline(points: np.ndarray, s_query: np.ndarray, s_knots: np.ndarray) -> np.ndarray:
     return np.stack([np.interp(s_query, s_knots, points[:, j]) for j in range(points.shape[1])], axis=1)
 
@@ -144,14 +99,14 @@ def _gridpoints(spline, max_err: float = 1e-3, max_seg: float = 0.05, min_points
 
 
 def parameterize_joint_path(path: np.ndarray, vlim: np.ndarray, alim: np.ndarray, dt: float = 0.02) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Time-optimal parameterization of a joint path with toppra: (t, q, qd).
+    """Time-optimal parameterization of a joint path, from rest to rest: (t, q, qd).
 
     The path is densified along its straight segments (every 0.05 rad) and
     interpolated by a cubic spline through those points, which stays within
-    a few milliradians of the polyline; falls back to rest-to-rest
-    trapezoids along each segment if toppra fails.
+    a few milliradians of the polyline; TOPP-RA on toppra's own grid
+    (:mod:`pushgrasp_ros.robot.topp`); falls back to rest-to-rest trapezoids
+    along each segment where no parameterisation meets the bounds.
     """
-    toppra, algo, constraint = _toppra()
     path = np.asarray(path, dtype=float)
     seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
     keep = np.concatenate([[True], seg > 1e-9])
@@ -166,19 +121,12 @@ def parameterize_joint_path(path: np.ndarray, vlim: np.ndarray, alim: np.ndarray
     s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
     s /= s[-1]
     try:
-        spline = toppra.SplineInterpolator(s, dense, bc_type="clamped")
-        cons = [
-            constraint.JointVelocityConstraint(np.column_stack([-vlim, vlim])),
-            constraint.JointAccelerationConstraint(np.column_stack([-alim, alim])),
-        ]
-        inst = algo.TOPPRA(cons, spline, gridpoints=_gridpoints(spline), parametrizer="ParametrizeConstAccel")
-        traj = inst.compute_trajectory(0.0, 0.0)
-        if traj is None:
-            raise RuntimeError("toppra found no parameterization")
-        T = float(traj.duration)
+        spline = ClampedCubicSpline(s, dense)
+        traj = parameterize(spline, _gridpoints(spline), vlim, alim)
+        T = traj.duration
         t = np.linspace(0.0, T, max(2, int(math.ceil(T / dt)) + 1))
         return t, traj(t), traj(t, 1)
-    except Exception:  # noqa: BLE001 - toppra failure: fall back to exact rest-to-rest segments
+    except (InfeasiblePath, ValueError):  # no parameterisation (or no grid): exact rest-to-rest segments
         ts, qs, vs = [np.zeros(1)], [path[:1]], [np.zeros((1, path.shape[1]))]
         for a, b in zip(path[:-1], path[1:], strict=True):
             d = b - a

@@ -66,7 +66,6 @@ from pushgrasp_ros.planning.options import PlannerKind
 from pushgrasp_ros.planning.planner import Planner
 from pushgrasp_ros.planning.rearrange import Rearranger
 from pushgrasp_ros.robot.description import world_urdf
-from pushgrasp_ros.robot.trajectory import warm_up as warm_up_trajectory
 from pushgrasp_ros.ros.convert import (
     action_msg,
     detections3d_to_objects,
@@ -95,11 +94,8 @@ class PushGraspNode(Node):
         self._planner = self._build_planner()
         t = time.perf_counter()
         kernel_s = warm_up_kernel()  # numba: compiled once, then loaded from its on-disk cache
-        toppra_s = warm_up_trajectory()  # toppra and scipy.interpolate: imported now, not in the first plan
         self._planner.seed_library()  # warm-up (a few seconds) before the first request, not during it
-        self.get_logger().info(
-            f"push kernel ready in {kernel_s:.2f} s, time parameterisation in {toppra_s:.2f} s, IK seed library in {time.perf_counter() - t - kernel_s - toppra_s:.2f} s"
-        )
+        self.get_logger().info(f"push kernel ready in {kernel_s:.2f} s, IK seed library in {time.perf_counter() - t - kernel_s:.2f} s")
         self._warm_catalog()
         self._lock = threading.Lock()
         self._cancel = threading.Event()  # set on shutdown: a plan in progress stops at its next check point

@@ -1,10 +1,10 @@
-"""Start-up loads only what a command needs: `--help` no numba, toppra or matplotlib; a trajectory no pyplot."""
+"""Start-up loads only what a command needs: `--help` no numba, toppra or matplotlib; a trajectory no toppra, scipy or pyplot."""
 
 import json
 import subprocess
 import sys
 
-HEAVY = ("numba", "toppra", "matplotlib", "matplotlib.pyplot", "scipy.optimize", "mujoco", "rclpy")
+HEAVY = ("numba", "toppra", "matplotlib", "matplotlib.pyplot", "scipy.optimize", "scipy.interpolate", "scipy.spatial", "mujoco", "rclpy")
 
 
 def loaded_after(code: str) -> set[str]:
@@ -21,12 +21,12 @@ def test_help_loads_no_heavy_module():
     assert loaded_after(code) == set()
 
 
-def test_a_trajectory_loads_toppra_without_pyplot_and_pyplot_still_imports_whole():
+def test_a_trajectory_and_the_hands_pusher_parts_load_neither_toppra_nor_scipy():
+    """The approach's time parameterisation is our own TOPP-RA (toppra imported scipy.interpolate,
+    0.4 s of a plan's start-up) and the toppling check's outlines our own hull (scipy.spatial, 0.3 s)."""
     code = (
         "import numpy as np\nfrom pushgrasp_ros.robot.trajectory import parameterize_joint_path\n"
-        "t, q, qd = parameterize_joint_path(np.array([[0.0] * 7, [0.5] * 7]), np.ones(7), np.ones(7))\nassert t[-1] > 0.5"
+        "t, q, qd = parameterize_joint_path(np.array([[0.0] * 7, [0.5] * 7]), np.ones(7), np.ones(7))\nassert t[-1] > 0.5\n"
+        "from pushgrasp_ros.robot.model import RobotModel\nassert RobotModel().pusher_parts(0.22)"
     )
-    got = loaded_after(code)
-    assert "toppra" in got and not got & {"matplotlib", "matplotlib.pyplot"}, got
-    code += "\nimport matplotlib.pyplot as plt\nassert callable(plt.figure) and plt.__name__ == 'matplotlib.pyplot' and hasattr(plt, 'subplots')"
-    assert {"matplotlib", "matplotlib.pyplot"} <= loaded_after(code)
+    assert loaded_after(code) == set()

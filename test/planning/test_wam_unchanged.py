@@ -7,8 +7,12 @@ other plans in the process.  Each field is
 compared with a tolerance of 1e-9 on numbers and exactly elsewhere, and a
 failure lists every field that differs.
 
-Recorded values change only for a reason a commit names.  Last: the approach's
-path shortened by the farthest-reach shortcut in place of OMPL's rope
+Recorded values change only for a reason a commit names.  Last: the approach
+timed by our own TOPP-RA (``robot/topp.py``) in place of toppra's: the same
+spline, grid and method; each approach 2.5-3.2 us shorter, no field differs by
+more than 3.2e-6, the same number of trajectory points (492 and 397), and the
+pushes, estimates, candidate counts, rejects and messages as before.  Before
+that: the approach's path shortened by the farthest-reach shortcut in place of OMPL's rope
 shortcutting: each plan's approach stage alone differs (the push-grasp's 41 ms
 shorter, 492 trajectory points where it had 494; the static grasp's 2 ms
 longer); pushes, estimates, candidate counts, rejects and messages are as

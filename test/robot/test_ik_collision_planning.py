@@ -243,23 +243,6 @@ def test_grouped_scene_gives_the_same_answers(robot):
         CollisionScene(robot, obstacles=obstacles, groups=groups[:1])
 
 
-def test_trajectory_grid_is_toppras_own_choice():
-    """The vectorised grid proposal gives exactly toppra's points (and so its trajectory) on random joint paths."""
-    from pushgrasp_ros.robot.trajectory import _gridpoints, _toppra
-
-    toppra, _, _ = _toppra()
-    from toppra import interpolator
-
-    rng = np.random.default_rng(4)
-    for _ in range(5):
-        knots = rng.uniform(-2.0, 2.0, (int(rng.integers(2, 7)), 7))
-        dense = np.concatenate([np.linspace(a, b, 30, endpoint=False) for a, b in zip(knots[:-1], knots[1:], strict=True)] + [knots[-1:]])
-        s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
-        spline = toppra.SplineInterpolator(s / s[-1], dense, bc_type="clamped")
-        theirs = np.array(interpolator.propose_gridpoints(spline, max_err_threshold=1e-3, min_nb_points=100))
-        np.testing.assert_array_equal(_gridpoints(spline), theirs)
-
-
 def test_the_first_colliding_configuration_is_found_coarse_first_with_the_same_answer():
     """CollisionScene._first_colliding checks every 8th configuration first, then the ones before the
     first coarse hit: the index is the first colliding one in order, whatever the pattern of hits, and a
