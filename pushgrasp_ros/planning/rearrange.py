@@ -31,8 +31,10 @@ Manipulation under Clutter and Uncertainty" (Autonomous Robots 33, 2012).
    of each action's capture estimate and its chance of touching nothing; an
    unfinished sequence's product bounds any of its completions), fewer
    actions first among equals, with at most ``max_actions`` moves before the
-   goal's grasp.  Everything shares the request's deadline; the answer lists
-   what it tried.
+   goal's grasp.  A sequence whose moves another one already had (the same
+   kinds and objects, each ending within 1 mm: two blockers' regions often
+   lead to the same sweep) is expanded once.  Everything shares the
+   request's deadline; the answer lists what it tried.
 """
 
 from __future__ import annotations
@@ -190,10 +192,15 @@ class Rearranger:
         root = _Node(scene, [], start, None, first)
         heap = [(-1.0, 0, next(counter), root)]
         best_fail = first
+        seen: set = set()  # sequences already expanded (see _signature)
         try:
             while heap:
                 key, n_moves, _, node = heapq.heappop(heap)
                 deadline.check(f"in the rearrangement search ({len(tried)} sequences tried)")
+                if (sig := _signature(node)) is not None:
+                    if sig in seen:  # the same moves, found again from another negative region
+                        continue
+                    seen.add(sig)
                 if node.way is not None:  # its turn to clear the way for a move that failed
                     for child in self._clear_way(replace(node, way=None), goal_id, *node.way, seed, ov, deadline, runs, tried):
                         heapq.heappush(heap, (-sequence_estimate(child.actions), len(child.actions), next(counter), child))
@@ -382,6 +389,15 @@ class Rearranger:
             res.message = f"{what}, then the goal's {res.message} (sequence success estimate {sequence_estimate(res.actions):.3f}, {len(tried)} sequences tried)"
         res.tried = tried
         return res
+
+
+def _signature(node: _Node) -> tuple | None:
+    """What makes a sequence the same as another for the search: its moves (kind, object, where the
+    object ends, 1 mm), with nothing pending; ``None`` for a deferred step or a sequence still
+    clearing a region (its region decides what comes next)."""
+    if node.way is not None or node.pending is not None or node.goal is not None and node.goal.ok:
+        return None
+    return tuple((a.kind, a.object_id, *np.round(np.asarray(a.after.mean, dtype=float), 3)) for a in node.actions)
 
 
 def _samples(scene: Scene, obj: str) -> np.ndarray:

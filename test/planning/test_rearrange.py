@@ -581,3 +581,51 @@ def test_a_push_away_is_tried_only_where_nothing_carries_or_sweeps_the_object(pl
             assert aways, [t["actions"] for t in res.tried]
         else:
             assert moved and not any(a in moved for a in aways), [t["actions"] for t in res.tried]
+
+
+def test_a_sequence_found_again_from_another_region_is_expanded_once():
+    """Two blockers' regions often lead to the same move (the same object swept to the same place):
+    the search expands such a sequence once.  Sequences still clearing a region, and deferred steps,
+    are told apart by what comes next and are never merged."""
+    from types import SimpleNamespace
+
+    from pushgrasp_ros.planning.rearrange import _Node, _Pending, _signature
+
+    def move(kind, obj, mean):
+        return SimpleNamespace(kind=kind, object_id=obj, after=SimpleNamespace(mean=np.array(mean)))
+
+    a = _Node(None, [move(ActionKind.SWEEP, "crackers0", [0.61, 0.12, 0.3])], np.zeros(7))
+    b = _Node(None, [move(ActionKind.SWEEP, "crackers0", [0.6104, 0.1196, 0.3])], np.ones(7))  # within 1 mm, from elsewhere
+    c = _Node(None, [move(ActionKind.SWEEP, "crackers0", [0.63, 0.12, 0.3])], np.zeros(7))
+    d = _Node(None, [move(ActionKind.PUSH_AWAY, "crackers0", [0.61, 0.12, 0.3])], np.zeros(7))
+    assert _signature(a) == _signature(b) != _signature(c)
+    assert _signature(a) != _signature(d)
+    assert _signature(_Node(None, a.actions, a.start, pending=_Pending(None, ("fuze0",)))) is None
+    assert _signature(_Node(None, a.actions, a.start, way=("fuze0",))) is None
+
+
+def test_the_search_expands_no_sequence_twice(planner):
+    """A bench layout (high clutter, sigma3, obstacles exact) whose blockers' regions lead to the
+    same sweeps again and again (75 sequences tried before, 41 now, the same NO_PLAN): every
+    sequence the search expands has moves of its own."""
+    from pushgrasp_ros.bench import clutter
+    from pushgrasp_ros.planning import rearrange
+
+    cell, doc = clutter.scenes(("high",), 10, 0)[42]
+    assert cell == "high sigma3 exact"
+    scene = parse_scene(doc)
+    for o in scene.objects:
+        planner.prepare_scene(scene, o.id)
+    expanded = []
+    rr = Rearranger(planner)
+    inner = rr._moves
+
+    def moves(node, *args):
+        expanded.append(rearrange._signature(node))
+        return inner(node, *args)
+
+    rr._moves = moves
+    res = rr.plan(scene, seed=0, overrides={"time_budget": 60.0})
+    assert res.outcome in (Outcome.NO_PLAN, Outcome.SUCCESS)
+    mine = [k for k in expanded if k is not None]
+    assert len(mine) >= 3 and len(mine) == len(set(mine)), mine
