@@ -131,8 +131,8 @@ def controllable_sets(grid: np.ndarray, dq: np.ndarray, ddq: np.ndarray, vlim: n
     c, w, xcap = _bands(grid, dq, ddq, alim)
     # Two bands meet only where (c_j - c_k) x <= w_j + w_k.
     dc = c[:, :, None] - c[:, None, :]  # [N, 2m, 2m]
-    ws = w[:, :, None] + w[:, None, :]
-    pair = np.where((dc > 0) & np.isfinite(ws), ws / np.where(dc > 0, dc, 1.0), np.inf)
+    wsum = w[:, :, None] + w[:, None, :]
+    pair = np.where((dc > 0) & np.isfinite(wsum), wsum / np.where(dc > 0, dc, 1.0), np.inf)
     xmax = np.minimum(np.minimum(xvel[:-1], xcap), pair.reshape(len(d), -1).min(axis=1))  # [N]
     lo, hi = np.zeros(len(grid)), np.zeros(len(grid))  # K_N = {0}: at rest at the end
     # Per interval, backwards; plain floats: a few hundred intervals of 2m bands each, where numpy's
