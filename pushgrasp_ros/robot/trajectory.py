@@ -98,6 +98,19 @@ def _gridpoints(spline, max_err: float = 1e-3, max_seg: float = 0.05, min_points
     return grid
 
 
+def densified(path: np.ndarray, step: float = 0.05) -> tuple[np.ndarray, np.ndarray]:
+    """The polyline ``path`` [n, m] (no two points equal) with points inserted along each segment so
+    that no joint moves more than ``step`` rad between two, and its arc length at each point scaled to
+    [0, 1]: (s [k], points [k, m]), the knots of the approach's spline."""
+    dense = [path[0]]
+    for a, b in zip(path[:-1], path[1:], strict=True):
+        n = max(1, int(math.ceil(np.max(np.abs(b - a)) / step)))
+        dense.extend(a + (b - a) * (k / n) for k in range(1, n + 1))
+    dense = np.array(dense)
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
+    return s / s[-1], dense
+
+
 def parameterize_joint_path(path: np.ndarray, vlim: np.ndarray, alim: np.ndarray, dt: float = 0.02) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Time-optimal parameterization of a joint path, from rest to rest: (t, q, qd).
 
@@ -113,13 +126,7 @@ def parameterize_joint_path(path: np.ndarray, vlim: np.ndarray, alim: np.ndarray
     path = path[keep]
     if len(path) < 2:
         return np.zeros(1), path[:1].copy(), np.zeros((1, path.shape[1]))
-    dense = [path[0]]
-    for a, b in zip(path[:-1], path[1:], strict=True):
-        n = max(1, int(math.ceil(np.max(np.abs(b - a)) / 0.05)))
-        dense.extend(a + (b - a) * (k / n) for k in range(1, n + 1))
-    dense = np.array(dense)
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
-    s /= s[-1]
+    s, dense = densified(path)
     try:
         spline = ClampedCubicSpline(s, dense)
         traj = parameterize(spline, _gridpoints(spline), vlim, alim)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from pushgrasp_ros.robot.topp import ClampedCubicSpline, controllable_sets, parameterize
-from pushgrasp_ros.robot.trajectory import _gridpoints, parameterize_joint_path
+from pushgrasp_ros.robot.trajectory import _gridpoints, densified, parameterize_joint_path
 from pushgrasp_ros.shapes import convex_hull_2d
 
 VLIM = np.array([2.0, 2.0, 2.0, 2.0, 2.5, 2.5, 2.5])
@@ -15,14 +15,7 @@ def _paths(seed: int, n: int):
     """Random joint polylines densified as parameterize_joint_path does, with their arc-length knots in [0, 1]."""
     rng = np.random.default_rng(seed)
     for _ in range(n):
-        way = np.cumsum(rng.normal(0.0, 0.6, (int(rng.integers(2, 6)), 7)), axis=0)
-        dense = [way[0]]
-        for a, b in zip(way[:-1], way[1:], strict=True):
-            k = max(1, int(np.ceil(np.max(np.abs(b - a)) / 0.05)))
-            dense.extend(a + (b - a) * (j / k) for j in range(1, k + 1))
-        dense = np.array(dense)
-        s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
-        yield s / s[-1], dense
+        yield densified(np.cumsum(rng.normal(0.0, 0.6, (int(rng.integers(2, 6)), 7)), axis=0))
 
 
 def _toppra():
