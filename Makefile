@@ -72,7 +72,17 @@ $(VENV)/.control_msgs-system: $(STAMP)
 
 INTERFACES := $(MSGS) $(VISION) $(CONTROL)
 
-venv: $(STAMP) $(INTERFACES)
+# The numba kernels (IK, push integrator) compiled ahead of time beside their sources
+# (pushgrasp_ros/compiled.py, about 20 s): a plan then loads no numba.  Without a C compiler the
+# JIT kernels run instead (a slower start, the same plans), and the next make tries again.
+AOT := $(VENV)/.aot
+AOT_SRC := pushgrasp_ros/compiled.py pushgrasp_ros/robot/ik_kernel.py pushgrasp_ros/mechanics/kernel.py
+$(AOT): $(STAMP) $(AOT_SRC)
+	@$(BIN)/python -m pushgrasp_ros.compiled && touch $@ || echo "(the JIT kernels run instead: a slower start, the same plans)"
+
+SETUP := $(STAMP) $(INTERFACES) $(AOT)
+
+venv: $(SETUP)
 
 # A real browser for the 3-D view's test (test/cli/test_view.py): Debian's chromium, installed
 # when it is missing and we may (root); otherwise the test says how.
@@ -83,16 +93,16 @@ browser:
 	      || { tail -20 build/apt-chromium.log; false; }; \
 	    else echo "chromium is missing: sudo apt-get install chromium (the 3-D view's test needs it)"; fi; }
 
-demo: $(STAMP) $(INTERFACES)
+demo: $(SETUP)
 	$(BIN)/pushgrasp demo --scene config/scenes/default.yaml --out $(OUT)
 
-test: $(STAMP) $(INTERFACES) browser
+test: $(SETUP) browser
 	$(BIN)/ruff check pushgrasp_ros test
 	$(BIN)/python -m pytest -q test
 
 # Every benchmark runs, then `make bench` fails (exit 1) naming each one that missed a target or failed.
 BENCHES := "mechanics" "robot" "table1 --out $(OUT)/table1" "service" "startup" "execution --3d --scenes-per-cell 4 --trials 40 --out $(OUT)/execution3d"
-bench: $(STAMP) $(INTERFACES)
+bench: $(SETUP)
 	@failed=""; for b in $(BENCHES); do \
 	  echo "== pushgrasp bench $$b"; $(BIN)/pushgrasp bench $$b || failed="$$failed\n  pushgrasp bench $$b"; \
 	done; \

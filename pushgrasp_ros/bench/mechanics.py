@@ -72,7 +72,7 @@ def run_mechanics_bench(repeats: int = 5, boxes: int = 4, seed: int = 0, referen
     compile_s = warm_up_kernel()
     print(f"pushgrasp bench mechanics  (cores: {workers}, repeats: {repeats}, planner apertures {', '.join(f'{a:.2f}' for a in apertures)} m)")
     print(f"  load average before: {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}")
-    print(f"  push kernel compiled or loaded from numba's cache in {compile_s:.2f} s (once per process, before any region)")
+    print(f"  push kernel loaded (ahead of time, or numba's JIT and its cache) in {compile_s:.2f} s (once per process, before any region)")
     rows: dict = {"kernel_compile_s": compile_s, "repeats": repeats, "cores": workers}
     met = True
 

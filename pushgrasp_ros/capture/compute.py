@@ -166,8 +166,10 @@ def _compiled_lines(
     ``niceness`` > 0: the threads run at a nice value that much higher (threads of their own, so the
     caller's stays as it is): a region computed in the background takes the cores that a plan leaves.
     """
-    from pushgrasp_ros.mechanics import kernel
+    from pushgrasp_ros.compiled import PUSH
+    from pushgrasp_ros.compiled import kernel as compiled_kernel
 
+    kernel = compiled_kernel(PUSH)
     k = kernel_arrays(hand, footprint, options)
     if empty:
         k["params"] = k["params"][:0]
@@ -250,7 +252,8 @@ def _mirrored_lines(ys: np.ndarray, thetas: np.ndarray, period: float) -> tuple[
 
 
 def warm_up_kernel() -> float:
-    """Compile (or load from numba's on-disk cache) the push kernel, its regions' lines and its
+    """Load the push kernel (its ahead-of-time module, :mod:`pushgrasp_ros.compiled`, else numba's JIT:
+    compiled once, then read from numba's on-disk cache), its regions' lines and its
     single pushes (:meth:`Pusher.simulate_many`, the planner's sweeps and holds): seconds spent."""
     t = time.perf_counter()
     hand = planar_hand(0.2)

@@ -14,7 +14,6 @@ from __future__ import annotations
 import enum
 import functools
 import math
-import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -239,16 +238,19 @@ class Pusher:
         floating-point operations, about 150 times faster.  A push whose path outgrows the
         kernel's buffer is pushed again by :meth:`simulate`.  Fewer than :data:`COMPILED_FROM`
         poses, in a process that has not loaded the kernel yet, are pushed by :meth:`simulate`:
-        loading it from numba's cache takes about 0.4 s, one push by the reference 0.2-12 ms
+        without its ahead-of-time module (:mod:`pushgrasp_ros.compiled`), loading it from numba's cache takes about 0.4 s, one push by the reference 0.2-12 ms
         (a plain plan's one push of the goal's mean, ``pushgrasp plan``'s start-up).
         ``compiled``: ``True`` the kernel always (a caller that pushes again and again, as the
         rearrangement's sweeps), ``False`` the reference always, ``None`` the rule above."""
         poses0 = np.ascontiguousarray(np.atleast_2d(np.asarray(poses0, dtype=float)))
         n, step = len(poses0), self.options.step
-        loaded = sys.modules.get("pushgrasp_ros.mechanics.kernel")
-        if compiled is False or (compiled is None and n < COMPILED_FROM and (loaded is None or not loaded.push_paths.signatures)):
+        from pushgrasp_ros.compiled import PUSH, ready
+
+        if compiled is False or (compiled is None and n < COMPILED_FROM and not ready(PUSH, "push_paths")):
             return [self.simulate(p, distance, stop_when_stable=stop_when_stable, reject_rolling_out=reject_rolling_out) for p in poses0]
-        from pushgrasp_ros.mechanics import kernel  # numba: loaded where pushes are simulated, not at import
+        from pushgrasp_ros.compiled import kernel as compiled_kernel
+
+        kernel = compiled_kernel(PUSH)  # ahead of time where built, else numba's: loaded where pushes are simulated, not at import
 
         size = 2 * math.ceil(max(distance, 0.0) / step) + 8
         out_s, out_poses = np.empty((n, size)), np.empty((n, size, 3))
@@ -262,7 +264,7 @@ class Pusher:
         stops = list(Stop)
         out = []
         for i in range(n):
-            if out_stop[i] == kernel.OVERFLOW:
+            if out_stop[i] < 0:  # the kernel's OVERFLOW (its only negative stop code)
                 out.append(self.simulate(poses0[i], distance, stop_when_stable=stop_when_stable, reject_rolling_out=reject_rolling_out))
                 continue
             k = int(out_len[i])

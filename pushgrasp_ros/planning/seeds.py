@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from pushgrasp_ros.capture.cache import atomic_savez, cache_key, default_cache_dir, load_matching
+from pushgrasp_ros.compiled import source_sha256
 from pushgrasp_ros.robot.collision import CollisionScene
 from pushgrasp_ros.robot.ik import IKOptions, solve_ik, warm_up
 from pushgrasp_ros.robot.model import RobotModel, push_tool_pose
@@ -33,15 +34,7 @@ IK_MODULES = ("pushgrasp_ros.robot.ik", "pushgrasp_ros.robot.ik_kernel")
 def ik_source_sha256(modules=IK_MODULES) -> str:
     """SHA-256 of the IK's source files, read without importing them (the kernel would load numba):
     any change to the IK gives the seed library a new key, whoever built the old one."""
-    import importlib.util
-
-    h = hashlib.sha256()
-    for name in modules:
-        spec = importlib.util.find_spec(name)
-        if spec is None or not spec.origin:
-            raise ImportError(f"the IK module {name} has no source file to key the seed library by")
-        h.update(name.encode() + b"\0" + Path(spec.origin).read_bytes())
-    return h.hexdigest()
+    return source_sha256(modules)
 
 
 class SeedLibrary:

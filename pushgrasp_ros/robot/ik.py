@@ -2,7 +2,8 @@
 
 :func:`solve_ik` reaches an SE(3) target from a seed, with bounded random
 restarts (seeded ``rng``); each attempt runs in a numba kernel
-(:mod:`pushgrasp_ros.robot.ik_kernel`) when the tool hangs on a chain of
+(:mod:`pushgrasp_ros.robot.ik_kernel`, compiled ahead of time where
+:mod:`pushgrasp_ros.compiled` built it) when the tool hangs on a chain of
 revolute joints, in Python with Pinocchio otherwise.  :func:`solve_ik_batch`
 reaches many targets in one compiled call.  :func:`cartesian_path_ik` follows a straight
 Cartesian line (the push) with consecutive configurations close together:
@@ -103,11 +104,11 @@ def _dls(robot: RobotModel, X_BT_target: pin.SE3, arm_q: np.ndarray, hand_q: np.
     chain = _chain_arrays(robot)
     if chain is None:
         return _dls_python(robot, X_BT_target, arm_q, hand_q, opts)
-    from pushgrasp_ros.robot.ik_kernel import dls_attempt
+    from pushgrasp_ros.compiled import IK, kernel
 
     q = np.clip(np.array(arm_q, dtype=float), robot.limits.lower, robot.limits.upper)
     err = np.empty(6)
-    it, ok = dls_attempt(
+    it, ok = kernel(IK).dls_attempt(
         X_BT_target.translation, X_BT_target.rotation, q, *chain, robot.limits.lower, robot.limits.upper,
         opts.pos_tol, opts.rot_tol, opts.max_iterations, opts.damping, opts.max_step, err,
     )
@@ -234,7 +235,7 @@ def solve_ik_batch(
     arm joints (the hand's joints do not move it).  Never raises for an
     unreachable target: ``reached`` is False with the smallest error found.
     """
-    from pushgrasp_ros.robot.ik_kernel import dls_batch
+    from pushgrasp_ros.compiled import IK, kernel
 
     opts = options or IKOptions()
     rng = rng if rng is not None else np.random.default_rng(0)
@@ -249,7 +250,7 @@ def solve_ik_batch(
     seeds = np.ascontiguousarray(np.broadcast_to(np.asarray(seeds, dtype=float), (n, dof)))
     lo, hi = robot.limits.lower, robot.limits.upper
     restarts = rng.uniform(lo, hi, size=(n, opts.restarts, dof))
-    q, reached, pe, re, attempts = dls_batch(
+    q, reached, pe, re, attempts = kernel(IK).dls_batch(
         p_goal, R_goal, seeds, restarts, *chain, lo, hi, opts.pos_tol, opts.rot_tol, opts.max_iterations, opts.damping, opts.max_step,
     )
     return BatchIKResult(q, reached, pe, re, attempts)

@@ -93,7 +93,7 @@ class PushGraspNode(Node):
             raise ValueError(f"invalid parameter: {problem.reason}")
         self._planner = self._build_planner()
         t = time.perf_counter()
-        kernel_s = warm_up_kernel()  # numba: compiled once, then loaded from its on-disk cache
+        kernel_s = warm_up_kernel()  # ahead of time (pushgrasp_ros.compiled), else numba's JIT from its on-disk cache
         self._planner.seed_library()  # warm-up (a few seconds) before the first request, not during it
         self.get_logger().info(f"push kernel ready in {kernel_s:.2f} s, IK seed library in {time.perf_counter() - t - kernel_s:.2f} s")
         self._warm_catalog()
