@@ -89,8 +89,9 @@ def convex_hull_2d(points: np.ndarray) -> np.ndarray:
             out.append(p)
         return out
 
-    lower, upper = chain(pts), chain(pts[::-1])
-    hull = np.array(lower[:-1] + upper[:-1])
+    seq = pts.tolist()  # Python floats: the same doubles, without numpy's per-element cost
+    lower, upper = chain(seq), chain(seq[::-1])
+    hull = np.array(lower[:-1] + upper[:-1], dtype=float)
     if len(hull) < 3:
         raise ValueError("a convex hull needs 3 points not on one line: these are collinear")
     return hull

@@ -78,13 +78,26 @@ class PusherPart:
         fh = np.full(grid.shape, self.bottom)
         if self.surface is not None and len(self.surface):
             sx, sy, sz = self.surface[self.surface[:, 2] < below].T
-            lane = np.abs(sy[None, :] - grid[:, None]) <= BIN
+            # The (lane, point) pairs with the point within BIN of the lane's line: each point's
+            # nearest lane and two either side, each pair tested as written (a point is in three lanes
+            # at most), then each lane's largest x and lowest height over its points.
+            near = np.rint((sy - y0) / BIN).astype(np.int64)
+            lane = (near[None, :] + np.arange(-2, 3)[:, None]).ravel()
+            pt = np.tile(np.arange(len(sy)), 5)
+            keep = (lane >= 0) & (lane < len(grid))
+            lane, pt = lane[keep], pt[keep]
+            keep = np.abs(sy[pt] - grid[lane]) <= BIN
+            lane, pt = lane[keep], pt[keep]
             # Where the part reaches below the object's top in this lane, its front is that of what
             # lies below (what lies higher never meets the object).
             if self.top > below:
-                fx = np.where(lane.any(axis=1), np.max(np.where(lane, sx[None, :], -np.inf), axis=1), fx)
-            near = lane & (sx[None, :] >= fx[:, None] - FRONT)
-            fh = np.where(near.any(axis=1), np.min(np.where(near, sz[None, :], np.inf), axis=1), self.bottom)
+                top = np.full(grid.shape, -np.inf)
+                np.maximum.at(top, lane, sx[pt])
+                fx = np.where(np.isin(np.arange(len(grid)), lane), top, fx)
+            front = sx[pt] >= fx[lane] - FRONT
+            low = np.full(grid.shape, np.inf)
+            np.minimum.at(low, lane[front], sz[pt[front]])
+            fh = np.where(np.isfinite(low), low, self.bottom)
         return y0, fx, np.maximum(fh, 0.0)
 
 

@@ -76,3 +76,43 @@ def test_toppling_lines_of_a_box_and_a_cylinder():
     assert not toppling_lines([PALM, FINGER], BOX, 0.11, ys, thetas, 0.3).any()
     # A box shorter than the finger's lowest edge passes under it: only the palm meets it.
     assert not toppling_lines([PALM, FINGER], BOX, 0.045, ys, thetas, 0.6).any()
+
+
+def _dense_profile(part, below):
+    """A part's profile as defined: every (lane, surface point) pair tested (the reference for the
+    per-lane reductions of :meth:`PusherPart._compute_profile`)."""
+    from pushgrasp_ros.mechanics.topple import BIN, FRONT, x_range_at
+
+    y = part.polygon[:, 1]
+    y0 = float(np.floor(y.min() / BIN) * BIN)
+    grid = y0 + BIN * np.arange(int(np.ceil((y.max() - y0) / BIN)) + 1)
+    fx = x_range_at(part.polygon, grid)[1]
+    sx, sy, sz = part.surface[part.surface[:, 2] < below].T
+    lane = np.abs(sy[None, :] - grid[:, None]) <= BIN
+    if not len(sx):  # nothing of it below the object's top has surface points: its section's front, its bottom
+        return y0, fx, np.full(grid.shape, max(part.bottom, 0.0))
+    if part.top > below:
+        fx = np.where(lane.any(axis=1), np.max(np.where(lane, sx[None, :], -np.inf), axis=1), fx)
+    near = lane & (sx[None, :] >= fx[:, None] - FRONT)
+    fh = np.where(near.any(axis=1), np.min(np.where(near, sz[None, :], np.inf), axis=1), part.bottom)
+    return y0, fx, np.maximum(fh, 0.0)
+
+
+def test_a_parts_profile_is_the_dense_definitions_on_the_robots_hands():
+    """Every hand part of the three robots, at every search aperture and several object heights:
+    the profile equals the all-pairs definition exactly (points on lane edges included)."""
+    from pushgrasp_ros.robot.config import load_robot_config, robot_config_path
+    from pushgrasp_ros.robot.model import RobotModel
+
+    checked = 0
+    for name in ("wam_barrett", "panda", "z1"):
+        robot = RobotModel(load_robot_config(robot_config_path(name)))
+        for aperture in robot.config.hand.apertures[::2]:
+            for part in robot.pusher_parts(aperture):
+                for below in (0.06, 0.1, 0.2, np.inf):
+                    got, want = part._compute_profile(below), _dense_profile(part, below)
+                    assert got[0] == want[0]
+                    np.testing.assert_array_equal(got[1], want[1])
+                    np.testing.assert_array_equal(got[2], want[2])
+                    checked += 1
+    assert checked > 150
