@@ -82,17 +82,30 @@ def test_compiled_push_paths_equal_the_scalar_reference(spec, side):
     assert {"distance", "escaped"} <= stops  # pushes that carry the object and pushes that miss it
 
 
-def test_few_pushes_take_the_kernel_when_asked_and_the_reference_when_told():
+def test_few_pushes_take_the_kernel_when_asked_and_the_reference_when_told(monkeypatch):
     """simulate_many(compiled=True) pushes even one pose through the kernel (the sweeps push 24 at a
     time, again and again: the reference took half a rearrangement's time), compiled=False never."""
+    from pushgrasp_ros import compiled
     from pushgrasp_ros.hand.barrett import planar_hand
-    from pushgrasp_ros.mechanics import kernel
     from pushgrasp_ros.mechanics.push import Pusher, PushOptions
 
+    calls = []
+    real = compiled.kernel
+
+    class Spy:
+        def __init__(self, module):
+            self.module = module
+
+        def push_paths(self, *args):
+            calls.append(len(args[0]))
+            return self.module.push_paths(*args)
+
+    monkeypatch.setattr(compiled, "kernel", lambda name: Spy(real(name)))
     pusher = Pusher(planar_hand(0.22), parse_object_spec("box:x=0.05,y=0.09,z=0.1").footprint(), PushOptions(mu_c=0.5))
     pose = np.array([[0.16, 0.01, 0.3]])
     forced = pusher.simulate_many(pose, 0.1, compiled=True)[0]
-    assert kernel.push_paths.signatures
+    assert calls == [1]
     ref = pusher.simulate_many(pose, 0.1, compiled=False)[0]
+    assert calls == [1]
     assert len(forced.s) == len(ref.s) and forced.stop is ref.stop
     np.testing.assert_allclose(forced.poses, ref.poses, rtol=0, atol=1e-9)
