@@ -44,10 +44,19 @@ class ConfigError(ValueError):
     """A configuration file that does not match its schema."""
 
 
+#: libyaml's loader where PyYAML has it (the same documents, 5-10x faster than the pure-Python one).
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+def load_yaml(text: str):
+    """``yaml.safe_load`` with :data:`SAFE_LOADER`."""
+    return yaml.load(text, Loader=SAFE_LOADER)  # noqa: S506 - a safe loader
+
+
 def read_yaml_mapping(path: Path) -> dict:
     """A YAML file whose top level is a mapping (empty file: {}); ConfigError naming the file otherwise."""
     try:
-        doc = yaml.safe_load(path.read_text()) or {}
+        doc = load_yaml(path.read_text()) or {}
     except OSError as exc:
         raise ConfigError(f"cannot read config {path}: {exc.strerror}") from None
     except yaml.YAMLError as exc:

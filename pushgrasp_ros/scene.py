@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from pushgrasp_ros.config import load_yaml
 from pushgrasp_ros.objects import SHAPE_KEYS, ObjectSpec
 from pushgrasp_ros.robot.collision import Obstacle, overlaps
 from pushgrasp_ros.robot.config import RobotConfig, TableConfig
@@ -313,7 +314,7 @@ def check_covariance(cov: np.ndarray, where: str) -> None:
 def load_scene(path: str | Path) -> Scene:
     path = Path(path)
     try:
-        doc = yaml.safe_load(path.read_text())
+        doc = load_yaml(path.read_text())
     except OSError as exc:
         raise SceneError(f"cannot read scene {path}: {exc.strerror}") from None
     except yaml.YAMLError as exc:

@@ -75,7 +75,9 @@ def convex_hull_2d(points: np.ndarray) -> np.ndarray:
 
     Andrew's monotone chain: what scipy's ``ConvexHull`` gives in 2-D (the same vertices, maybe from
     another first one), without importing scipy.spatial (0.3 s of a plan's start-up)."""
-    pts = np.unique(np.asarray(points, dtype=float).reshape(-1, 2), axis=0)  # sorted by x, then y
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    pts = pts[np.lexsort((pts[:, 1], pts[:, 0]))]  # sorted by x, then y
+    pts = pts[np.concatenate([[True], np.any(pts[1:] != pts[:-1], axis=1)])] if len(pts) else pts  # distinct
     if len(pts) < 3:
         raise ValueError(f"a convex hull needs 3 points not on one line, got {len(pts)} distinct")
 
