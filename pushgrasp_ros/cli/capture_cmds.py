@@ -171,7 +171,10 @@ def cmd_compare_hands(args) -> int:
                 break
         ok = np.isfinite(region.dense(np.arange(-0.06, region.dmax, 0.0025), 0.0))
         ys = np.broadcast_to(region.ys[:, None], ok.shape)[ok]
-        rows.append({"robot": name, "aperture": region.aperture, "region_width_m": round(float(np.ptp(ys)), 4) if ys.size else 0.0})
+        row = {"robot": name, "aperture": region.aperture, "region_width_m": round(float(np.ptp(ys)), 4) if ys.size else 0.0}
+        if not region.valid.any():
+            row["note"] = f"no search aperture captures it ({', '.join(f'{a:g}' for a in aps)} m tried; drawn at the narrowest)"
+        rows.append(row)
         panels.append((name, region))
     if args.png and panels:
         Path(args.png).parent.mkdir(parents=True, exist_ok=True)

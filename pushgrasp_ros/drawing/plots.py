@@ -132,11 +132,18 @@ def plot_hand_comparison(panels: list[tuple[str, CaptureRegion]], path: str) -> 
         ax.set_ylim(-0.1, dmax + 0.05)
         _hand_axes(ax)
         ax.set_xlabel("y, lateral (m): + = left of the push", fontsize=8)
-        ax.set_title(f"{label}\naperture {metres(region.aperture)} m; region {width * 100:.1f} cm wide", fontsize=9)
+        what = f"region {width * 100:.1f} cm wide" if ok.any() else "captures it nowhere"
+        ax.set_title(f"{label}\naperture {metres(region.aperture)} m; {what}", fontsize=9)
     handles = [*_hand_legend_handles(), Line2D([], [], color="k", lw=1.6, label="region boundary: captured by some push <= D_max")]
     fig.legend(handles=handles, loc="lower center", fontsize=7, ncol=1)
     obj = panels[0][1].object.spec_string()
-    fig.suptitle(textwrap.fill(f"capture regions of {obj}, each hand at its widest search aperture that captures it, pushes up to D_max {dmax:g} m; " + worst_case_text(panels[0][1]), 110), fontsize=8.5)
+    fig.suptitle(
+        textwrap.fill(
+            f"capture regions of {obj}, each hand at its widest search aperture that captures it (a hand that captures it at none: its "
+            f"narrowest), pushes up to D_max {dmax:g} m; " + worst_case_text(panels[0][1]), 110
+        ),
+        fontsize=8.5,
+    )
     fig.colorbar(cf, ax=axes[0].tolist(), shrink=0.7, label="minimum push distance d (m)")
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -131,3 +131,14 @@ def test_catalog_names_and_the_scalar_reference_on_the_command_line(tmp_path):
     assert not (tmp_path / "cache").exists() or not list((tmp_path / "cache").glob("*.npz"))  # the reference is never cached
     p = run(["capture-region", "--object", "tomato_can"], tmp_path)
     assert p.returncode == 2 and "neither a spec" in p.stderr and "tomato_soup_can" in p.stderr
+
+
+def test_compare_hands_says_which_hand_captures_an_object_nowhere(tmp_path):
+    """The WAM's hand captures the juice bottle; the Z1's hinged jaw at none of its apertures: its row says so."""
+    png = tmp_path / "hands.png"
+    p = run(["compare-hands", "--object", "bottle", "--robots", "wam_barrett", "z1", "--png", str(png)], tmp_path)
+    assert p.returncode == 0, p.stderr
+    rows = {r["robot"]: r for r in json.loads(p.stdout)["hands"]}
+    assert rows["wam_barrett"]["region_width_m"] > 0.2 and "note" not in rows["wam_barrett"]
+    assert rows["z1"]["region_width_m"] == 0.0 and rows["z1"]["note"].startswith("no search aperture captures it")
+    assert png.stat().st_size > 10_000
