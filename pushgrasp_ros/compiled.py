@@ -71,27 +71,43 @@ def module_name(kernel_module: str) -> str:
     return f"{package}._{base}_aot_{source_sha256((kernel_module,))[:16]}"
 
 
+#: What :func:`load` and :func:`kernel` found, per kernel and ``PUSHGRASP_JIT`` reading: hashing the
+#: source and looking for the module cost about 0.1 ms, more than an IK attempt, so once per process.
 _loaded: dict[str, ModuleType | None] = {}
+_resolved: dict[tuple[str, bool], ModuleType] = {}
+
+
+#: Whether the JIT kernels run whatever is built: ``PUSHGRASP_JIT`` as the process started (the tests set this).
+force_jit = os.environ.get(FORCE_JIT_ENV, "") not in ("", "0")
+
+
+def forget() -> None:
+    """Look again at the next call (a kernel's source changed under a running process: the tests)."""
+    _loaded.clear()
+    _resolved.clear()
 
 
 def load(kernel_module: str) -> ModuleType | None:
-    """The compiled module of the kernel's current source, or None (not built, stale, or
-    ``PUSHGRASP_JIT`` set)."""
-    if os.environ.get(FORCE_JIT_ENV, "") not in ("", "0"):
+    """The compiled module of the kernel's source, or None (not built, stale, or ``PUSHGRASP_JIT`` set);
+    looked up once per process (:func:`forget`)."""
+    if force_jit:
         return None
-    name = module_name(kernel_module)
-    if name not in _loaded:
+    if kernel_module not in _loaded:
         try:
-            _loaded[name] = importlib.import_module(name)
+            _loaded[kernel_module] = importlib.import_module(module_name(kernel_module))
         except ImportError:
-            _loaded[name] = None
-    return _loaded[name]
+            _loaded[kernel_module] = None
+    return _loaded[kernel_module]
 
 
 def kernel(kernel_module: str) -> ModuleType:
     """What runs the kernel's exported functions: its ahead-of-time module where that is built,
     else the JIT module itself (numba loaded, each function compiled or read from numba's cache)."""
-    return load(kernel_module) or importlib.import_module(kernel_module)
+    key = (kernel_module, force_jit)
+    found = _resolved.get(key)
+    if found is None:
+        found = _resolved[key] = load(kernel_module) or importlib.import_module(kernel_module)
+    return found
 
 
 def ready(kernel_module: str, function: str) -> bool:

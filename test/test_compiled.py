@@ -68,8 +68,8 @@ def test_regions_and_pushes_are_the_jit_kernels_bit_for_bit(monkeypatch):
     opts = ParameterBounds(mu_levels=2, c_fractions=(1.0,)).push_options(fp)
     poses = np.column_stack([np.linspace(0.12, 0.3, 25), np.linspace(-0.08, 0.08, 25), np.linspace(-1.0, 1.0, 25)])
     results = []
-    for force_jit in ("0", "1"):
-        monkeypatch.setenv(compiled.FORCE_JIT_ENV, force_jit)
+    for force_jit in (False, True):
+        monkeypatch.setattr(compiled, "force_jit", force_jit)
         region = compute_capture_region(obj, 0.18, workers=2)
         runs = Pusher(planar_hand(0.18), fp, opts[0]).simulate_many(poses, 0.3, compiled=True)
         results.append((region, runs))
@@ -95,13 +95,23 @@ def test_an_edited_kernel_never_runs_from_the_module_built_before(tmp_path, monk
 
     monkeypatch.setattr(importlib.util, "find_spec", find_spec)
     assert compiled.module_name(IK) != before
-    assert compiled.load(IK) is None
-    assert compiled.kernel(IK) is importlib.import_module(IK)
+    compiled.forget()  # a new process, in effect
+    try:
+        assert compiled.load(IK) is None
+        assert compiled.kernel(IK) is importlib.import_module(IK)
+    finally:
+        monkeypatch.undo()
+        compiled.forget()
+    assert (compiled.load(IK) is not None) == BUILT
 
 
 def test_forcing_the_jit_kernels(monkeypatch):
-    monkeypatch.setenv(compiled.FORCE_JIT_ENV, "1")
+    monkeypatch.setattr(compiled, "force_jit", True)
     assert compiled.load(PUSH) is None and compiled.kernel(PUSH) is importlib.import_module(PUSH)
+    code = "from pushgrasp_ros import compiled; print(compiled.kernel(compiled.PUSH).__name__)"
+    env = dict(os.environ, **{compiled.FORCE_JIT_ENV: "1"})
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300)
+    assert res.stdout.strip() == PUSH, res.stderr[-2000:]
 
 
 @needs_aot
