@@ -245,11 +245,10 @@ class Pusher:
         poses0 = np.ascontiguousarray(np.atleast_2d(np.asarray(poses0, dtype=float)))
         n, step = len(poses0), self.options.step
         from pushgrasp_ros.compiled import PUSH, ready
+        from pushgrasp_ros.compiled import kernel as compiled_kernel
 
         if compiled is False or (compiled is None and n < COMPILED_FROM and not ready(PUSH, "push_paths")):
             return [self.simulate(p, distance, stop_when_stable=stop_when_stable, reject_rolling_out=reject_rolling_out) for p in poses0]
-        from pushgrasp_ros.compiled import kernel as compiled_kernel
-
         kernel = compiled_kernel(PUSH)  # ahead of time where built, else numba's: loaded where pushes are simulated, not at import
 
         size = 2 * math.ceil(max(distance, 0.0) / step) + 8

@@ -93,7 +93,7 @@ class PusherPart:
             if self.top > below:
                 top = np.full(grid.shape, -np.inf)
                 np.maximum.at(top, lane, sx[pt])
-                fx = np.where(np.isin(np.arange(len(grid)), lane), top, fx)
+                fx = np.where(np.isfinite(top), top, fx)  # a lane with points: their largest x
             front = sx[pt] >= fx[lane] - FRONT
             low = np.full(grid.shape, np.inf)
             np.minimum.at(low, lane[front], sz[pt[front]])
