@@ -168,8 +168,9 @@ class CaptureRegion:
         """The friction bound the region holds up to."""
         return self.bounds.mu_max
 
-    @property
+    @cached_property
     def planar_hand(self) -> PlanarHand:
+        """The planar hand at this region's aperture (built once: every plan's candidate search asks for it)."""
         return planar_hand(self.aperture, self.hand)
 
     # ------------------------------------------------------------------

@@ -22,13 +22,14 @@ generator also says which push lengths its candidate may use
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from pushgrasp_ros.capture.region import CaptureRegion
 from pushgrasp_ros.hand import metres
-from pushgrasp_ros.planning.clearance import ClearanceCache, ClearanceTable, covering_discs
+from pushgrasp_ros.planning.clearance import ClearanceCache, covering_discs
 from pushgrasp_ros.planning.context import PlanContext
 from pushgrasp_ros.planning.options import PlannerKind
 
@@ -58,6 +59,50 @@ class Candidate:
         return self.v if self.travel is None else self.travel
 
 
+class CandidateList(Sequence):
+    """The candidates of a search, best first, held as arrays: a :class:`Candidate` is made only when read.
+
+    A plan reads its first few (``max_full_checks``); a search of Table I's scenes finds hundreds.
+    Ordered as ``sorted(cands, key=lambda k: (not k.static, round(k.distance, 3), k.a_idx,
+    abs(k.offset)))`` orders them, ties in the order they were found.
+    """
+
+    def __init__(self, v, a_idx, offset, backoff, distance, static):
+        v, a_idx, offset = np.asarray(v, dtype=float), np.asarray(a_idx, dtype=np.int64), np.asarray(offset, dtype=float)
+        backoff, distance, static = np.asarray(backoff, dtype=float), np.asarray(distance, dtype=float), np.asarray(static, dtype=bool)
+        order = np.lexsort((np.abs(offset), a_idx, millimetres(distance), ~static))  # stable: ties keep their order
+        self._cols = (v[order], a_idx[order], offset[order], backoff[order], distance[order], static[order])
+
+    def __len__(self) -> int:
+        return len(self._cols[0])
+
+    def _at(self, i: int) -> Candidate:
+        v, a, o, b, d, s = (c[i] for c in self._cols)
+        return Candidate(float(v), int(a), float(o), float(b), float(d), bool(s))
+
+    def __getitem__(self, i):
+        if isinstance(i, slice):
+            return [self._at(k) for k in range(*i.indices(len(self)))]
+        n = len(self)
+        if not -n <= i < n:
+            raise IndexError(f"candidate {i} of {n}")
+        return self._at(i % n)
+
+    def __iter__(self) -> Iterator[Candidate]:
+        return (self._at(k) for k in range(len(self)))
+
+
+def millimetres(d: np.ndarray) -> np.ndarray:
+    """``round(x, 3) * 1000`` of each x as an integer, exactly as Python's ``round`` gives it: numpy's
+    ``rint(x * 1000)`` wherever the product is not within rounding error of a half."""
+    scaled = d * 1000.0
+    out = np.rint(scaled)
+    frac = scaled - np.floor(scaled)
+    for k in np.flatnonzero(np.abs(frac - 0.5) < 1e-6):
+        out[k] = round(round(float(d[k]), 3) * 1000.0)
+    return out.astype(np.int64)
+
+
 def offset_checks(ox0, front, back, front0, b, d, hand0, vh, shoulder, z_push, tool_to_wrist, reach, held=None, table_box=None):
     """Per row (one direction and lateral offset each): (overlap, sweep, reach ok) of a hand backed up by ``b`` pushing ``d``.
 
@@ -74,21 +119,23 @@ def offset_checks(ox0, front, back, front0, b, d, hand0, vh, shoulder, z_push, t
     ox = ox0 + b[:, None]
     overlap = np.any((ox < front) & (ox > back), axis=1)
     sweep = (d > 0) & np.any((ox >= front0) & (ox - d[:, None] < front0), axis=1)
-    ok = np.ones(len(b), dtype=bool)
-    for p in (hand0, hand0 + d[:, None] * vh):
-        wrist = np.column_stack([p[:, 0] - tool_to_wrist * vh[:, 0], p[:, 1] - tool_to_wrist * vh[:, 1], np.full(len(b), z_push)])
-        ok &= ~(np.linalg.norm(wrist - shoulder, axis=1) > reach - 0.005)
+    end = hand0 + d[:, None] * vh
+    # The wrist at the push's start and end: within reach of the shoulder (the norm's sum in its order).
+    p = np.stack([hand0, end])  # [2, r, 2]
+    dx = p[..., 0] - tool_to_wrist * vh[:, 0] - shoulder[0]
+    dy = p[..., 1] - tool_to_wrist * vh[:, 1] - shoulder[1]
+    dz = z_push - shoulder[2]
+    ok = ~np.any(np.sqrt(dx * dx + dy * dy + dz * dz) > reach - 0.005, axis=0)
     if held is not None:
-        end = hand0 + d[:, None] * vh
         ph = np.column_stack([-vh[:, 1], vh[:, 0]])
         x_lo, x_hi, y_lo, y_hi = table_box
-        for cx, cy in held:
-            c = end + cx * vh + cy * ph
-            ok &= (c[:, 0] >= x_lo) & (c[:, 0] <= x_hi) & (c[:, 1] >= y_lo) & (c[:, 1] <= y_hi)
+        held = np.asarray(held, dtype=float)
+        c = end[None] + held[:, 0, None, None] * vh[None] + held[:, 1, None, None] * ph[None]  # [corners, r, 2]
+        ok &= np.all((c[..., 0] >= x_lo) & (c[..., 0] <= x_hi) & (c[..., 1] >= y_lo) & (c[..., 1] <= y_hi), axis=0)
     return overlap, sweep, ok
 
 
-def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes: bool) -> tuple[list[Candidate], dict[str, int]]:
+def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes: bool) -> tuple[CandidateList, dict[str, int]]:
     """Candidates that pass every cheap, vectorized check, best first, and the reject counts by check.
 
     The counts also name the obstacles that the overlap and sweep checks rejected for:
@@ -126,16 +173,15 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
     t = ctx.scene.table  # the scene's table top: the goal is pushed along it
     r_goal = float(goal_obj.solid.planar_radius)
     table_box = (t.center[0] - t.size[0] / 2 + r_goal, t.center[0] + t.size[0] / 2 - r_goal, t.center[1] - t.size[1] / 2 + r_goal, t.center[1] + t.size[1] / 2 - r_goal)
-    out: list[Candidate] = []
+    found: list[tuple[np.ndarray, ...]] = []  # per chunk: (v, a_idx, offset, backoff, distance, static) of its candidates
     rejects = {"capture": 0, "overlap": 0, "sweep": 0, "reach": 0}
     blocked = np.zeros(len(obstacles), dtype=int)  # per obstacle: candidates its discs rejected
     dirs = np.radians(np.arange(0.0, 360.0, opts.direction_step_deg))
     rel, orel, grel = g[:, :2] - mean, obs_xy - mean, goal_xy - mean  # [n, 2] relative to the goal's mean
     ng, nobs = len(g), len(obs_xy)
     for a_idx, (a, region) in enumerate(regions):
-        points, cache = clearance_cache.get(a, region.planar_hand)
         held = (region.planar_hand.captured_polygon, table_box)  # where the goal's centre ends: kept on the table
-        clearance = ClearanceTable(points, np.concatenate([obs_r0, obs_r, goal_r]), cache=cache)
+        clearance = clearance_cache.table(a, region.planar_hand, np.concatenate([obs_r0, obs_r, goal_r]))
         offsets = np.arange(-a / 2, a / 2 + 1e-9, opts.offset_step)
         no = len(offsets)
         # Beyond this lateral distance from the goal's mean a disc clears the hand at every offset.
@@ -166,24 +212,25 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
             rejects["capture"] += int(np.sum(~cap_all))
             if not cap_all.any():
                 continue
-            lo = np.max(x_ref - gx0[:, None, :], axis=2)  # smallest back-up clear of every goal sample
+            # Every (direction, offset) that captures, in that order (rows): static and push candidates'
+            # back-up b and push distance d, then the overlap, sweep and reach checks, as arrays.
+            J, K = np.nonzero(cap_all)
+            off, vh_r = offsets[K], VH[J]
+            xr, bl, gx = x_ref[J, K], b_line[J, K], gx0[J]  # [m, ng]
+            lo_r = np.max(xr - gx, axis=1)  # smallest back-up clear of every goal sample
             # ... and at least `clearance` from each (the goal's inflated discs ahead of the hand).
             gdx0, gdy0 = (grel @ VH.T).T, (grel @ PH.T).T
-            gfront, _ = clearance(gdy0[:, None, :] - offsets[None, :, None], goal_r)  # [nd, no, goal discs]
-            lo = np.maximum(lo, np.max(gfront - gdx0[:, None, :], axis=2))
-            hi = np.min(b_line - gx0[:, None, :], axis=2)  # largest back-up with every sample in the hand
+            gfront, _ = clearance(gdy0[J] - off[:, None], goal_r)  # [m, goal discs]
+            lo_r = np.maximum(lo_r, np.max(gfront - gdx0[J], axis=1))
+            hi_r = np.min(bl - gx, axis=1)  # largest back-up with every sample in the hand
             if static_shift != 0.0:
-                hi = np.min(np.where(b_line >= x_ref, b_line + static_shift, -np.inf) - gx0[:, None, :], axis=2)
-            oy = oy0[:, None, :] - offsets[None, :, None]  # [nd, no, near discs]
-            front, back = clearance(oy, c_r)
-            front0 = clearance(oy, c_r0)[0]  # sweep: no clearance
-            # Every (direction, offset) that captures, in that order: static and push candidates'
-            # back-up b and push distance d, then the overlap, sweep and reach checks, as arrays.
+                hi_r = np.min(np.where(bl >= xr, bl + static_shift, -np.inf) - gx, axis=1)
             # Per row [m, nobs]: where each obstacle disc clears the hand in front (front), behind
             # (back), in front without the clearance (front0), and its x with the hand at the mean (ox).
-            J, K = np.nonzero(cap_all)
-            front_r, back_r, front0_r, ox0_r = front[J, K], back[J, K], front0[J, K], ox0[J]  # [m, nobs]
-            lo_r, hi_r, off, vh_r = lo[J, K], hi[J, K], offsets[K], VH[J]
+            oy = oy0[J] - off[:, None]
+            front_r, back_r = clearance(oy, c_r)
+            front0_r = clearance(oy, c_r0)[0]  # sweep: no clearance
+            ox0_r = ox0[J]
             side = mean[None, :] + off[:, None] * PH[J]  # hand origin before the back-up
             static_ok = lo_r <= hi_r
             b_s = np.where(static_ok, (lo_r + hi_r) / 2, lo_r)  # no static grasp where not static_ok (and no inf - inf)
@@ -191,7 +238,7 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
             if pushes:
                 ahead = np.isfinite(front_r) & (ox0_r + lo_r[:, None] > back_r)
                 b_p = np.maximum(lo_r, np.max(np.where(ahead, front_r - ox0_r, -np.inf), axis=1, initial=-np.inf)) + opts.backoff_margin
-                d_p = np.maximum(0.0, np.max(gx0[J] + b_p[:, None] - b_line[J, K], axis=1))
+                d_p = np.maximum(0.0, np.max(gx + b_p[:, None] - bl, axis=1))
                 p_chk = offset_checks(ox0_r, front_r, back_r, front0_r, b_p, d_p, side - b_p[:, None] * vh_r, vh_r, shoulder, z_push, *arm, *held)
             # Per row and kind (static, then push): is it a candidate of that kind, its back-up,
             # push, checks and the obstacles that reject it; rows in order, static before push.
@@ -216,11 +263,13 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
                     dd = d[rejected, None]
                     by_disc = ((ox < front_r[rejected]) & (ox > back_r[rejected])) | ((dd > 0) & (ox >= front0_r[rejected]) & (ox - dd < front0_r[rejected]))
                     blocked += np.array([by_disc[:, c_own == k].any(axis=1).sum() for k in range(len(obstacles))], dtype=int)
-            for i, kind in zip(*np.nonzero(reached), strict=True):
-                _, b, d, static, _ = kinds[kind]
-                out.append(Candidate(float(vs[J[i]]), a_idx, float(off[i]), float(b[i]), float(d[i]), bool(static[i])))
+            i, kind = np.nonzero(reached)  # row by row, static before push
+            if len(i):
+                b, d, static = (np.column_stack([k[col] for k in kinds])[i, kind] for col in (1, 2, 3))
+                found.append((vs[J[i]], np.full(len(i), a_idx), off[i], b, d, static))
     # Static grasps first, then by push distance; widest aperture and centred offset break ties.
-    out.sort(key=lambda k: (not k.static, round(k.distance, 3), k.a_idx, abs(k.offset)))
+    cols = [np.concatenate([f[c] for f in found]) if found else np.zeros(0) for c in range(6)]
+    out = CandidateList(*cols)
     rejects["blockers"] = {o.id: int(n) for (o, _), n in zip(obstacles, blocked, strict=True) if n}
     return out, rejects
 
@@ -234,7 +283,7 @@ class StaticCandidates:
     def __init__(self, clearance_cache: ClearanceCache):
         self.clearance_cache = clearance_cache
 
-    def candidates(self, ctx: PlanContext) -> tuple[list[Candidate], dict[str, int]]:
+    def candidates(self, ctx: PlanContext) -> tuple[Sequence[Candidate], dict[str, int]]:
         return search_candidates(ctx, self.clearance_cache, pushes=False)
 
     def pushes(self, ctx: PlanContext, cand: Candidate, region: CaptureRegion) -> list[list[float]]:
@@ -256,7 +305,7 @@ class PushGraspCandidates(StaticCandidates):
     kind = PlannerKind.PUSHGRASP
     describes = "push-grasp captures every goal sample"
 
-    def candidates(self, ctx: PlanContext) -> tuple[list[Candidate], dict[str, int]]:
+    def candidates(self, ctx: PlanContext) -> tuple[Sequence[Candidate], dict[str, int]]:
         return search_candidates(ctx, self.clearance_cache, pushes=True)
 
     def pushes(self, ctx: PlanContext, cand: Candidate, region: CaptureRegion) -> list[list[float]]:

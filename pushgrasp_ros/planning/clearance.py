@@ -151,6 +151,9 @@ def clear_of_others(ctx, obj: SceneObject, poses: np.ndarray, spacing: float, sk
 
 #: Tabulated disc radii kept per aperture between plans (about 16 kB each).
 CLEARANCE_CACHE_RADII = 64
+#: Whole tables kept between plans, by aperture and set of radii (a scene's objects give one set;
+#: about 16 kB a radius).
+CLEARANCE_CACHE_TABLES = 32
 
 
 class ClearanceCache:
@@ -163,7 +166,26 @@ class ClearanceCache:
 
     def __init__(self):
         self._by_aperture: dict[float, tuple[np.ndarray, dict]] = {}
+        self._tables: dict[tuple, ClearanceTable] = {}  # oldest first
         self._lock = threading.Lock()
+
+    def table(self, aperture: float, hand: PlanarHand, radii: np.ndarray) -> ClearanceTable:
+        """The :class:`ClearanceTable` of the hand at ``aperture`` for ``radii``, built once for each set of radii
+        (the last ``CLEARANCE_CACHE_TABLES`` sets kept): a table is only read after it is built."""
+        radii = np.unique(np.asarray(radii, dtype=float))
+        key = (round(float(aperture), 9), radii.tobytes())
+        with self._lock:
+            table = self._tables.pop(key, None)
+            if table is not None:
+                self._tables[key] = table  # now the newest
+                return table
+        points, cache = self.get(aperture, hand)
+        table = ClearanceTable(points, radii, cache=cache)
+        with self._lock:
+            self._tables[key] = table
+            while len(self._tables) > CLEARANCE_CACHE_TABLES:
+                self._tables.pop(next(iter(self._tables)))
+        return table
 
     def get(self, aperture: float, hand: PlanarHand) -> tuple[np.ndarray, dict]:
         key = round(float(aperture), 9)
