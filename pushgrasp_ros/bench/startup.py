@@ -45,7 +45,7 @@ def time_node(params: Path, domain: str) -> tuple[float, float]:
     import rclpy
     from pushgrasp_msgs.srv import PlanPushGrasp
 
-    from pushgrasp_ros.ros.tools import handshake, scene_to_detections
+    from pushgrasp_ros.ros.tools import handshake, scene_to_detections, wait_for_server
     from pushgrasp_ros.scene import load_scene
 
     scene = load_scene(DEFAULT_SCENE)
@@ -60,11 +60,12 @@ def time_node(params: Path, domain: str) -> tuple[float, float]:
         t = time.perf_counter()
         proc = subprocess.Popen([*CLI, "serve", "--params", str(params)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
         try:
-            deadline = t + 120
-            while not client.wait_for_service(timeout_sec=0.01):
-                if proc.poll() is not None or time.perf_counter() > deadline:
-                    raise RuntimeError("the node never offered its service")
-            if not handshake(node, client, timeout=60.0, retry=1.0):  # the first answer: ready
+            # The graph looked at every 5 ms (rclpy's own wait looks every 0.25 s, the node's start-up
+            # then measured to the next look), and a handshake request lost to matching sent again
+            # after 0.1 s (an answer takes milliseconds).
+            if not wait_for_server(client, 120.0, alive=lambda: proc.poll() is None):
+                raise RuntimeError("the node never offered its service" + (f" (it exited with {proc.returncode})" if proc.poll() is not None else ""))
+            if not handshake(node, client, timeout=60.0, retry=0.1):  # the first answer: ready
                 raise RuntimeError("the node never answered")
             answered = time.perf_counter() - t
             fut = client.call_async(request)

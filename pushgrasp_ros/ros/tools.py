@@ -102,6 +102,27 @@ def response_to_json(res) -> dict:
     return doc
 
 
+#: How often :func:`wait_for_server` looks at the ROS graph (s).
+GRAPH_POLL_S = 0.005
+
+
+def wait_for_server(client, timeout: float, alive=None) -> bool:
+    """Whether the client's service is offered within ``timeout`` s, looked for every ``GRAPH_POLL_S``.
+
+    rclpy's ``Client.wait_for_service`` sleeps 0.25 s between looks (rclpy issue 58), even when
+    asked to wait 0.01 s: a client that polls it finds a server up to 0.25 s after the graph has it.
+    ``alive``: called between looks; returning False stops the wait (a server process that died).
+    """
+    end = time.monotonic() + timeout
+    while client.context.ok():
+        if client.service_is_ready():
+            return True
+        if time.monotonic() >= end or (alive is not None and not alive()):
+            return False
+        time.sleep(GRAPH_POLL_S)
+    return False
+
+
 def handshake(node, client, timeout: float = 60.0, retry: float = 2.0) -> bool:
     """Ask the plan service (an empty goal: answered at once, no plan is made) until one answer arrives.
 
@@ -128,7 +149,7 @@ def call_service(goal: str, planner: str = "", *, service: str = "plan_push_gras
         node = rclpy.create_node("pushgrasp_call")
     try:
         client = node.create_client(PlanPushGrasp, service)
-        if not client.wait_for_service(timeout_sec=min(timeout, 10.0)):
+        if not wait_for_server(client, min(timeout, 10.0)):
             raise TimeoutError(f"service {service} not available after {min(timeout, 10.0):.0f} s: is `pushgrasp serve` running?")
         if not handshake(node, client, timeout=min(timeout, 10.0)):
             raise TimeoutError(f"service {service} is offered but answered nothing within {min(timeout, 10.0):.0f} s")
