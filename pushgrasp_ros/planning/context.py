@@ -71,9 +71,12 @@ class SampleScenes:
         self.goal_hull_radius = hulls[[o.id for o in scene.objects].index(goal.id)].dims["radius"]
         self.coarse = CollisionScene(ctx.robot, scene.table, hulls, arm_table_clearance=margin)
         every, groups = self._sample_obstacles(ctx, include_goal=True)
-        self.full = CollisionScene(ctx.robot, scene.table, every, deadline=ctx.deadline, groups=groups, arm_table_clearance=margin)
+        # The table's scene and each object's (hull, samples) scenes once, for both grouped scenes.
+        table_only, parts = CollisionScene.group_scenes(ctx.robot, scene.table, [(hull, [every[i] for i in idx]) for hull, idx in groups], arm_table_clearance=margin, deadline=ctx.deadline)
+        self.full = CollisionScene(ctx.robot, scene.table, every, deadline=ctx.deadline, groups=groups, arm_table_clearance=margin, shared=(table_only, parts))
         others, groups = self._sample_obstacles(ctx, include_goal=False)
-        self.push = CollisionScene(ctx.robot, scene.table, others, deadline=ctx.deadline, groups=groups, arm_table_clearance=margin)
+        kept = [k for k, o in enumerate(scene.objects) if o.id != goal.id]
+        self.push = CollisionScene(ctx.robot, scene.table, others, deadline=ctx.deadline, groups=groups, arm_table_clearance=margin, shared=(table_only, [parts[k] for k in kept]))
         #: Per obstacle (the goal left out): its shape and its distinct samples [n, 3].
         self.obstacle_samples = [(o.obstacle(), ctx.distinct[o.id]) for o in scene.objects if o.id != goal.id]
 

@@ -101,6 +101,24 @@ POOL_MAX_PAIRS = 80
 NAIVE_MAX_OBJECTS = 100
 
 
+@dataclass(frozen=True)
+class _RobotShapes:
+    n: int  # the robot's collision shapes
+    names: list[str]
+    frames: list[str]  # each shape's parent frame
+
+
+def _robot_meta(robot: RobotModel) -> _RobotShapes:
+    """The robot's collision shapes' count, names and parent frames (read once per robot model)."""
+    meta = getattr(robot, "_collision_shapes", None)
+    if meta is None:
+        gm = robot.collision_model()
+        objs = list(gm.geometryObjects)
+        meta = _RobotShapes(len(objs), [g.name for g in objs], [robot.model.frames[g.parentFrame].name for g in objs])
+        robot._collision_shapes = meta
+    return meta
+
+
 class CollisionScene:
     """The robot against the table and a set of obstacles."""
 
@@ -116,6 +134,7 @@ class CollisionScene:
         groups: list[tuple[Obstacle, list[int]]] | None = None,
         include_table: bool = True,
         arm_table_clearance: float = 0.0,
+        shared: tuple[CollisionScene, list[tuple[CollisionScene, CollisionScene]]] | None = None,
     ):
         """``deadline``: checked every 64 obstacles while building and per obstacle in the
         sweep checks; once passed, :class:`~pushgrasp_ros.deadline.DeadlinePassed` is raised.
@@ -124,10 +143,14 @@ class CollisionScene:
         obstacle, e.g. one cylinder around all pose samples of an object.  The yes/no checks
         then test the table, each group's bound, and only inside a bound that the robot
         touches that group's obstacles: the same answers as testing every obstacle, several
-        times faster for scenes of many samples.  ``include_table``: False leaves the table
-        out (the groups' own scenes).  ``arm_table_clearance`` (m): the arm's links (not the
-        hand's, which push just above the table) must keep this distance from the table top:
-        a slab of that thickness on the table, checked against the arm's shapes only.
+        times faster for scenes of many samples.  A grouped scene's own model of every
+        obstacle (for :meth:`collisions` and the parallel batches) is built when first asked for.
+        ``shared``: the table-alone scene and each group's (bound, contents) scenes, built
+        already (:meth:`group_scenes`) and shared with other grouped scenes of the same robot and
+        table (a request's scenes with and without the goal).  ``include_table``: False leaves
+        the table out (the groups' own scenes).  ``arm_table_clearance`` (m): the arm's links
+        (not the hand's, which push just above the table) must keep this distance from the
+        table top: a slab of that thickness on the table, checked against the arm's shapes only.
         """
         self.robot = robot
         self.deadline = deadline
@@ -137,11 +160,66 @@ class CollisionScene:
         if len(set(names)) != len(names) or "table" in names:
             raise ValueError(f"obstacle names must be unique and not 'table': {names}")
         self.segment_resolution = segment_resolution
+        self._include_table, self._arm_table_clearance = include_table, arm_table_clearance
+        meta = _robot_meta(robot)
+        self.n_robot = meta.n
+        self.data = robot.model.createData()
+        # The geometry data behind the broad phase of the yes/no check.  The
+        # per-pair data (collision and distance requests and results) take about 5 kB a
+        # pair, so the copies for the per-pair report and the parallel batches are made
+        # only when first used, and a grouped scene makes its own only when asked for a report.
+        self._n_world = int(include_table) + int(include_table and arm_table_clearance > 0) + len(self.obstacles)
+        self._gmodel = None
+        self._world_ids: list[int] = []
+        self._bp = None
+        self._groups = None
+        if groups is not None:
+            covered = sorted(i for _, idx in groups for i in idx)
+            if covered != list(range(len(self.obstacles))):
+                raise ValueError("groups must cover every obstacle exactly once")
+            if shared is None:
+                shared = self.group_scenes(robot, self.table, [(bound, [self.obstacles[i] for i in idx]) for bound, idx in groups], segment_resolution, arm_table_clearance, deadline)
+            elif len(shared[1]) != len(groups):
+                raise ValueError("shared group scenes must be one (bound, contents) pair per group")
+            self._table_only, self._groups = shared[0], list(shared[1])
+        else:
+            self._build_world()
+            self._broadphase_manager()
+        self._gdata = None
+        self._pool = None
+        self.pool_size = pool_size
+        self._robot_names = meta.names
+        self._parent_frame_names = meta.frames
+        self._hand_geoms = [i for i, f in enumerate(meta.frames) if f in robot.hand_links]
+
+    @staticmethod
+    def group_scenes(robot, table, groups, segment_resolution: float = 0.02, arm_table_clearance: float = 0.0, deadline: Deadline | None = None):
+        """The scenes a grouped scene checks: the table alone and, per group (bound obstacle, its obstacles),
+        the bound's scene and its obstacles' (no table).  Pass them as ``shared`` to several grouped scenes."""
+        table_only = CollisionScene(robot, table, [], segment_resolution=segment_resolution, arm_table_clearance=arm_table_clearance)
+        parts = [(CollisionScene(robot, table, [bound], include_table=False), CollisionScene(robot, table, inside, include_table=False, deadline=deadline)) for bound, inside in groups]
+        return table_only, parts
+
+    @property
+    def gmodel(self) -> pin.GeometryModel:
+        """The robot's shapes and every world object's, each robot shape paired with each object."""
+        if self._gmodel is None:
+            self._build_world()
+        return self._gmodel
+
+    @property
+    def world_ids(self) -> list[int]:
+        """Geometry ids of the world objects in :attr:`gmodel`: the table (and its clearance slab), then the obstacles."""
+        if self._gmodel is None:
+            self._build_world()
+        return self._world_ids
+
+    def _build_world(self) -> None:
+        robot, t, deadline = self.robot, self.table, self.deadline
+        include_table, arm_table_clearance = self._include_table, self._arm_table_clearance
         m = robot.model
-        self.gmodel = robot.collision_model()  # the URDF's shapes, parsed once per robot model
-        self.n_robot = len(self.gmodel.geometryObjects)
+        gmodel = robot.collision_model()  # the URDF's shapes, parsed once per robot model
         X_BW = robot.X_BW
-        t = self.table
         table_box = coal.Box(t.size[0], t.size[1], t.thickness)
         world_objects = [("table", table_box, _placement(t.center[0], t.center[1], t.height - t.thickness / 2, 0.0))] if include_table else []
         if include_table and arm_table_clearance > 0:
@@ -150,57 +228,30 @@ class CollisionScene:
         for o in self.obstacles:
             x, y, yaw = o.pose
             world_objects.append((o.name, o.geometry(), _placement(x, y, t.height + o.height / 2, yaw)))
-        self.world_ids = []
+        world_ids = []
         for k, (name, geom, X_WO) in enumerate(world_objects):
             if deadline is not None and k % 64 == 63:
                 deadline.check(f"building a collision scene ({k} of {len(world_objects)} objects)")
             go = pin.GeometryObject(name, 0, X_BW * X_WO, geom)
-            self.world_ids.append(self.gmodel.addGeometryObject(go))
+            world_ids.append(gmodel.addGeometryObject(go))
         # Every robot geometry against every world object, set in one call: adding the pairs
         # one by one is quadratic in their number (pinocchio looks each one up first).
-        n = self.gmodel.ngeoms
+        n = gmodel.ngeoms
         pairs = np.zeros((n, n), dtype=bool)
-        pairs[: self.n_robot, self.world_ids] = True
+        pairs[: self.n_robot, world_ids] = True
         if include_table and arm_table_clearance > 0:
-            slab_id = self.world_ids[1]
+            slab_id = world_ids[1]
             for i in range(self.n_robot):
-                if m.frames[self.gmodel.geometryObjects[i].parentFrame].name in robot.hand_links:
+                if m.frames[gmodel.geometryObjects[i].parentFrame].name in robot.hand_links:
                     pairs[i, slab_id] = False
         if include_table:
             # Shapes fixed to the base (no joint moves them) stand where the robot is mounted, on
             # the table for a table-mounted arm: never checked against it.
             for i in range(self.n_robot):
-                if self.gmodel.geometryObjects[i].parentJoint == 0:
-                    pairs[i, self.world_ids[: 2 if arm_table_clearance > 0 else 1]] = False
-        self.gmodel.setCollisionPairs(pairs, True)
-        self.data = m.createData()
-        # The geometry data behind the broad phase of the yes/no check.  The
-        # per-pair data (collision and distance requests and results) take about 5 kB a
-        # pair, so the copies for the per-pair report and the parallel batches are made
-        # only when first used, and a grouped scene makes its own only when asked for a report.
-        self._n_world = len(world_objects)
-        self._bp = None
-        self._groups = None
-        if groups is not None:
-            covered = sorted(i for _, idx in groups for i in idx)
-            if covered != list(range(len(self.obstacles))):
-                raise ValueError("groups must cover every obstacle exactly once")
-            self._table_only = CollisionScene(robot, self.table, [], segment_resolution=segment_resolution, arm_table_clearance=arm_table_clearance)
-            self._groups = [
-                (
-                    CollisionScene(robot, self.table, [bound], include_table=False),
-                    CollisionScene(robot, self.table, [self.obstacles[i] for i in idx], include_table=False, deadline=deadline),
-                )
-                for bound, idx in groups
-            ]
-        else:
-            self._broadphase_manager()
-        self._gdata = None
-        self._pool = None
-        self.pool_size = pool_size
-        self._robot_names = [self.gmodel.geometryObjects[i].name for i in range(self.n_robot)]
-        self._parent_frame_names = [m.frames[self.gmodel.geometryObjects[i].parentFrame].name for i in range(self.n_robot)]
-        self._hand_geoms = [i for i, f in enumerate(self._parent_frame_names) if f in robot.hand_links]
+                if gmodel.geometryObjects[i].parentJoint == 0:
+                    pairs[i, world_ids[: 2 if arm_table_clearance > 0 else 1]] = False
+        gmodel.setCollisionPairs(pairs, True)
+        self._gmodel, self._world_ids = gmodel, world_ids
 
     def _broadphase_manager(self):
         if self._bp is None:
@@ -219,7 +270,7 @@ class CollisionScene:
         plan of Table I."""
         for _, inside in self._groups or []:
             inside.release()
-        for attr in ("_pool", "_gdata", "_bp", "_groups", "gmodel"):
+        for attr in ("_pool", "_gdata", "_bp", "_groups", "_gmodel"):
             if getattr(self, attr, None) is not None:
                 setattr(self, attr, None)
                 time.sleep(0)
@@ -321,7 +372,7 @@ class CollisionScene:
         Q = np.asarray(Q, dtype=float)
         if Q.shape[0] == 0:
             return np.zeros(0, dtype=bool)
-        if len(self.gmodel.collisionPairs) > POOL_MAX_PAIRS or self._groups is not None:
+        if self._groups is not None or len(self.gmodel.collisionPairs) > POOL_MAX_PAIRS:
             # More than a few objects: the broad phase, one configuration at a time, is faster
             # than testing every pair in parallel, and needs no per-thread copies of the pair data.
             out = np.zeros(len(Q), dtype=bool)
