@@ -19,7 +19,7 @@ needs_aot = pytest.mark.skipif(not BUILT and not os.environ.get("CI"), reason="t
 
 
 def test_ci_builds_the_ahead_of_time_kernels():
-    """`make venv` (and so `make test` on a clean clone) builds both modules of the current sources."""
+    """`make venv` (and so `make test` on a clean clone) builds every kernel's module of the current sources."""
     if not os.environ.get("CI"):
         pytest.skip("checked on CI, where `make test` has just run the build")
     assert BUILT, "make venv did not build the ahead-of-time kernels: python -m pushgrasp_ros.compiled says why"
@@ -80,6 +80,28 @@ def test_regions_and_pushes_are_the_jit_kernels_bit_for_bit(monkeypatch):
     for a, b in zip(pa, pb, strict=True):
         np.testing.assert_array_equal(a.poses, b.poses)
         assert a.stop == b.stop
+
+
+@needs_aot
+def test_the_topp_passes_are_the_jit_kernels_bit_for_bit(monkeypatch):
+    from pushgrasp_ros.robot import topp, trajectory
+
+    rng = np.random.default_rng(3)
+    vlim, alim = np.full(7, 2.0), np.full(7, 5.0)
+    paths = [np.cumsum(rng.normal(0.0, 0.4, (int(rng.integers(2, 7)), 7)), axis=0) for _ in range(12)]
+    timed = []
+    for force_jit in (False, True):
+        monkeypatch.setattr(compiled, "force_jit", force_jit)
+        assert compiled.kernel(compiled.TOPP).__name__.endswith("topp_kernel") == force_jit
+        out = []
+        for path in paths:
+            spline = topp.ClampedCubicSpline(*trajectory.densified(path))
+            out.append(topp.parameterize(spline, trajectory._gridpoints(spline), vlim, alim))
+        timed.append(out)
+    for a, b in zip(*timed, strict=True):
+        np.testing.assert_array_equal(a.sd, b.sd)
+        np.testing.assert_array_equal(a.t, b.t)
+        assert a.duration > 0
 
 
 def test_an_edited_kernel_never_runs_from_the_module_built_before(tmp_path, monkeypatch):

@@ -73,7 +73,7 @@ class SampleScenes:
         every, groups = self._sample_obstacles(ctx, include_goal=True)
         # The table's scene and each object's (hull, samples) scenes once, for both grouped scenes.
         table_only, parts = CollisionScene.group_scenes(ctx.robot, scene.table, [(hull, [every[i] for i in idx]) for hull, idx in groups], arm_table_clearance=margin, deadline=ctx.deadline)
-        self.full = CollisionScene(ctx.robot, scene.table, every, deadline=ctx.deadline, groups=groups, arm_table_clearance=margin, shared=(table_only, parts))
+        self.full = CollisionScene(ctx.robot, scene.table, every, deadline=ctx.deadline, groups=groups, arm_table_clearance=margin, shared=(table_only, parts), front=self.coarse)
         others, groups = self._sample_obstacles(ctx, include_goal=False)
         kept = [k for k, o in enumerate(scene.objects) if o.id != goal.id]
         self.push = CollisionScene(ctx.robot, scene.table, others, deadline=ctx.deadline, groups=groups, arm_table_clearance=margin, shared=(table_only, [parts[k] for k in kept]))

@@ -135,6 +135,7 @@ class CollisionScene:
         include_table: bool = True,
         arm_table_clearance: float = 0.0,
         shared: tuple[CollisionScene, list[tuple[CollisionScene, CollisionScene]]] | None = None,
+        front: CollisionScene | None = None,
     ):
         """``deadline``: checked every 64 obstacles while building and per obstacle in the
         sweep checks; once passed, :class:`~pushgrasp_ros.deadline.DeadlinePassed` is raised.
@@ -147,7 +148,9 @@ class CollisionScene:
         obstacle (for :meth:`collisions` and the parallel batches) is built when first asked for.
         ``shared``: the table-alone scene and each group's (bound, contents) scenes, built
         already (:meth:`group_scenes`) and shared with other grouped scenes of the same robot and
-        table (a request's scenes with and without the goal).  ``include_table``: False leaves
+        table (a request's scenes with and without the goal).  ``front``: the table and every
+        group's bound in one scene (built here if not given): a robot clear of it is clear of the
+        whole grouped scene after one broad phase.  ``include_table``: False leaves
         the table out (the groups' own scenes).  ``arm_table_clearance`` (m): the arm's links
         (not the hand's, which push just above the table) must keep this distance from the
         table top: a slab of that thickness on the table, checked against the arm's shapes only.
@@ -182,6 +185,7 @@ class CollisionScene:
             elif len(shared[1]) != len(groups):
                 raise ValueError("shared group scenes must be one (bound, contents) pair per group")
             self._table_only, self._groups = shared[0], list(shared[1])
+            self._front = front or CollisionScene(robot, self.table, [bound for bound, _ in groups], segment_resolution=segment_resolution, arm_table_clearance=arm_table_clearance)
         else:
             self._build_world()
             self._broadphase_manager()
@@ -299,6 +303,8 @@ class CollisionScene:
     def in_collision(self, q: np.ndarray) -> bool:
         """Whether the robot at full ``q`` touches the table or an obstacle (a broad phase, then Coal)."""
         if self._groups is not None:
+            if not self._front.in_collision(q):  # clear of the table and of every group's bound
+                return False
             if self._table_only.in_collision(q):
                 return True
             return any(bound.in_collision(q) and inside.in_collision(q) for bound, inside in self._groups)
@@ -325,6 +331,8 @@ class CollisionScene:
         groups whose bound the robot touches (their own scenes are small).
         """
         if self._groups is not None:
+            if not self._front.in_collision(q):
+                return None
             hit = self._table_only.first_hit(q)
             if hit is not None:
                 return hit

@@ -26,8 +26,6 @@ start-up, see the README's "Speed").
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 #: |q'_j| below this counts as zero: the joint's acceleration bound is then on ``x`` alone.
@@ -97,6 +95,13 @@ class InfeasiblePath(RuntimeError):
     a sharp turn of the path exceeds its bound at any speed)."""
 
 
+def _kernel():
+    """The passes' kernel: compiled ahead of time where built (:mod:`pushgrasp_ros.compiled`), else numba's JIT."""
+    from pushgrasp_ros.compiled import TOPP, kernel
+
+    return kernel(TOPP)
+
+
 def _bands(grid: np.ndarray, dq: np.ndarray, ddq: np.ndarray, alim: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per interval i [N]: the acceleration bounds as bands of ``u`` with edges linear in ``x``.
 
@@ -135,30 +140,10 @@ def controllable_sets(grid: np.ndarray, dq: np.ndarray, ddq: np.ndarray, vlim: n
     pair = np.where((dc > 0) & np.isfinite(wsum), wsum / np.where(dc > 0, dc, 1.0), np.inf)
     xmax = np.minimum(np.minimum(xvel[:-1], xcap), pair.reshape(len(d), -1).min(axis=1))  # [N]
     lo, hi = np.zeros(len(grid)), np.zeros(len(grid))  # K_N = {0}: at rest at the end
-    # Per interval, backwards; plain floats: a few hundred intervals of 2m bands each, where numpy's
-    # per-call cost on arrays this small would be most of the time.
-    cs, ws, tops = c.tolist(), w.tolist(), xmax.tolist()
-    lo_next = hi_next = 0.0
-    for i in range(len(d) - 1, -1, -1):
-        # u must also bring x into K_{i+1}: u in [(lo' - x) / 2d, (hi' - x) / 2d].  Per band j:
-        # its lower edge below the transition's upper edge, e x <= hi' k + w_j, and the
-        # transition's lower edge below its upper edge, e x >= lo' k - w_j (e = c_j + k).
-        k = 0.5 / float(d[i])
-        top, bottom = tops[i], 0.0
-        for cj, wj in zip(cs[i], ws[i], strict=True):
-            if wj == math.inf:
-                continue
-            e, upper, lower = cj + k, hi_next * k + wj, lo_next * k - wj
-            if e > 0:
-                top, bottom = min(top, upper / e), max(bottom, lower / e)
-            elif e < 0:
-                top, bottom = min(top, lower / e), max(bottom, upper / e)
-            elif upper < 0 or lower > 0:
-                top = -1.0
-        if top < bottom - 1e-12:
-            raise InfeasiblePath(f"no speed along the path at s = {grid[i]:.4f} reaches its end at rest within the bounds")
-        lo_next, hi_next = bottom, max(top, bottom)
-        lo[i], hi[i] = lo_next, hi_next
+    # Per interval, backwards (the compiled kernel: a loop over a few hundred intervals of 2m bands).
+    bad = _kernel().backward(np.ascontiguousarray(c), np.ascontiguousarray(w), np.ascontiguousarray(xmax), np.ascontiguousarray(d), lo, hi)
+    if bad >= 0:
+        raise InfeasiblePath(f"no speed along the path at s = {grid[bad]:.4f} reaches its end at rest within the bounds")
     return lo, hi
 
 
@@ -173,15 +158,8 @@ def parameterize(spline: ClampedCubicSpline, grid: np.ndarray, vlim: np.ndarray,
     d = np.diff(grid)
     c, w, _ = _bands(grid, dq, ddq, alim)
     x = np.zeros(len(grid))
-    cs, ws, ds, los, his = c.tolist(), w.tolist(), d.tolist(), lo.tolist(), hi.tolist()
-    xi = 0.0
-    for i in range(len(ds)):
-        # The largest control the bands allow at x_i that stays in K_{i+1} (greedy, forward).
-        u = (his[i + 1] - xi) / (2.0 * ds[i])
-        for cj, wj in zip(cs[i], ws[i], strict=True):
-            u = min(u, cj * xi + wj)
-        xi = min(max(xi + 2.0 * ds[i] * u, los[i + 1]), his[i + 1])
-        x[i + 1] = xi
+    # The largest control the bands allow at x_i that stays in K_{i+1} (greedy, forward).
+    _kernel().forward(np.ascontiguousarray(c), np.ascontiguousarray(w), np.ascontiguousarray(d), lo, hi, x)
     return ConstAccelPath(spline, grid, x)
 
 
