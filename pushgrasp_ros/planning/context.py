@@ -155,8 +155,9 @@ class PlanContext:
             scenes.release()
         risk = self.__dict__.pop("risk", None)
         if risk is not None:
-            risk.scene.release()
-            risk.table_scene.release()
+            for sc in (risk.scene, risk.table_scene, risk.bounds):
+                if sc is not None:
+                    sc.release()
 
     @contextmanager
     def timed(self, key: str):

@@ -93,6 +93,14 @@ class CollisionRisk:
         # after one broad check: each pair's security margin is its reach.
         for k, reach in enumerate(self._reach):
             self.scene.gdata.collisionRequests[k].security_margin = float(max(reach, 0.0))
+        # Per object, an upright cylinder about its mean that holds it at every draw (its footprint's
+        # circle grown by the farthest any draw moves a point of it, and 1 um): a configuration clear
+        # of them all touches no draw, found for a whole trajectory in one batch.
+        bounds = [
+            Obstacle(f"{o.name}_draws", "cylinder", {"radius": o.solid.planar_radius + float(moved.max(initial=0.0)) + 1e-6, "height": o.height}, o.pose)
+            for (o, _), moved in zip(obstacles, self._moved, strict=True)
+        ]
+        self.bounds = CollisionScene(robot, table, bounds, include_table=False) if bounds else None
 
     def estimate(self, positions: np.ndarray, deadline: Deadline | None = None) -> float:
         """Fraction of the joint draws in which the robot along ``positions`` [k, nq] (full q) touches an object or the table."""
@@ -123,8 +131,10 @@ class CollisionRisk:
         data, gdata = self.scene.data, self.scene.gdata
         req, res = coal.CollisionRequest(), coal.CollisionResult()
         n_pairs = len(self._pairs)
-        for i, q in enumerate(Q):
-            if deadline is not None and i % 16 == 0:
+        near = np.flatnonzero(self.bounds.in_collision_batch(Q))  # the others touch no draw
+        for count, i in enumerate(near):
+            q = Q[i]
+            if deadline is not None and count % 16 == 0:
                 deadline.check(f"in the collision estimate ({i} of {len(Q)} configurations)")
             if not pin.computeCollisions(m, data, gm, gdata, q, True):
                 continue  # no link within any draw's reach of any object
