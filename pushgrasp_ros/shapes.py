@@ -99,16 +99,27 @@ def convex_hull_2d(points: np.ndarray) -> np.ndarray:
     return hull
 
 
-def swept_hull(points: np.ndarray, move: np.ndarray) -> tuple[coal.ConvexBase, np.ndarray, float]:
-    """The volume that ``points`` [m, 3] sweep moved by ``move`` [3] in a straight line: their convex
-    hull at both ends (exact for a convex body's translation), with a bounding sphere (centre, radius)."""
+def swept_points(points: np.ndarray, move: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    """``points`` [m, 3] and the same moved by ``move`` [3] (their hull is the straight sweep's
+    volume: :func:`swept_hull`), with a bounding sphere (centre, radius)."""
     p = np.concatenate([points, points + np.asarray(move, dtype=float)])
     centre = p.mean(axis=0)
     radius = float(np.max(np.linalg.norm(p - centre, axis=1)))
+    return p, centre, radius
+
+
+def hull_of(points: np.ndarray) -> coal.ConvexBase:
+    """Coal's convex hull of ``points`` [m, 3] (Qhull)."""
     verts = coal.StdVec_Vec3s()
-    for v in p:
-        verts.append(v)
-    return coal.Convex.convexHull(verts, False, None), centre, radius
+    verts.extend(list(np.asarray(points, dtype=float)))
+    return coal.Convex.convexHull(verts, False, None)
+
+
+def swept_hull(points: np.ndarray, move: np.ndarray) -> tuple[coal.ConvexBase, np.ndarray, float]:
+    """The volume that ``points`` [m, 3] sweep moved by ``move`` [3] in a straight line: their convex
+    hull at both ends (exact for a convex body's translation), with a bounding sphere (centre, radius)."""
+    p, centre, radius = swept_points(points, move)
+    return hull_of(p), centre, radius
 
 
 @dataclass(frozen=True)

@@ -29,7 +29,7 @@ import pinocchio as pin
 from pushgrasp_ros.deadline import Deadline
 from pushgrasp_ros.robot.config import TableConfig
 from pushgrasp_ros.robot.model import RobotModel
-from pushgrasp_ros.shapes import Shape, geometry_points, shape_of, swept_hull
+from pushgrasp_ros.shapes import Shape, geometry_points, hull_of, shape_of, swept_points
 
 
 @dataclass(frozen=True)
@@ -407,23 +407,24 @@ class CollisionScene:
         ``q`` is the configuration at the start of the push.  Returns
         (link name, hull in world coordinates, centre [3], radius) per link.
         """
+        return [(link, hull_of(p), centre, radius) for link, p, centre, radius in self._hand_sweeps(q, push)]
+
+    def _hand_sweeps(self, q: np.ndarray, push: np.ndarray) -> list[tuple[str, np.ndarray, np.ndarray, float]]:
+        """Per hand link: (name, its points at both ends of the push [m, 3] (world), their bounding
+        sphere's centre and radius); the hull of the points is the link's swept volume."""
         m = self.robot.model
         pin.framesForwardKinematics(m, self.data, q)
         gm, gd = self._robot_geometry()
         pin.updateGeometryPlacements(m, self.data, gm, gd)
         X_WB = self.robot.X_WB
+        if getattr(self, "_hand_points", None) is None:  # each hand shape's points in its own frame
+            self._hand_points = [geometry_points(gm.geometryObjects[i].geometry) for i in self._hand_geoms]
         pts_by_link: dict[str, list[np.ndarray]] = {}
-        for i in self._hand_geoms:
-            go = gm.geometryObjects[i]
+        for i, local in zip(self._hand_geoms, self._hand_points, strict=True):
             X = X_WB * gd.oMg[i]
-            p = geometry_points(go.geometry) @ X.rotation.T + X.translation
-            pts_by_link.setdefault(self._parent_frame_names[i], []).append(p)
-        hulls = []
+            pts_by_link.setdefault(self._parent_frame_names[i], []).append(local @ X.rotation.T + X.translation)
         d = np.asarray(push, dtype=float)
-        for link, plist in pts_by_link.items():
-            hull, centre, radius = swept_hull(np.concatenate(plist), d)
-            hulls.append((link, hull, centre, radius))
-        return hulls
+        return [(link, *swept_points(np.concatenate(plist), d)) for link, plist in pts_by_link.items()]
 
     def push_sweep_hits(
         self,
@@ -440,7 +441,14 @@ class CollisionScene:
         Returns (hand link, obstacle name, sample index) for each hit
         (index -1 for the table); empty when the push is clear.
         """
-        hulls = self.hand_sweep_hulls(q, push)
+        sweeps = self._hand_sweeps(q, push)
+        built: dict[int, coal.ConvexBase] = {}
+
+        def hull(li: int) -> coal.ConvexBase:  # each link's swept hull, made when a check needs it
+            if li not in built:
+                built[li] = hull_of(sweeps[li][1])
+            return built[li]
+
         req = coal.CollisionRequest()
         res = coal.CollisionResult()
         identity = coal.Transform3s()
@@ -449,14 +457,16 @@ class CollisionScene:
         if include_table:
             table_box = coal.Box(t.size[0], t.size[1], t.thickness)
             tf = coal.Transform3s(np.eye(3), np.array([t.center[0], t.center[1], t.height - t.thickness / 2]))
-            for link, hull, _, _ in hulls:
+            for li, (link, points, _, _) in enumerate(sweeps):
+                if float(points[:, 2].min()) > t.height + 1e-9:
+                    continue  # every point above the table top: so is their hull
                 res.clear()
-                if coal.collide(hull, identity, table_box, tf, req, res):
+                if coal.collide(hull(li), identity, table_box, tf, req, res):
                     hits.append((link, "table", -1))
                     if stop_at_first:
                         return hits
-        centres = np.array([h[2] for h in hulls])  # [L, 3]
-        radii = np.array([h[3] for h in hulls])  # [L]
+        centres = np.array([h[2] for h in sweeps])  # [L, 3]
+        radii = np.array([h[3] for h in sweeps])  # [L]
         for k, (obst, poses) in enumerate(samples):
             if self.deadline is not None:
                 self.deadline.check(f"in the push sweep check ({k} of {len(samples)} obstacles)")
@@ -472,8 +482,8 @@ class CollisionScene:
                 x, y, yaw = poses[si]
                 tf = coal.Transform3s(pin.utils.rpyToMatrix(0.0, 0.0, float(yaw)), np.array([x, y, z]))
                 res.clear()
-                if coal.collide(hulls[li][1], identity, geom, tf, req, res):
-                    hits.append((hulls[li][0], obst.name, int(si)))
+                if coal.collide(hull(li), identity, geom, tf, req, res):
+                    hits.append((sweeps[li][0], obst.name, int(si)))
                     if stop_at_first:
                         return hits
         return hits
