@@ -94,13 +94,14 @@ class CollisionRisk:
         for k, reach in enumerate(self._reach):
             self.scene.gdata.collisionRequests[k].security_margin = float(max(reach, 0.0))
         # Per object, an upright cylinder about its mean that holds it at every draw (its footprint's
-        # circle grown by the farthest any draw moves a point of it, and 1 um): a configuration clear
-        # of them all touches no draw, found for a whole trajectory in one batch.
+        # circle grown by the farthest any draw moves a point of it, and 1 um), with the table: a
+        # configuration clear of them all touches no draw and not the table, found for a whole
+        # trajectory in one batch.
         bounds = [
             Obstacle(f"{o.name}_draws", "cylinder", {"radius": o.solid.planar_radius + float(moved.max(initial=0.0)) + 1e-6, "height": o.height}, o.pose)
             for (o, _), moved in zip(obstacles, self._moved, strict=True)
         ]
-        self.bounds = CollisionScene(robot, table, bounds, include_table=False) if bounds else None
+        self.bounds = CollisionScene(robot, table, bounds) if bounds else None
 
     def estimate(self, positions: np.ndarray, deadline: Deadline | None = None) -> float:
         """Fraction of the joint draws in which the robot along ``positions`` [k, nq] (full q) touches an object or the table."""
@@ -124,14 +125,14 @@ class CollisionRisk:
         ``deadline`` is checked every 16 configurations (:class:`~pushgrasp_ros.deadline.DeadlinePassed`).
         """
         Q = densify(positions, self.resolution)
-        if np.any(self.table_scene.in_collision_batch(Q)):
+        near = np.flatnonzero(self.bounds.in_collision_batch(Q))  # the others touch no draw and not the table
+        if near.size and np.any(self.table_scene.in_collision_batch(Q[near])):
             return np.ones(self.n, dtype=bool)
         hit = np.zeros(self.n, dtype=bool)
         m, gm = self.robot.model, self.scene.gmodel
         data, gdata = self.scene.data, self.scene.gdata
         req, res = coal.CollisionRequest(), coal.CollisionResult()
         n_pairs = len(self._pairs)
-        near = np.flatnonzero(self.bounds.in_collision_batch(Q))  # the others touch no draw
         for count, i in enumerate(near):
             q = Q[i]
             if deadline is not None and count % 16 == 0:
