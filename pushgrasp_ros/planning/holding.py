@@ -75,7 +75,7 @@ def finger_contacts(ctx: PlanContext, draft, q_end: np.ndarray, closed: np.ndarr
         def touches(value: float, slot=slot, links=links) -> bool:
             h = np.array(draft.hand_open, dtype=float)
             h[slot] = value
-            return any(link in links for link, _ in only_goal.collisions(robot.full_q(q_end, h)))
+            return only_goal.links_touch(robot.full_q(q_end, h), links)
 
         n = max(4, int(math.ceil(abs(q1 - q0) / step)))
         values = np.linspace(q0, q1, n + 1)

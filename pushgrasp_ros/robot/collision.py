@@ -324,6 +324,18 @@ class CollisionScene:
                     out.append((link, obj))
         return out
 
+    def links_touch(self, q: np.ndarray, links) -> bool:
+        """Whether a robot shape on one of ``links`` (frame names) touches a world object at full ``q``:
+        :meth:`collisions` asked of those shapes' pairs alone (each pair's test the same)."""
+        key = frozenset(links)
+        cache = self.__dict__.setdefault("_link_pairs", {})
+        if key not in cache:
+            active = self.gdata.activeCollisionPairs
+            cache[key] = [k for k, p in enumerate(self.gmodel.collisionPairs) if active[k] and p.first < self.n_robot and self._parent_frame_names[p.first] in key]
+        gm, gd = self.gmodel, self.gdata
+        pin.updateGeometryPlacements(self.robot.model, self.data, gm, gd, q)
+        return any(pin.computeCollision(gm, gd, k) for k in cache[key])
+
     def first_hit(self, q: np.ndarray) -> str | None:
         """The name of a world object (``"table"``, an obstacle) that the robot at full ``q`` touches, or ``None``.
 
