@@ -149,19 +149,23 @@ class RegionStore:
             if self._thread is None:
                 self._thread = threading.Thread(target=self._run, name="pushgrasp_regions", daemon=True)
                 self._thread.start()
+            queued = False
             for a in apertures:
                 key = (obj, float(a))
                 job = self._jobs.get(key)
                 if job is None or (job.done.is_set() and job.error is not None):  # new, or failed before: (re)try
                     job = self._jobs[key] = _Job(key, priority=priority)
                     heapq.heappush(self._queue, (priority, next(self._seq), key))
+                    queued = True
                     self._evict()
                 elif not job.done.is_set() and priority < job.priority:
                     job.priority = priority
                     heapq.heappush(self._queue, (priority, next(self._seq), key))
+                    queued = True
                 self._jobs.move_to_end(key)
                 jobs.append(job)
-            self._cv.notify()
+            if queued:  # a request whose regions are all in memory wakes no worker (a GIL hand-over a plan)
+                self._cv.notify()
         return jobs
 
     def regions(self, obj: ObjectSpec, apertures, deadline: Deadline | None = None) -> dict[float, CaptureRegion]:
