@@ -241,6 +241,24 @@ def test_grouped_scene_gives_the_same_answers(robot):
     assert [bool(grouped.collisions(q)) for q in Q[:50]] == list(answers[:50])
     with pytest.raises(ValueError, match="cover every obstacle"):
         CollisionScene(robot, obstacles=obstacles, groups=groups[:1])
+    # Two grouped scenes sharing the table's and each group's scenes (a request's with and without
+    # the goal): each answers as the plain scene of its own obstacles, first hits included.
+    table_only, parts = CollisionScene.group_scenes(robot, robot.config.table, [(hull, [obstacles[i] for i in idx]) for hull, idx in groups])
+    second = [obstacles[i] for i in groups[1][1]]
+    both = CollisionScene(robot, obstacles=obstacles, groups=groups, shared=(table_only, parts))
+    one = CollisionScene(robot, obstacles=second, groups=[(groups[1][0], list(range(len(second))))], shared=(table_only, parts[1:]))
+    plain_one = CollisionScene(robot, obstacles=second)
+    np.testing.assert_array_equal(both.in_collision_batch(np.array(Q)), answers)
+    one_answers = np.array([plain_one.in_collision(q) for q in Q])
+    np.testing.assert_array_equal(one.in_collision_batch(np.array(Q)), one_answers)
+    assert one_answers.any() and (answers & ~one_answers).any()
+    assert [grouped.first_hit(q) is None for q in Q[:60]] == [not a for a in answers[:60]]
+    assert [one.first_hit(q) for q in Q[:60]] == [plain_one.first_hit(q) for q in Q[:60]]
+    # A shape subset's touch test is the full report filtered to those shapes' links.
+    for links in ({f for f in plain._parent_frame_names if "f1" in f}, set(robot.hand_links)):
+        touched = [plain.links_touch(q, links) for q in Q[:120]]
+        assert touched == [any(link in links for link, _ in plain.collisions(q)) for q in Q[:120]]
+    assert any(touched) and not all(touched)
 
 
 def test_the_first_colliding_configuration_is_found_coarse_first_with_the_same_answer():
