@@ -70,6 +70,8 @@ class SampleScenes:
         self.hulls = hulls
         self.goal_hull_radius = hulls[[o.id for o in scene.objects].index(goal.id)].dims["radius"]
         self.coarse = CollisionScene(ctx.robot, scene.table, hulls, arm_table_clearance=margin)
+        #: Per object of the scene: an obstacle per distinct sample (made once, for both grouped scenes).
+        self._per_object = [[Obstacle(f"{o.id}#{k}", o.shape, dict(o.dims), tuple(map(float, p))) for k, p in enumerate(ctx.distinct[o.id])] for o in scene.objects]
         every, groups = self._sample_obstacles(ctx, include_goal=True)
         # The table's scene and each object's (hull, samples) scenes once, for both grouped scenes.
         table_only, parts = CollisionScene.group_scenes(ctx.robot, scene.table, [(hull, [every[i] for i in idx]) for hull, idx in groups], arm_table_clearance=margin, deadline=ctx.deadline)
@@ -87,12 +89,11 @@ class SampleScenes:
 
     def _sample_obstacles(self, ctx: PlanContext, include_goal: bool) -> tuple[list[Obstacle], list[tuple[Obstacle, list[int]]]]:
         out, groups = [], []
-        for o, hull in zip(ctx.scene.objects, self.hulls, strict=True):
+        for o, hull, samples in zip(ctx.scene.objects, self.hulls, self._per_object, strict=True):
             if o.id == ctx.goal.id and not include_goal:
                 continue
-            groups.append((hull, list(range(len(out), len(out) + len(ctx.distinct[o.id])))))
-            for k, p in enumerate(ctx.distinct[o.id]):
-                out.append(Obstacle(f"{o.id}#{k}", o.shape, dict(o.dims), tuple(map(float, p))))
+            groups.append((hull, list(range(len(out), len(out) + len(samples)))))
+            out.extend(samples)
         return out, groups
 
 
