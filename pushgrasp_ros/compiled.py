@@ -1,8 +1,9 @@
 """The numba kernels compiled ahead of time, so that a plan does not load numba.
 
 The IK (:mod:`pushgrasp_ros.robot.ik_kernel`), the push integrator
-(:mod:`pushgrasp_ros.mechanics.kernel`) and TOPP-RA's passes
-(:mod:`pushgrasp_ros.robot.topp_kernel`) are numba code.  Loaded as JIT code
+(:mod:`pushgrasp_ros.mechanics.kernel`), TOPP-RA's passes
+(:mod:`pushgrasp_ros.robot.topp_kernel`) and the candidate search's capture test
+(:mod:`pushgrasp_ros.capture.lookup_kernel`) are numba code.  Loaded as JIT code
 they cost a process about 0.7-1.2 s before the first call (numba's import and
 its CPU target's set-up, which imports scipy.linalg), more than the rest of a
 ``pushgrasp plan`` on a warm cache.  Numba's ahead-of-time compiler
@@ -33,6 +34,7 @@ from types import ModuleType
 IK = "pushgrasp_ros.robot.ik_kernel"
 PUSH = "pushgrasp_ros.mechanics.kernel"
 TOPP = "pushgrasp_ros.robot.topp_kernel"
+LOOKUP = "pushgrasp_ros.capture.lookup_kernel"
 #: ``PUSHGRASP_JIT=1``: ignore the ahead-of-time modules (the JIT kernels run, as without them).
 FORCE_JIT_ENV = "PUSHGRASP_JIT"
 
@@ -57,6 +59,11 @@ SIGNATURES: dict[str, dict[str, str]] = {
     TOPP: {
         "backward": f"i8({_C2}, {_C2}, {_C1}, {_C1}, {_C1}, {_C1})",
         "forward": f"void({_C2}, {_C2}, {_C1}, {_C1}, {_C1}, {_C1})",
+    },
+    #: The candidate search's capture test: samples per direction (any layout: transposed products),
+    #: the offsets, the region's grid and cells, the answer per direction and offset.
+    LOOKUP: {
+        "captures": f"void({_M}, {_M}, b1[:,:], {_C1}, f8, f8, i8, i8, f8, b1[::1], b1[:,::1])",
     },
 }
 
@@ -166,7 +173,7 @@ def build(kernel_module: str, output_dir: Path | None = None) -> Path:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m pushgrasp_ros.compiled",
-        description="Compile the numba kernels (IK, push integrator, TOPP-RA passes) ahead of time beside their sources, unless built already.",
+        description="Compile the numba kernels (IK, push integrator, TOPP-RA passes, capture test) ahead of time beside their sources, unless built already.",
     )
     parser.add_argument("--force", action="store_true", help="build even where the module of the current source exists")
     parser.add_argument("--check", action="store_true", help="only say whether each is built: exit 0 if all are, 1 if not")

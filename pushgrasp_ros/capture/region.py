@@ -191,6 +191,21 @@ class CaptureRegion:
         valid = np.logical_and.reduce(corners(self.valid)).ravel()
         return x_ref, b, valid
 
+    def captures_at(self, y: np.ndarray, theta: np.ndarray, finite: np.ndarray, offsets: np.ndarray) -> np.ndarray:
+        """Per row of ``y`` [n, m] and lateral offset [k]: whether every one of the row's m poses, its
+        lateral position less the offset, is capturable (:meth:`line_bounds_at`'s third answer, all
+        of a row): [n, k] bool.  The compiled kernel (:mod:`pushgrasp_ros.capture.lookup_kernel`)
+        stops at a row's first pose that is not."""
+        from pushgrasp_ros.compiled import LOOKUP, kernel
+
+        y, theta = np.asarray(y, dtype=float), np.asarray(theta, dtype=float)
+        out = np.empty((y.shape[0], len(offsets)), dtype=bool)
+        kernel(LOOKUP).captures(
+            y, theta, np.asarray(finite, dtype=bool), np.ascontiguousarray(offsets, dtype=float), float(self.ys[0]), float(self.grid.dy),
+            int(self.ys.shape[0]), int(self.thetas.shape[0]), float(self.period), self._cell_bounds[2], out,
+        )  # fmt: skip
+        return out
+
     def line_bounds(self, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Conservative line parameters at object poses [n, 3]: (x_ref, b, capturable).
 

@@ -192,7 +192,6 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
         for j0 in range(0, len(dirs), chunk):
             deadline.check(f"in the candidate search (aperture {metres(a)} m of {len(regions)})")
             vs = dirs[j0 : j0 + chunk]
-            nd = len(vs)
             VH = np.column_stack([np.cos(vs), np.sin(vs)])  # push directions [nd, 2]
             PH = np.column_stack([-np.sin(vs), np.cos(vs)])  # their left normals
             # Hand frame with its origin at the goal's mean (b = 0, o = 0): x along the push.
@@ -204,11 +203,7 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
             # be swept (their clearance is -inf/+inf): they are left out of this chunk.
             near = np.any(np.abs(oy0) < lateral_reach[None, :], axis=0)
             ox0, oy0, c_r, c_r0, c_own = ox0[:, near], oy0[:, near], obs_r[near], obs_r0[near], owner[near]
-            shape = (nd, no, ng)
-            x_ref, b_line, cap = region.line_bounds_at(
-                gy0[:, None, :] - offsets[None, :, None], np.broadcast_to(gth[:, None, :], shape), np.isfinite(gx0)[:, None, :]
-            )
-            cap_all = cap.all(axis=2)  # [nd, no]
+            cap_all = region.captures_at(gy0, gth, np.isfinite(gx0), offsets)  # [nd, no]: every goal sample captured
             rejects["capture"] += int(np.sum(~cap_all))
             if not cap_all.any():
                 continue
@@ -216,7 +211,8 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
             # back-up b and push distance d, then the overlap, sweep and reach checks, as arrays.
             J, K = np.nonzero(cap_all)
             off, vh_r = offsets[K], VH[J]
-            xr, bl, gx = x_ref[J, K], b_line[J, K], gx0[J]  # [m, ng]
+            gx = gx0[J]  # [m, ng]
+            xr, bl, _ = region.line_bounds_at(gy0[J] - off[:, None], gth[J], np.isfinite(gx))
             lo_r = np.max(xr - gx, axis=1)  # smallest back-up clear of every goal sample
             # ... and at least `clearance` from each (the goal's inflated discs ahead of the hand).
             gdx0, gdy0 = (grel @ VH.T).T, (grel @ PH.T).T

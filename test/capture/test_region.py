@@ -145,3 +145,27 @@ def test_line_bounds_is_the_worst_of_the_cell_corners(bottle_region, coarse_box_
         x2, b2, ok2 = region.line_bounds_at(poses[:, 1].reshape(20, 20), poses[:, 2].reshape(20, 20))
         np.testing.assert_array_equal(ok2.ravel() & np.isfinite(poses[:, 0]), ok)
         np.testing.assert_array_equal(np.where(ok, x2.ravel(), 0), np.where(ok, x_ref, 0))
+
+
+@pytest.mark.parametrize("which", ["bottle_region", "coarse_box_region"])
+def test_the_capture_test_of_a_row_is_every_line_bound_of_it(which, request, monkeypatch):
+    """``captures_at`` (the compiled capture test, stopping at a row's first miss) answers as
+    ``line_bounds_at``'s third array does, all of a row: lateral positions in and out of the grid,
+    yaws in every slice and below zero, non-finite values; compiled and JIT kernels alike."""
+    from pushgrasp_ros import compiled
+
+    region = request.getfixturevalue(which)
+    rng = np.random.default_rng(11)
+    lo, hi = float(region.ys[0]), float(region.ys[-1])
+    # Each row a cluster (a goal's samples), rows all over the grid and past its ends.
+    y = rng.uniform(lo - 0.02, hi + 0.02, (60, 1)) + rng.normal(0.0, 0.004, (60, 9))
+    th = rng.uniform(-7.0, 7.0, (60, 1)) + rng.normal(0.0, 0.05, (60, 9))
+    finite = rng.random((60, 9)) > 0.01
+    y[3, 2], th[5, 1], y[7, 0] = np.nan, np.inf, -np.inf
+    y = y.T.copy().T  # a transposed product's layout, as the search passes it
+    offsets = np.linspace(-0.04, 0.04, 7)
+    want = region.line_bounds_at(y[:, None, :] - offsets[None, :, None], np.broadcast_to(th[:, None, :], (60, 7, 9)), finite[:, None, :])[2].all(axis=2)
+    assert want.any() and not want.all()
+    for force_jit in (False, True):
+        monkeypatch.setattr(compiled, "force_jit", force_jit)
+        np.testing.assert_array_equal(region.captures_at(y, th, finite, offsets), want)
