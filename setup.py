@@ -12,7 +12,7 @@ setup(
     packages=find_packages(include=["pushgrasp_ros", "pushgrasp_ros.*"]),
     # The kernels compiled ahead of time where `make venv` (python -m pushgrasp_ros.compiled) built
     # them in this tree; without them the installed package runs numba's JIT kernels.
-    package_data={"pushgrasp_ros": ["robot/_*_aot_*.so", "mechanics/_*_aot_*.so", "capture/_*_aot_*.so"]},
+    package_data={"pushgrasp_ros": ["robot/_*_aot_*.so", "mechanics/_*_aot_*.so", "capture/_*_aot_*.so", "planning/_*_aot_*.so"]},
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),

@@ -2,8 +2,9 @@
 
 The IK (:mod:`pushgrasp_ros.robot.ik_kernel`), the push integrator
 (:mod:`pushgrasp_ros.mechanics.kernel`), TOPP-RA's passes
-(:mod:`pushgrasp_ros.robot.topp_kernel`) and the candidate search's capture test
-(:mod:`pushgrasp_ros.capture.lookup_kernel`) are numba code.  Loaded as JIT code
+(:mod:`pushgrasp_ros.robot.topp_kernel`) and the candidate search's capture test and
+obstacle checks (:mod:`pushgrasp_ros.capture.lookup_kernel`,
+:mod:`pushgrasp_ros.planning.search_kernel`) are numba code.  Loaded as JIT code
 they cost a process about 0.7-1.2 s before the first call (numba's import and
 its CPU target's set-up, which imports scipy.linalg), more than the rest of a
 ``pushgrasp plan`` on a warm cache.  Numba's ahead-of-time compiler
@@ -35,6 +36,7 @@ IK = "pushgrasp_ros.robot.ik_kernel"
 PUSH = "pushgrasp_ros.mechanics.kernel"
 TOPP = "pushgrasp_ros.robot.topp_kernel"
 LOOKUP = "pushgrasp_ros.capture.lookup_kernel"
+SEARCH = "pushgrasp_ros.planning.search_kernel"
 #: ``PUSHGRASP_JIT=1``: ignore the ahead-of-time modules (the JIT kernels run, as without them).
 FORCE_JIT_ENV = "PUSHGRASP_JIT"
 
@@ -64,6 +66,13 @@ SIGNATURES: dict[str, dict[str, str]] = {
     #: the offsets, the region's grid and cells, the answer per direction and offset.
     LOOKUP: {
         "captures": f"void({_M}, {_M}, b1[:,:], {_C1}, f8, f8, i8, i8, f8, b1[::1], b1[:,::1])",
+    },
+    #: The candidate search's obstacle checks on its captured rows (see the kernel's docstring).
+    SEARCH: {
+        "obstacle_rows": (
+            f"void(i8[::1], {_C1}, {_C2}, {_C2}, i8[::1], i8[::1], i8[::1], {_C1}, {_C1}, {_C1}, i8[::1], i8, f8, "
+            f"{_C1}, {_C1}, b1[::1], f8, {_C2}, {_C2}, f8, i8, b1, {_C1}, {_C1}, b1[::1], b1[::1], b1[::1], i8[::1])"
+        ),
     },
 }
 
@@ -173,7 +182,7 @@ def build(kernel_module: str, output_dir: Path | None = None) -> Path:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m pushgrasp_ros.compiled",
-        description="Compile the numba kernels (IK, push integrator, TOPP-RA passes, capture test) ahead of time beside their sources, unless built already.",
+        description="Compile the numba kernels (IK, push integrator, TOPP-RA passes, candidate search) ahead of time beside their sources, unless built already.",
     )
     parser.add_argument("--force", action="store_true", help="build even where the module of the current source exists")
     parser.add_argument("--check", action="store_true", help="only say whether each is built: exit 0 if all are, 1 if not")

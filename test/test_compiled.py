@@ -104,6 +104,38 @@ def test_the_topp_passes_are_the_jit_kernels_bit_for_bit(monkeypatch):
         assert a.duration > 0
 
 
+@needs_aot
+def test_the_candidate_search_is_the_jit_kernels_bit_for_bit(monkeypatch):
+    """The capture test and the obstacle checks of the candidate search, ahead of time and JIT: the same
+    candidates in the same order and the same reject counts, in a cluttered scene with every object
+    uncertain (a bottle) and one with a box goal (its yaw slices)."""
+    from pushgrasp_ros.bench.table1 import goal_from_catalog, make_scene, with_sigma
+    from pushgrasp_ros.deadline import Deadline
+    from pushgrasp_ros.planning.candidates import search_candidates
+    from pushgrasp_ros.planning.clearance import ClearanceCache
+    from pushgrasp_ros.planning.factory import build_planner
+    from pushgrasp_ros.planning.options import PlannerKind
+    from pushgrasp_ros.scene import parse_scene
+
+    planner = build_planner()
+    rng = np.random.default_rng(5)
+    box = goal_from_catalog("juice_box")
+    scenes = [with_sigma(make_scene(c, rng, **({"goal": g} if g else {})), "sigma2") for c in ("medium", "high") for g in (None, box) for _ in range(2)]
+    totals = {"candidates": 0, "overlap": 0, "blockers": 0}
+    for doc in scenes:
+        ctx = planner.context(parse_scene(doc), None, PlannerKind.PUSHGRASP, 3, None, planner.options, Deadline.after(60.0), {"regions": 0.0, "sampling": 0.0})
+        found = []
+        for force_jit in (False, True):
+            monkeypatch.setattr(compiled, "force_jit", force_jit)
+            cands, counts = search_candidates(ctx, ClearanceCache(), pushes=True)
+            found.append(([(c.v, c.a_idx, c.offset, c.backoff, c.distance, c.static) for c in cands], counts))
+        assert found[0] == found[1]
+        totals["candidates"] += len(found[0][0])
+        totals["overlap"] += found[0][1]["overlap"]
+        totals["blockers"] += len(found[0][1]["blockers"])
+    assert all(totals.values()), totals
+
+
 def test_an_edited_kernel_never_runs_from_the_module_built_before(tmp_path, monkeypatch):
     """The module's name is its source's hash: after an edit the JIT kernel runs, not the stale binary."""
     src = tmp_path / "edited_kernel.py"

@@ -103,22 +103,17 @@ def millimetres(d: np.ndarray) -> np.ndarray:
     return out.astype(np.int64)
 
 
-def offset_checks(ox0, front, back, front0, b, d, hand0, vh, shoulder, z_push, tool_to_wrist, reach, held=None, table_box=None):
-    """Per row (one direction and lateral offset each): (overlap, sweep, reach ok) of a hand backed up by ``b`` pushing ``d``.
+def reach_checks(b, d, hand0, vh, shoulder, z_push, tool_to_wrist, reach, held=None, table_box=None):
+    """Per row (one direction and lateral offset each): whether a hand backed up by ``b`` pushing ``d`` keeps the wrist within reach.
 
-    ``ox0`` [r, nobs]: obstacle discs along the push with the hand at the goal's
-    mean; ``front``/``back`` [r, nobs]: where each disc clears the hand at its
-    start (clearance included); ``front0``: the same without the clearance, for
-    the sweep; ``hand0`` [r, 2]: the hand origin at the start of the push;
-    ``vh`` [r, 2]: the push direction; ``tool_to_wrist``, ``reach``: the robot's
-    (:class:`RobotModel`: the wrist lies that far behind the tool, at most ``reach`` from the shoulder).
-    ``held`` [k, 2]: the corners of where the goal's centre ends (the captured polygon, hand
-    frame) and ``table_box`` (x_lo, x_hi, y_lo, y_hi): the table top less the goal's radius;
-    a row whose push leaves a corner off it is not ok either (the goal would go over the edge).
+    ``hand0`` [r, 2]: the hand origin at the start of the push; ``vh`` [r, 2]: the push direction;
+    ``tool_to_wrist``, ``reach``: the robot's (:class:`RobotModel`: the wrist lies that far behind
+    the tool, at most ``reach`` from the shoulder).  ``held`` [k, 2]: the corners of where the goal's
+    centre ends (the captured polygon, hand frame) and ``table_box`` (x_lo, x_hi, y_lo, y_hi): the
+    table top less the goal's radius; a row whose push leaves a corner off it is not ok either (the
+    goal would go over the edge).  The obstacle discs' overlap and sweep are the compiled kernel's
+    (:mod:`pushgrasp_ros.planning.search_kernel`).
     """
-    ox = ox0 + b[:, None]
-    overlap = np.any((ox < front) & (ox > back), axis=1)
-    sweep = (d > 0) & np.any((ox >= front0) & (ox - d[:, None] < front0), axis=1)
     end = hand0 + d[:, None] * vh
     # The wrist at the push's start and end: within reach of the shoulder (the norm's sum in its order).
     p = np.stack([hand0, end])  # [2, r, 2]
@@ -132,7 +127,14 @@ def offset_checks(ox0, front, back, front0, b, d, hand0, vh, shoulder, z_push, t
         held = np.asarray(held, dtype=float)
         c = end[None] + held[:, 0, None, None] * vh[None] + held[:, 1, None, None] * ph[None]  # [corners, r, 2]
         ok &= np.all((c[..., 0] >= x_lo) & (c[..., 0] <= x_hi) & (c[..., 1] >= y_lo) & (c[..., 1] <= y_hi), axis=0)
-    return overlap, sweep, ok
+    return ok
+
+
+def _search_kernel():
+    """The search's obstacle checks: compiled ahead of time where built (:mod:`pushgrasp_ros.compiled`), else numba's JIT."""
+    from pushgrasp_ros.compiled import SEARCH, kernel
+
+    return kernel(SEARCH)
 
 
 def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes: bool) -> tuple[CandidateList, dict[str, int]]:
@@ -221,25 +223,28 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
             hi_r = np.min(bl - gx, axis=1)  # largest back-up with every sample in the hand
             if static_shift != 0.0:
                 hi_r = np.min(np.where(bl >= xr, bl + static_shift, -np.inf) - gx, axis=1)
-            # Per row [m, nobs]: where each obstacle disc clears the hand in front (front), behind
-            # (back), in front without the clearance (front0), and its x with the hand at the mean (ox).
-            oy = oy0[J] - off[:, None]
-            front_r, back_r = clearance(oy, c_r)
-            front0_r = clearance(oy, c_r0)[0]  # sweep: no clearance
-            ox0_r = ox0[J]
             side = mean[None, :] + off[:, None] * PH[J]  # hand origin before the back-up
             static_ok = lo_r <= hi_r
             b_s = np.where(static_ok, (lo_r + hi_r) / 2, lo_r)  # no static grasp where not static_ok (and no inf - inf)
-            s_chk = offset_checks(ox0_r, front_r, back_r, front0_r, b_s, np.zeros(len(J)), side - b_s[:, None] * vh_r, vh_r, shoulder, z_push, *arm, *held)
-            if pushes:
-                ahead = np.isfinite(front_r) & (ox0_r + lo_r[:, None] > back_r)
-                b_p = np.maximum(lo_r, np.max(np.where(ahead, front_r - ox0_r, -np.inf), axis=1, initial=-np.inf)) + opts.backoff_margin
-                d_p = np.maximum(0.0, np.max(gx + b_p[:, None] - bl, axis=1))
-                p_chk = offset_checks(ox0_r, front_r, back_r, front0_r, b_p, d_p, side - b_p[:, None] * vh_r, vh_r, shoulder, z_push, *arm, *held)
+            # Per row, over the near discs (the compiled kernel): the push's back-up past the discs
+            # ahead and its length; whether each kind's hand overlaps a disc at its start and the push
+            # sweeps into one; and per obstacle, the valid candidates its discs reject.
+            m = len(J)
+            b_p, d_p = np.empty(m), np.empty(m)
+            hit_s, hit_p, sweep_p = np.empty(m, dtype=bool), np.empty(m, dtype=bool), np.empty(m, dtype=bool)
+            front_tab, back_tab, y0s, ns, width, dy = clearance.flat
+            _search_kernel().obstacle_rows(
+                J.astype(np.int64), off, np.ascontiguousarray(ox0), np.ascontiguousarray(oy0), clearance.rows_of(c_r), clearance.rows_of(c_r0), c_own.astype(np.int64),
+                front_tab, back_tab, y0s, ns, width, dy, lo_r, b_s, static_ok, float(opts.backoff_margin),
+                np.ascontiguousarray(gx0), np.ascontiguousarray(bl), float(region.dmax), len(obstacles), bool(pushes), b_p, d_p, hit_s, hit_p, sweep_p, blocked,
+            )  # fmt: skip
+            no_sweep = np.zeros(m, dtype=bool)
+            s_chk = (hit_s, no_sweep, reach_checks(b_s, np.zeros(m), side - b_s[:, None] * vh_r, vh_r, shoulder, z_push, *arm, *held))
             # Per row and kind (static, then push): is it a candidate of that kind, its back-up,
-            # push, checks and the obstacles that reject it; rows in order, static before push.
-            kinds = [(static_ok, b_s, np.zeros(len(J)), np.ones(len(J), dtype=bool), s_chk)]
+            # push, checks; rows in order, static before push.
+            kinds = [(static_ok, b_s, np.zeros(m), np.ones(m, dtype=bool), s_chk)]
             if pushes:
+                p_chk = (hit_p, sweep_p, reach_checks(b_p, d_p, side - b_p[:, None] * vh_r, vh_r, shoulder, z_push, *arm, *held))
                 rejects["capture"] += int(np.sum(d_p > region.dmax))
                 p_valid = (d_p <= region.dmax) & ~(static_ok & (d_p == 0.0))
                 kinds.append((p_valid, b_p, d_p, d_p == 0.0, p_chk))
@@ -252,13 +257,6 @@ def search_candidates(ctx: PlanContext, clearance_cache: ClearanceCache, pushes:
             rejects["overlap"] += int(overlap.sum())
             rejects["sweep"] += int(swept.sum())
             rejects["reach"] += int(np.sum(valid & ~overlap & ~swept & ~reached))
-            for kind, (_, b, d, _, _) in enumerate(kinds):
-                rejected = overlap[:, kind] | swept[:, kind]
-                if obstacles and rejected.any():
-                    ox = ox0_r[rejected] + b[rejected, None]
-                    dd = d[rejected, None]
-                    by_disc = ((ox < front_r[rejected]) & (ox > back_r[rejected])) | ((dd > 0) & (ox >= front0_r[rejected]) & (ox - dd < front0_r[rejected]))
-                    blocked += np.array([by_disc[:, c_own == k].any(axis=1).sum() for k in range(len(obstacles))], dtype=int)
             i, kind = np.nonzero(reached)  # row by row, static before push
             if len(i):
                 b, d, static = (np.column_stack([k[col] for k in kinds])[i, kind] for col in (1, 2, 3))

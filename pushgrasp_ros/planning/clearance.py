@@ -96,6 +96,20 @@ class ClearanceTable:
             self._front[i, : len(f) - 1] = np.maximum(f[:-1], f[1:]) + margin
             self._back[i, : len(b) - 1] = np.minimum(b[:-1], b[1:]) - margin
 
+    def rows_of(self, radius: np.ndarray) -> np.ndarray:
+        """Each radius's row of the table (int64), as :meth:`__call__` finds it; every radius must be one the table was built for."""
+        radius = np.asarray(radius, dtype=float)
+        k = np.searchsorted(self.radii, radius)
+        if np.any(k >= len(self.radii)) or np.any(self.radii[np.minimum(k, len(self.radii) - 1)] != radius):
+            raise ValueError("ClearanceTable queried with a radius it was not built for")
+        return k.astype(np.int64)
+
+    @property
+    def flat(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, float]:
+        """The table as a compiled lookup reads it: (front, back) flattened, each row's first node and
+        node count, the row width and the step: entry ``k * width + clip(int((y - y0[k]) / dy), 0, n[k] - 2)``."""
+        return self._front.ravel(), self._back.ravel(), self._y0, self._n, int(self._front.shape[1]), float(self.dy)
+
     def __call__(self, y: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(x_front, x_back) of discs at lateral ``y`` with ``radius`` (broadcast against ``y``,
         e.g. one radius per column); every radius must be one the table was built for."""
