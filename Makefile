@@ -73,7 +73,7 @@ $(VENV)/.control_msgs-system: $(STAMP)
 INTERFACES := $(MSGS) $(VISION) $(CONTROL)
 
 # The numba kernels (IK, push integrator, TOPP-RA passes, candidate search) compiled ahead of time beside their sources
-# (pushgrasp_ros/compiled.py, about 20 s): a plan then loads no numba.  Without a C compiler the
+# (pushgrasp_ros/compiled.py, about 50 s): a plan then loads no numba.  Without a C compiler the
 # JIT kernels run instead (a slower start, the same plans), and the next make tries again.
 AOT := $(VENV)/.aot
 AOT_SRC := pushgrasp_ros/compiled.py pushgrasp_ros/robot/ik_kernel.py pushgrasp_ros/mechanics/kernel.py pushgrasp_ros/robot/topp_kernel.py pushgrasp_ros/capture/lookup_kernel.py pushgrasp_ros/planning/search_kernel.py
