@@ -114,10 +114,7 @@ class ClearanceTable:
         """(x_front, x_back) of discs at lateral ``y`` with ``radius`` (broadcast against ``y``,
         e.g. one radius per column); every radius must be one the table was built for."""
         y = np.asarray(y, dtype=float)
-        radius = np.asarray(radius, dtype=float)
-        k = np.searchsorted(self.radii, radius)
-        if np.any(k >= len(self.radii)) or np.any(self.radii[np.minimum(k, len(self.radii) - 1)] != radius):
-            raise ValueError("ClearanceTable queried with a radius it was not built for")
+        k = self.rows_of(radius)
         # Per radius (broadcast, not gathered per element): its row's origin, last node and offset.
         # Truncation then clipping at 0 gives the same index as floor for every y.
         i = ((y - self._y0[k]) / self.dy).astype(np.int64)
