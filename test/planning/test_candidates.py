@@ -34,3 +34,23 @@ def test_millimetres_rounds_as_pythons_round_where_numpy_would_not():
 def test_an_empty_search_is_an_empty_list():
     empty = CandidateList(*(np.zeros(0) for _ in range(6)))
     assert len(empty) == 0 and not empty and list(empty) == [] and empty[:12] == []
+
+
+def test_a_clearance_tables_flat_form_is_what_a_call_reads():
+    """The compiled search reads the tables flat (``rows_of``, ``flat``); the same entries as a call,
+    and a radius the table was not built for is refused by name."""
+    from pushgrasp_ros.hand.barrett import planar_hand
+    from pushgrasp_ros.planning.clearance import ClearanceTable, clearance_points
+
+    table = ClearanceTable(clearance_points(planar_hand(0.2)), np.array([0.02, 0.05]))
+    y = np.linspace(-0.4, 0.4, 101)
+    radius = np.where(np.arange(101) % 2 == 0, 0.02, 0.05)
+    front, back = table(y, radius)
+    f, b, y0, n, width, dy = table.flat
+    k = table.rows_of(radius)
+    i = k * width + np.clip(((y - y0[k]) / dy).astype(np.int64), 0, n[k] - 2)
+    np.testing.assert_array_equal(f[i], front)
+    np.testing.assert_array_equal(b[i], back)
+    assert np.isfinite(front).any() and np.isinf(front).any()
+    with pytest.raises(ValueError, match="not built for"):
+        table(y[:3], np.full(3, 0.03))
