@@ -413,17 +413,10 @@ class CollisionScene:
         return bool(np.any(self.in_collision_batch(self.segment_samples(q0, q1))))
 
     # ------------------------------------------------------------------
-    def hand_sweep_hulls(self, q: np.ndarray, push: np.ndarray) -> list[tuple[str, coal.ConvexBase, np.ndarray, float]]:
-        """Convex hulls of each hand link swept by the translation ``push`` (world, [3]).
-
-        ``q`` is the configuration at the start of the push.  Returns
-        (link name, hull in world coordinates, centre [3], radius) per link.
-        """
-        return [(link, hull_of(p), centre, radius) for link, p, centre, radius in self._hand_sweeps(q, push)]
-
     def _hand_sweeps(self, q: np.ndarray, push: np.ndarray) -> list[tuple[str, np.ndarray, np.ndarray, float]]:
-        """Per hand link: (name, its points at both ends of the push [m, 3] (world), their bounding
-        sphere's centre and radius); the hull of the points is the link's swept volume."""
+        """Per hand link swept by the translation ``push`` (world, [3]) from ``q`` (the push's start):
+        (name, its points at both ends of the push [m, 3] (world), their bounding sphere's centre and
+        radius); the hull of the points (:func:`~pushgrasp_ros.shapes.hull_of`) is the link's swept volume."""
         m = self.robot.model
         pin.framesForwardKinematics(m, self.data, q)
         gm, gd = self._robot_geometry()
