@@ -295,6 +295,7 @@ class Place(Stage):
                 continue
             draft.after_segments = out
             draft.after = PoseDistribution.of(placed)
+            draft.object_runs = placed[:, None]
             g = draft.goal_end
             draft.place = (float(g[0] + delta[0]), float(g[1] + delta[1]), float(g[2]))
             return Segment(self.name)

@@ -106,6 +106,7 @@ class Leave(Stage):
         if not np.all(clear):
             return self.reject(self.INTO, nearest_other(ctx, ends[~clear][0]))
         draft.after = PoseDistribution.of(ends)
+        draft.object_runs = ends[:, None]
         draft.goal_end = tuple(float(v) for v in draft.after.mean)
         return Segment(self.name)
 

@@ -103,9 +103,39 @@ class CollisionRisk:
         ]
         self.bounds = CollisionScene(robot, table, bounds) if bounds else None
 
-    def estimate(self, positions: np.ndarray, deadline: Deadline | None = None) -> float:
-        """Fraction of the joint draws in which the robot along ``positions`` [k, nq] (full q) touches an object or the table."""
-        return float(self.hits(positions, deadline).mean()) if self.n else float(self._touches_table(positions))
+    def estimate(self, positions: np.ndarray, deadline: Deadline | None = None, moved: tuple | None = None) -> float:
+        """Fraction of the joint draws in which the robot along ``positions`` [k, nq] (full q) touches an object or the table.
+
+        ``moved``: (shape, runs, skip) of an object the trajectory moves (a rearrangement's move):
+        a draw counts too where that object touches another (:meth:`object_hits`)."""
+        if not self.n:
+            return float(self._touches_table(positions))
+        hit = self.hits(positions, deadline)
+        if moved is not None and not hit.all():
+            hit |= self.object_hits(*moved)
+        return float(hit.mean())
+
+    def object_hits(self, solid, runs: np.ndarray, skip=()) -> np.ndarray:
+        """Per joint draw [n]: whether an object of footprint ``solid``, moved along one of its predicted
+        ``runs`` [r, p, 3] (poses x, y, yaw, world: its way and where it ends; draw ``j`` takes run
+        ``j % r``), touches another object at that draw (their covering discs overlap).  Objects named
+        in ``skip`` are left out (a sweep's nudged goal: its distribution afterwards says where it goes)."""
+        runs = np.asarray(runs, dtype=float)
+        hit = np.zeros(self.n, dtype=bool)
+        if not self.n or runs.size == 0:
+            return hit
+        runs = runs.reshape(len(runs), -1, 3)
+        P = runs[np.arange(self.n) % len(runs)].reshape(-1, 3)  # [n * p, 3]
+        xy, r = solid.covering_discs(P)
+        xy, r = xy.reshape(self.n, -1, 2), r.reshape(self.n, -1)  # [n, p * k]
+        for o, draws in self.obstacles:
+            if o.name in skip:
+                continue
+            oxy, orad = o.solid.covering_discs(np.asarray(draws, dtype=float).reshape(-1, 3))
+            oxy, orad = oxy.reshape(self.n, -1, 2), orad.reshape(self.n, -1)  # [n, m]
+            gap = np.linalg.norm(xy[:, :, None] - oxy[:, None], axis=3) - r[:, :, None] - orad[:, None]
+            hit |= (gap < 0.0).reshape(self.n, -1).any(axis=1)
+        return hit
 
     def _touches_table(self, positions: np.ndarray) -> bool:
         return bool(np.any(self.table_scene.in_collision_batch(densify(positions, self.resolution))))

@@ -103,6 +103,10 @@ class Draft:
     held: np.ndarray | None = None  # a pick-and-place: the object's samples where the push leaves them in the hand
     #: A sweep that nudges the rearrangement's goal: its id -> its pose distribution afterwards.
     nudged: dict = field(default_factory=dict)
+    #: A move: the moved object's predicted poses [r, p, 3] (x, y, yaw, world), per run of its
+    #: mechanics its way and where it ends, which the collision estimate checks against the
+    #: other objects' fresh draws (:meth:`~pushgrasp_ros.planning.risk.CollisionRisk.object_hits`).
+    object_runs: np.ndarray | None = None
 
     @classmethod
     def of(cls, ctx: PlanContext, cand: Candidate) -> Draft:
@@ -417,7 +421,8 @@ class TimeParameterisation(Stage):
 
 class CollisionEstimate(Stage):
     """The fraction of fresh joint draws of the obstacles' poses that the whole trajectory touches
-    (risk-bounded checks: the upper end of its 95 % interval, :func:`upper_bound`)."""
+    (risk-bounded checks: the upper end of its 95 % interval, :func:`upper_bound`); for a move,
+    also the draws that the moved object touches on its way or where it ends."""
 
     name, title = "risk", "collision estimate"
     ABOVE = "collision estimate above max_collision_risk"
@@ -425,7 +430,10 @@ class CollisionEstimate(Stage):
 
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
         Q = ctx.robot.full_q_batch(draft.trajectory.positions)
-        col = ctx.risk.estimate(Q, deadline=ctx.deadline)
+        if draft.object_runs is None:
+            col = ctx.risk.estimate(Q, deadline=ctx.deadline)
+        else:  # a move: the robot, or the object it moves on its way and where it ends, touching another object
+            col = ctx.risk.estimate(Q, deadline=ctx.deadline, moved=(ctx.goal.solid, draft.object_runs, tuple(draft.nudged)))
         if ctx.options.checks == "risk":  # the upper end of its 95 % interval, not the mean
             col = upper_bound(col, ctx.risk.n)
         if col > ctx.options.max_collision_risk:

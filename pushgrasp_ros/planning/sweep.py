@@ -241,13 +241,14 @@ class SweepMechanics(Stage):
         # Every run at once (the compiled kernel), then judged a sample at a time, in the same order.
         shifted = np.concatenate([starts + dp for dp in shifts])  # [shift, sample]
         by_mu = {mu: pushers[mu].simulate_many(shifted, draft.distance, stop_when_stable=False, compiled=True) for mu in task.options.frictions}
-        ends, good, ways = [], 0, []
+        ends, good, ways, paths = [], 0, [], []
         for i in range(len(starts)):  # a sample at a time; stop once too few can end clear
             runs = [by_mu[mu][j * len(starts) + i] for mu in task.options.frictions for j in range(len(shifts))]
             world = np.array([self._world(draft, run.poses[-1], run.s[-1], uh, lh, u) for run in runs])
             ends.append(world)
             way = self._way(draft, runs, uh, lh, u)
             ways.append(way)
+            paths.append(np.concatenate([way.reshape(len(runs), -1, 3), world[:, None]], axis=1))
             hit = self._pushed_into(ctx, task, way)
             if hit is not None:
                 return self.reject(self.INTO, hit)
@@ -262,6 +263,7 @@ class SweepMechanics(Stage):
             if nudged is not None:
                 draft.nudged = {task.nudge: PoseDistribution.of(nudged)}
         world = np.concatenate(ends)
+        draft.object_runs = np.concatenate(paths)  # each run's way and end, for the collision estimate
         est = good / n
         draft.after, draft.estimate = PoseDistribution.of(world), est
         draft.goal_end = tuple(float(v) for v in PoseDistribution.of(world).mean)
@@ -322,7 +324,8 @@ def nudge_samples(ctx: PlanContext, task: SweepTask, way: np.ndarray) -> np.ndar
     than ``max_nudge``, or end within ``spacing`` of a third object's samples: that object's name
     (the sweep pushes it too far, or pushes it into another)."""
     o = ctx.scene.object(task.nudge)
-    samples = np.array(ctx.distinct[o.id], dtype=float)
+    # Its own samples, also under risk-bounded checks (which see it at its mean alone): they are its distribution.
+    samples = np.unique(np.asarray(ctx.samples[o.id], dtype=float), axis=0)
     spacing, r = task.options.spacing, float(o.solid.planar_radius)
     xy, rad = covering_discs(ctx.goal, way)
     d = samples[:, None, :2] - xy[None]  # [n, k, 2] from each disc of the way to each sample's centre

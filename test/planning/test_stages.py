@@ -101,6 +101,29 @@ def test_collision_estimate_matches_a_brute_force_check(planner):
     assert 0 < hits.sum() < len(draws)  # the scene exercises both outcomes
 
 
+def test_a_moved_objects_contacts_with_fresh_draws_count_in_its_collision_estimate(planner):
+    """A move's estimate counts the draws where the moved object, on its way or where it ends, meets
+    another object: a can that ends 6 cm from another can's draws at x = 0.5 (radii 3.3 cm) meets them,
+    draws 20 cm away do not; each draw takes run j % r; a skipped (nudged) object never counts."""
+    from pushgrasp_ros.shapes import shape_of
+
+    can = shape_of(CAN["shape"], CAN["dims"])
+    draws = np.array([[0.5, 0.0, 0.0] if j % 4 == 0 else [0.5, 0.2, 0.0] for j in range(40)])
+    risk = CollisionRisk(planner.robot, planner.robot.config.table, [(Obstacle("other", CAN["shape"], dict(CAN["dims"]), (0.5, 0.1, 0.0)), draws)])
+    near = np.array([[[0.3, 0.0, 0.0], [0.56, 0.0, 0.0]]])  # its way, then its end 6 cm from the near draws
+    far = np.array([[[0.3, 0.0, 0.0], [0.3, 0.0, 0.0]]])
+    assert risk.object_hits(can, near).tolist() == [j % 4 == 0 for j in range(40)]
+    assert risk.object_hits(can, far).sum() == 0
+    # Two runs: draw j takes run j % 2, so the near run meets the near draws of even j only (every 4th).
+    assert risk.object_hits(can, np.concatenate([near, far])).tolist() == [j % 4 == 0 for j in range(40)]
+    assert risk.object_hits(can, np.concatenate([far, near])).sum() == 0
+    assert risk.object_hits(can, near, skip=("other",)).sum() == 0
+    # The estimate of a move: the robot's draws or the object's (the robot at home touches neither).
+    home = planner.robot.full_q(np.asarray(planner.robot.config.home_joints))[None]
+    assert risk.estimate(home) == 0.0
+    assert risk.estimate(home, moved=(can, near, ())) == pytest.approx(0.25)
+
+
 def test_max_collision_risk_changes_the_chosen_plan(planner):
     s = around(0.083, (90,), sigma=(0.02, 0.02, 0.0), samples=10)  # the can 0.15 m from the bottle, 2 cm uncertain
     risky = Planner(options=replace(planner.options, max_collision_risk=1.0), store=planner.store).plan(s, seed=0)
