@@ -99,6 +99,8 @@ POOL_MAX_PAIRS = 80
 #: 80: 22.5 / 30.3, 160: 69.1 / 58.6 (the tree rebuilds itself on every update, the naive
 #: manager only recomputes boxes).
 NAIVE_MAX_OBJECTS = 100
+#: Robot-object pairs from which freeing a scene yields the GIL between its pieces (:meth:`CollisionScene.release`).
+YIELD_PAIRS = 512
 
 
 @dataclass(frozen=True)
@@ -271,13 +273,17 @@ class CollisionScene:
         held, while the node's other threads (a cancel request) wait.  The scene is unusable after.
         ``sleep(0)`` releases the GIL, and a thread that has waited for it past the switch interval
         (5 ms) has asked for it, so it takes it there; ``sleep(1e-4)`` slept 0.16 ms a piece, 1.6 ms a
-        plan of Table I."""
+        plan of Table I.  A scene of fewer than ``YIELD_PAIRS`` pairs frees its data in microseconds and
+        does not yield: each ``sleep(0)`` is a system call (50-80 us here, about 1 ms a plan of Table I
+        when every small scene yielded)."""
         for _, inside in self._groups or []:
             inside.release()
+        big = self.n_robot * self._n_world >= YIELD_PAIRS
         for attr in ("_pool", "_gdata", "_bp", "_groups", "_gmodel"):
             if getattr(self, attr, None) is not None:
                 setattr(self, attr, None)
-                time.sleep(0)
+                if big:
+                    time.sleep(0)
 
     def _robot_geometry(self):
         """The robot's shapes alone and their data (no pairs: cheap to make, unlike :attr:`gdata`
