@@ -26,6 +26,10 @@ HAND_REACH = 0.17
 LOW = 0.30
 #: Joint step (rad) at which the later paths are checked (the collision estimate's).
 RESOLUTION = 0.01
+#: From this many poses, :meth:`NegativeRegion.hits` bounds each pose's tests by one distance at a reference pose.
+MANY_POSES = 4
+#: Added (m) to how far a pose moves the object, for the tolerance of Coal's distance.
+DISTANCE_TOLERANCE = 1e-4
 
 
 class NegativeRegion:
@@ -77,6 +81,13 @@ class NegativeRegion:
                 self._swept.append((centres, rot, trans))
         return self._swept
 
+    def _world_centres(self) -> list[np.ndarray]:
+        """Per path, :meth:`_spheres`' centres [k, g, 3] in the world frame (the table's: z up). Made once per region."""
+        if getattr(self, "_world", None) is None:
+            X_BW = self.robot.X_BW
+            self._world = [(centres - X_BW.translation) @ X_BW.rotation for centres, _, _ in self._spheres()]
+        return self._world
+
     @classmethod
     def of_plans(cls, robot, table, plans) -> NegativeRegion:
         """The region of :class:`~pushgrasp_ros.planning.result.PlanResult` s (their trajectories, their goals' pushes)."""
@@ -124,7 +135,7 @@ class NegativeRegion:
             d = np.linalg.norm(poses[:, None, :2] - self.corridor[None], axis=2).min(axis=1)
             hit |= d < self.corridor_radius + obstacle.bounding_radius + 0.005
         if self.paths and len(poses):
-            # Bounding spheres first: each pose's against each robot shape's at each configuration;
+            # Bounding spheres first: each robot shape's at each configuration against each pose's cylinder;
             # Coal only where they meet, until the pose is hit (most of an approach runs far above).
             import coal
 
@@ -132,15 +143,41 @@ class NegativeRegion:
 
             X_BW = self.robot.X_BW
             z = self.table.height + obstacle.height / 2
-            c = np.column_stack([poses[:, :2], np.full(len(poses), z)]) @ X_BW.rotation.T + X_BW.translation  # [n, 3]
+            bottom, top, r_obj = self.table.height, self.table.height + obstacle.height, obstacle.solid.planar_radius
             geom = obstacle.geometry()
             tfs: dict[int, coal.Transform3s] = {}
             req, res = coal.CollisionRequest(), coal.CollisionResult()
-            for centres, rot, trans in self._spheres():
+            xy = poses[:, :2]
+            # Several poses (an object's samples): one reference pose, and how far each pose moves any
+            # point of the object from where it stands there (|d_xy| + its turn reach |d_yaw|).  A robot
+            # shape that Coal finds ``d`` from the object at the reference can touch it at a pose only
+            # where that pose moves it at least ``d``: one distance per (configuration, shape) near the
+            # samples in place of one test per pose.
+            ref = int(np.argmin(np.sum((xy - xy.mean(axis=0)) ** 2, axis=1))) if len(poses) >= MANY_POSES else None
+            if ref is not None:
+                dyaw = np.abs((poses[:, 2] - poses[ref, 2] + np.pi) % (2 * np.pi) - np.pi)
+                moved = np.linalg.norm(xy - xy[ref], axis=1) + obstacle.solid.turn_reach * dyaw + DISTANCE_TOLERANCE
+                X = X_BW * _placement(float(poses[ref, 0]), float(poses[ref, 1]), z, float(poses[ref, 2]))
+                tf_ref, dreq = coal.Transform3s(X.rotation, X.translation), coal.DistanceRequest()
+            for (centres, rot, trans), world in zip(self._spheres(), self._world_centres(), strict=True):
                 for k0 in range(0, len(centres), 256):  # [chunk, g, n] at a time
-                    d = centres[k0 : k0 + 256, :, None, :] - c[None, None]
-                    near = np.einsum("kgnj,kgnj->kgn", d, d) <= (self._radii[None, :, None] + obstacle.bounding_radius) ** 2
+                    # Each robot shape's bounding sphere against the upright cylinder that holds the
+                    # object at any yaw (its footprint's circle, table top to its top): a sphere clear
+                    # of it cannot touch the object (tighter than the object's own sphere for a tall box).
+                    w = world[k0 : k0 + 256]  # [chunk, g, 3] (world)
+                    # Only the shapes that reach the object's height band can touch it: the rest at once.
+                    dv = np.maximum(np.maximum(w[:, :, 2] - top, bottom - w[:, :, 2]), 0.0)  # [chunk, g]
+                    low = np.nonzero(dv < self._radii[None, :])
+                    near = np.zeros((*dv.shape, len(poses)), dtype=bool)
+                    if low[0].size:
+                        d = w[low][:, None, :2] - xy[None]  # [m, n, 2]
+                        dh = np.maximum(np.sqrt(np.einsum("mnj,mnj->mn", d, d)) - r_obj, 0.0)
+                        near[low] = dh * dh + (dv[low] ** 2)[:, None] <= (self._radii[low[1]] ** 2)[:, None]
                     near &= ~hit[None, None, :]
+                    if ref is not None:  # the (configuration, shape) pairs near several poses: one distance each
+                        for k, g in zip(*np.nonzero(near.sum(axis=2) >= MANY_POSES), strict=True):
+                            d = coal.distance(self._geoms[g], coal.Transform3s(rot[k0 + k, g], trans[k0 + k, g]), geom, tf_ref, dreq, coal.DistanceResult())
+                            near[k, g] &= moved >= d
                     for k, g, j in zip(*np.nonzero(near), strict=True):
                         if hit[j]:
                             continue

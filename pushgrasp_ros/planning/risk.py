@@ -13,7 +13,8 @@ distance to every object at its mean pose, once per configuration; a draw
 moves each point of its object by at most ``|d_xy| + rho |d_yaw|`` (``rho``
 the object's largest horizontal radius, 0 for a cylinder), so only draws
 that move further than that distance need a narrow-phase test, and of those
-only the draws whose bounding sphere meets the robot shape's.
+only the draws where the robot shape's bounding sphere meets the upright cylinder that holds the
+object (its footprint's circle, table top to its top).
 """
 
 from __future__ import annotations
@@ -73,15 +74,11 @@ class CollisionRisk:
             dyaw = np.abs((d[:, 2] - o.pose[2] + np.pi) % (2 * np.pi) - np.pi)
             rho = o.solid.turn_reach
             self._moved.append(dxy + rho * dyaw)
-        # Bounding spheres for a cheap per-draw test before Coal's: each draw's centre in the
-        # robot's base frame and its object's radius; each robot shape's sphere in its own frame.
-        X_BW = robot.X_BW
-        self._centres = []
-        for o, draws in obstacles:
-            d = np.asarray(draws, dtype=float).reshape(-1, 3)
-            z = np.full(len(d), table.height + o.height / 2)
-            self._centres.append(np.column_stack([d[:, :2], z]) @ X_BW.rotation.T + X_BW.translation)
-        self._obj_radius = np.array([o.bounding_radius for o, _ in obstacles])
+        # For a cheap per-draw test before Coal's, each robot shape's bounding sphere in its own frame
+        # and, per object, its draws' positions [n, 2] (world) and its upright span (bottom, top,
+        # footprint radius): a sphere clear of that cylinder at a draw cannot touch the object there.
+        self._draw_xy = [np.asarray(d, dtype=float).reshape(-1, 3)[:, :2] for _, d in obstacles]
+        self._spans = [(table.height, table.height + o.height, o.solid.planar_radius) for o, _ in obstacles]
         self._robot_spheres = []
         for r in range(self.scene.n_robot):
             g = gm.geometryObjects[r].geometry
@@ -161,6 +158,7 @@ class CollisionRisk:
         hit = np.zeros(self.n, dtype=bool)
         m, gm = self.robot.model, self.scene.gmodel
         data, gdata = self.scene.data, self.scene.gdata
+        X_BW = self.robot.X_BW
         req, res = coal.CollisionRequest(), coal.CollisionResult()
         n_pairs = len(self._pairs)
         for count, i in enumerate(near):
@@ -178,10 +176,13 @@ class CollisionRisk:
                     continue
                 X_r = gdata.oMg[r]
                 centre, radius = self._robot_spheres[r]
-                c = X_r.act(centre)
-                dc = self._centres[obj][cand] - c
-                gap = np.sqrt(np.einsum("ij,ij->i", dc, dc)) - radius - self._obj_radius[obj]
-                cand = cand[gap <= 0.0]  # separated bounding spheres cannot touch
+                c = (X_r.act(centre) - X_BW.translation) @ X_BW.rotation  # the shape's sphere centre, world frame
+                # Its sphere against the upright cylinder that holds the object at each draw (any yaw):
+                # clear of it, the shape cannot touch the object there.
+                lo, hi, r_obj = self._spans[obj]
+                dh = np.maximum(np.linalg.norm(self._draw_xy[obj][cand] - c[:2], axis=1) - r_obj, 0.0)
+                dv = max(c[2] - hi, lo - c[2], 0.0)
+                cand = cand[dh * dh + dv * dv <= radius * radius]
                 if cand.size == 0:
                     continue
                 g_robot, tf_r = gm.geometryObjects[r].geometry, _tf(X_r)

@@ -13,6 +13,7 @@ from pushgrasp_ros.planning.negative import NegativeRegion
 from pushgrasp_ros.planning.planner import Outcome, Planner, PlannerOptions
 from pushgrasp_ros.planning.rearrange import RearrangeOptions, Rearranger
 from pushgrasp_ros.planning.stages import upper_bound
+from pushgrasp_ros.robot.collision import Obstacle
 from pushgrasp_ros.scene import parse_scene
 
 BOTTLE = {"shape": "cylinder", "dims": {"radius": 0.034, "height": 0.177}}
@@ -284,6 +285,30 @@ def test_the_negative_region_is_the_robot_paths_and_the_goals_push_not_its_sampl
     assert traj.stages[1][0] == "approach" and traj.stages[1][2] - traj.stages[1][1] > 0.5
     assert np.allclose(region.paths[0][0], planner.robot.full_q(first[:n_arm], first[n_arm:]))
 
+
+
+def test_the_negative_regions_answer_for_many_poses_is_its_answer_for_each_alone(planner, blocked):
+    """Many poses at once are bounded by one distance at a reference pose (``MANY_POSES``); each
+    pose alone is tested in full: the same answers, hit and clear both, for a box and a can
+    placed all over the goal's push and lift."""
+    from pushgrasp_ros import planning
+
+    scene, res = blocked
+    region = NegativeRegion.of_plans(planner.robot, scene.table, [res])
+    region.corridor = region.corridor[:0]  # the robot's paths alone (the corridor is one distance test)
+    rng = np.random.default_rng(3)
+    centre = np.asarray(scene.object("bottle").pose[:2])
+    seen = []
+    for obst in (Obstacle("box", "box", {"x": 0.062, "y": 0.162, "z": 0.208}, (0.0, 0.0, 0.0)), Obstacle("can", "cylinder", {"radius": 0.033, "height": 0.12}, (0.0, 0.0, 0.0))):
+        for spread in (0.01, 0.04):
+            for _ in range(6):
+                c = centre + rng.uniform(-0.2, 0.2, 2)
+                poses = np.column_stack([c + rng.normal(0.0, spread, (24, 2)), rng.uniform(-np.pi, np.pi, 24)])
+                assert len(poses) >= planning.negative.MANY_POSES
+                alone = np.array([region.hits(obst, p[None])[0] for p in poses])
+                assert region.hits(obst, poses).tolist() == alone.tolist()
+                seen += alone.tolist()
+    assert 0.1 < np.mean(seen) < 0.9  # both answers, many times
 
 
 def _shelf_row() -> dict:
