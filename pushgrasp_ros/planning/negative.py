@@ -26,8 +26,9 @@ HAND_REACH = 0.17
 LOW = 0.30
 #: Joint step (rad) at which the later paths are checked (the collision estimate's).
 RESOLUTION = 0.01
-#: From this many poses, :meth:`NegativeRegion.hits` bounds each pose's tests by one distance at a reference pose.
-MANY_POSES = 4
+#: From this many poses, :meth:`NegativeRegion.hits` bounds the tests of a (configuration, shape) pair
+#: near at least this many of them by one distance at a reference pose (fewer: a test each is cheaper).
+MANY_POSES = 8
 #: Added (m) to how far a pose moves the object, for the tolerance of Coal's distance.
 DISTANCE_TOLERANCE = 1e-4
 
@@ -80,6 +81,21 @@ class NegativeRegion:
                 centres = np.einsum("kgij,gj->kgi", rot, np.array([c for c, _ in local])) + trans
                 self._swept.append((centres, rot, trans))
         return self._swept
+
+    def _band(self, bottom: float, top: float) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+        """Per path, the (configuration, shape) pairs whose bounding sphere reaches the height band
+        [bottom, top] (world z): their indices ``k``, ``g``, the spheres' centres [m, 2] (world x, y)
+        and the squared horizontal room left, r^2 - dz^2.  Kept per band (an object's height)."""
+        bands = self.__dict__.setdefault("_bands", {})
+        key = (round(bottom, 9), round(top, 9))
+        if key not in bands:
+            out = []
+            for world in self._world_centres():
+                dv = np.maximum(np.maximum(world[:, :, 2] - top, bottom - world[:, :, 2]), 0.0)  # [k, g]
+                k, g = np.nonzero(dv <= self._radii[None, :])
+                out.append((k, g, world[k, g, :2], self._radii[g] ** 2 - dv[k, g] ** 2))
+            bands[key] = out
+        return bands[key]
 
     def _world_centres(self) -> list[np.ndarray]:
         """Per path, :meth:`_spheres`' centres [k, g, 3] in the world frame (the table's: z up). Made once per region."""
@@ -159,33 +175,34 @@ class NegativeRegion:
                 moved = np.linalg.norm(xy - xy[ref], axis=1) + obstacle.solid.turn_reach * dyaw + DISTANCE_TOLERANCE
                 X = X_BW * _placement(float(poses[ref, 0]), float(poses[ref, 1]), z, float(poses[ref, 2]))
                 tf_ref, dreq = coal.Transform3s(X.rotation, X.translation), coal.DistanceRequest()
-            for (centres, rot, trans), world in zip(self._spheres(), self._world_centres(), strict=True):
-                for k0 in range(0, len(centres), 256):  # [chunk, g, n] at a time
-                    # Each robot shape's bounding sphere against the upright cylinder that holds the
-                    # object at any yaw (its footprint's circle, table top to its top): a sphere clear
-                    # of it cannot touch the object (tighter than the object's own sphere for a tall box).
-                    w = world[k0 : k0 + 256]  # [chunk, g, 3] (world)
-                    # Only the shapes that reach the object's height band can touch it: the rest at once.
-                    dv = np.maximum(np.maximum(w[:, :, 2] - top, bottom - w[:, :, 2]), 0.0)  # [chunk, g]
-                    low = np.nonzero(dv < self._radii[None, :])
-                    near = np.zeros((*dv.shape, len(poses)), dtype=bool)
-                    if low[0].size:
-                        d = w[low][:, None, :2] - xy[None]  # [m, n, 2]
-                        dh = np.maximum(np.sqrt(np.einsum("mnj,mnj->mn", d, d)) - r_obj, 0.0)
-                        near[low] = dh * dh + (dv[low] ** 2)[:, None] <= (self._radii[low[1]] ** 2)[:, None]
-                    near &= ~hit[None, None, :]
+            lo, hi = xy.min(axis=0) - r_obj, xy.max(axis=0) + r_obj  # the poses' cylinders' box
+            for (_, rot, trans), (kk, gg, cxy, reach2) in zip(self._spheres(), self._band(bottom, top), strict=True):
+                # Each robot shape's bounding sphere against the upright cylinder that holds the object
+                # at any yaw (its footprint's circle, table top to its top): a sphere clear of it cannot
+                # touch the object (tighter than the object's own sphere for a tall box).  The spheres
+                # that reach the object's height band (``_band``), then those near the poses' box.
+                reach = np.sqrt(reach2)
+                box = np.all((cxy >= lo - reach[:, None]) & (cxy <= hi + reach[:, None]), axis=1)
+                kk, gg, cxy, reach2 = kk[box], gg[box], cxy[box], reach2[box]
+                for r0 in range(0, len(kk), 4096):  # [rows, n] at a time
+                    d = cxy[r0 : r0 + 4096, None] - xy[None]  # [m, n, 2]
+                    dh = np.maximum(np.sqrt(np.einsum("mnj,mnj->mn", d, d)) - r_obj, 0.0)
+                    near = (dh * dh <= reach2[r0 : r0 + 4096, None]) & ~hit[None, :]
+                    rows = np.arange(r0, r0 + len(near))
                     if ref is not None:  # the (configuration, shape) pairs near several poses: one distance each
-                        for k, g in zip(*np.nonzero(near.sum(axis=2) >= MANY_POSES), strict=True):
-                            d = coal.distance(self._geoms[g], coal.Transform3s(rot[k0 + k, g], trans[k0 + k, g]), geom, tf_ref, dreq, coal.DistanceResult())
-                            near[k, g] &= moved >= d
-                    for k, g, j in zip(*np.nonzero(near), strict=True):
+                        for i in np.flatnonzero(near.sum(axis=1) >= MANY_POSES):
+                            k, g = kk[rows[i]], gg[rows[i]]
+                            dist = coal.distance(self._geoms[g], coal.Transform3s(rot[k, g], trans[k, g]), geom, tf_ref, dreq, coal.DistanceResult())
+                            near[i] &= moved >= dist
+                    for i, j in zip(*np.nonzero(near), strict=True):
                         if hit[j]:
                             continue
                         if j not in tfs:
                             X = X_BW * _placement(float(poses[j, 0]), float(poses[j, 1]), z, float(poses[j, 2]))
                             tfs[j] = coal.Transform3s(X.rotation, X.translation)
+                        k, g = kk[rows[i]], gg[rows[i]]
                         res.clear()
-                        if coal.collide(self._geoms[g], coal.Transform3s(rot[k0 + k, g], trans[k0 + k, g]), geom, tfs[j], req, res):
+                        if coal.collide(self._geoms[g], coal.Transform3s(rot[k, g], trans[k, g]), geom, tfs[j], req, res):
                             hit[j] = True
                     if hit.all():
                         return hit
