@@ -160,16 +160,17 @@ class CollisionRisk:
         data, gdata = self.scene.data, self.scene.gdata
         X_BW = self.robot.X_BW
         req, res = coal.CollisionRequest(), coal.CollisionResult()
-        n_pairs = len(self._pairs)
         for count, i in enumerate(near):
             q = Q[i]
             if deadline is not None and count % 16 == 0:
                 deadline.check(f"in the collision estimate ({i} of {len(Q)} configurations)")
-            if not pin.computeCollisions(m, data, gm, gdata, q, True):
+            if not pin.computeCollisions(m, data, gm, gdata, q, False):
                 continue  # no link within any draw's reach of any object
-            pin.computeDistances(m, data, gm, gdata, q)
-            dist = np.fromiter((r.min_distance for r in gdata.distanceResults), float, n_pairs)
-            for k in np.flatnonzero(dist <= self._reach):
+            # The distances of the pairs within their reach alone (each pair's security margin): the
+            # others' draws cannot touch (computing every pair's distance took most of this loop).
+            within = [k for k, r in enumerate(gdata.collisionResults) if r.isCollision()]
+            dist = dict(zip(within, (pin.computeDistance(gm, gdata, k).min_distance for k in within), strict=True))
+            for k in (k for k in within if dist[k] <= self._reach[k]):
                 r, obj = self._pairs[k]
                 cand = np.flatnonzero(~hit & (self._moved[obj] >= dist[k]))
                 if cand.size == 0:
