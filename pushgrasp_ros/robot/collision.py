@@ -168,7 +168,7 @@ class CollisionScene:
         self._include_table, self._arm_table_clearance = include_table, arm_table_clearance
         meta = _robot_meta(robot)
         self.n_robot = meta.n
-        self.data = robot.model.createData()
+        self._data = None  # pinocchio's Data (kinematics scratch), made on first use
         # The geometry data behind the broad phase of the yes/no check.  The
         # per-pair data (collision and distance requests and results) take about 5 kB a
         # pair, so the copies for the per-pair report and the parallel batches are made
@@ -259,10 +259,18 @@ class CollisionScene:
         gmodel.setCollisionPairs(pairs, True)
         self._gmodel, self._world_ids = gmodel, world_ids
 
+    @property
+    def data(self) -> pin.Data:
+        """The scene's kinematics scratch (every check computes it from its ``q``): one per scene,
+        shared by the broad phase and the reports (a grouped scene that makes no report makes none)."""
+        if self._data is None:
+            self._data = self.robot.model.createData()
+        return self._data
+
     def _broadphase_manager(self):
         if self._bp is None:
             gdata = pin.GeometryData(self.gmodel)
-            data = self.robot.model.createData()
+            data = self.data
             manager = pin.BroadPhaseManager_NaiveCollisionManager if self._n_world <= NAIVE_MAX_OBJECTS else pin.BroadPhaseManager_DynamicAABBTreeCollisionManager
             self._bp = (data, gdata, manager(self.robot.model, self.gmodel, gdata))
         return self._bp
