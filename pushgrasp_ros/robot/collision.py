@@ -201,9 +201,15 @@ class CollisionScene:
     @staticmethod
     def group_scenes(robot, table, groups, segment_resolution: float = 0.02, arm_table_clearance: float = 0.0, deadline: Deadline | None = None):
         """The scenes a grouped scene checks: the table alone and, per group (bound obstacle, its obstacles),
-        the bound's scene and its obstacles' (no table).  Pass them as ``shared`` to several grouped scenes."""
+        the bound's scene and its obstacles' (no table).  Pass them as ``shared`` to several grouped scenes.
+
+        A group of one obstacle (an object whose pose is known) has no bound's scene (``None``): its
+        bound holds it, so the robot touches both or the obstacle alone answers."""
         table_only = CollisionScene(robot, table, [], segment_resolution=segment_resolution, arm_table_clearance=arm_table_clearance)
-        parts = [(CollisionScene(robot, table, [bound], include_table=False), CollisionScene(robot, table, inside, include_table=False, deadline=deadline)) for bound, inside in groups]
+        parts = [
+            (None if len(inside) == 1 else CollisionScene(robot, table, [bound], include_table=False), CollisionScene(robot, table, inside, include_table=False, deadline=deadline))
+            for bound, inside in groups
+        ]
         return table_only, parts
 
     @property
@@ -321,7 +327,7 @@ class CollisionScene:
                 return False
             if self._table_only.in_collision(q):
                 return True
-            return any(bound.in_collision(q) and inside.in_collision(q) for bound, inside in self._groups)
+            return any((bound is None or bound.in_collision(q)) and inside.in_collision(q) for bound, inside in self._groups)
         data, _, manager = self._broadphase_manager()
         return bool(pin.computeCollisions(self.robot.model, data, manager, q, True))
 
@@ -363,7 +369,7 @@ class CollisionScene:
             if hit is not None:
                 return hit
             for bound, inside in self._groups:
-                if bound.in_collision(q) and (hit := inside.first_hit(q)) is not None:
+                if (bound is None or bound.in_collision(q)) and (hit := inside.first_hit(q)) is not None:
                     return hit
             return None
         if not self.in_collision(q):

@@ -254,6 +254,18 @@ def test_grouped_scene_gives_the_same_answers(robot):
     assert one_answers.any() and (answers & ~one_answers).any()
     assert [grouped.first_hit(q) is None for q in Q[:60]] == [not a for a in answers[:60]]
     assert [one.first_hit(q) for q in Q[:60]] == [plain_one.first_hit(q) for q in Q[:60]]
+    # A group of one obstacle (an object whose pose is known) has no bound's scene of its own: the
+    # same answers as the plain scene, beside groups of many.
+    lone = Obstacle("lone", "cylinder", {"radius": 0.036, "height": 0.216}, (0.45, 0.0, 0.0))
+    lone_hull = Obstacle("lone_hull", "cylinder", {"radius": 0.041, "height": 0.216}, lone.pose)
+    mixed = CollisionScene(robot, obstacles=[*obstacles, lone], groups=[*groups, (lone_hull, [len(obstacles)])])
+    plain_mixed = CollisionScene(robot, obstacles=[*obstacles, lone])
+    mixed_answers = np.array([plain_mixed.in_collision(q) for q in Q])
+    np.testing.assert_array_equal(mixed.in_collision_batch(np.array(Q)), mixed_answers)
+    assert (mixed_answers & ~answers).any()  # the lone can is touched where nothing else is
+    for q, a in zip(Q[:120], mixed_answers[:120], strict=True):  # a touched object named, none where none is
+        hit = mixed.first_hit(q)
+        assert (hit is None) == (not a) and (hit is None or hit in {obj for _, obj in plain_mixed.collisions(q)})
     # A shape subset's touch test is the full report filtered to those shapes' links.
     for links in ({f for f in plain._parent_frame_names if "f1" in f}, set(robot.hand_links)):
         touched = [plain.links_touch(q, links) for q in Q[:120]]
