@@ -53,8 +53,9 @@ class NegativeRegion:
 
     def _spheres(self) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
         """Per path, densified as the collision estimate densifies (``RESOLUTION``): each robot
-        shape's bounding-sphere centre at each configuration [k, g, 3] in the model's frame, and its
-        placement there (rotations [k, g, 3, 3], translations [k, g, 3]).  Made once per region."""
+        shape's bounding-sphere centre at each configuration [k, g, 3] in the world frame (the table's:
+        z up), and its placement there in the model's frame, as Coal reads it (rotations [k, g, 3, 3],
+        translations [k, g, 3]).  Made once per region."""
         if self._swept is None:
             import pinocchio as pin
 
@@ -79,7 +80,8 @@ class NegativeRegion:
                     for r, X in enumerate(gdata.oMg):
                         rot[i, r], trans[i, r] = X.rotation, X.translation
                 centres = np.einsum("kgij,gj->kgi", rot, np.array([c for c, _ in local])) + trans
-                self._swept.append((centres, rot, trans))
+                X_BW = self.robot.X_BW
+                self._swept.append(((centres - X_BW.translation) @ X_BW.rotation, rot, trans))
         return self._swept
 
     def _band(self, bottom: float, top: float) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
@@ -90,19 +92,12 @@ class NegativeRegion:
         key = (round(bottom, 9), round(top, 9))
         if key not in bands:
             out = []
-            for world in self._world_centres():
+            for world, _, _ in self._spheres():
                 dv = np.maximum(np.maximum(world[:, :, 2] - top, bottom - world[:, :, 2]), 0.0)  # [k, g]
                 k, g = np.nonzero(dv <= self._radii[None, :])
                 out.append((k, g, world[k, g, :2], self._radii[g] ** 2 - dv[k, g] ** 2))
             bands[key] = out
         return bands[key]
-
-    def _world_centres(self) -> list[np.ndarray]:
-        """Per path, :meth:`_spheres`' centres [k, g, 3] in the world frame (the table's: z up). Made once per region."""
-        if getattr(self, "_world", None) is None:
-            X_BW = self.robot.X_BW
-            self._world = [(centres - X_BW.translation) @ X_BW.rotation for centres, _, _ in self._spheres()]
-        return self._world
 
     @classmethod
     def of_plans(cls, robot, table, plans) -> NegativeRegion:
