@@ -348,7 +348,7 @@ class Place(Stage):
         if (hit := scenes.push.segment_first_hit(robot.full_q(q, closed), robot.full_q(q, open_q))) is not None:
             return self.reject(self.HIT, hit)
         segs.append(TrajSegment("release", q[None], None, closed, open_q))
-        path, hit = straight_line(ctx, X, X.translation + np.array([0.0, 0.0, clear_rise(ctx)]), q, open_q)
+        path, hit = straight_line(ctx, X, X.translation + np.array([0.0, 0.0, clear_rise(ctx, draft.aperture)]), q, open_q)
         if not path.ok:
             return self.reject(self.NO_PATH)
         if hit is not None:

@@ -343,11 +343,13 @@ def straight_line(ctx: PlanContext, X0: pin.SE3, to: np.ndarray, q_start: np.nda
     return path, None
 
 
-def clear_rise(ctx: PlanContext) -> float:
-    """How far (m) the open hand rises after letting its object go: ``lift_height``, or until its
-    fingers (at push height) clear the object's top by 4 cm, so that the next action's approach
-    starts clear of the object wherever it stands."""
-    return max(ctx.options.lift_height, ctx.goal.solid.height - ctx.robot.config.push_height + 0.04)
+def clear_rise(ctx: PlanContext, aperture: float) -> float:
+    """How far (m) the open hand rises after letting its object go: ``lift_height``, or until the
+    hand's lowest point (its pusher parts open at ``aperture``, the tool at push height: the
+    BarrettHand's palm, 1 cm above the table) clears the object's top by 4 cm, so that the next
+    action's approach starts clear of the object wherever it stands."""
+    lowest = min((p.bottom for p in ctx.robot.pusher_parts(aperture)), default=ctx.robot.config.push_height)
+    return max(ctx.options.lift_height, ctx.goal.solid.height - lowest + 0.04)
 
 
 class Approach(Stage):

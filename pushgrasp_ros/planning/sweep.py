@@ -360,7 +360,7 @@ class Rise(Stage):
         robot, hq = ctx.robot, draft.hand_open
         q_end = draft.push.path[-1]
         X0 = robot.tool_pose(robot.full_q(q_end, hq))
-        path, hit = straight_line(ctx, X0, X0.translation + np.array([0.0, 0.0, clear_rise(ctx)]), q_end, hq)
+        path, hit = straight_line(ctx, X0, X0.translation + np.array([0.0, 0.0, clear_rise(ctx, draft.aperture)]), q_end, hq)
         if not path.ok:
             return self.reject(self.NO_PATH)
         if hit is not None:

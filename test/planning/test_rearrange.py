@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import replace
 
@@ -654,3 +655,28 @@ def test_the_search_expands_no_sequence_twice(planner):
     assert res.outcome in (Outcome.NO_PLAN, Outcome.SUCCESS)
     mine = [k for k in expanded if k is not None]
     assert len(mine) >= 3 and len(mine) == len(set(mine)), mine
+
+
+def test_after_a_move_the_open_hand_rises_clear_of_the_moved_objects_top(every_aperture):
+    """A crackers box (20.8 cm tall) 4 cm in front of the bottle, known exactly, is moved aside. The hand
+    then rises until its lowest point (the BarrettHand's palm, 1 cm above the table while pushing, not
+    its fingers, 2 cm) is 4 cm above the box's top: the next approach starts clear of the box wherever
+    it ended. It rose 4.5 cm short before, and every approach of the goal started in collision with the
+    box's predicted samples (NO_PLAN)."""
+    from pushgrasp_ros.robot.collision import CollisionScene
+
+    planner = every_aperture
+    x = 0.72 - 0.034 - 0.031 - 0.04
+    objs = [dict(BOTTLE, id="bottle", pose=[0.72, 0.0, 0.0], sigma=[0.003, 0.003, 0.0]), dict(CRACKERS, id="front", pose=[x, 0.0, 0.0], sigma=[0.0, 0.0, 0.0])]
+    scene = parse_scene({"objects": objs, "goal": "bottle", "samples": 30})
+    assert planner.plan(scene).outcome is Outcome.NO_PLAN
+    res = Rearranger(planner).plan(scene, seed=14, overrides={"time_budget": 30.0})
+    assert res.ok, res.message
+    robot = planner.robot
+    for move in res.actions[:-1]:
+        assert move.object_id == "front" and move.stages[-1] == "retreat"
+        q = robot.full_q_batch(move.trajectory.positions[-1:])[0]
+        hx, hy = robot.tool_pose(q).translation[:2]
+        # The box anywhere under the risen hand, at any yaw (and 4 mm taller: it is still clear).
+        boxes = [Obstacle(f"box{k}", "box", dict(CRACKERS["dims"], z=CRACKERS["dims"]["z"] + 0.004), (hx + dx, hy + dy, yaw)) for k, (dx, dy, yaw) in enumerate(itertools.product((-0.08, 0.0, 0.08), (-0.08, 0.0, 0.08), (0.0, 0.8, 1.6)))]
+        assert not CollisionScene(robot, scene.table, boxes, include_table=False).in_collision(q), move.kind
