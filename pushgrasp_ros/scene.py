@@ -21,7 +21,7 @@ not symmetric positive semi-definite are errors naming the field.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +32,12 @@ from pushgrasp_ros.objects import SHAPE_KEYS, ObjectSpec
 from pushgrasp_ros.robot.collision import Obstacle, overlaps
 from pushgrasp_ros.robot.config import RobotConfig, TableConfig
 from pushgrasp_ros.shapes import Shape, shape_of
+
+#: The smallest standard deviations (x, y in m, yaw in rad) of a moved object's pose: what the
+#: mechanics leave out (the fingers' settling, the servos' tracking) is never taken as certain.
+#: A moved object's samples spread this much about the poses predicted for it, and its
+#: distribution's covariance has this floor (:class:`~pushgrasp_ros.planning.actions.PoseDistribution`).
+PARTICLE_SPREAD = (0.005, 0.005, 0.05)
 
 
 class SceneError(ValueError):
@@ -68,6 +74,11 @@ class SceneObject:
     dims: dict
     pose: tuple[float, float, float]
     covariance: np.ndarray  # [3, 3] over (x, y, yaw)
+    #: Where a move predicted the object ends (the samples of its distribution afterwards, [k, 3]):
+    #: its later samples are drawn from them, each spread by :data:`PARTICLE_SPREAD`, not from the
+    #: Gaussian of ``covariance``. A push's ends are not Gaussian: the two frictions of a sweep leave a
+    #: turned box in two clusters 10 cm apart, whose Gaussian (4.7 cm across) fills the goal's way.
+    particles: np.ndarray | None = field(default=None, compare=False, repr=False)
 
     def obstacle(self) -> Obstacle:
         return Obstacle(self.id, self.shape, dict(self.dims), self.pose)
@@ -83,7 +94,12 @@ class SceneObject:
         return ObjectSpec(self.shape, tuple(self.solid.dims.items()))
 
     def sample_poses(self, n: int, rng: np.random.Generator) -> np.ndarray:
-        """``n`` pose samples [n, 3]; the mean pose alone when the covariance is zero."""
+        """``n`` pose samples [n, 3]; the mean pose alone when the covariance is zero; where a move
+        predicted the object's poses (:attr:`particles`), each a random one of them spread by
+        :data:`PARTICLE_SPREAD`."""
+        if self.particles is not None:
+            p = np.asarray(self.particles, dtype=float).reshape(-1, 3)
+            return p[rng.integers(len(p), size=n)] + rng.normal(size=(n, 3)) * np.asarray(PARTICLE_SPREAD)
         if not np.any(self.covariance):
             return np.repeat(np.asarray(self.pose, dtype=float)[None], n, 0)
         return rng.multivariate_normal(np.asarray(self.pose, dtype=float), self.covariance, size=n, method="eigh")

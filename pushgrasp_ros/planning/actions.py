@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pushgrasp_ros.robot.trajectory import JointTrajectory
+from pushgrasp_ros.scene import PARTICLE_SPREAD
 
 
 class ActionKind(enum.Enum):
@@ -41,9 +42,8 @@ class ActionKind(enum.Enum):
     PUSH_AWAY = "push_away"
 
 
-#: The smallest standard deviations (x, y in m, yaw in rad) of a moved object's pose: what the
-#: mechanics leave out (the fingers' settling, the servos' tracking) is never taken as certain.
-SIGMA_FLOOR = (0.005, 0.005, 0.05)
+#: The smallest standard deviations of a moved object's pose (:data:`pushgrasp_ros.scene.PARTICLE_SPREAD`).
+SIGMA_FLOOR = PARTICLE_SPREAD
 
 
 @dataclass(frozen=True)

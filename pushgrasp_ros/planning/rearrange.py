@@ -128,8 +128,12 @@ class _Pending(NamedTuple):
 
 
 def moved(scene: Scene, obj_id: str, after) -> Scene:
-    """``scene`` with ``obj_id`` at the mean and covariance of its pose distribution ``after``."""
-    objs = tuple(replace(o, pose=tuple(after.mean), covariance=np.array(after.covariance)) if o.id == obj_id else o for o in scene.objects)
+    """``scene`` with ``obj_id`` at the mean and covariance of its pose distribution ``after``, its
+    later samples drawn from the poses ``after`` predicted (:attr:`~pushgrasp_ros.scene.SceneObject.particles`)."""
+    objs = tuple(
+        replace(o, pose=tuple(after.mean), covariance=np.array(after.covariance), particles=np.array(after.samples, dtype=float).reshape(-1, 3)) if o.id == obj_id else o
+        for o in scene.objects
+    )
     return replace(scene, objects=objs)
 
 

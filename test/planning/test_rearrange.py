@@ -632,12 +632,13 @@ def test_a_sequence_found_again_from_another_region_is_expanded_once():
 
 def test_the_search_expands_no_sequence_twice(planner):
     """A bench layout (high clutter, sigma3, obstacles exact) whose blockers' regions lead to the
-    same sweeps again and again (75 sequences tried before, 41 now, the same NO_PLAN): every
-    sequence the search expands has moves of its own."""
+    same sweeps again and again: every sequence the search expands has moves of its own. (Seed 0's
+    layout 2 was this test's until a moved object's samples came from the poses its move predicted:
+    it is planned now, after two expansions.)"""
     from pushgrasp_ros.bench import clutter
     from pushgrasp_ros.planning import rearrange
 
-    cell, doc = clutter.scenes(("high",), 10, 0)[42]
+    cell, doc = clutter.scenes(("high",), 10, 2)[41]
     assert cell == "high sigma3 exact"
     scene = parse_scene(doc)
     for o in scene.objects:
@@ -651,7 +652,7 @@ def test_the_search_expands_no_sequence_twice(planner):
         return inner(node, *args)
 
     rr._moves = moves
-    res = rr.plan(scene, seed=0, overrides={"time_budget": 60.0})
+    res = rr.plan(scene, seed=2, overrides={"time_budget": 60.0})
     assert res.outcome in (Outcome.NO_PLAN, Outcome.SUCCESS)
     mine = [k for k in expanded if k is not None]
     assert len(mine) >= 3 and len(mine) == len(set(mine)), mine
@@ -680,3 +681,41 @@ def test_after_a_move_the_open_hand_rises_clear_of_the_moved_objects_top(every_a
         # The box anywhere under the risen hand, at any yaw (and 4 mm taller: it is still clear).
         boxes = [Obstacle(f"box{k}", "box", dict(CRACKERS["dims"], z=CRACKERS["dims"]["z"] + 0.004), (hx + dx, hy + dy, yaw)) for k, (dx, dy, yaw) in enumerate(itertools.product((-0.08, 0.0, 0.08), (-0.08, 0.0, 0.08), (0.0, 0.8, 1.6)))]
         assert not CollisionScene(robot, scene.table, boxes, include_table=False).in_collision(q), move.kind
+
+
+def test_a_moved_objects_samples_are_drawn_from_the_poses_its_move_predicted():
+    """Two clusters of predicted poses 10 cm apart (a sweep's two frictions): the object's samples lie
+    about them, spread by the floor, and none where their Gaussian's mean is, between them."""
+    from pushgrasp_ros.scene import PARTICLE_SPREAD
+
+    left, right = np.array([0.6, 0.05, 0.2]), np.array([0.6, -0.05, 1.4])
+    after = PoseDistribution.of(np.array([left] * 6 + [right] * 6))
+    scene = parse_scene({"objects": [dict(CAN, id="can", pose=[0.6, 0.0, 0.0]), dict(BOTTLE, id="bottle", pose=[0.8, 0.0, 0.0])], "goal": "bottle"})
+    from pushgrasp_ros.planning.rearrange import moved
+
+    can = moved(scene, "can", after).object("can")
+    assert np.allclose(can.pose, after.mean) and np.allclose(can.covariance, after.covariance)
+    s = can.sample_poses(2000, np.random.default_rng(3))
+    d = np.minimum(np.linalg.norm(s[:, :2] - left[:2], axis=1), np.linalg.norm(s[:, :2] - right[:2], axis=1))
+    assert d.max() < 5 * math.sqrt(2) * PARTICLE_SPREAD[0]
+    assert 0.4 < np.mean(s[:, 1] > 0) < 0.6
+    assert np.std(s[s[:, 1] > 0, 0]) == pytest.approx(PARTICLE_SPREAD[0], rel=0.15)
+    # Its Gaussian would put a fifth of them within 3 cm of the mean, where none of its poses is.
+    assert not np.any(np.linalg.norm(s[:, :2] - np.asarray(after.mean[:2]), axis=1) < 0.03)
+    # The other objects and a scene read from a file keep drawing from their Gaussians.
+    assert scene.object("can").particles is None
+
+
+def test_a_turned_juice_box_swept_aside_frees_the_goal_against_where_the_sweep_leaves_it(every_aperture):
+    """A juice box turned across the bottle's front, 2 cm from it, known exactly: no aperture carries it
+    (5.8 cm across is too narrow), so it is swept aside. Its two frictions leave it in clusters whose
+    Gaussian (4.7 cm across) filled the bottle's way; against samples drawn from the predicted poses
+    themselves the bottle's push-grasp is found (NO_PLAN before)."""
+    planner = every_aperture
+    box = {"shape": "box", "dims": {"x": 0.039, "y": 0.058, "z": 0.113}}
+    objs = [dict(BOTTLE, id="bottle", pose=[0.72, 0.0, 0.0], sigma=[0.003, 0.003, 0.0]), dict(box, id="front", pose=[0.72 - 0.034 - 0.029 - 0.02, 0.0, math.pi / 2], sigma=[0.0, 0.0, 0.0])]
+    scene = parse_scene({"objects": objs, "goal": "bottle", "samples": 30})
+    assert planner.plan(scene).outcome is Outcome.NO_PLAN
+    res = Rearranger(planner).plan(scene, seed=32, overrides={"time_budget": 30.0})
+    assert res.ok, res.message
+    assert [a.kind for a in res.actions][0] is ActionKind.SWEEP and res.actions[-1].object_id == "bottle"
