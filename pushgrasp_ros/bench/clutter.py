@@ -8,7 +8,9 @@ Tiers (seeded scenes):
   half of its surroundings that faces the robot, so that they block its pushes from
   the robot's side; every object at sigma2;
 - ``shelf``: the goal in a back row behind a front row of 3-4 objects 1-4 cm apart;
-  every object at sigma2.
+  every object at sigma2;
+- ``front``: one of HERB's objects 1-5 cm in front of the goal (between it and the
+  robot), turned at random, and up to two more beside the goal; every object at sigma2.
 
 Each scene is planned three ways: the push-grasp planner alone, the same with
 risk-bounded checks (``checks=risk``), and rearrangement (at most 3 moves, then the
@@ -33,7 +35,7 @@ from pushgrasp_ros.bench.table1 import GOAL, OBSTACLES, SIGMAS, _radius, make_sc
 from pushgrasp_ros.scene import parse_scene
 
 MODES = ("pushgrasp", "risk", "rearrange")
-TIERS = ("high", "dense", "shelf")
+TIERS = ("high", "dense", "shelf", "front")
 #: Targets: (tier cell, mode) -> the least fraction of scenes planned.
 TARGETS = {("high sigma3 exact", "rearrange"): 0.8, ("high sigma3 uncertain", "rearrange"): 0.6, ("dense", "rearrange"): 0.7}
 EXECUTED, TIME_MEDIAN = 0.9, 2.0
@@ -84,6 +86,33 @@ def shelf_scene(rng: np.random.Generator) -> dict:
             return {"objects": [dict(GOAL, pose=[back, y0, 0.0]), *row], "goal": GOAL["id"]}
 
 
+def _depth(spec: dict, yaw: float) -> float:
+    """How far (m) an object's footprint reaches along x from its centre, turned by ``yaw``."""
+    d = spec["dims"]
+    if spec["shape"] == "cylinder":
+        return float(d["radius"])
+    return 0.5 * (abs(d["x"] * math.cos(yaw)) + abs(d["y"] * math.sin(yaw)))
+
+
+def front_scene(rng: np.random.Generator) -> dict:
+    """One object 1-5 cm (face to the goal's circle, along x) in front of the goal, towards the robot (at -x),
+    up to 2 cm to either side of its line and turned at random; 0-2 more beside the goal, 3-10 cm from it."""
+    while True:
+        g = (float(rng.uniform(0.62, 0.78)), float(rng.uniform(-0.15, 0.15)))
+        spec = OBSTACLES[int(rng.integers(len(OBSTACLES)))]
+        yaw = float(rng.uniform(-math.pi, math.pi))
+        x = g[0] - _radius(GOAL) - _depth(spec, yaw) - float(rng.uniform(0.01, 0.05))
+        objs = [{"id": f"{spec['name']}0", "shape": spec["shape"], "dims": dict(spec["dims"]), "pose": [x, g[1] + float(rng.uniform(-0.02, 0.02)), yaw]}]
+        for k in range(1, 1 + int(rng.integers(0, 3))):
+            s = OBSTACLES[int(rng.integers(len(OBSTACLES)))]
+            a = float(rng.choice([-1.0, 1.0]) * rng.uniform(math.pi / 3, 2 * math.pi / 3))
+            d = _radius(GOAL) + _radius(s) + float(rng.uniform(0.03, 0.10))
+            p = (g[0] + d * math.cos(a), g[1] + d * math.sin(a))
+            if all(math.hypot(p[0] - o["pose"][0], p[1] - o["pose"][1]) >= _radius(s) + _radius(o) + 0.01 for o in objs) and abs(p[1]) < 0.36:
+                objs.append({"id": f"{s['name']}{k}", "shape": s["shape"], "dims": dict(s["dims"]), "pose": [p[0], p[1], float(rng.uniform(-math.pi, math.pi))]})
+        return {"objects": [dict(GOAL, pose=[g[0], g[1], 0.0]), *objs], "goal": GOAL["id"]}
+
+
 def scenes(tiers, per_cell: int, seed: int) -> list[tuple[str, dict]]:
     """(cell, scene document) for every scene of the tiers, seeded."""
     rng = np.random.default_rng([seed, 7_654_321])
@@ -97,6 +126,8 @@ def scenes(tiers, per_cell: int, seed: int) -> list[tuple[str, dict]]:
         out += [("dense", with_sigma(dense_scene(rng), "sigma2")) for _ in range(per_cell)]
     if "shelf" in tiers:
         out += [("shelf", with_sigma(shelf_scene(rng), "sigma2")) for _ in range(per_cell)]
+    if "front" in tiers:  # drawn last: the other tiers' scenes are those drawn before it was added
+        out += [("front", with_sigma(front_scene(rng), "sigma2")) for _ in range(per_cell)]
     return out
 
 

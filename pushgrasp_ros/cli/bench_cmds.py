@@ -147,7 +147,8 @@ def register(sub) -> None:
     p.add_argument("--no-roboplan", action="store_true", help="robot: skip the roboplan comparison")
     p.add_argument("--robot", choices=robot_names(), default=None, help="table1, execution --3d: the robot (default wam_barrett; the paper's targets are the WAM's)")
     p.add_argument("--goal", default=None, help="table1: the goal, a catalog entry (default juice_bottle, the paper's); execution --3d: one or more, comma-separated")
-    p.add_argument("--tiers", nargs="+", choices=["high", "dense", "shelf"], default=["high", "dense", "shelf"], help="clutter: the tiers (default: all)")
+    tiers = ["high", "dense", "shelf", "front"]  # bench.clutter.TIERS, not imported: --help loads no planner
+    p.add_argument("--tiers", nargs="+", choices=tiers, default=tiers, help="clutter: the tiers (default: all)")
     p.add_argument("--seeds", nargs="+", type=SEED, default=None, help="clutter, closed-loop: seeds, pooled (default: 0 1 2); execution --3d: seeds pooled (default: --seed)")
     p.add_argument("--clutter-trials", type=int_in("--clutter-trials", 0, 100_000), default=20, help="clutter: MuJoCo executions of each rearrangement plan, every action in turn (0: plan only)")
     p.add_argument("--attempts", type=int_in("--attempts", 1, 100), default=3, help="closed-loop: attempts per scene (perceive, plan, execute), the world kept between them")

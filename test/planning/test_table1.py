@@ -141,3 +141,30 @@ def test_high_clutter_gap_range_is_kept():
             assert min(g.get((objs[j]["id"], objs[k]["id"]), 1.0) for j in range(k)) <= 0.01 + 1e-9
     with pytest.raises(ValueError, match="high_gap"):
         make_scene("high", rng, high_gap=(0.02, 0.01))
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_the_clutter_benchs_front_tier_puts_one_object_just_in_front_of_the_goal(seed):
+    """``bench clutter``'s front tier: one of HERB's objects between the goal and the robot (at -x), its
+    footprint 1-5 cm from the goal's circle along x and its centre within 2 cm of the goal's line, up to
+    two more beside the goal, nothing overlapping, every object at sigma2; drawn after the other tiers,
+    whose scenes stay those drawn before it existed."""
+    from pushgrasp_ros.bench import clutter
+    from pushgrasp_ros.shapes import shape_of
+
+    docs = clutter.scenes(clutter.TIERS, 5, seed)
+    assert docs[: len(docs) - 5] == clutter.scenes(("high", "dense", "shelf"), 5, seed)
+    st, sr, n = SIGMAS["sigma2"]
+    for cell, doc in docs[-5:]:
+        assert cell == "front" and doc["goal"] == GOAL["id"] and doc["samples"] == n
+        goal, front, *side = doc["objects"]
+        assert goal["id"] == GOAL["id"] and len(side) <= 2
+        assert all(o["sigma"] == [st, st, sr] for o in doc["objects"])
+        parse_scene(doc)  # a valid scene
+        fp = shape_of(front["shape"], front["dims"]).outline(tuple(front["pose"]))
+        gap = goal["pose"][0] - _radius(goal) - float(np.max(fp[:, 0]))
+        assert 0.01 - 1e-9 <= gap <= 0.05 + 1e-9 and abs(front["pose"][1] - goal["pose"][1]) <= 0.02 + 1e-9
+        for o in side:
+            assert 0.03 - 1e-9 <= math.hypot(o["pose"][0] - goal["pose"][0], o["pose"][1] - goal["pose"][1]) - _radius(goal) - _radius(o) <= 0.10 + 1e-9
+        # Bounding circles 1 cm apart but the goal's and the front one's (a box's corners' circle may reach past the goal's).
+        assert all(v >= 0.01 - 1e-9 for (a, b), v in gaps(doc["objects"]).items() if (a, b) != (GOAL["id"], front["id"]))
