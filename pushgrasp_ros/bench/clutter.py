@@ -97,20 +97,19 @@ def _depth(spec: dict, yaw: float) -> float:
 def front_scene(rng: np.random.Generator) -> dict:
     """One object 1-5 cm (face to the goal's circle, along x) in front of the goal, towards the robot (at -x),
     up to 2 cm to either side of its line and turned at random; 0-2 more beside the goal, 3-10 cm from it."""
-    while True:
-        g = (float(rng.uniform(0.62, 0.78)), float(rng.uniform(-0.15, 0.15)))
-        spec = OBSTACLES[int(rng.integers(len(OBSTACLES)))]
-        yaw = float(rng.uniform(-math.pi, math.pi))
-        x = g[0] - _radius(GOAL) - _depth(spec, yaw) - float(rng.uniform(0.01, 0.05))
-        objs = [{"id": f"{spec['name']}0", "shape": spec["shape"], "dims": dict(spec["dims"]), "pose": [x, g[1] + float(rng.uniform(-0.02, 0.02)), yaw]}]
-        for k in range(1, 1 + int(rng.integers(0, 3))):
-            s = OBSTACLES[int(rng.integers(len(OBSTACLES)))]
-            a = float(rng.choice([-1.0, 1.0]) * rng.uniform(math.pi / 3, 2 * math.pi / 3))
-            d = _radius(GOAL) + _radius(s) + float(rng.uniform(0.03, 0.10))
-            p = (g[0] + d * math.cos(a), g[1] + d * math.sin(a))
-            if all(math.hypot(p[0] - o["pose"][0], p[1] - o["pose"][1]) >= _radius(s) + _radius(o) + 0.01 for o in objs) and abs(p[1]) < 0.36:
-                objs.append({"id": f"{s['name']}{k}", "shape": s["shape"], "dims": dict(s["dims"]), "pose": [p[0], p[1], float(rng.uniform(-math.pi, math.pi))]})
-        return {"objects": [dict(GOAL, pose=[g[0], g[1], 0.0]), *objs], "goal": GOAL["id"]}
+    g = (float(rng.uniform(0.62, 0.78)), float(rng.uniform(-0.15, 0.15)))
+    spec = OBSTACLES[int(rng.integers(len(OBSTACLES)))]
+    yaw = float(rng.uniform(-math.pi, math.pi))
+    x = g[0] - _radius(GOAL) - _depth(spec, yaw) - float(rng.uniform(0.01, 0.05))
+    objs = [{"id": f"{spec['name']}0", "shape": spec["shape"], "dims": dict(spec["dims"]), "pose": [x, g[1] + float(rng.uniform(-0.02, 0.02)), yaw]}]
+    for k in range(1, 1 + int(rng.integers(0, 3))):
+        s = OBSTACLES[int(rng.integers(len(OBSTACLES)))]
+        a = float(rng.choice([-1.0, 1.0]) * rng.uniform(math.pi / 3, 2 * math.pi / 3))
+        d = _radius(GOAL) + _radius(s) + float(rng.uniform(0.03, 0.10))
+        p = (g[0] + d * math.cos(a), g[1] + d * math.sin(a))
+        if all(math.hypot(p[0] - o["pose"][0], p[1] - o["pose"][1]) >= _radius(s) + _radius(o) + 0.01 for o in objs) and abs(p[1]) < 0.36:
+            objs.append({"id": f"{s['name']}{k}", "shape": s["shape"], "dims": dict(s["dims"]), "pose": [p[0], p[1], float(rng.uniform(-math.pi, math.pi))]})
+    return {"objects": [dict(GOAL, pose=[g[0], g[1], 0.0]), *objs], "goal": GOAL["id"]}
 
 
 def scenes(tiers, per_cell: int, seed: int) -> list[tuple[str, dict]]:
