@@ -168,3 +168,12 @@ def test_the_clutter_benchs_front_tier_puts_one_object_just_in_front_of_the_goal
             assert 0.03 - 1e-9 <= math.hypot(o["pose"][0] - goal["pose"][0], o["pose"][1] - goal["pose"][1]) - _radius(goal) - _radius(o) <= 0.10 + 1e-9
         # Bounding circles 1 cm apart but the goal's and the front one's (a box's corners' circle may reach past the goal's).
         assert all(v >= 0.01 - 1e-9 for (a, b), v in gaps(doc["objects"]).items() if (a, b) != (GOAL["id"], front["id"]))
+
+
+def test_the_clis_clutter_tiers_are_the_benchs():
+    """``--tiers`` lists the tiers by name (importing the bench would load the planner into ``--help``): the same ones."""
+    from pushgrasp_ros.bench import clutter
+    from pushgrasp_ros.cli.main import build_parser
+
+    args = build_parser().parse_args(["bench", "clutter"])
+    assert tuple(args.tiers) == clutter.TIERS
