@@ -179,13 +179,9 @@ def footprint_of(solid) -> np.ndarray | float:
     return solid.planar_radius if corners is None else corners
 
 
-def first_contact(parts: list[PusherPart], footprint: np.ndarray | float, object_height: float, ys: np.ndarray, thetas: np.ndarray) -> np.ndarray:
-    """The height [nt, ny] (m) at which the hand first meets the object along each capture-region
-    line, NaN where it never does.
-
-    ``footprint``: a box's corners [k, 2] in its own frame, or a cylinder's radius; ``ys``,
-    ``thetas``: the lines' lateral positions (hand frame) and yaws relative to the hand.
-    """
+def _contact_lines(parts: list[PusherPart], footprint: np.ndarray | float, object_height: float, ys: np.ndarray, thetas: np.ndarray):
+    """The hand's front and push height [ny, m] on the lateral lines about each of ``ys`` (:data:`BIN`
+    apart, across the object's reach), and the object's smallest x on them [nt or 1, m] at each of ``thetas``."""
     ys, thetas = np.asarray(ys, dtype=float), np.asarray(thetas, dtype=float)
     round_ = np.ndim(footprint) == 0
     if round_:
@@ -202,8 +198,25 @@ def first_contact(parts: list[PusherPart], footprint: np.ndarray | float, object
         c, s = np.cos(thetas), np.sin(thetas)
         R = np.stack([np.stack([c, s], -1), np.stack([-s, c], -1)], -2)  # [nt, 2, 2]: corners @ R turns them by theta
         back = x_range_at(corners @ R, np.broadcast_to(offs, (len(thetas), len(offs))))[0]  # [nt, m]
+    return front, height, back
+
+
+def first_contact(parts: list[PusherPart], footprint: np.ndarray | float, object_height: float, ys: np.ndarray, thetas: np.ndarray) -> np.ndarray:
+    """The height [nt, ny] (m) at which the hand first meets the object along each capture-region
+    line, NaN where it never does.
+
+    ``footprint``: a box's corners [k, 2] in its own frame, or a cylinder's radius; ``ys``,
+    ``thetas``: the lines' lateral positions (hand frame) and yaws relative to the hand.
+    """
+    front, height, back = _contact_lines(parts, footprint, object_height, ys, thetas)
     h = first_contact_heights(front[None, :, :], height[None, :, :], back[:, None, :])  # [nt or 1, ny]
     return np.broadcast_to(h, (len(thetas), len(ys))).copy()
+
+
+def first_contact_paired(parts: list[PusherPart], footprint: np.ndarray | float, object_height: float, ys: np.ndarray, thetas: np.ndarray) -> np.ndarray:
+    """:func:`first_contact` for the object at ``ys[k]`` turned ``thetas[k]``, each k alone: [n], its diagonal."""
+    front, height, back = _contact_lines(parts, footprint, object_height, ys, thetas)
+    return first_contact_heights(front, height, np.broadcast_to(back, front.shape))
 
 
 def toppling_lines(parts: list[PusherPart], footprint: np.ndarray | float, object_height: float, ys: np.ndarray, thetas: np.ndarray, support_friction: float) -> np.ndarray:

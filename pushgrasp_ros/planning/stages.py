@@ -113,9 +113,19 @@ class Draft:
         if cand.travel is None:
             a, region = ctx.regions[cand.a_idx]
         else:  # a sweep: the hand's side pushes, no capture region
-            a, region = (ctx.options.apertures[cand.a_idx] if cand.aperture is None else cand.aperture), None
-        h0 = np.asarray(ctx.goal.pose[:2], dtype=float) + cand.offset * _left(cand.travel_angle) - cand.backoff * _ahead(cand.travel_angle)
+            a, region = cls.aperture_of(ctx, cand), None
+        h0 = cls.start_of(ctx, cand)
         return cls(cand, a, region, ctx.robot.hand_q(a), h0, push_tool_pose(h0[0], h0[1], cand.v, ctx.z_push))
+
+    @staticmethod
+    def start_of(ctx: PlanContext, cand: Candidate) -> np.ndarray:
+        """Where (x, y, world) the candidate's tool starts its push: back from the goal's mean along its travel, offset to the side."""
+        return np.asarray(ctx.goal.pose[:2], dtype=float) + cand.offset * _left(cand.travel_angle) - cand.backoff * _ahead(cand.travel_angle)
+
+    @staticmethod
+    def aperture_of(ctx: PlanContext, cand: Candidate) -> float:
+        """A sweep candidate's aperture (m): its own, else the planner's ``a_idx``-th."""
+        return ctx.options.apertures[cand.a_idx] if cand.aperture is None else cand.aperture
 
     @property
     def v_hat(self) -> np.ndarray:

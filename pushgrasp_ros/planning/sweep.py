@@ -25,7 +25,7 @@ import numpy as np
 
 from pushgrasp_ros.hand.barrett import Capsule, PlanarHand, planar_hand
 from pushgrasp_ros.mechanics.push import Pusher, PushOptions
-from pushgrasp_ros.mechanics.topple import PusherPart, first_contact, footprint_of, half_width, push_heights, tips
+from pushgrasp_ros.mechanics.topple import PusherPart, first_contact_paired, footprint_of, half_width, push_heights, tips
 from pushgrasp_ros.planning.actions import PoseDistribution
 from pushgrasp_ros.planning.candidates import Candidate
 from pushgrasp_ros.planning.clearance import clear_of_others, clearance_points, covering_discs, nearest_other
@@ -106,6 +106,40 @@ def _contacts_y(pusher: PlanarHand) -> tuple[float, float]:
     along the proximal link into the corner by the palm."""
     lead = max((p for c in pusher.capsules for p in (c.p0, c.p1)), key=lambda p: p[0])
     return float(lead[1]), float(lead[1]) / 2
+
+
+def sweep_tips(ctx: PlanContext, aperture: float, side: int, starts: np.ndarray) -> np.ndarray:
+    """Whether the hand's ``side`` at ``aperture``, where it first meets any of the object's samples
+    ``starts`` [..., n, 3] (the sweep's frame, each shifted sideways by 0 and +-the jitter), pushes it
+    high enough to tip it on a table of friction up to ``support_friction``
+    (:mod:`~pushgrasp_ros.mechanics.topple`): [...], one answer per leading index (a sweep's samples)."""
+    starts = np.asarray(starts, dtype=float)
+    lead = starts.shape[:-2]
+    mu = ctx.options.support_friction
+    if mu <= 0.0:
+        return np.zeros(lead, dtype=bool)
+    footprint = footprint_of(ctx.goal.solid)
+    parts = list(side_parts(tuple(ctx.robot.pusher_parts(aperture)), side))
+    half, height = half_width(footprint), ctx.goal.spec.height
+    if not tips(half, push_heights(parts, height)[1], mu):
+        return np.zeros(lead, dtype=bool)  # nothing of the side it can meet pushes that high
+    jitter = ctx.task.data.options.jitter
+    ys = np.stack([starts[..., 1] + dy for dy in (-jitter, 0.0, jitter)], axis=-1)  # [..., n, 3]
+    thetas = np.broadcast_to(starts[..., 2:3], ys.shape)
+    h = first_contact_paired(parts, footprint, height, ys.ravel(), thetas.ravel()).reshape(*lead, -1)
+    return np.any(tips(half, h, mu), axis=-1)
+
+
+def side_of(cand: Candidate) -> int:
+    """The side of the hand that leads a sweep candidate: +1 its left, -1 its right."""
+    return 1 if math.isclose((cand.travel - cand.v) % (2 * math.pi), math.pi / 2, abs_tol=1e-6) else -1
+
+
+def sweep_starts(samples: np.ndarray, h0: np.ndarray, u: float) -> np.ndarray:
+    """The object's samples [n, 3] (world) in the sweep's frame: x along the motion ``u`` from the tool's start ``h0``."""
+    uh, lh = np.array([math.cos(u), math.sin(u)]), np.array([-math.sin(u), math.cos(u)])
+    rel = samples[:, :2] - h0
+    return np.column_stack([rel @ uh, rel @ lh, samples[:, 2] - u])
 
 
 class SweepCandidates:
@@ -206,7 +240,27 @@ class SweepCandidates:
         if len(oxy) and len(ends):
             gaps = np.minimum(gaps, (np.linalg.norm(ends[:, None] - oxy[None], axis=2) - orad[None]).min(axis=1) - r)
         out = [o for _, o in sorted(zip(gaps, out, strict=True), key=lambda t: (-round(float(t[0]), 3), t[1][0]))]
-        return [c for _, c in out], counts
+        return self._tipping_last(ctx, [c for _, c in out]), counts
+
+    @staticmethod
+    def _tipping_last(ctx: PlanContext, cands: list[Candidate]) -> list[Candidate]:
+        """``cands`` with those whose side tips the object (:func:`sweep_tips`, the mechanics' first
+        check) after the others, each group in its order: a tall, thin box (a sugar box) tips under
+        most sweeps, and those would fill the full checks before one that does not.  Judged at once
+        for all the candidates of each aperture and side."""
+        samples = first_distinct(ctx.samples[ctx.goal.id], ctx.task.data.options.samples)
+        # Where the side meets a sample depends on the sweep's direction and offset, not on how far
+        # it pushes: each (aperture, side, direction, offset) is judged once, each aperture and side at once.
+        lines: dict[tuple, dict[tuple, Candidate]] = {}  # (aperture, side) -> (direction, offset) -> a candidate
+        for c in cands:
+            lines.setdefault((Draft.aperture_of(ctx, c), side_of(c)), {}).setdefault((c.travel, c.offset), c)
+        verdict: dict[tuple, bool] = {}
+        for (aperture, side), by_line in lines.items():
+            starts = np.stack([sweep_starts(samples, Draft.start_of(ctx, c), u) for (u, _), c in by_line.items()])
+            for line, t in zip(by_line, sweep_tips(ctx, aperture, side, starts), strict=True):
+                verdict[aperture, side, *line] = bool(t)
+        tipping = [verdict[Draft.aperture_of(ctx, c), side_of(c), c.travel, c.offset] for c in cands]
+        return [c for c, t in zip(cands, tipping, strict=True) if not t] + [c for c, t in zip(cands, tipping, strict=True) if t]
 
     def pushes(self, ctx: PlanContext, cand: Candidate, region) -> list[list[float]]:
         return [[cand.distance]]
@@ -223,14 +277,13 @@ class SweepMechanics(Stage):
 
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
         task: SweepTask = ctx.task.data
-        side = 1 if math.isclose((draft.cand.travel - draft.cand.v) % (2 * math.pi), math.pi / 2, abs_tol=1e-6) else -1
+        side = side_of(draft.cand)
         hand = side_pusher(planar_hand(draft.aperture, ctx.robot.hand), side)
         u = draft.cand.travel
         uh, lh = np.array([math.cos(u), math.sin(u)]), np.array([-math.sin(u), math.cos(u)])
         samples = first_distinct(ctx.samples[ctx.goal.id], task.options.samples)
-        rel = samples[:, :2] - draft.h0
-        starts = np.column_stack([rel @ uh, rel @ lh, samples[:, 2] - u])
-        if self._tips(ctx, draft, side, starts):
+        starts = sweep_starts(samples, draft.h0, u)
+        if sweep_tips(ctx, draft.aperture, side, starts):  # (the candidates put those that tip last)
             return self.reject(self.TIPS)
         # Each sample at both ends of the finger friction's range (with little the object slides along
         # the hand's side, with much it sticks) and moved sideways by +-`jitter`: where the side meets
@@ -268,24 +321,6 @@ class SweepMechanics(Stage):
         draft.after, draft.estimate = PoseDistribution.of(world), est
         draft.goal_end = tuple(float(v) for v in PoseDistribution.of(world).mean)
         return Segment(self.name)
-
-    @staticmethod
-    def _tips(ctx: PlanContext, draft: Draft, side: int, starts: np.ndarray) -> bool:
-        """Whether the hand's side, where it first meets any sample (shifted by up to the jitter), pushes
-        it high enough to tip it on a table of friction up to ``support_friction`` (:mod:`~pushgrasp_ros.mechanics.topple`)."""
-        mu = ctx.options.support_friction
-        if mu <= 0.0:
-            return False
-        footprint = footprint_of(ctx.goal.solid)
-        parts = list(side_parts(tuple(ctx.robot.pusher_parts(draft.aperture)), side))
-        half, height = half_width(footprint), ctx.goal.spec.height
-        if not tips(half, push_heights(parts, height)[1], mu):
-            return False  # nothing of the side it can meet pushes that high
-        jitter = ctx.task.data.options.jitter
-        ys = np.concatenate([starts[:, 1] + dy for dy in (-jitter, 0.0, jitter)])
-        thetas = np.tile(starts[:, 2], 3)
-        h = np.array([first_contact(parts, footprint, height, ys[k : k + 1], thetas[k : k + 1])[0, 0] for k in range(len(ys))])
-        return bool(np.any(tips(half, h, mu)))
 
     def _way(self, draft: Draft, runs: list, uh, lh, u: float) -> np.ndarray:
         """The swept object's poses [k, 3] (world) along each run: five a run after its start (where it stands now is not its way)."""

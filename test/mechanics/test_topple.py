@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from pushgrasp_ros.mechanics.topple import PusherPart, first_contact_heights, hand_front, push_heights, tips, toppling_lines
+from pushgrasp_ros.mechanics.topple import PusherPart, first_contact, first_contact_heights, first_contact_paired, hand_front, push_heights, tips, toppling_lines
 
 
 def rect(x0, x1, y0, y1):
@@ -76,6 +76,18 @@ def test_toppling_lines_of_a_box_and_a_cylinder():
     assert not toppling_lines([PALM, FINGER], BOX, 0.11, ys, thetas, 0.3).any()
     # A box shorter than the finger's lowest edge passes under it: only the palm meets it.
     assert not toppling_lines([PALM, FINGER], BOX, 0.045, ys, thetas, 0.6).any()
+
+
+def test_the_first_contact_of_paired_lines_is_the_grids_diagonal():
+    """Each (lateral position, yaw) pair alone: the same heights as the grid of every position at every yaw, on its diagonal."""
+    ys = np.array([0.0, 0.015, 0.03, 0.06, 0.12])
+    thetas = np.array([0.0, np.pi / 2, 0.4, -1.0, 2.0])
+    for footprint in (BOX, 0.034):
+        grid = first_contact([PALM, FINGER], footprint, 0.11, ys, thetas)
+        np.testing.assert_array_equal(first_contact_paired([PALM, FINGER], footprint, 0.11, ys, thetas), np.diag(grid))
+    # The box centred meets the palm (1 cm up), at 1.5 cm unturned the finger (5 cm), at 12 cm nothing.
+    h = first_contact_paired([PALM, FINGER], BOX, 0.11, ys[[0, 1, 4]], thetas[[0, 0, 0]])
+    assert h[:2].tolist() == [0.01, 0.05] and np.isnan(h[2])
 
 
 def _dense_profile(part, below):

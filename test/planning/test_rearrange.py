@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import collections
 import itertools
 import math
 from dataclasses import replace
@@ -185,11 +186,12 @@ def test_a_scene_that_only_a_sweep_frees(every_aperture):
     assert 0 < sweep.capture_estimate <= 1
 
 
-def _context(planner, scene, obj, seed: int = 0):
+def _context(planner, scene, obj, seed: int = 0, options=None, needs_regions: bool = True):
     from pushgrasp_ros.deadline import Deadline
     from pushgrasp_ros.planning.options import PlannerKind
 
-    return planner.context(scene, obj, PlannerKind.PUSHGRASP, seed, None, planner.options, Deadline.after(30.0), dict.fromkeys(("regions", "sampling"), 0.0))
+    opts = options or planner.options
+    return planner.context(scene, obj, PlannerKind.PUSHGRASP, seed, None, opts, Deadline.after(30.0), collections.defaultdict(float), needs_regions=needs_regions)
 
 
 def test_samples_are_the_poses_an_object_may_be_in_beside_a_known_obstacle(planner):
@@ -390,11 +392,24 @@ def _sweep(planner, spec: dict, support_friction: float):
     return planner.plan(scene, seed=0, overrides={"support_friction": support_friction, "time_budget": 30.0}, task=task)
 
 
+def _sweep_context(planner, spec: dict, support_friction: float, pose=(0.62, 0.05, 0.3)):
+    """The context of a sweep of a lone object (:func:`_sweep`'s), its task set, for the sweep's generator and stages."""
+    from pushgrasp_ros.planning.planner import Task
+    from pushgrasp_ros.planning.sweep import SweepTask
+
+    scene = parse_scene({"objects": [dict(spec, id="o", pose=list(pose), sigma=[0.003, 0.003, 0.0])], "goal": "o", "samples": 10})
+    ctx = _context(planner, scene, "o", options=replace(planner.options, support_friction=support_friction), needs_regions=False)
+    ctx.task = Task(data=SweepTask(None), **Rearranger(planner)._stages[ActionKind.SWEEP])
+    return ctx
+
+
 def test_a_sweep_that_meets_a_narrow_box_high_enough_to_tip_it_is_refused(every_aperture):
     """The hand's side meets objects where its fingers are, 3-5 cm up: a juice box 3.9 cm across tips there at
-    table friction 0.6 (0.6 h > 1.95 cm), a soup can 6.6 cm across does not; sweeps that meet it lower pass."""
+    table friction 0.6 (0.6 h > 1.95 cm), a soup can 6.6 cm across does not; sweeps that meet it lower pass.
+    The sweeps that tip it are refused by the mechanics' first check, and tried after every other."""
     from pushgrasp_ros.mechanics.topple import push_heights
-    from pushgrasp_ros.planning.sweep import SweepMechanics, side_parts
+    from pushgrasp_ros.planning.stages import Draft
+    from pushgrasp_ros.planning.sweep import SweepCandidates, SweepMechanics, side_of, side_parts, sweep_starts, sweep_tips
 
     planner = every_aperture
     parts = tuple(planner.robot.pusher_parts(0.18))
@@ -403,10 +418,24 @@ def test_a_sweep_that_meets_a_narrow_box_high_enough_to_tip_it_is_refused(every_
         assert [(p.bottom, p.top) for p in turned] == [(p.bottom, p.top) for p in parts]
         assert push_heights(turned, 0.113)[1] > 0.0195 / 0.6
     juice_box = {"shape": "box", "dims": {"x": 0.039, "y": 0.058, "z": 0.113}}
+    ctx = _sweep_context(planner, juice_box, 0.6)
+    cands, _ = SweepCandidates().candidates(ctx)
+    samples = ctx.samples["o"]
+
+    def tipping(c) -> bool:
+        d = Draft.of(ctx, c)
+        return sweep_tips(ctx, d.aperture, side_of(c), sweep_starts(samples[:8], d.h0, c.travel))
+
+    flags = [tipping(c) for c in cands]
+    n = ctx.options.max_full_checks
+    assert any(flags) and not any(flags[:n]), flags  # some tip; the first full checks' none
+    worst = cands[flags.index(True)]
+    draft = Draft.of(ctx, worst)
+    draft.at(ctx, worst.distance)
+    out = SweepMechanics()(ctx, draft)
+    assert getattr(out, "reason", None) == SweepMechanics.TIPS
     checked = _sweep(planner, juice_box, 0.6)
-    assert checked.rejects.get(SweepMechanics.TIPS, 0) > 0, checked.rejects  # the sweeps that meet it with a finger
-    free = _sweep(planner, juice_box, 0.0)  # toppling not checked: the first sweep passes
-    assert free.ok and SweepMechanics.TIPS not in free.rejects and free.full_checks < checked.full_checks
+    assert checked.ok and SweepMechanics.TIPS not in checked.rejects
     can = _sweep(planner, CAN, 0.6)
     assert can.ok and SweepMechanics.TIPS not in can.rejects
 
@@ -719,3 +748,22 @@ def test_a_turned_juice_box_swept_aside_frees_the_goal_against_where_the_sweep_l
     res = Rearranger(planner).plan(scene, seed=32, overrides={"time_budget": 30.0})
     assert res.ok, res.message
     assert [a.kind for a in res.actions][0] is ActionKind.SWEEP and res.actions[-1].object_id == "bottle"
+
+
+def test_a_sugar_box_that_most_sweeps_tip_is_swept_by_one_that_does_not(every_aperture):
+    """A sugar box (3.8 cm thin, 17.5 cm tall) known exactly, turned across a fuze bottle's front 1.5 cm from it:
+    no aperture carries it, a push away leaves it in the bottle's way, and the sweeps that rank first meet it
+    with a finger high enough to tip it.  Those that do not are checked first, so one is found (NO_PLAN
+    when the tipping sweeps filled the full checks)."""
+    from pushgrasp_ros.planning.sweep import SweepMechanics
+
+    planner = every_aperture
+    sugar = {"shape": "box", "dims": {"x": 0.038, "y": 0.089, "z": 0.175}}
+    objs = [dict(FUZE, id="fuze", pose=[0.734, 0.116, -1.15], sigma=[0.003, 0.003, 0.02]), dict(sugar, id="sugar", pose=[0.632, 0.113, 1.505], sigma=[0.0, 0.0, 0.0])]
+    scene = parse_scene({"objects": objs, "goal": "fuze", "samples": 30})
+    assert planner.plan(scene).outcome is Outcome.NO_PLAN
+    res = Rearranger(planner).plan(scene, seed=302, overrides={"time_budget": 30.0})
+    assert res.ok, res.message
+    assert [(a.kind, a.object_id) for a in res.actions] == [(ActionKind.SWEEP, "sugar"), (ActionKind.PUSH_GRASP, "fuze")]
+    sweeps = [t for t in res.tried if t["actions"] == ["sweep sugar"]]
+    assert sweeps and SweepMechanics.TIPS not in sweeps[0]["message"], sweeps
