@@ -42,6 +42,8 @@ from pushgrasp_ros.planning.upright import UprightRegions
 from pushgrasp_ros.robot.model import RobotModel, pose_from_se3
 from pushgrasp_ros.scene import Scene, SceneError, possible_samples
 
+#: Candidates a plan may screen out (:attr:`Task.screen_stages`) per full check it may make.
+SCREENED_PER_FULL_CHECK = 4
 #: The keys of :attr:`PlanResult.timing`: the preparation, then one per stage (they add up to planning_time).
 #: ``mechanics`` and ``place`` are the stages of a rearrangement's moves (a sweep's pushed samples, a pick-and-place's place).
 STAGES = PREPARATION + tuple(s.name for s in all_stages()) + ("mechanics", "place")
@@ -62,7 +64,12 @@ class Task:
     stages read (``ctx.task.data``: the place's free table, a sweep's negative region);
     ``pre_stages``: stages run once, at the candidate's own push length, before its start IK:
     checks that need no path of the arm (a sweep's mechanics), so that what they reject costs
-    no IK.
+    no IK; ``screen_stages``: push stages that need no path of the arm either (a pick-and-place's
+    hold, a push away's leave), also run at each push length before the start IK: a candidate
+    that no length passes is rejected there.  What either rejects is *screened*: it does not
+    count against ``max_full_checks`` (a thin box's first sweeps all tip it, a bottle's first
+    holds all leave it short of the palm, and they filled the full checks before a candidate that
+    passes), up to ``SCREENED_PER_FULL_CHECK`` times that many screened candidates a plan.
     """
 
     generator: object = None
@@ -72,6 +79,7 @@ class Task:
     action: ActionKind = ActionKind.PUSH_GRASP
     data: object = None
     pre_stages: tuple = ()
+    screen_stages: tuple = ()
 
 
 class Planner:
@@ -384,13 +392,19 @@ class Planner:
         progress["candidates"] = len(cands)
         rejects: dict[str, int] = {}
         blockers: dict[str, int] = {}
-        for cand in cands[: opts.max_full_checks]:
+        screened = 0
+        for cand in cands:
+            if progress["checked"] >= opts.max_full_checks or screened >= SCREENED_PER_FULL_CHECK * opts.max_full_checks:
+                break
             ctx.deadline.check("before the next full check")
             ctx.deadline.at_stage("search")
-            progress["checked"] += 1
-            if ctx.deadline.progress is not None:
-                ctx.deadline.progress.checked += 1
             out = self._through_stages(ctx, generator, cand, stages)
+            if isinstance(out, Reject) and out.screened:
+                screened += 1
+            else:
+                progress["checked"] += 1
+                if ctx.deadline.progress is not None:
+                    ctx.deadline.progress.checked += 1
             if isinstance(out, Draft):
                 res = self._success(ctx, out, len(cands), progress["checked"], rejects, blockers)
                 res.planar_blockers = counts.get("blockers", {})
@@ -399,8 +413,9 @@ class Planner:
             if out.hit is not None:
                 blockers[out.hit] = blockers.get(out.hit, 0) + 1
         why = "; ".join(f"{k}: {v}" for k, v in sorted(rejects.items(), key=lambda kv: -kv[1]))
+        screens = f", {screened} screened out before their IK" if screened else ""
         return PlanResult(
-            Outcome.NO_PLAN, f"{len(cands)} candidates passed the capture and clearance checks, {progress['checked']} checked in full, none feasible ({why})", kind, 0.0,
+            Outcome.NO_PLAN, f"{len(cands)} candidates passed the capture and clearance checks, {progress['checked']} checked in full{screens}, none feasible ({why})", kind, 0.0,
             candidates=len(cands), full_checks=progress["checked"], rejects=rejects, blockers=blockers, planar_blockers=counts.get("blockers", {}),
         )  # fmt: skip
 
@@ -418,31 +433,40 @@ class Planner:
             draft.at(ctx, cand.distance)
             out = next((r for r in (stage(ctx, draft) for stage in ctx.task.pre_stages) if isinstance(r, Reject)), None)
             if out is not None:
-                return out
+                return replace(out, screened=True)
+        if ctx.task.screen_stages:
+            out = self._lengths(ctx, generator, cand, draft, ctx.task.screen_stages)
+            if out is not None:
+                return replace(out, screened=True)
         out = start_ik(ctx, draft)
         if isinstance(out, Reject):
             return out
-        why: Reject | None = None
-        passed = False
-        for run in generator.pushes(ctx, cand, draft.region):
-            for dist in run:
-                draft.at(ctx, dist)
-                out = next((r for r in (stage(ctx, draft) for stage in push_stages) if isinstance(r, Reject)), None)
-                if out is None:
-                    passed = True
-                    break
-                why = out if out.longer_may_help else (why or out)
-                if not out.longer_may_help:
-                    break
-            if passed:
-                break
-        if not passed:
+        why = self._lengths(ctx, generator, cand, draft, push_stages)
+        if why is not None:
             return why
         for stage in final_stages:
             out = stage(ctx, draft)
             if isinstance(out, Reject):
                 return out
         return draft
+
+    @staticmethod
+    def _lengths(ctx: PlanContext, generator, cand: Candidate, draft: Draft, stages: tuple) -> Reject | None:
+        """The candidate's push lengths through ``stages``, in runs, until one passes them all
+        (``None``; ``draft`` is left at that length): a reject that a longer push may pass tries
+        the next length, any other ends the run.  The reject that counts is the last of the
+        first kind, else the first."""
+        why: Reject | None = None
+        for run in generator.pushes(ctx, cand, draft.region):
+            for dist in run:
+                draft.at(ctx, dist)
+                out = next((r for r in (stage(ctx, draft) for stage in stages) if isinstance(r, Reject)), None)
+                if out is None:
+                    return None
+                why = out if out.longer_may_help else (why or out)
+                if not out.longer_may_help:
+                    break
+        return why
 
     def _success(self, ctx: PlanContext, draft: Draft, n_cands: int, checked: int, rejects: dict, blockers: dict) -> PlanResult:
         cand, region, dist = draft.cand, draft.region, draft.distance

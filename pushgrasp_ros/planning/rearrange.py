@@ -149,18 +149,19 @@ class Rearranger:
         self.options = options or RearrangeOptions()
         p = planner
         self._stages = {
-            # The hold's checks (the object's width and depth in the hand) before the push's path, swept
-            # hand and close, and the sweep's mechanics before any IK: the cheap checks that reject most
-            # first (the same plans, found sooner); a pick-and-place only at the apertures that can carry its object.
+            # The hold's checks (the object's width and depth in the hand), the push away's leave and the
+            # sweep's mechanics before any IK, screening the candidates (the cheap checks that reject most,
+            # not counted as full checks); a pick-and-place only at the apertures that can carry its object.
             ActionKind.PICK_AND_PLACE: dict(
-                generator=HoldableCandidates(p.generators[PlannerKind.PUSHGRASP]), push_stages=(Hold(), *p.push_stages[:2], CloseToStall(), *p.push_stages[3:]), final_stages=(Place(), *p.final_stages), action=ActionKind.PICK_AND_PLACE,
+                generator=HoldableCandidates(p.generators[PlannerKind.PUSHGRASP]), screen_stages=(Hold(),), push_stages=(Hold(), *p.push_stages[:2], CloseToStall(), *p.push_stages[3:]),
+                final_stages=(Place(), *p.final_stages), action=ActionKind.PICK_AND_PLACE,
             ),  # fmt: skip
             ActionKind.SWEEP: dict(
                 generator=SweepCandidates(), pre_stages=(SweepMechanics(),), push_stages=(PushPath(), PushSweep(), Rise()),
                 final_stages=(Approach(), SweepTiming(), CollisionEstimate()), needs_regions=False, action=ActionKind.SWEEP,
             ),  # fmt: skip
             ActionKind.PUSH_AWAY: dict(
-                generator=PushAwayCandidates(p.generators[PlannerKind.PUSHGRASP]), push_stages=(Leave(), *p.push_stages[:2], Rise()),
+                generator=PushAwayCandidates(p.generators[PlannerKind.PUSHGRASP]), screen_stages=(Leave(),), push_stages=(Leave(), *p.push_stages[:2], Rise()),
                 final_stages=(Approach(), PushAwayTiming(), CollisionEstimate()), action=ActionKind.PUSH_AWAY,
             ),  # fmt: skip
         }

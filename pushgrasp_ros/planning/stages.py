@@ -52,13 +52,15 @@ class Reject:
     what it hit (an object id, ``"table"``, or ``None`` where no one object is to blame).
 
     ``longer_may_help``: a longer push of the same candidate may pass (it carries the goal
-    further from the clutter before the close and the lift).
+    further from the clutter before the close and the lift).  ``screened``: a task's screening
+    stage rejected it before any IK (see :class:`~pushgrasp_ros.planning.planner.Task`).
     """
 
     stage: str
     reason: str
     hit: str | None = None
     longer_may_help: bool = False
+    screened: bool = False
 
 
 @dataclass(frozen=True)

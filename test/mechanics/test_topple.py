@@ -3,7 +3,16 @@
 import numpy as np
 import pytest
 
-from pushgrasp_ros.mechanics.topple import PusherPart, first_contact, first_contact_heights, first_contact_paired, hand_front, push_heights, tips, toppling_lines
+from pushgrasp_ros.mechanics.topple import (
+    PusherPart,
+    first_contact,
+    first_contact_heights,
+    first_contact_paired,
+    hand_front,
+    push_heights,
+    tips,
+    toppling_lines,
+)
 
 
 def rect(x0, x1, y0, y1):

@@ -767,3 +767,21 @@ def test_a_sugar_box_that_most_sweeps_tip_is_swept_by_one_that_does_not(every_ap
     assert [(a.kind, a.object_id) for a in res.actions] == [(ActionKind.SWEEP, "sugar"), (ActionKind.PUSH_GRASP, "fuze")]
     sweeps = [t for t in res.tried if t["actions"] == ["sweep sugar"]]
     assert sweeps and SweepMechanics.TIPS not in sweeps[0]["message"], sweeps
+
+
+def test_moves_whose_mechanics_fail_before_any_ik_do_not_use_up_the_full_checks(every_aperture):
+    """A sugar box behind two juice bottles 3-5 cm from it.  The first candidates of each bottle's moves fail
+    the checks that need no IK (a hold that leaves it short of the palm, a push away that leaves it in the
+    box's way): they are screened out before their IK and not counted as full checks, so later
+    candidates are checked and the bottles are moved (NO_PLAN when the screened ones used up the 12)."""
+    planner = every_aperture
+    sugar = {"shape": "box", "dims": {"x": 0.038, "y": 0.089, "z": 0.175}}
+    objs = [dict(sugar, id="sugar", pose=[0.715, 0.162, -2.656], sigma=[0.003, 0.003, 0.02])]
+    objs += [dict(BOTTLE, id="b0", pose=[0.603, 0.2, 2.368], sigma=[0.0, 0.0, 0.0]), dict(BOTTLE, id="b1", pose=[0.648, 0.286, 0.257], sigma=[0.0, 0.0, 0.0])]
+    scene = parse_scene({"objects": objs, "goal": "sugar", "samples": 30})
+    assert planner.plan(scene).outcome is Outcome.NO_PLAN
+    res = Rearranger(planner).plan(scene, seed=315, overrides={"time_budget": 30.0})
+    assert res.ok, res.message
+    assert {a.object_id for a in res.actions[:-1]} == {"b0", "b1"} and res.actions[-1].object_id == "sugar"
+    assert any("screened out before their IK" in t["message"] for t in res.tried), [t["message"] for t in res.tried]
+    assert all(len(a.trajectory.times) > 1 for a in res.actions)
