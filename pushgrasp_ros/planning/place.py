@@ -22,7 +22,7 @@ import numpy as np
 
 from pushgrasp_ros.mechanics.topple import footprint_of
 from pushgrasp_ros.planning.actions import PoseDistribution
-from pushgrasp_ros.planning.clearance import covering_discs
+from pushgrasp_ros.planning.clearance import clear_of_others, covering_discs, nearest_other
 from pushgrasp_ros.planning.context import PlanContext
 from pushgrasp_ros.planning.holding import lifted_goal_hit, pushed_poses
 from pushgrasp_ros.planning.negative import NegativeRegion
@@ -51,7 +51,11 @@ class PlaceOptions:
     of 20; a fuze bottle at 0.33 in 10 of 10);
     max_depth how far (m) from the palm the held object may reach (the BarrettHand's fingers,
     proximal and distal links, 0.125: a crackers box held end-on reached 0.17 and tipped);
-    stall_margin: how far (rad) past its contact each finger is checked (:class:`CloseToStall`)."""
+    stall_margin: how far (rad) past its contact each finger is checked (:class:`CloseToStall`);
+    held_spacing: the least gap (m) between the object where the push leaves it in the hand (and
+    where the close centres it) and every other object's samples (MuJoCo, bench clutter: a Pop-Tarts
+    box pushed 10 cm towards the bottle 2.5 cm behind it jammed against it in the hand, and both
+    were thrown off the table in 10 trials of 10)."""
 
     grid: float = 0.03
     edge: float = 0.03
@@ -66,6 +70,7 @@ class PlaceOptions:
     min_held_ratio_box: float = 0.35
     max_depth: float = 0.125
     stall_margin: float = 0.3
+    held_spacing: float = 0.005
 
 
 @dataclass(frozen=True)
@@ -227,7 +232,8 @@ class Hold(Stage):
     WIDE = "hold: the object is too wide across the hand to carry"
     NARROW = "hold: the object is too narrow for the aperture to carry"
     DEEP = "hold: the object reaches past the fingers"
-    reasons = (SHALLOW, WIDE, NARROW, DEEP)
+    INTO = "hold: the pushed object ends against another object's samples"
+    reasons = (SHALLOW, WIDE, NARROW, DEEP, INTO)
     longer_may_help = True
 
     def check(self, ctx: PlanContext, draft: Draft) -> Reject | Segment:
@@ -261,7 +267,11 @@ class Hold(Stage):
         side = (held[:, :2] - h1) @ left
         centred = held.copy()
         centred[:, :2] -= side[:, None] * left[None]
-        draft.held = np.concatenate([held, centred])
+        both = np.concatenate([held, centred])
+        clear = clear_of_others(ctx, ctx.goal, both, opts.held_spacing)
+        if not np.all(clear):
+            return self.reject(self.INTO, nearest_other(ctx, both[~clear][0]))
+        draft.held = both
         return Segment(self.name)
 
 

@@ -64,12 +64,14 @@ class Task:
     stages read (``ctx.task.data``: the place's free table, a sweep's negative region);
     ``pre_stages``: stages run once, at the candidate's own push length, before its start IK:
     checks that need no path of the arm (a sweep's mechanics), so that what they reject costs
-    no IK; ``screen_stages``: push stages that need no path of the arm either (a pick-and-place's
-    hold, a push away's leave), also run at each push length before the start IK: a candidate
-    that no length passes is rejected there.  What either rejects is *screened*: it does not
-    count against ``max_full_checks`` (a thin box's first sweeps all tip it, a bottle's first
-    holds all leave it short of the palm, and they filled the full checks before a candidate that
-    passes), up to ``SCREENED_PER_FULL_CHECK`` times that many screened candidates a plan.
+    no IK; ``screen_stages``: push stages that need no path of the arm either (a push away's
+    leave), also run at each push length before the start IK: a candidate that no length passes
+    is rejected there.  What either rejects is *screened*: it does not count against
+    ``max_full_checks`` (a thin box's first sweeps all tip it, a push away's first leave it in
+    the goal's way, and they filled the full checks before a candidate that passes), up to
+    ``SCREENED_PER_FULL_CHECK`` times that many screened candidates a plan.  (A pick-and-place's
+    hold is not screened: the holds found past the first full checks were Pop-Tarts boxes at
+    0.22 m, which fell from the hand in 3-D in 14 of 20 trials where sweeps had succeeded in 20.)
     """
 
     generator: object = None

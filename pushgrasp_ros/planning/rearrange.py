@@ -149,11 +149,11 @@ class Rearranger:
         self.options = options or RearrangeOptions()
         p = planner
         self._stages = {
-            # The hold's checks (the object's width and depth in the hand), the push away's leave and the
-            # sweep's mechanics before any IK, screening the candidates (the cheap checks that reject most,
-            # not counted as full checks); a pick-and-place only at the apertures that can carry its object.
+            # The hold's checks (the object's width and depth in the hand) before the push's path, swept
+            # hand and close; the push away's leave and the sweep's mechanics before any IK, screening the
+            # candidates (not counted as full checks); a pick-and-place only at the apertures that can carry its object.
             ActionKind.PICK_AND_PLACE: dict(
-                generator=HoldableCandidates(p.generators[PlannerKind.PUSHGRASP]), screen_stages=(Hold(),), push_stages=(Hold(), *p.push_stages[:2], CloseToStall(), *p.push_stages[3:]),
+                generator=HoldableCandidates(p.generators[PlannerKind.PUSHGRASP]), push_stages=(Hold(), *p.push_stages[:2], CloseToStall(), *p.push_stages[3:]),
                 final_stages=(Place(), *p.final_stages), action=ActionKind.PICK_AND_PLACE,
             ),  # fmt: skip
             ActionKind.SWEEP: dict(

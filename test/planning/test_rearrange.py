@@ -785,3 +785,24 @@ def test_moves_whose_mechanics_fail_before_any_ik_do_not_use_up_the_full_checks(
     assert {a.object_id for a in res.actions[:-1]} == {"b0", "b1"} and res.actions[-1].object_id == "sugar"
     assert any("screened out before their IK" in t["message"] for t in res.tried), [t["message"] for t in res.tried]
     assert all(len(a.trajectory.times) > 1 for a in res.actions)
+
+
+def test_a_box_is_not_carried_where_the_push_leaves_it_against_the_goal(every_aperture):
+    """A Pop-Tarts box 2.5 cm in front of the bottle: a push-grasp of it at 0.22 m that pushes it 10 cm on
+    leaves it pressed against the bottle in the hand (in MuJoCo both were thrown off the table, 10 trials
+    of 10).  The hold rejects every push that leaves the box, or the box centred by the close, within
+    5 mm of another object's samples; the carry found (with room for 200 full checks) leaves it clear."""
+    planner = every_aperture
+    poptarts = {"shape": "box", "dims": {"x": 0.093, "y": 0.097, "z": 0.141}}
+    objs = [dict(BOTTLE, id="bottle", pose=[0.736, 0.019, 0.0], sigma=[0.005, 0.005, 0.034]), dict(poptarts, id="box", pose=[0.615, 0.038, 1.172], sigma=[0.005, 0.005, 0.034])]
+    scene = parse_scene({"objects": objs, "goal": "bottle", "samples": 30})
+    res = Rearranger(planner, RearrangeOptions(kinds=(ActionKind.PICK_AND_PLACE,), move_full_checks=200)).plan(scene, seed=0, overrides={"time_budget": 60.0})
+    carries = [a for a in res.actions if a.kind is ActionKind.PICK_AND_PLACE]
+    assert carries, res.message
+    x, y, yaw = carries[0].push.goal_end  # the box's nominal pose where the push leaves it in the hand
+    c, s = math.cos(yaw), math.sin(yaw)
+    rel = np.array([[c, s], [-s, c]]) @ (np.array([0.736, 0.019]) - [x, y])  # the bottle's centre in the box's frame
+    gap = np.linalg.norm(rel - np.clip(rel, [-0.0465, -0.0485], [0.0465, 0.0485])) - 0.034
+    # Both at sigma 5 mm: their 30 samples each reach about 1 cm from their means, plus the 5 mm spacing.
+    # (The 10 cm push of the code before left the box 1.6 cm from the bottle at their means.)
+    assert gap > 0.025, (gap, carries[0].message)
