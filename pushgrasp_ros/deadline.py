@@ -22,7 +22,8 @@ class Progress:
     check points, read by another (each field is one attribute write, whole when read).
 
     ``stage``: the stage running (a :data:`~pushgrasp_ros.planning.planner.STAGES` name);
-    ``checked``: candidates checked in full, over every plan of the request;
+    ``checked``: candidates taken up for their full checks (each as it starts; those a move screens
+    out before their IK too), over every plan of the request;
     ``best``: the best success estimate of a whole plan found so far (0: none yet).
     """
 

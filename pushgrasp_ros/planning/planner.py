@@ -400,13 +400,13 @@ class Planner:
                 break
             ctx.deadline.check("before the next full check")
             ctx.deadline.at_stage("search")
+            if ctx.deadline.progress is not None:  # the feedback's count: every candidate taken up, as it starts
+                ctx.deadline.progress.checked += 1
             out = self._through_stages(ctx, generator, cand, stages)
             if isinstance(out, Reject) and out.screened:
                 screened += 1
             else:
                 progress["checked"] += 1
-                if ctx.deadline.progress is not None:
-                    ctx.deadline.progress.checked += 1
             if isinstance(out, Draft):
                 res = self._success(ctx, out, len(cands), progress["checked"], rejects, blockers)
                 res.planar_blockers = counts.get("blockers", {})
