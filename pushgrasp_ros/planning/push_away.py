@@ -10,9 +10,10 @@ afterwards; every sample must end on the table, away from the robot's base,
 out of the negative region and clear of every other object's samples.  Its
 capture estimate is the push's (fresh samples in the capture region).
 
-Stages, per push length: :class:`Leave` (the mechanics alone, before any of
-the push's IK), the push-grasp's path and swept hand, the rise of the open
-hand (:class:`~pushgrasp_ros.planning.sweep.Rise`); then approach, timing and
+Stages, per push length: :class:`Leave` (the mechanics alone; it also screens
+the candidates before their start IK, ``Task.screen_stages``, so that those it
+rejects do not use up the full checks), the push-grasp's path and swept hand,
+the rise of the open hand (:class:`~pushgrasp_ros.planning.sweep.Rise`); then approach, timing and
 the collision estimate: open, approach, push, retreat.  The rearrangement
 tries it for an object only where no pick-and-place or sweep of it was found
 (``RearrangeOptions.fallbacks``).
