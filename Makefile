@@ -10,7 +10,7 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 # Capture regions: one cache for make targets and direct calls alike ($PUSHGRASP_CACHE_DIR,
 # else ~/.cache/pushgrasp), so `pushgrasp plan` after `make demo` reuses what the demo computed.
 
-.PHONY: demo test venv lint bench clean browser
+.PHONY: demo test venv lint bench clean browser vamp
 
 MSGS := $(VENV)/.pushgrasp_msgs
 MSG_SRC := $(wildcard pushgrasp_msgs_py/msg/*.msg pushgrasp_msgs_py/srv/*.srv pushgrasp_msgs_py/action/*.action) pushgrasp_msgs_py/CMakeLists.txt pushgrasp_msgs_py/package.xml
@@ -80,7 +80,18 @@ AOT_SRC := pushgrasp_ros/compiled.py pushgrasp_ros/robot/ik_kernel.py pushgrasp_
 $(AOT): $(STAMP) $(AOT_SRC)
 	@$(BIN)/python -m pushgrasp_ros.compiled && touch $@ || echo "(the JIT kernels run instead: a slower start, the same plans)"
 
-SETUP := $(STAMP) $(INTERFACES) $(AOT)
+# VAMP (vamp-planner 0.6.4, the Panda's module): an sdist whose CMake build fetches from GitHub;
+# third_party/vamp/build.py builds it offline from the copies kept there (about a minute).  It is
+# optional: `bench robot --robot panda` compares it (MISSED without it) and `approach.planner:
+# vamp` uses it.  A failed build says why and the set-up goes on; the next make tries again.
+VAMP := $(VENV)/.vamp
+VAMP_SRC := third_party/vamp/build.py third_party/vamp/CPM.cmake
+$(VAMP): $(STAMP) $(VAMP_SRC)
+	@$(BIN)/python third_party/vamp/build.py && touch $@ || echo "(VAMP not built: bench robot --robot panda will say MISSED; the approach stays OMPL's)"
+
+vamp: $(VAMP)
+
+SETUP := $(STAMP) $(INTERFACES) $(AOT) $(VAMP)
 
 venv: $(SETUP)
 
@@ -101,7 +112,7 @@ test: $(SETUP) browser
 	$(BIN)/python -m pytest -q test
 
 # Every benchmark runs, then `make bench` fails (exit 1) naming each one that missed a target or failed.
-BENCHES := "mechanics" "robot" "table1 --out $(OUT)/table1" "service" "startup" "execution --3d --scenes-per-cell 4 --trials 40 --out $(OUT)/execution3d"
+BENCHES := "mechanics" "robot" "robot --robot panda" "table1 --out $(OUT)/table1" "service" "startup" "execution --3d --scenes-per-cell 4 --trials 40 --out $(OUT)/execution3d"
 bench: $(SETUP)
 	@failed=""; for b in $(BENCHES); do \
 	  echo "== pushgrasp bench $$b"; $(BIN)/pushgrasp bench $$b || failed="$$failed\n  pushgrasp bench $$b"; \

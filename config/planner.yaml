@@ -20,6 +20,9 @@ grasp:
 approach:
   time_limit: 1.0              # s
   max_iterations: 20000
+  # ompl: OMPL's RRTConnect.  vamp: VAMP's first (`make vamp`; arms it models: the Panda), its path
+  # used where our Coal scene passes it, OMPL's otherwise; another arm, or no VAMP: OMPL alone.
+  planner: ompl
 trajectory:
   push_speed: 0.05             # m/s
   push_accel: 0.25             # m/s^2

@@ -1,11 +1,16 @@
-"""``pushgrasp bench robot``: IK, collision checks, push-path IK and RRTConnect, with roboplan beside it.
+"""``pushgrasp bench robot``: IK, collision checks, push-path IK and RRTConnect, with roboplan and VAMP beside it.
 
 One seeded cluttered table scene (the table and eight boxes and cylinders);
 approach problems go from the home configuration to a collision-free
 pre-push configuration (hand at push height, palm normal horizontal) found
 by IK.  roboplan (its RRT in RRTConnect mode plus its path shortcutter)
 plans the same problems on the same URDF and obstacles, with robot
-self-collision off in both, so that both solve the same problem.
+self-collision off in both, so that both solve the same problem.  For an arm
+that VAMP models (``--robot panda``), VAMP's RRTConnect plans the same
+problems too (:mod:`~pushgrasp_ros.robot.vamp_approach`): its environment made
+from the same scene, each path counted only once our Coal scene passes it,
+its whole call timed (the environment, the solve, its simplification and the
+Coal check), as ours is.
 """
 
 from __future__ import annotations
@@ -15,7 +20,9 @@ import time
 
 import numpy as np
 
+from pushgrasp_ros.robot import vamp_approach
 from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
+from pushgrasp_ros.robot.config import DEFAULT_ROBOT, load_robot_config
 from pushgrasp_ros.robot.ik import IKOptions, cartesian_path_ik, solve_ik, solve_ik_batch
 from pushgrasp_ros.robot.model import RobotModel, push_tool_pose
 from pushgrasp_ros.robot.motion import ApproachOptions, plan_approach
@@ -43,13 +50,15 @@ def _median_ms(xs) -> float:
     return 1e3 * statistics.median(xs) if xs else float("nan")
 
 
-def run_robot_bench(problems: int = 100, seed: int = 0, compare_roboplan: bool = True) -> dict:
+def run_robot_bench(problems: int = 100, seed: int = 0, compare_roboplan: bool = True, robot: str | None = None) -> dict:
+    """``robot``: a name of ``config/robots`` (default: the WAM)."""
     rng = np.random.default_rng(seed)
-    robot = RobotModel()
+    robot = RobotModel(load_robot_config(robot=robot)) if robot else RobotModel()
     obstacles = cluttered_obstacles(rng)
     scene = CollisionScene(robot, obstacles=obstacles)
     home = np.array(robot.config.home_joints)
-    hq = robot.hand_q(APERTURE)
+    # The WAM's hand at 0.2 m, as the figures before; another hand at its widest search aperture.
+    hq = robot.hand_q(APERTURE if robot.config.name == DEFAULT_ROBOT else robot.config.hand.apertures[0])
     rows: dict[str, str] = {}
 
     # IK on reachable targets: FK of random configurations, the same targets for every solver.
@@ -132,6 +141,18 @@ def run_robot_bench(problems: int = 100, seed: int = 0, compare_roboplan: bool =
     rows["approach path length: median"] = f"{statistics.median(lengths):.3f} rad" if lengths else "-"
     result.update(ours_total_ms=_median_ms(t_total), ours_success=n_ok / max(len(goals), 1))
 
+    vamp_mod = vamp_approach.module_for(robot)
+    if vamp_mod is not None:
+        vamp = _vamp_runs(scene, home, goals, hq, seed)
+        rows["VAMP RRTConnect + simplification + our Coal check, whole call: median"] = f"{_median_ms(vamp['times']):.3f} ms"
+        rows["VAMP success rate (paths our Coal scene passes)"] = f"{vamp['ok'] / max(len(goals), 1):.1%} ({vamp['rejected']} paths failed our check)"
+        rows["VAMP path length: median"] = f"{statistics.median(vamp['lengths']):.3f} rad" if vamp["lengths"] else "-"
+        ratio = _median_ms(t_total) / _median_ms(vamp["times"]) if vamp["times"] else float("nan")
+        rows["ratio ours / VAMP (approach, median time)"] = f"{ratio:.2f}"
+        t_opt = vamp["option_times"]
+        rows["approach with planner: vamp (VAMP, else OMPL), whole call: median"] = f"{_median_ms(t_opt):.3f} ms ({vamp['option_ok']}/{len(goals)} planned, {vamp['option_vamp']} by VAMP)"
+        result.update(vamp_total_ms=_median_ms(vamp["times"]), vamp_success=vamp["ok"] / max(len(goals), 1), vamp_option_ms=_median_ms(t_opt), vamp_option_success=vamp["option_ok"] / max(len(goals), 1))
+        result["vamp_length"] = statistics.median(vamp["lengths"]) if vamp["lengths"] else float("nan")
     rp = _roboplan_runs(robot, obstacles, home, hq, goals, targets, seed) if compare_roboplan else None
     if compare_roboplan:
         if rp is None:
@@ -163,6 +184,13 @@ def run_robot_bench(problems: int = 100, seed: int = 0, compare_roboplan: bool =
         checks.append((f"approach at least {APPROACH_RATIO:g}x as fast as roboplan's, both whole calls (median ratio){why}", have and result["approach_ratio"] >= APPROACH_RATIO))
         checks.append((f"approach success >= roboplan's{why}", have and result["ours_success"] >= result["roboplan_success"]))
         checks.append((f"approach path no longer than roboplan's (medians){why}", have and result["ours_length"] <= result["roboplan_length"]))
+    if vamp_approach.model_name(robot) is not None:
+        have = "vamp_total_ms" in result
+        why = "" if have else " (VAMP not installed: make vamp)"
+        # VAMP is offered where it is faster and its paths pass: the option must plan as often as
+        # OMPL alone, and faster.
+        checks.append((f"approach with planner: vamp plans as often as OMPL alone{why}", have and result["vamp_option_success"] >= result["ours_success"]))
+        checks.append((f"approach with planner: vamp faster than OMPL alone (medians){why}", have and result["vamp_option_ms"] < result["ours_total_ms"]))
     print("targets:")
     for text, ok in checks:
         print(f"  {'met' if ok else 'MISSED'}: {text}")
@@ -177,6 +205,33 @@ def _path_length(path: np.ndarray) -> float:
     return float(np.sum(np.linalg.norm(np.diff(np.asarray(path), axis=0), axis=1)))
 
 
+def _vamp_runs(scene: CollisionScene, home, goals, hq, seed: int) -> dict:
+    """VAMP alone on each problem (its path counted once our Coal scene passes it), then the
+    approach with ``planner="vamp"`` (VAMP, OMPL where VAMP's path fails), each whole call timed."""
+    out = {"times": [], "ok": 0, "rejected": 0, "lengths": [], "option_times": [], "option_ok": 0, "option_vamp": 0}
+    opts = ApproachOptions()
+    step = opts.resolution * float(np.linalg.norm(scene.robot.limits.upper - scene.robot.limits.lower))
+    vamp_approach.plan(scene, home, goals[0], hq, step=step, max_iterations=opts.max_iterations)  # VAMP's first call sets itself up
+    for k, g in enumerate(goals):
+        t = time.perf_counter()
+        pts, msg, _, _ = vamp_approach.plan(scene, home, g, hq, step=step, max_iterations=opts.max_iterations, seed=seed + k)
+        wall = time.perf_counter() - t
+        if pts is not None:
+            out["ok"] += 1
+            out["times"].append(wall)
+            out["lengths"].append(_path_length(pts))
+        elif "Coal" in msg:
+            out["rejected"] += 1
+        t = time.perf_counter()
+        a = plan_approach(scene, home, g, hq, ApproachOptions(seed=seed + k, planner="vamp"))
+        wall = time.perf_counter() - t
+        if a.ok:
+            out["option_ok"] += 1
+            out["option_times"].append(wall)
+            out["option_vamp"] += a.planner == "vamp"
+    return out
+
+
 def _roboplan_runs(robot: RobotModel, obstacles, home, hq, goals, targets, seed):
     import pinocchio as pin
 
@@ -185,7 +240,7 @@ def _roboplan_runs(robot: RobotModel, obstacles, home, hq, goals, targets, seed)
         import roboplan.rrt as rr
     except ImportError:
         return None
-    sc = rc.Scene("wam", rc.loadUrdfSceneDescription(robot.urdf_path))
+    sc = rc.Scene(robot.config.name, rc.loadUrdfSceneDescription(robot.urdf_path, robot.config.package_dirs))
     links = [f.name for f in robot.model.frames if f.type == pin.FrameType.BODY]
     pairs = [(a, b) for i, a in enumerate(links) for b in links[i + 1 :]]
     sc.setCollisions(pairs, False)
@@ -208,6 +263,9 @@ def _roboplan_runs(robot: RobotModel, obstacles, home, hq, goals, targets, seed)
     # Environment bodies touch each other (objects stand on the table): not a robot collision.
     env = ["table"] + [o.name for o in obstacles]
     sc.setCollisions([(a, b) for i, a in enumerate(env) for b in env[i + 1 :]], False)
+    # Links fixed to the base stand where the arm is mounted (the Panda on the table top): never
+    # checked against the table, as in our scene.
+    sc.setCollisions([(f.name, "table") for f in robot.model.frames if f.type == pin.FrameType.BODY and f.parentJoint == 0 and f.name != robot.model.frames[0].name], False)
     sc.addGroup("arm", list(robot.arm_joints))
     opts = rr.RRTOptions()
     opts.group_name = "arm"
@@ -245,11 +303,17 @@ def _roboplan_runs(robot: RobotModel, obstacles, home, hq, goals, targets, seed)
     ik_opts.max_time = 1.0
     solver = rik.SimpleIk(sc, ik_opts)
     solver.setRngSeed(seed)
-    tool = robot.model.frames[robot.tool_id].name
+    frame = robot.model.frames[robot.tool_id]
+    tool, to_tool = frame.name, pin.SE3.Identity()
+    if not robot.model.existFrame(tool) or tool not in open(robot.urdf_path).read():
+        # A tool frame of ours (the Panda's, on its hand's axis): roboplan reaches for its parent
+        # frame, placed where it is when the tool is on the target.
+        parent = robot.model.frames[frame.parentFrame]
+        tool, to_tool = parent.name, frame.placement.inverse() * parent.placement
     root = robot.model.frames[0].name
     ik_times, ik_ok = [], 0
     for X in targets:
-        goal = rc.CartesianConfiguration(root, tool, np.asfortranarray((X_BW * X).homogeneous))
+        goal = rc.CartesianConfiguration(root, tool, np.asfortranarray((X_BW * X * to_tool).homogeneous))
         sol = rc.JointConfiguration(names, home)
         t0 = time.perf_counter()
         reached = solver.solveIk(goal, rc.JointConfiguration(names, home), sol)

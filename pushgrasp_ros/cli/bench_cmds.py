@@ -16,8 +16,8 @@ RAY_BENCHES = ("table1", "execution", "clutter")
 
 def cmd_bench(args) -> int:
     for opt in ("robot", "goal"):
-        if getattr(args, opt) and args.what != "table1" and not (args.what == "execution" and args.three_d):
-            raise UsageError(f"--{opt} applies to bench table1 and execution --3d only, not {args.what}")
+        if getattr(args, opt) and args.what not in ("table1", *(("robot",) if opt == "robot" else ())) and not (args.what == "execution" and args.three_d):
+            raise UsageError(f"--{opt} applies to bench table1{', robot' if opt == 'robot' else ''} and execution --3d only, not {args.what}")
     goals = [g.strip() for g in (args.goal or "").split(",") if g.strip()]
     if args.what == "table1" and len(goals) > 1:
         raise UsageError("--goal: bench table1 takes one goal (execution --3d takes a comma-separated list)")
@@ -42,7 +42,7 @@ def cmd_bench(args) -> int:
     if args.what == "robot":
         from pushgrasp_ros.bench.robot import run_robot_bench
 
-        return 0 if run_robot_bench(problems=args.problems, seed=args.seed, compare_roboplan=not args.no_roboplan)["met"] else 1
+        return 0 if run_robot_bench(problems=args.problems, seed=args.seed, compare_roboplan=not args.no_roboplan, robot=args.robot)["met"] else 1
     if args.what == "service":
         from pushgrasp_ros.bench.service import run_service_bench
 
@@ -145,7 +145,7 @@ def register(sub) -> None:
     p.add_argument("--requests", type=int_in("--requests", 1, 100_000), default=30, help="service: back-to-back requests")
     p.add_argument("--seed", type=SEED, default=0)
     p.add_argument("--no-roboplan", action="store_true", help="robot: skip the roboplan comparison")
-    p.add_argument("--robot", choices=robot_names(), default=None, help="table1, execution --3d: the robot (default wam_barrett; the paper's targets are the WAM's)")
+    p.add_argument("--robot", choices=robot_names(), default=None, help="table1, robot, execution --3d: the robot (default wam_barrett; the paper's targets are the WAM's)")
     p.add_argument("--goal", default=None, help="table1: the goal, a catalog entry (default juice_bottle, the paper's); execution --3d: one or more, comma-separated")
     tiers = ["high", "dense", "shelf", "front"]  # bench.clutter.TIERS, not imported: --help loads no planner
     p.add_argument("--tiers", nargs="+", choices=tiers, default=tiers, help="clutter: the tiers (default: all)")

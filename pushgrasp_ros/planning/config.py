@@ -15,7 +15,7 @@ _SCHEMA = {
     "samples": {"default", "fresh"},
     "budget": {"time", "max_full_checks", "ik_restarts", "fallback_time", "max_sample_poses"},
     "grasp": {"lift_height", "min_capture_estimate"},
-    "approach": {"time_limit", "max_iterations"},
+    "approach": {"time_limit", "max_iterations", "planner"},
     "trajectory": {"push_speed", "push_accel"},
     "safety": {"clearance", "arm_table_clearance", "max_collision_risk", "collision_draws", "support_friction"},
 }
@@ -47,7 +47,10 @@ def load_planner_config(path: str | Path | None = None) -> PlannerOptions:
             support_friction=float(g("safety", "support_friction", base.support_friction)),
             lift_height=float(g("grasp", "lift_height", base.lift_height)),
             min_capture_estimate=float(g("grasp", "min_capture_estimate", base.min_capture_estimate)),
-            approach=replace(base.approach, time_limit=float(g("approach", "time_limit", base.approach.time_limit)), max_iterations=int(g("approach", "max_iterations", base.approach.max_iterations))),
+            approach=replace(
+                base.approach, time_limit=float(g("approach", "time_limit", base.approach.time_limit)), max_iterations=int(g("approach", "max_iterations", base.approach.max_iterations)),
+                planner=str(g("approach", "planner", base.approach.planner)),
+            ),  # fmt: skip
             trajectory=replace(base.trajectory, push_speed=float(g("trajectory", "push_speed", base.trajectory.push_speed)), push_accel=float(g("trajectory", "push_accel", base.trajectory.push_accel))),
         )
     except (TypeError, ValueError) as exc:

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from pushgrasp_ros.capture.store import RegionStore
 from pushgrasp_ros.catalog import DEFAULT_TOLERANCE, load_catalog
-from pushgrasp_ros.config import load_capture_config
+from pushgrasp_ros.config import ConfigError, load_capture_config
 from pushgrasp_ros.planning.config import load_planner_config
 from pushgrasp_ros.planning.planner import Planner
 from pushgrasp_ros.robot.config import RobotConfig, load_robot_config
@@ -43,6 +43,11 @@ def build_planner(
         config = scene_config or load_robot_config(robot_config, robot)
         robot_model = RobotModel(config)
     options = load_planner_config(planner_config)
+    if options.approach.planner == "vamp":
+        from pushgrasp_ros.robot import vamp_approach
+
+        if (why := vamp_approach.unavailable(robot_model)) is not None:
+            raise ConfigError(f"{planner_config or 'planner config'}: approach.planner: vamp: {why}")
     bounds, grid = load_capture_config(capture_config)
     cat = None if catalog == NO_CATALOG else load_catalog(catalog, catalog_tolerance)
     store = RegionStore(bounds, grid, robot_model.hand, cache_dir, progress_factory=progress_factory, on_done=on_region_done)

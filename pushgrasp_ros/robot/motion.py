@@ -45,6 +45,9 @@ def seed_ompl(seed: int) -> int:
 
 #: ``ApproachOptions.shortcut``'s choices.
 SHORTCUTS = ("farthest", "rope")
+#: ``ApproachOptions.planner``'s choices: OMPL's RRTConnect, or VAMP's for the arms it models
+#: (:mod:`pushgrasp_ros.robot.vamp_approach`; its path checked in our scene, OMPL where it fails).
+PLANNERS = ("ompl", "vamp")
 
 
 class ApproachStatus(enum.Enum):
@@ -67,7 +70,8 @@ class ApproachOptions:
     to the farthest later state that a valid motion reaches, :func:`farthest_shortcuts`;
     ``"rope"``: OMPL PathSimplifier's ropeShortcutPath, 4 % shorter paths on ``bench robot``'s
     problems in about twice the time); seed: OMPL's seed, set before every plan (see
-    :func:`seed_ompl`).
+    :func:`seed_ompl`); planner: ``"ompl"``, or ``"vamp"``: VAMP's RRTConnect first, for an arm
+    VAMP models, its path used only where our Coal scene passes it, OMPL's otherwise.
     """
 
     time_limit: float = 1.0
@@ -77,12 +81,15 @@ class ApproachOptions:
     simplify: bool = True
     shortcut: str = "farthest"
     seed: int = 0
+    planner: str = "ompl"
 
     def __post_init__(self) -> None:
         if not (self.time_limit > 0 and self.max_iterations > 0 and 0 < self.resolution <= 0.05):
             raise ValueError("ApproachOptions: time_limit and max_iterations must be > 0, resolution in (0, 0.05]")
         if self.shortcut not in SHORTCUTS:
             raise ValueError(f"ApproachOptions: shortcut must be one of {SHORTCUTS}, got {self.shortcut!r}")
+        if self.planner not in PLANNERS:
+            raise ValueError(f"ApproachOptions: planner must be one of {PLANNERS}, got {self.planner!r}")
 
 
 @dataclass(frozen=True)
@@ -92,6 +99,7 @@ class ApproachResult:
     solve_time: float  # s
     simplify_time: float  # s
     message: str
+    planner: str = "ompl"  # which planner's path this is
 
     @property
     def ok(self) -> bool:
@@ -148,6 +156,15 @@ def plan_approach(
             hits = scene.collisions(full) or [("robot", "an obstacle")]
             return ApproachResult(status, np.zeros((0, robot.n_arm)), 0.0, 0.0, f"{name} configuration in collision: " + ", ".join(f"{a}-{b}" for a, b in hits))
 
+    tried = ""
+    if opts.planner == "vamp":
+        from pushgrasp_ros.robot import vamp_approach
+
+        step = opts.resolution * float(np.linalg.norm(robot.limits.upper - robot.limits.lower))  # OMPL's motion check spacing
+        pts, msg, t_solve, t_simp = vamp_approach.plan(scene, start, goal, hq, step=step, max_iterations=opts.max_iterations, seed=opts.seed, simplify=opts.simplify)
+        if pts is not None:
+            return ApproachResult(ApproachStatus.SUCCESS, pts, t_solve, t_simp, msg, planner="vamp")
+        tried = f"{msg}; "
     seed_ompl(opts.seed)
     space = ob.RealVectorStateSpace(robot.n_arm)
     bounds = ob.RealVectorBounds(robot.n_arm)
@@ -187,7 +204,7 @@ def plan_approach(
     solved = ss.solve(ob.PlannerTerminationCondition(stop))
     t_solve = time.perf_counter() - t0
     if not solved or not ss.haveExactSolutionPath():
-        return ApproachResult(ApproachStatus.NO_PATH, np.zeros((0, robot.n_arm)), t_solve, 0.0, f"RRTConnect found no path within {limit:.3g} s / {opts.max_iterations} iterations")
+        return ApproachResult(ApproachStatus.NO_PATH, np.zeros((0, robot.n_arm)), t_solve, 0.0, f"{tried}RRTConnect found no path within {limit:.3g} s / {opts.max_iterations} iterations")
     t1 = time.perf_counter()
     path = ss.getSolutionPath()
     states = [path.getState(k) for k in range(path.getStateCount())]
@@ -201,4 +218,4 @@ def plan_approach(
         states = [path.getState(k) for k in range(path.getStateCount())]
     pts = np.array([[s[i] for i in range(robot.n_arm)] for s in states])
     t_simp = time.perf_counter() - t1
-    return ApproachResult(ApproachStatus.SUCCESS, pts, t_solve, t_simp, f"{len(pts)} waypoints")
+    return ApproachResult(ApproachStatus.SUCCESS, pts, t_solve, t_simp, f"{tried}{len(pts)} waypoints")
