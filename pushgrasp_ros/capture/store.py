@@ -63,10 +63,18 @@ class _Job:
     priority: int = WARM
     seconds: float = 0.0
     loaded: bool = False
+    started: bool = False  # a worker has taken it (a job queued again at a higher priority runs once)
 
 
 class RegionStore:
-    """Thread-safe capture-region provider with a background worker."""
+    """Thread-safe capture-region provider with background workers.
+
+    One worker computes the queued regions one at a time, most urgent first.  A request's own
+    region (``REQUEST``) never waits behind a region nobody waits for (``AHEAD``, ``WARM``) that
+    the worker has already begun: a second worker takes ``REQUEST`` jobs alone, beside it, and the
+    background one, at its nicer OS priority, yields the cores.  (Before, a never-seen box asked
+    for right after another waited for the other's spare apertures: up to 0.8 s of a 1.8 s answer.)
+    """
 
     def __init__(
         self,
@@ -93,7 +101,7 @@ class RegionStore:
         self._queue: list[tuple[int, int, tuple[ObjectSpec, float]]] = []
         self._seq = itertools.count()
         self._cv = threading.Condition()
-        self._thread: threading.Thread | None = None
+        self._threads: list[threading.Thread] = []
         self._closed = False
 
     # ------------------------------------------------------------------
@@ -104,17 +112,19 @@ class RegionStore:
         )  # fmt: skip
         return region
 
-    def _run(self) -> None:
+    def _run(self, urgent: bool = False) -> None:
+        """The worker's loop; ``urgent``: take ``REQUEST`` jobs only (the second worker)."""
         while True:
             with self._cv:
-                while not self._queue and not self._closed:
+                while not self._closed and not (self._queue and (not urgent or self._queue[0][0] <= REQUEST)):
                     self._cv.wait()
                 if self._closed:
                     return
                 _, _, key = heapq.heappop(self._queue)
                 job = self._jobs.get(key)
-                if job is None or job.done.is_set():
-                    continue  # queued twice (priority raised): already done, maybe forgotten since
+                if job is None or job.done.is_set() or job.started:
+                    continue  # queued twice (priority raised): taken already, maybe done and forgotten since
+                job.started = True
             t = time.perf_counter()
             niceness = 0 if job.priority <= REQUEST else BACKGROUND_NICENESS
             try:
@@ -146,9 +156,10 @@ class RegionStore:
         with self._cv:
             if self._closed:
                 raise RuntimeError("region store is shut down")
-            if self._thread is None:
-                self._thread = threading.Thread(target=self._run, name="pushgrasp_regions", daemon=True)
-                self._thread.start()
+            if not self._threads:
+                for urgent, name in ((False, "pushgrasp_regions"), (True, "pushgrasp_regions_urgent")):
+                    self._threads.append(threading.Thread(target=self._run, args=(urgent,), name=name, daemon=True))
+                    self._threads[-1].start()
             queued = False
             for a in apertures:
                 key = (obj, float(a))
@@ -165,7 +176,7 @@ class RegionStore:
                 self._jobs.move_to_end(key)
                 jobs.append(job)
             if queued:  # a request whose regions are all in memory wakes no worker (a GIL hand-over a plan)
-                self._cv.notify()
+                self._cv.notify_all()  # both: the urgent worker takes a request's job when the other is busy
         return jobs
 
     def regions(self, obj: ObjectSpec, apertures, deadline: Deadline | None = None) -> dict[float, CaptureRegion]:

@@ -112,3 +112,42 @@ def test_a_background_region_is_the_same_region_computed_by_nicer_threads():
     if sys.platform.startswith("linux"):
         assert all(after == min(19, before + 5) for _, before, after in seen)
         assert os.getpriority(os.PRIO_PROCESS, threading.get_native_id()) == me
+
+
+def test_a_requests_region_does_not_wait_behind_a_background_one_already_begun(tmp_path, monkeypatch):
+    """A region nobody waits for (the catalog's warm-up, a progressive request's later apertures) that a
+    worker has begun does not hold up a request's own: a second worker takes it.  The background one is
+    held until the request has its region; a job raised to the request's priority while it runs is
+    computed once."""
+    import threading
+
+    from pushgrasp_ros.capture import store as store_mod
+    from pushgrasp_ros.capture.store import AHEAD, WARM, RegionStore
+    from pushgrasp_ros.deadline import Deadline
+
+    box = parse_object_spec("box:x=0.06,y=0.08,z=0.12")
+    release, started, calls = threading.Event(), threading.Event(), []
+    real = store_mod.get_capture_region
+
+    def fake(obj, aperture, **kw):
+        calls.append((obj, aperture))
+        if obj == box:  # the background job: held until the test lets it go
+            started.set()
+            assert release.wait(30.0)
+        return real(obj, aperture, **kw)
+
+    monkeypatch.setattr(store_mod, "get_capture_region", fake)
+    store = RegionStore(grid=GRID, cache_dir=tmp_path, workers=1)
+    try:
+        store.submit(box, [0.2], WARM)
+        assert started.wait(30.0)
+        got = store.regions(BOTTLE, [0.2], Deadline.after(30.0))  # RegionsNotReady after 30 s before
+        assert got[0.2].valid.any() and not release.is_set()
+        store.submit(box, [0.2], AHEAD)  # raised while it runs: queued again, and taken by neither worker
+        release.set()
+        assert store.regions(box, [0.2], Deadline.after(30.0))[0.2] is not None
+        assert store.wait_idle(30.0)
+    finally:
+        release.set()
+        store.close()
+    assert calls.count((box, 0.2)) == 1 and calls.count((BOTTLE, 0.2)) == 1
