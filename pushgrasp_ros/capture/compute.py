@@ -147,6 +147,24 @@ def holds_nothing(hand: PlanarHand, footprint) -> bool:
     return float(poly[:, 0].max()) < palm_front + inradius - 0.005
 
 
+#: A sparse probe's grid against the region's: this many times the lateral spacing, twice the
+#: orientation spacing (about a tenth of the lines).
+PROBE_DY, PROBE_DTHETA = 5, 2
+
+
+def likely_empty(obj: ObjectSpec, aperture: float, *, bounds=None, grid=None, hand=None, workers: int | None = None) -> bool:
+    """Whether the region at ``aperture`` probably captures nothing: the hand holds nothing by its
+    geometry (:func:`holds_nothing`, certain), or a sparse probe of its lines (:data:`PROBE_DY`,
+    :data:`PROBE_DTHETA`; not cached) captures none.  A guess for the order in which a request
+    computes its regions, never a region: the region itself is computed in full."""
+    grid = grid or GridOptions()
+    geometry = hand or BarrettHandGeometry()
+    if holds_nothing(planar_hand(aperture, geometry), obj.footprint()):
+        return True
+    sparse = GridOptions(dmax=grid.dmax, dy=min(0.05, grid.dy * PROBE_DY), dtheta=min(math.radians(45), grid.dtheta * PROBE_DTHETA))
+    return not compute_capture_region(obj, aperture, bounds=bounds, grid=sparse, hand=geometry, workers=workers).valid.any()
+
+
 def _lower_this_thread(niceness: int) -> None:
     """Raise this thread's nice value by ``niceness`` (Linux: per thread; elsewhere nothing)."""
     if niceness > 0 and sys.platform.startswith("linux"):

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from pushgrasp_ros.capture.cache import default_cache_dir, get_capture_region, region_key, region_path
+from pushgrasp_ros.capture.compute import likely_empty
 from pushgrasp_ros.capture.region import CaptureRegion, GridOptions, ParameterBounds
 from pushgrasp_ros.deadline import Deadline
 from pushgrasp_ros.hand import metres
@@ -233,6 +234,15 @@ class RegionStore:
             return
         for key in [k for k, j in self._jobs.items() if j.done.is_set()][:extra]:
             del self._jobs[key]
+
+    def likely_empty(self, obj: ObjectSpec, aperture: float) -> bool:
+        """Whether the region at ``aperture`` probably captures nothing (:func:`~pushgrasp_ros.capture.compute.likely_empty`;
+        a region at hand answers for itself)."""
+        with self._cv:
+            job = self._jobs.get((obj, float(aperture)))
+        if job is not None and job.done.is_set() and job.error is None and job.region is not None:
+            return not job.region.valid.any()
+        return likely_empty(obj, float(aperture), bounds=self.bounds, grid=self.grid, hand=self.hand, workers=self.workers)
 
     def at_hand(self, obj: ObjectSpec, aperture: float) -> bool:
         """Whether the region is in memory or in the disk cache (a load, not a computation)."""

@@ -243,7 +243,7 @@ class Planner:
         deadline = deadline or Deadline.after(options.time_budget, cancel, start=t0, progress=progress)
         if deadline.passed():  # cancelled, or a shared deadline spent: nothing to start
             return _finish(PlanResult(Outcome.TIMEOUT, f"{deadline.why()} before planning {goal or scene.goal!r}", kind, 0.0), t0, timing)
-        spec, steps = self._progressive(scene, goal) if own and task.needs_regions else (None, [None])
+        spec, steps = self._progressive(scene, goal, deadline) if own and task.needs_regions else (None, [None])
         for k, apertures in enumerate(steps):
             if apertures is not None and k < len(steps) - 1 and self._holds_nothing(spec, apertures[-1], deadline, timing):
                 continue  # this step's new region is empty: the step before's answer again
@@ -259,7 +259,7 @@ class Planner:
             deadline.progress.best = max(deadline.progress.best, float(result.success_estimate or 0.0))
         return _finish(result, t0, timing)
 
-    def _progressive(self, scene: Scene, goal: str | None) -> tuple[ObjectSpec | None, list]:
+    def _progressive(self, scene: Scene, goal: str | None, deadline: Deadline) -> tuple[ObjectSpec | None, list]:
         """The goal's spec and the aperture sets to plan on in turn: ``[None]`` (all at once) unless some of its regions must be
         computed; then the search starts as soon as the first one is ready and stops at the first plan found, each
         step adding one aperture in the search's order (its regions queued at once, computed one after another)."""
@@ -271,11 +271,18 @@ class Planner:
             return None, [None]  # the context names the problem
         if len(aps) < 2 or all(self.store.at_hand(spec, a) for a in aps):
             return None, [None]
+        # The widest apertures that probably hold nothing (a sparse probe of their lines: a tenth of the
+        # cost) go last: a 5 x 12 cm box's region at 0.30 m took 0.9 s to capture nothing.  The last
+        # step plans on every aperture, so nothing is left out of the answer.
+        lead = 0
+        while lead < len(aps) - 1 and not deadline.passed() and not self.store.at_hand(spec, aps[lead]) and self.store.likely_empty(spec, aps[lead]):
+            lead += 1
+        order = [*aps[lead:], *aps[:lead]]
         # The first aperture's region now; the others behind it at a lower OS priority, so that the
         # search on the first ones keeps its core (each raised to the front when a step waits for it).
-        self.store.submit(spec, aps[:1])
-        self.store.submit(spec, aps[1:], AHEAD)
-        return spec, [aps[: k + 1] for k in range(len(aps))]
+        self.store.submit(spec, order[:1])
+        self.store.submit(spec, order[1:], AHEAD)
+        return spec, [order[: k + 1] for k in range(len(order))]
 
     def _holds_nothing(self, spec: ObjectSpec, aperture: float, deadline: Deadline, timing: dict) -> bool:
         """Whether the region at ``aperture`` (waited for until ``deadline``) captures no pose at all.

@@ -186,3 +186,29 @@ def test_the_largest_allowed_request_is_answered_within_its_budget(planner):
     res = planner.plan(crowd(500), seed=0)
     assert res.outcome is Outcome.INVALID_INPUT
     assert "32000 sample poses, more than the limit of 1000 (max_sample_poses)" in res.message
+
+
+def test_a_cold_request_leaves_the_apertures_that_probably_hold_nothing_for_last(planner, tmp_path, computed):
+    """A 5 x 12 cm box captures nothing at the widest aperture, though the hand's geometry alone does not say
+    so (its region took 0.9 s to find that out): a sparse probe of its lines sees it, and the request
+    computes and plans on the next aperture first.  The full region, computed behind it, is indeed empty."""
+    from pushgrasp_ros.capture.compute import holds_nothing, likely_empty
+    from pushgrasp_ros.hand.barrett import planar_hand
+
+    store = fresh_store(planner, tmp_path)
+    s = box_scene(0.0497, 0.1199)
+    spec = s.object("goal").spec
+    aps = planner.apertures(spec)
+    assert not holds_nothing(planar_hand(aps[0], planner.robot.hand), spec.footprint())
+    assert likely_empty(spec, aps[0], bounds=planner.bounds, grid=planner.grid, hand=planner.robot.hand)
+    planner.options = replace(planner.options, time_budget=60.0)
+    try:
+        res = planner.plan(s, seed=0)
+    finally:
+        planner.options = replace(planner.options, time_budget=5.0)
+    assert res.outcome is Outcome.SUCCESS, res.message
+    assert computed[0] == (spec, aps[1]), computed  # the second aperture first: the first went last
+    assert f"the first 1 of {len(aps)} apertures" in res.message
+    assert store.wait_idle(timeout=120)
+    assert not store.regions(spec, [aps[0]], None)[aps[0]].valid.any()
+    assert (spec, aps[0]) in computed  # computed in full, behind the others
