@@ -152,15 +152,18 @@ def holds_nothing(hand: PlanarHand, footprint) -> bool:
 PROBE_DY, PROBE_DTHETA = 5, 2
 
 
-def likely_empty(obj: ObjectSpec, aperture: float, *, bounds=None, grid=None, hand=None, workers: int | None = None) -> bool:
+def likely_empty(obj: ObjectSpec, aperture: float, *, bounds=None, grid=None, hand=None, workers: int | None = None, probe: bool = True) -> bool:
     """Whether the region at ``aperture`` probably captures nothing: the hand holds nothing by its
-    geometry (:func:`holds_nothing`, certain), or a sparse probe of its lines (:data:`PROBE_DY`,
-    :data:`PROBE_DTHETA`; not cached) captures none.  A guess for the order in which a request
-    computes its regions, never a region: the region itself is computed in full."""
+    geometry (:func:`holds_nothing`, certain), or (``probe``) a sparse probe of its lines
+    (:data:`PROBE_DY`, :data:`PROBE_DTHETA`; not cached, about a tenth of the region's cost) captures
+    none.  A guess for the order in which a request computes its regions, never a region: the region
+    itself is computed in full."""
     grid = grid or GridOptions()
     geometry = hand or BarrettHandGeometry()
     if holds_nothing(planar_hand(aperture, geometry), obj.footprint()):
         return True
+    if not probe:
+        return False
     sparse = GridOptions(dmax=grid.dmax, dy=min(0.05, grid.dy * PROBE_DY), dtheta=min(math.radians(45), grid.dtheta * PROBE_DTHETA))
     return not compute_capture_region(obj, aperture, bounds=bounds, grid=sparse, hand=geometry, workers=workers).valid.any()
 

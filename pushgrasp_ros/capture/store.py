@@ -235,14 +235,14 @@ class RegionStore:
         for key in [k for k, j in self._jobs.items() if j.done.is_set()][:extra]:
             del self._jobs[key]
 
-    def likely_empty(self, obj: ObjectSpec, aperture: float) -> bool:
+    def likely_empty(self, obj: ObjectSpec, aperture: float, probe: bool = True) -> bool:
         """Whether the region at ``aperture`` probably captures nothing (:func:`~pushgrasp_ros.capture.compute.likely_empty`;
         a region at hand answers for itself)."""
         with self._cv:
             job = self._jobs.get((obj, float(aperture)))
         if job is not None and job.done.is_set() and job.error is None and job.region is not None:
             return not job.region.valid.any()
-        return likely_empty(obj, float(aperture), bounds=self.bounds, grid=self.grid, hand=self.hand, workers=self.workers)
+        return likely_empty(obj, float(aperture), bounds=self.bounds, grid=self.grid, hand=self.hand, workers=self.workers, probe=probe)
 
     def at_hand(self, obj: ObjectSpec, aperture: float) -> bool:
         """Whether the region is in memory or in the disk cache (a load, not a computation)."""

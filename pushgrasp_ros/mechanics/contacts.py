@@ -99,6 +99,27 @@ class HandContactModel:
             return -1.0
         return min(gap, float(d_end.min()))
 
+    def min_gaps(self, poses: np.ndarray) -> np.ndarray:
+        """:meth:`min_gap` of each object pose [n, 3] at once (the same terms, as arrays: a plan's
+        1000 fresh samples of a box in 1 ms where the loop took 100)."""
+        poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+        if self.footprint.is_round:
+            c = poses[:, None, :2]
+            q, _ = _point_segment(c, self.p0[None], self.p1[None])  # [n, k, 2]
+            return np.min(np.hypot(*(c - q).transpose(2, 0, 1)) - self.footprint.radius - self.radius[None], axis=1)
+        cs, sn, o = np.cos(poses[:, 2])[:, None], np.sin(poses[:, 2])[:, None], poses[:, None, :2]
+        V = self.footprint.vertex_array
+        v = np.stack([V[None, :, 0] * cs - V[None, :, 1] * sn, V[None, :, 0] * sn + V[None, :, 1] * cs], axis=-1) + o  # [n, m, 2]
+        q, _ = _point_segment(v[:, :, None, :], self.p0[None, None], self.p1[None, None])  # [n, m, k, 2]
+        gap = np.min(np.linalg.norm(v[:, :, None, :] - q, axis=-1) - self.radius, axis=(1, 2))
+        a, b = v, np.roll(v, -1, axis=1)
+        q2, _ = _point_segment(self.ends[None, :, None, :], a[:, None], b[:, None])  # [n, 2k, m, 2]
+        d_end = np.min(np.linalg.norm(self.ends[None, :, None, :] - q2, axis=-1) - self.end_radius[None, :, None], axis=(1, 2))
+        d = self.ends[None] - o  # [n, 2k, 2]: the capsules' ends in each pose's object frame
+        local = np.stack([d[..., 0] * cs + d[..., 1] * sn, -d[..., 0] * sn + d[..., 1] * cs], axis=-1)
+        inside = self.footprint.contains(local.reshape(-1, 2)).reshape(len(poses), -1).any(axis=1)
+        return np.where(inside, -1.0, np.minimum(gap, d_end))
+
     def footprint_contains_world(self, pts: np.ndarray, R: np.ndarray, o: np.ndarray) -> np.ndarray:
         return self.footprint.contains((pts - o) @ R)
 

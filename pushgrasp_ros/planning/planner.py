@@ -271,11 +271,12 @@ class Planner:
             return None, [None]  # the context names the problem
         if len(aps) < 2 or all(self.store.at_hand(spec, a) for a in aps):
             return None, [None]
-        # The widest apertures that probably hold nothing (a sparse probe of their lines: a tenth of the
-        # cost) go last: a 5 x 12 cm box's region at 0.30 m took 0.9 s to capture nothing.  The last
-        # step plans on every aperture, so nothing is left out of the answer.
+        # The widest apertures that hold nothing go last: those the hand's geometry rules out, and the
+        # widest of all where a sparse probe of its lines (a tenth of its cost) captures nothing (a 5 x 12 cm
+        # box's region at 0.30 m took 0.9 s to capture nothing).  The last step plans on every aperture,
+        # so nothing is left out of the answer.
         lead = 0
-        while lead < len(aps) - 1 and not deadline.passed() and not self.store.at_hand(spec, aps[lead]) and self.store.likely_empty(spec, aps[lead]):
+        while lead < len(aps) - 1 and not deadline.passed() and not self.store.at_hand(spec, aps[lead]) and self.store.likely_empty(spec, aps[lead], probe=lead == 0):
             lead += 1
         order = [*aps[lead:], *aps[:lead]]
         # The first aperture's region now; the others behind it at a lower OS priority, so that the

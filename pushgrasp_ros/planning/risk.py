@@ -215,4 +215,4 @@ def start_overlap(hand, footprint, poses_hand: np.ndarray) -> float:
         t = np.clip(np.sum((c - p0) * d, axis=-1) / np.maximum(np.sum(d * d, axis=-1), 1e-18), 0.0, 1.0)
         gap = np.linalg.norm(c - (p0 + t[..., None] * d), axis=-1) - footprint.radius - contact.radius[None]
         return float(np.mean(gap.min(axis=1) < 0.0))
-    return float(np.mean([contact.min_gap(p) < 0.0 for p in poses_hand]))
+    return float(np.mean(contact.min_gaps(poses_hand) < 0.0))

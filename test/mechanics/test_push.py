@@ -93,3 +93,22 @@ def test_options_validate():
         PushOptions(mu_c=-1)
     with pytest.raises(ValueError, match="step"):
         PushOptions(step=0.0)
+
+
+@pytest.mark.parametrize("spec", ["box", "box:x=0.05,y=0.12,z=0.1", "bottle"])
+def test_the_batched_gaps_are_each_poses_gap(spec):
+    """``min_gaps`` (a plan's start overlap of 1000 fresh samples) is ``min_gap`` of each pose: the same
+    sign everywhere, the same value to round-off; poses overlapping, touching and clear of the hand."""
+    from pushgrasp_ros.hand.barrett import BarrettHandGeometry
+    from pushgrasp_ros.mechanics.contacts import HandContactModel
+
+    rng = np.random.default_rng(5)
+    for a in (0.12, 0.30):
+        hand = planar_hand(a, BarrettHandGeometry())
+        model = HandContactModel(*hand.segments(), parse_object_spec(spec).footprint())
+        poses = np.column_stack([rng.uniform(-0.05, 0.3, 400), rng.uniform(-0.2, 0.2, 400), rng.uniform(-np.pi, np.pi, 400)])
+        one = np.array([model.min_gap(p) for p in poses])
+        many = model.min_gaps(poses)
+        assert 0.1 < np.mean(one < 0) < 0.9  # both kinds present
+        np.testing.assert_allclose(many, one, rtol=0, atol=1e-12)
+        assert np.array_equal(many < 0, one < 0)
