@@ -25,7 +25,7 @@ from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
 from pushgrasp_ros.robot.config import DEFAULT_ROBOT, load_robot_config
 from pushgrasp_ros.robot.ik import IKOptions, cartesian_path_ik, solve_ik, solve_ik_batch
 from pushgrasp_ros.robot.model import RobotModel, push_tool_pose
-from pushgrasp_ros.robot.motion import ApproachOptions, plan_approach
+from pushgrasp_ros.robot.motion import ApproachOptions, edge_step, plan_approach
 from pushgrasp_ros.shapes import Box
 
 APERTURE = 0.2
@@ -210,7 +210,7 @@ def _vamp_runs(scene: CollisionScene, home, goals, hq, seed: int) -> dict:
     approach with ``planner="vamp"`` (VAMP, OMPL where VAMP's path fails), each whole call timed."""
     out = {"times": [], "ok": 0, "rejected": 0, "lengths": [], "option_times": [], "option_ok": 0, "option_vamp": 0}
     opts = ApproachOptions()
-    step = opts.resolution * float(np.linalg.norm(scene.robot.limits.upper - scene.robot.limits.lower))
+    step = edge_step(scene.robot, opts)
     vamp_approach.plan(scene, home, goals[0], hq, step=step, max_iterations=opts.max_iterations)  # VAMP's first call sets itself up
     for k, g in enumerate(goals):
         t = time.perf_counter()

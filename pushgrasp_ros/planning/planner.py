@@ -262,7 +262,8 @@ class Planner:
     def _progressive(self, scene: Scene, goal: str | None, deadline: Deadline) -> tuple[ObjectSpec | None, list]:
         """The goal's spec and the aperture sets to plan on in turn: ``[None]`` (all at once) unless some of its regions must be
         computed; then the search starts as soon as the first one is ready and stops at the first plan found, each
-        step adding one aperture in the search's order (its regions queued at once, computed one after another)."""
+        step adding one aperture in the search's order, the widest ones that hold nothing moved last (its regions
+        queued at once, computed one after another)."""
         try:
             gid = goal or scene.goal
             spec = self.snap(scene, gid)[0].object(gid).spec

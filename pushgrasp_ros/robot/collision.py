@@ -213,6 +213,16 @@ class CollisionScene:
         return table_only, parts
 
     @property
+    def include_table(self) -> bool:
+        """Whether the table is one of this scene's world objects."""
+        return self._include_table
+
+    @property
+    def arm_table_clearance(self) -> float:
+        """The slab over the table top (m) that the arm's links keep clear of (0: none)."""
+        return self._arm_table_clearance
+
+    @property
     def gmodel(self) -> pin.GeometryModel:
         """The robot's shapes and every world object's, each robot shape paired with each object."""
         if self._gmodel is None:

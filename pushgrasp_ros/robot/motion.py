@@ -92,6 +92,12 @@ class ApproachOptions:
             raise ValueError(f"ApproachOptions: planner must be one of {PLANNERS}, got {self.planner!r}")
 
 
+def edge_step(robot, options: ApproachOptions) -> float:
+    """The joint-space spacing (rad, Euclidean) at which OMPL's motion validator checks an edge:
+    ``resolution`` of the arm's joint space's extent; VAMP's paths are checked at it too."""
+    return options.resolution * float(np.linalg.norm(robot.limits.upper - robot.limits.lower))
+
+
 @dataclass(frozen=True)
 class ApproachResult:
     status: ApproachStatus
@@ -160,8 +166,7 @@ def plan_approach(
     if opts.planner == "vamp":
         from pushgrasp_ros.robot import vamp_approach
 
-        step = opts.resolution * float(np.linalg.norm(robot.limits.upper - robot.limits.lower))  # OMPL's motion check spacing
-        pts, msg, t_solve, t_simp = vamp_approach.plan(scene, start, goal, hq, step=step, max_iterations=opts.max_iterations, seed=opts.seed, simplify=opts.simplify)
+        pts, msg, t_solve, t_simp = vamp_approach.plan(scene, start, goal, hq, step=edge_step(robot, opts), max_iterations=opts.max_iterations, seed=opts.seed, simplify=opts.simplify)
         if pts is not None:
             return ApproachResult(ApproachStatus.SUCCESS, pts, t_solve, t_simp, msg, planner="vamp")
         tried = f"{msg}; "

@@ -94,14 +94,14 @@ def environment(scene: CollisionScene, mod=None, padding: float | None = None):
     env = vamp.Environment()
     X_BW = robot.X_BW
     t = scene.table
-    top = t.height + getattr(scene, "_arm_table_clearance", 0.0)
+    top = t.height + scene.arm_table_clearance
     bottom = t.height - t.thickness
 
     def place(x, y, z, yaw):
         X = X_BW * pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, yaw), np.array([x, y, z]))
         return X.translation.tolist(), pin.rpy.matrixToRpy(X.rotation).tolist()
 
-    if getattr(scene, "_include_table", True):
+    if scene.include_table:
         # The table in the world frame, minus a square of half-width h around the base (x0, y0).
         h = _base_hole(mod, robot.config.home_joints)
         x0, y0 = robot.X_WB.translation[:2]

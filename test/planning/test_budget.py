@@ -119,6 +119,8 @@ def test_a_store_swapped_in_serves_every_region_the_plan_reads(tmp_path):
     assert res.outcome is Outcome.SUCCESS, res.message
     spec = s.object("goal").spec
     assert spec in p.store.known_specs() and spec not in first.known_specs()
+    # Its later apertures go on in the background: done before the next test counts what is computed.
+    assert p.store.wait_idle(timeout=120)
 
 
 def test_a_budget_too_small_for_the_regions_answers_timeout_naming_them(planner, tmp_path, computed):
@@ -141,7 +143,7 @@ def test_a_budget_too_small_for_the_regions_answers_timeout_naming_them(planner,
     assert len(list(tmp_path.glob("capture-box-*.npz"))) == len(planner.apertures(s.object("goal").spec))
     computed.clear()
     res = planner.plan(s, seed=0)
-    assert "not ready" not in res.message and not computed, "the next request loads what the background computed"
+    assert "not ready" not in res.message and not computed, f"the next request loads what the background computed: {computed} {res.message}"
 
 
 def test_a_jittered_catalog_object_uses_the_catalog_regions(planner, tmp_path, computed):

@@ -10,7 +10,7 @@ from pushgrasp_ros.robot import vamp_approach
 from pushgrasp_ros.robot.collision import CollisionScene, Obstacle
 from pushgrasp_ros.robot.config import load_robot_config
 from pushgrasp_ros.robot.model import RobotModel
-from pushgrasp_ros.robot.motion import ApproachOptions, plan_approach
+from pushgrasp_ros.robot.motion import ApproachOptions, edge_step, plan_approach
 
 needs_vamp = pytest.mark.skipif(not vamp_approach.available(), reason="VAMP is not installed (make vamp; third_party/vamp/build.py)")
 
@@ -84,7 +84,7 @@ def test_the_vamp_option_plans_paths_that_our_scene_passes(panda):
     scene = CollisionScene(panda, obstacles=obstacles)
     hq = panda.hand_q(panda.config.hand.apertures[0])
     home = np.array(panda.config.home_joints)
-    step = ApproachOptions().resolution * float(np.linalg.norm(panda.limits.upper - panda.limits.lower))
+    step = edge_step(panda, ApproachOptions())
     by = []
     for _ in range(12):
         goal = panda.random_arm_q(rng)
