@@ -103,6 +103,7 @@ class RegionStore:
         self._seq = itertools.count()
         self._cv = threading.Condition()
         self._threads: list[threading.Thread] = []
+        self._requests_running = 0  # regions a request waits for, being computed now
         self._closed = False
 
     # ------------------------------------------------------------------
@@ -113,11 +114,21 @@ class RegionStore:
         )  # fmt: skip
         return region
 
+    def _takes_top(self, urgent: bool) -> bool:
+        """Whether a worker takes the queue's first job now: a request's job, either worker; a background
+        one, the general worker, and only while no request's region is being computed (its threads
+        would take a tenth of the cores even at their nicer priority)."""
+        if not self._queue:
+            return False
+        if self._queue[0][0] <= REQUEST:
+            return True
+        return not urgent and self._requests_running == 0
+
     def _run(self, urgent: bool = False) -> None:
         """The worker's loop; ``urgent``: take ``REQUEST`` jobs only (the second worker)."""
         while True:
             with self._cv:
-                while not self._closed and not (self._queue and (not urgent or self._queue[0][0] <= REQUEST)):
+                while not self._closed and not self._takes_top(urgent):
                     self._cv.wait()
                 if self._closed:
                     return
@@ -126,8 +137,10 @@ class RegionStore:
                 if job is None or job.done.is_set() or job.started:
                     continue  # queued twice (priority raised): taken already, maybe done and forgotten since
                 job.started = True
+                request = job.priority <= REQUEST
+                self._requests_running += request
             t = time.perf_counter()
-            niceness = 0 if job.priority <= REQUEST else BACKGROUND_NICENESS
+            niceness = 0 if request else BACKGROUND_NICENESS
             try:
                 job.region, job.loaded = get_capture_region(
                     key[0], key[1], bounds=self.bounds, grid=self.grid, hand=self.hand, cache_dir=self.cache_dir, workers=self.workers, niceness=niceness
@@ -136,6 +149,10 @@ class RegionStore:
                 job.error = exc
             job.seconds = time.perf_counter() - t
             job.done.set()
+            if request:
+                with self._cv:
+                    self._requests_running -= 1
+                    self._cv.notify_all()  # the background work may go on
             if self.on_done is not None:
                 try:
                     self.on_done(self.summary(job))

@@ -151,3 +151,19 @@ def test_a_requests_region_does_not_wait_behind_a_background_one_already_begun(t
         release.set()
         store.close()
     assert calls.count((box, 0.2)) == 1 and calls.count((BOTTLE, 0.2)) == 1
+
+
+def test_background_regions_wait_while_a_requests_region_is_computed(tmp_path):
+    """While a request's region is computed, no background region starts beside it (its threads would
+    take a tenth of the cores even niced); a request's next region may, and the background resumes after."""
+    from pushgrasp_ros.capture.store import AHEAD, REQUEST, RegionStore
+
+    store = RegionStore(grid=GRID, cache_dir=tmp_path, workers=1)
+    store._queue = [(AHEAD, 0, (BOTTLE, 0.2))]
+    assert store._takes_top(urgent=False) and not store._takes_top(urgent=True)
+    store._requests_running = 1
+    assert not store._takes_top(urgent=False) and not store._takes_top(urgent=True)
+    store._queue = [(REQUEST, 1, (BOTTLE, 0.22)), (AHEAD, 0, (BOTTLE, 0.2))]
+    assert store._takes_top(urgent=False) and store._takes_top(urgent=True)
+    store._queue = []
+    assert not store._takes_top(urgent=False)
