@@ -73,8 +73,9 @@ class RegionStore:
     One worker computes the queued regions one at a time, most urgent first.  A request's own
     region (``REQUEST``) never waits behind a region nobody waits for (``AHEAD``, ``WARM``) that
     the worker has already begun: a second worker takes ``REQUEST`` jobs alone, beside it, and the
-    background one, at its nicer OS priority, yields the cores.  (Before, a never-seen box asked
-    for right after another waited for the other's spare apertures: up to 0.8 s of a 1.8 s answer.)
+    background one, at its nicer OS priority, yields the cores; no background job starts while a
+    request's is computed.  (Before, a never-seen box asked for right after another waited for the
+    other's spare apertures: up to 0.8 s of a 1.8 s answer.)
     """
 
     def __init__(
