@@ -305,7 +305,7 @@ def _roboplan_runs(robot: RobotModel, obstacles, home, hq, goals, targets, seed)
     solver.setRngSeed(seed)
     frame = robot.model.frames[robot.tool_id]
     tool, to_tool = frame.name, pin.SE3.Identity()
-    if not robot.model.existFrame(tool) or tool not in open(robot.urdf_path).read():
+    if robot.config.tool_parent:
         # A tool frame of ours (the Panda's, on its hand's axis): roboplan reaches for its parent
         # frame, placed where it is when the tool is on the target.
         parent = robot.model.frames[frame.parentFrame]
